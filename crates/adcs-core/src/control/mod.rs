@@ -1,0 +1,1 @@
+//! Control laws: quaternion feedback, the B-dot family, magnetorquer sun-pointing, momentum management.

@@ -1,0 +1,1 @@
+//! Attitude determination: TRIAD, QUEST, MEKF and sensor processing.

@@ -1,0 +1,11 @@
+//! Attitude math shared by every law: scalar trait with a hardware square root, vector helpers,
+//! quaternions and the error angle Φ, fixed-step propagation, direction-cosine matrices and the two
+//! seeds' angle sets.
+
+pub mod angles_seed_a;
+pub mod angles_seed_b;
+pub mod dcm;
+pub mod propagate;
+pub mod quat;
+pub mod scalar;
+pub mod vector;

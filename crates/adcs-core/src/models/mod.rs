@@ -1,0 +1,1 @@
+//! Onboard reference models: IGRF-14 geomagnetic field, Sun direction and eclipse, orbit source.

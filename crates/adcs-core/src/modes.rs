@@ -1,0 +1,1 @@
+//! Mode manager: detumble → sun acquisition → pointing, and safe mode.
