@@ -1,4 +1,18 @@
 //! # adcs-sim: ground-truth simulator for adcs
 //!
-//! Truth models (f64) for orbit, environment, torques and dynamics; sensor and actuator models; and the
-//! closed loop that runs `adcs-core` exactly as the flight computer does.
+//! Truth models (f64) for time and frames, orbit, environment, torques and dynamics; sensor and actuator
+//! models; and the closed loop that runs `adcs-core` exactly as the flight computer does, with scenarios,
+//! MCAP logs and Monte Carlo.
+
+pub mod actuators;
+pub mod dynamics;
+pub mod environment;
+pub mod frames;
+pub mod fsw;
+pub mod log;
+pub mod mc;
+pub mod orbit;
+pub mod scenario;
+pub mod sensors;
+pub mod time;
+pub mod torques;

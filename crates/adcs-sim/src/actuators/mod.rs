@@ -1,0 +1,1 @@
+//! Actuator models: magnetorquer rods, reaction wheels.

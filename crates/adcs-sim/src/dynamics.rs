@@ -1,0 +1,1 @@
+//! Rigid-body, gyrostat and reaction-wheel dynamics.

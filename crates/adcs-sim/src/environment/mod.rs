@@ -1,0 +1,1 @@
+//! Environment models: geomagnetic field, Sun and eclipse, atmosphere.

@@ -1,0 +1,1 @@
+//! Flight-software harness: runs adcs-core in the loop.

@@ -1,0 +1,1 @@
+//! Orbit propagation: Kepler, zonal harmonics, geopotential, drag, SGP4, integrators.

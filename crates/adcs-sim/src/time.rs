@@ -1,0 +1,1 @@
+//! Time scales and epochs (UTC, TT), GMST/ERA.

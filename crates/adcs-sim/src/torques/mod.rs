@@ -1,0 +1,1 @@
+//! External torques: gravity gradient, aerodynamic, magnetic.
