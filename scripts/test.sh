@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The one test command (README, .ci/run). Installs what is missing, idempotently, then runs every check:
+# formatting, clippy, the workspace tests, the slow reproductions in release mode, the no_std build of
+# adcs-core for the flight target, the firmware probe (panic-never link, sizes, QEMU instruction counts
+# against budgets) and the Python package tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+t0=$(date +%s)
+step() { printf '\n== %s (t+%ss)\n' "$*" "$(( $(date +%s) - t0 ))"; }
+
+step "toolchain"
+command -v rustup >/dev/null || { echo "rustup is required (https://rustup.rs)"; exit 1; }
+rustup component list --installed | grep -q '^rustfmt' || rustup component add rustfmt
+rustup component list --installed | grep -q '^clippy' || rustup component add clippy
+rustup target list --installed | grep -q '^thumbv7em-none-eabihf$' || rustup target add thumbv7em-none-eabihf
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "no_std build of adcs-core for thumbv7em-none-eabihf (alone: no feature unification)"
+cargo build -p adcs-core --target thumbv7em-none-eabihf --no-default-features
+
+step "cargo test --workspace"
+cargo test --workspace
+
+step "slow reproductions (ignored in debug) in release"
+cargo test --workspace --release -- --ignored
+
+if [ -x scripts/embedded-report.sh ]; then
+  step "firmware probe: panic-never link, sizes, QEMU instruction counts vs budgets"
+  bash scripts/embedded-report.sh
+fi
+
+if [ -x scripts/py-test.sh ]; then
+  step "python package"
+  bash scripts/py-test.sh
+fi
+
+step "all checks passed in $(( $(date +%s) - t0 )) s"
