@@ -50,7 +50,7 @@ impl Source {
     }
 
     /// A scenario given as a string.
-    pub fn from_str(text: &str) -> Self {
+    pub fn from_text(text: &str) -> Self {
         Self {
             file: "<string>".into(),
             text: text.into(),
@@ -217,7 +217,7 @@ mod tests {
 
     #[test]
     fn unknown_field_names_line_and_field() {
-        let src = Source::from_str("a = 1.0\n[sub]\ngain = 2.0\ngian = 3.0\n");
+        let src = Source::from_text("a = 1.0\n[sub]\ngain = 2.0\ngian = 3.0\n");
         let e = src.parse::<T>().unwrap_err();
         assert_eq!(e.line, 4, "{e}");
         assert_eq!(e.field, "gian", "{e}");
@@ -225,14 +225,14 @@ mod tests {
 
     #[test]
     fn type_error_has_line() {
-        let src = Source::from_str("a = 1.0\n[sub]\ngain = \"x\"\n");
+        let src = Source::from_text("a = 1.0\n[sub]\ngain = \"x\"\n");
         let e = src.parse::<T>().unwrap_err();
         assert_eq!(e.line, 3, "{e}");
     }
 
     #[test]
     fn range_error_names_field_line_and_range() {
-        let src = Source::from_str("a = 1.0\n[sub]\ngain = -2.0\n");
+        let src = Source::from_text("a = 1.0\n[sub]\ngain = -2.0\n");
         let t: T = src.parse().unwrap();
         let mut c = Checker::new(&src);
         c.positive("sub.gain", t.sub.gain, 10.0);
