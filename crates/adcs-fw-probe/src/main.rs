@@ -1,0 +1,191 @@
+//! # adcs-fw-probe: does `adcs-core` fit the on-board computer?
+//!
+//! A `thumbv7em-none-eabihf` (Cortex-M4F) firmware image that links `adcs-core` with no default features,
+//! calls each public step on a set of representative inputs in `f32` and `f64`, and prints instructions
+//! per call. Three things are proved or measured with it by `scripts/embedded-report.sh`:
+//!
+//! * **No panic path.** With `--features panic-never` the panic handler calls an undefined symbol, so the
+//!   image links only if the optimiser removed every panic; `--features panic-never,deliberate-panic`
+//!   must fail to link (the self-test of the mechanism).
+//! * **Size.** Flash and static RAM of the release image (`opt-level = "s"`, LTO, one codegen unit).
+//! * **Time.** Instructions per call under QEMU (see below).
+//!
+//! ## Timing method
+//!
+//! Run under `qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -icount shift=0`: with `icount`, QEMU's
+//! virtual clock advances exactly 1 ns per executed guest instruction, and SysTick, clocked from the
+//! board's 25 MHz core clock, ticks every 40 ns, i.e. every 40 instructions (checked at start-up against
+//! an assembly loop of known length, printed as `CALIB`). QEMU's DWT cycle counter reads 0, so it is not
+//! used. QEMU counts instructions, not cycles: a `vsqrt.f32` (14 cycles on silicon) or a taken branch
+//! counts 1, flash wait states do not exist. Cycle counts on hardware will be higher by a step-dependent
+//! factor, typically 1.2–2×.
+//!
+//! For each step and input, a batch of `CALLS` (1000) calls through a `&dyn Fn` (so nothing is inlined into
+//! the loop) is timed, then the same batch of an empty closure that only fetches the input; the difference
+//! times 40 divided by `CALLS` is the cost of one call: the step, its prologue/epilogue and the stores of
+//! its result. Inputs live in statics and pass through `core::hint::black_box` on every call, so nothing
+//! is constant-folded. The SysTick granularity of one tick (40 instructions) at each end of the two
+//! batches bounds the error at ±80 instructions per batch pair, ±0.08 instructions per call; execution
+//! under `icount` is deterministic, so repeated runs print the same numbers.
+//!
+//! ## Output (one record per line on the host's stdout, via semihosting)
+//!
+//! ```text
+//! PROBE adcs-fw-probe <calls per batch> <instructions per tick>
+//! CALIB <instructions in the loop> <ticks measured>
+//! BASE <instructions per empty call, subtracted>
+//! STEP <name> <budget key> <f32|f64> <inputs> <min> <median> <max>
+//! INPUT <name> <f32|f64> <index in the input set> <instructions>     (one per input, after its STEP)
+//! DONE
+//! ```
+//!
+//! ## Adding a step
+//!
+//! Write `pub fn my_law<T: Scalar>() -> Stats` in `steps.rs` (an input set in `inputs.rs`, a closure that
+//! calls the step; see the example there), then add one line to [`STEPS`] naming it and its key in
+//! `budgets.toml`.
+#![no_std]
+#![no_main]
+
+mod inputs;
+mod out;
+mod steps;
+mod timing;
+
+use cortex_m_rt::entry;
+use cortex_m_semihosting::debug;
+use out::Line;
+use timing::Stats;
+
+/// One timed entry: report name, key in `budgets.toml`, scalar, and the function that times it.
+struct Step {
+    name: &'static str,
+    budget: &'static str,
+    scalar: &'static str,
+    run: fn() -> Stats,
+}
+
+/// Builds the [`Step`] table, one line per step: `"name" => "budget key", function, [scalars];` (the function
+/// lives in `steps`).
+macro_rules! steps {
+    ($($name:literal => $budget:literal, $run:ident, [$($t:ty),+];)*) => {
+        [$($(
+            Step {
+                name: $name,
+                budget: $budget,
+                scalar: <$t as steps::Scalar>::NAME,
+                run: steps::$run::<$t> as fn() -> Stats,
+            },
+        )+)*]
+    };
+}
+
+/// Every step the probe times, in report order.
+static STEPS: &[Step] = &steps! {
+    "math.propagate" => "math.propagate", propagate, [f32, f64];
+    "math.error_quat+phi" => "math.error_quat_phi", error_quat_phi, [f32, f64];
+    "math.dcm_round_trip" => "math.dcm_round_trip", dcm_round_trip, [f32, f64];
+    "math.seed_a_from_quat" => "math.angles_from_quat", seed_a_from_quat, [f32, f64];
+    "math.seed_b_from_quat" => "math.angles_from_quat", seed_b_from_quat, [f32, f64];
+    "math.saturate_box" => "math.saturate_box", saturate_box, [f32, f64];
+    "scalar.sqrt_hw" => "scalar.sqrt_hw", sqrt_hw, [f32, f64];
+};
+
+/// Steps with a single scalar (listed after [`STEPS`]).
+static EXTRA: &[Step] = &[Step {
+    name: "scalar.libm_sqrtf",
+    budget: "scalar.libm_sqrtf",
+    scalar: "f32",
+    run: steps::libm_sqrtf,
+}];
+
+/// Loop length of the start-up calibration (2 instructions per iteration).
+const CALIB_ITERATIONS: u32 = 100_000;
+
+#[entry]
+fn main() -> ! {
+    #[cfg(feature = "deliberate-panic")]
+    deliberate_panic();
+
+    let Some(peripherals) = cortex_m::Peripherals::take() else {
+        Line::new("ERROR peripherals").emit();
+        exit(false);
+    };
+    timing::start(peripherals.SYST);
+
+    Line::new("PROBE adcs-fw-probe")
+        .num(u64::from(timing::CALLS))
+        .num(timing::INSNS_PER_TICK)
+        .emit();
+    Line::new("CALIB")
+        .num(2 * u64::from(CALIB_ITERATIONS))
+        .num(timing::calibrate(CALIB_ITERATIONS))
+        .emit();
+    Line::new("BASE")
+        .num(u64::from(timing::empty_call_cost()))
+        .emit();
+    for step in STEPS.iter().chain(EXTRA) {
+        let s = (step.run)();
+        Line::new("STEP")
+            .word(step.name)
+            .word(step.budget)
+            .word(step.scalar)
+            .num(u64::from(s.inputs))
+            .num(u64::from(s.min))
+            .num(u64::from(s.median))
+            .num(u64::from(s.max))
+            .emit();
+        let each = s.each.iter().take(usize::try_from(s.inputs).unwrap_or(0));
+        for (i, &count) in (0_u64..).zip(each) {
+            Line::new("INPUT")
+                .word(step.name)
+                .word(step.scalar)
+                .num(i)
+                .num(u64::from(count))
+                .emit();
+        }
+    }
+    Line::new("DONE").emit();
+    exit(true)
+}
+
+/// Ends the QEMU run through semihosting with the given status.
+fn exit(success: bool) -> ! {
+    debug::exit(if success {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
+    // Not reached under QEMU; on hardware without a debugger, park.
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+/// Self-test of `panic-never`: an index the optimiser cannot prove in bounds.
+#[cfg(feature = "deliberate-panic")]
+fn deliberate_panic() {
+    let table: &[u32] = core::hint::black_box(&[1, 2, 3]);
+    let index = core::hint::black_box(7_usize);
+    core::hint::black_box(table[index]);
+}
+
+/// Panic handler of the `panic-never` build: a call to a symbol that exists nowhere, so the image links
+/// only if no call to it survives optimisation.
+#[cfg(feature = "panic-never")]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    unsafe extern "C" {
+        fn __adcs_panic_path_linked() -> !;
+    }
+    // SAFETY: never executed; the symbol is deliberately undefined (see above).
+    unsafe { __adcs_panic_path_linked() }
+}
+
+/// Panic handler of the default (debugging) build: print the message and exit with failure.
+#[cfg(not(feature = "panic-never"))]
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo) -> ! {
+    cortex_m_semihosting::hprintln!("PANIC {}", info);
+    exit(false)
+}
