@@ -75,7 +75,7 @@ pub static PROPAGATE: Inputs<8, 8> = Inputs::new([
     [Q_R3[0], Q_R3[1], Q_R3[2], Q_R3[3], f64::NAN, 0.0, 0.0, 0.1], // invalid rate: reject path
 ]);
 
-/// `[q_ref (4), q (4)]` for `error_quat` followed by `phi`.
+/// `[q_ref (4), q (4)]` for `error_quat` followed by `phi` (and the bare product).
 pub static ERROR_PHI: Inputs<8, 8> = Inputs::new([
     [
         Q_R1[0], Q_R1[1], Q_R1[2], Q_R1[3], Q_R1[0], Q_R1[1], Q_R1[2], Q_R1[3],

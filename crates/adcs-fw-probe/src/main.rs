@@ -82,6 +82,7 @@ macro_rules! steps {
 
 /// Every step the probe times, in report order.
 static STEPS: &[Step] = &steps! {
+    "math.quat_mul" => "math.quat_mul", quat_mul, [f32, f64];
     "math.propagate" => "math.propagate", propagate, [f32, f64];
     "math.error_quat+phi" => "math.error_quat_phi", error_quat_phi, [f32, f64];
     "math.dcm_round_trip" => "math.dcm_round_trip", dcm_round_trip, [f32, f64];

@@ -9,7 +9,7 @@
 //!     let Ok(cfg) = BdotConfig::new(T::lit(0.1), /* ... */) else { return Stats::default() };
 //!     let state = core::cell::Cell::new(BdotState::default());
 //!     time(T::pick(&inputs::BDOT), |&[bx, by, bz]: &[T; 3]| {
-//!         let mut s = state.get();
+//!         let mut s = state.take(); // `XState: Default`; a `RefCell` would add a panic path
 //!         let out = bdot::step(&cfg, &mut s, &BdotInput { b_field_b_t: Vector3::new(bx, by, bz) });
 //!         state.set(s);
 //!         out
@@ -63,6 +63,15 @@ pub fn propagate<T: Scalar>() -> Stats {
             let ok = propagate::propagate(&mut q, &Vector3::new(wx, wy, wz), dt);
             (q, ok)
         },
+    )
+}
+
+/// A bare Hamilton product `q_a ⊗ q_b` (nalgebra), for calibrating expectations: 16 multiplies and 12
+/// adds.
+pub fn quat_mul<T: Scalar>() -> Stats {
+    time(
+        T::pick(&inputs::ERROR_PHI),
+        |&[aw, ax, ay, az, bw, bx, by, bz]: &[T; 8]| unit(aw, ax, ay, az) * unit(bw, bx, by, bz),
     )
 }
 

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Embedded report: proves adcs-core fits the Cortex-M4F on-board computer and writes docs/embedded-budget.md.
+#
+#   1. builds adcs-core alone for thumbv7em-none-eabihf with no default features (a workspace build could
+#      hide a std dependency through feature unification);
+#   2. links the firmware probe (crates/adcs-fw-probe) with `panic-never` (must succeed) and with
+#      `panic-never,deliberate-panic` (must fail on the undefined panic symbol: the self-test);
+#   3. reports flash, static RAM and the largest functions (arm-none-eabi-size / nm);
+#   4. runs the probe under QEMU (mps2-an386, -icount shift=0) and reads instructions per call;
+#   5. optionally (nightly with rust-src available) computes the static worst-case stack;
+#   6. writes docs/embedded-budget.md and exits non-zero if any budget in
+#      crates/adcs-fw-probe/budgets.toml is exceeded or a measured step has no budget.
+#
+# Usage: scripts/embedded-report.sh            (from any directory; needs no terminal)
+# Environment: ADCS_SKIP_STACK=1 skips step 5; QEMU_TIMEOUT (seconds, default 300).
+# Installs what is missing, idempotently: the rustup target, and (apt, as root or via sudo)
+# qemu-system-arm, binutils-arm-none-eabi and python3.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+PROBE="$ROOT/crates/adcs-fw-probe"
+TARGET=thumbv7em-none-eabihf
+WORK="$PROBE/target/embedded-report"
+DOC="$ROOT/docs/embedded-budget.md"
+QEMU_TIMEOUT="${QEMU_TIMEOUT:-300}"
+export CARGO_TERM_COLOR=never
+
+say() { printf '==> %s\n' "$*"; }
+die() { printf 'embedded-report: %s\n' "$*" >&2; exit 1; }
+
+# ---- tools -------------------------------------------------------------------------------------------
+command -v cargo >/dev/null || die "cargo not found (install Rust with rustup)"
+if ! rustup target list --installed | grep -qx "$TARGET"; then
+    say "rustup target add $TARGET"
+    rustup target add "$TARGET"
+fi
+apt_needed=()
+command -v qemu-system-arm >/dev/null || apt_needed+=(qemu-system-arm)
+{ command -v arm-none-eabi-size && command -v arm-none-eabi-nm && command -v arm-none-eabi-objdump; } \
+    >/dev/null || apt_needed+=(binutils-arm-none-eabi)
+command -v python3 >/dev/null || apt_needed+=(python3)
+if ((${#apt_needed[@]})); then
+    sudo_cmd=()
+    [[ "$(id -u)" -eq 0 ]] || sudo_cmd=(sudo)
+    say "apt-get install ${apt_needed[*]}"
+    "${sudo_cmd[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${apt_needed[@]}" >/dev/null
+fi
+
+rm -rf "$WORK"
+mkdir -p "$WORK" "$(dirname "$DOC")"
+CHECKS="$WORK/checks.txt"
+: >"$CHECKS"
+
+# ---- 1. adcs-core alone, no_std ----------------------------------------------------------------------
+say "adcs-core for $TARGET, no default features"
+(cd "$ROOT" && cargo build -q -p adcs-core --target "$TARGET" --no-default-features) \
+    || die "adcs-core does not build for $TARGET without default features"
+echo "\`cargo build -p adcs-core --target $TARGET --no-default-features\`: builds." >>"$CHECKS"
+
+# ---- 2. panic-never link and its self-test -----------------------------------------------------------
+# The deliberate-panic build goes first: both builds share one target directory and the same ELF path.
+say "self-test: probe with a deliberate panic must fail to link"
+if (cd "$PROBE" && cargo build --release --features panic-never,deliberate-panic) \
+    >"$WORK/deliberate-panic.log" 2>&1; then
+    die "the deliberate-panic build LINKED: panic-never does not detect panics"
+fi
+grep -q "__adcs_panic_path_linked" "$WORK/deliberate-panic.log" \
+    || die "the deliberate-panic build failed for another reason (see $WORK/deliberate-panic.log)"
+echo "\`--features panic-never,deliberate-panic\` (an out-of-bounds index): link fails on the undefined \`__adcs_panic_path_linked\`, as it must." >>"$CHECKS"
+
+say "probe with panic-never must link"
+(cd "$PROBE" && cargo build -q --release --features panic-never) \
+    || die "panic-never link failed: a panic path survives in adcs-core or the probe (see the undefined symbol above)"
+ELF="$WORK/adcs-fw-probe.elf"
+cp "$PROBE/target/$TARGET/release/adcs-fw-probe" "$ELF"
+echo "\`cargo build --release --features panic-never\` (in crates/adcs-fw-probe): links, so no panic path survives optimisation." >>"$CHECKS"
+
+# ---- 3. sizes ----------------------------------------------------------------------------------------
+arm-none-eabi-size -A "$ELF" >"$WORK/size.txt"
+arm-none-eabi-nm -S --size-sort -C "$ELF" >"$WORK/nm.txt"
+
+# ---- 4. QEMU run -------------------------------------------------------------------------------------
+say "probe under QEMU (mps2-an386, -icount shift=0)"
+qemu_cmd=(qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -icount shift=0
+    -semihosting-config enable=on,target=native -nographic -monitor none -serial none -kernel "$ELF")
+if ! timeout "$QEMU_TIMEOUT" "${qemu_cmd[@]}" </dev/null >"$WORK/qemu.log" 2>"$WORK/qemu.err"; then
+    cat "$WORK/qemu.err" >&2
+    die "QEMU run failed or timed out after ${QEMU_TIMEOUT}s (output in $WORK/qemu.log)"
+fi
+grep -q '^DONE' "$WORK/qemu.log" || die "probe output incomplete (see $WORK/qemu.log)"
+
+# ---- 5. static worst-case stack (optional) -----------------------------------------------------------
+stack_args=()
+if [[ "${ADCS_SKIP_STACK:-0}" != 1 ]] && rustup run nightly rustc --version >/dev/null 2>&1; then
+    if ! rustup component list --toolchain nightly --installed 2>/dev/null | grep -q '^rust-src'; then
+        rustup component add rust-src --toolchain nightly >/dev/null 2>&1 || true
+    fi
+    if rustup component list --toolchain nightly --installed 2>/dev/null | grep -q '^rust-src'; then
+        say "static stack (nightly, -Z emit-stack-sizes, -Z build-std=core)"
+        if (cd "$PROBE" && RUSTFLAGS="-C link-arg=-Tlink.x -C symbol-mangling-version=v0 -Z emit-stack-sizes" \
+            cargo +nightly build -q --release --features panic-never -Z build-std=core \
+            --target-dir "$PROBE/target/stack") >"$WORK/stack-build.log" 2>&1; then
+            SELF="$PROBE/target/stack/$TARGET/release/adcs-fw-probe"
+            arm-none-eabi-objdump -d --no-show-raw-insn "$SELF" >"$WORK/stack-objdump.txt"
+            arm-none-eabi-nm -S -C "$SELF" >"$WORK/stack-nm.txt"
+            python3 "$PROBE/report.py" stack "$SELF" "$WORK/stack-objdump.txt" "$WORK/stack-nm.txt" \
+                "$WORK/stack.json"
+            stack_args=(--stack "$WORK/stack.json")
+        else
+            say "stack build failed, skipping (see $WORK/stack-build.log)"
+        fi
+    else
+        say "nightly rust-src unavailable, skipping the stack analysis"
+    fi
+else
+    say "skipping the stack analysis (no nightly toolchain, or ADCS_SKIP_STACK=1)"
+fi
+
+# ---- 6. report ---------------------------------------------------------------------------------------
+say "writing ${DOC#"$ROOT"/}"
+status=0
+python3 "$PROBE/report.py" doc --log "$WORK/qemu.log" --size "$WORK/size.txt" --nm "$WORK/nm.txt" \
+    --budgets "$PROBE/budgets.toml" --out "$DOC" --checks "$CHECKS" --root "$ROOT" \
+    --command "scripts/embedded-report.sh" "${stack_args[@]}" || status=$?
+exit "$status"
