@@ -301,7 +301,9 @@ def doc(a: argparse.Namespace) -> int:
             problems.append(f"{s['name']} {s['scalar']}: no budget '{s['key']}'.{s['scalar']} in budgets.toml")
             ok = "no budget"
         elif s["max"] > b:
-            problems.append(f"{s['name']} {s['scalar']}: max {s['max']} > budget {b}")
+            note = steps_b[s["key"]].get("note")
+            problems.append(f"{s['name']} {s['scalar']}: max {s['max']} > budget {b}"
+                            + (f". Note in budgets.toml: {note}" if note else ""))
             ok = "**NO**"
         else:
             ok = "yes"
@@ -434,7 +436,7 @@ def doc(a: argparse.Namespace) -> int:
     if problems:
         print("BUDGET CHECK FAILED:")
         for p in problems:
-            print(f"  - {p}")
+            print(f"  - {p.split('. Note in budgets.toml')[0]}")
         return 1
     print("all within budget")
     return 0
