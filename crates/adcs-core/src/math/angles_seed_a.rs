@@ -110,9 +110,9 @@ impl<T: Real> SeedAAngles<T> {
     /// assert!((a.b_matrix() - dcm::seed_a_b(&a.to_quat())).norm() < 1e-15);
     /// ```
     pub fn b_matrix(&self) -> Matrix3<T> {
-        let (sp, cp) = self.psi.sin_cos();
-        let (sa, ca) = self.alpha_n.sin_cos();
-        let (sf, cf) = self.phi.sin_cos();
+        let (sp, cp) = self.psi.sin_cos_fast();
+        let (sa, ca) = self.alpha_n.sin_cos_fast();
+        let (sf, cf) = self.phi.sin_cos_fast();
         Matrix3::new(
             ca,
             sa * sp,

@@ -86,9 +86,9 @@ impl<T: Real> SeedBAngles<T> {
     /// assert!((a.a_matrix() - dcm::from_quat(&a.to_quat())).norm() < 1e-15);
     /// ```
     pub fn a_matrix(&self) -> Matrix3<T> {
-        let (sg, cg) = self.gamma.sin_cos();
-        let (sd, cd) = self.delta.sin_cos();
-        let (sb, cb) = self.beta.sin_cos();
+        let (sg, cg) = self.gamma.sin_cos_fast();
+        let (sd, cd) = self.delta.sin_cos_fast();
+        let (sb, cb) = self.beta.sin_cos_fast();
         Matrix3::new(
             -sd * cb,
             cd * sg + sd * sb * cg,

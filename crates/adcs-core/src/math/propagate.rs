@@ -37,7 +37,7 @@ pub fn exp_rotation<T: Real>(theta: &Vector3<T>) -> UnitQuaternion<T> {
         )
     } else {
         let a = angle2.sqrt_hw();
-        let (s, c) = (a * half).sin_cos();
+        let (s, c) = (a * half).sin_cos_fast();
         (c, s / a)
     };
     let q = Quaternion::from_parts(c, theta * s_over_angle);

@@ -59,7 +59,7 @@ pub fn normalize<T: Real>(q: Quaternion<T>) -> Option<UnitQuaternion<T>> {
 /// ```
 #[inline]
 pub fn elementary_x<T: Real>(angle: T) -> UnitQuaternion<T> {
-    let (s, c) = (angle * T::lit(0.5)).sin_cos();
+    let (s, c) = (angle * T::lit(0.5)).sin_cos_fast();
     UnitQuaternion::new_unchecked(Quaternion::new(c, s, T::zero(), T::zero()))
 }
 
@@ -71,7 +71,7 @@ pub fn elementary_x<T: Real>(angle: T) -> UnitQuaternion<T> {
 /// ```
 #[inline]
 pub fn elementary_y<T: Real>(angle: T) -> UnitQuaternion<T> {
-    let (s, c) = (angle * T::lit(0.5)).sin_cos();
+    let (s, c) = (angle * T::lit(0.5)).sin_cos_fast();
     UnitQuaternion::new_unchecked(Quaternion::new(c, T::zero(), s, T::zero()))
 }
 
@@ -84,7 +84,7 @@ pub fn elementary_y<T: Real>(angle: T) -> UnitQuaternion<T> {
 /// ```
 #[inline]
 pub fn elementary_z<T: Real>(angle: T) -> UnitQuaternion<T> {
-    let (s, c) = (angle * T::lit(0.5)).sin_cos();
+    let (s, c) = (angle * T::lit(0.5)).sin_cos_fast();
     UnitQuaternion::new_unchecked(Quaternion::new(c, T::zero(), T::zero(), s))
 }
 

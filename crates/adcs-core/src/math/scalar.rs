@@ -13,6 +13,19 @@ pub trait Real: RealField + Copy {
     /// Correctly rounded square root; the FPU instruction on Cortex-M4F for `f32`. NaN for `x < 0`.
     fn sqrt_hw(self) -> Self;
 
+    /// `(sin x, cos x)`. For `f32` a polynomial kernel in single precision (below); for `f64` libm.
+    ///
+    /// NOTE: libm 0.2's `sinf`/`cosf`/`sincosf` evaluate their kernels in `f64`, which the Cortex-M4F
+    /// emulates in software (about 2 500 instructions per call measured by the firmware probe). Flight
+    /// code calls this instead of `RealField::sin_cos`.
+    ///
+    /// ```
+    /// use adcs_core::Real;
+    /// let (s, c) = 1.0_f32.sin_cos_fast();
+    /// assert!((s - 1.0_f32.sin()).abs() < 2e-7 && (c - 1.0_f32.cos()).abs() < 2e-7);
+    /// ```
+    fn sin_cos_fast(self) -> (Self, Self);
+
     /// Converts an `f64` literal (a constant of a formula) to this type.
     ///
     /// ```
@@ -37,6 +50,10 @@ impl Real for f64 {
         nalgebra::ComplexField::sqrt(self)
     }
     #[inline(always)]
+    fn sin_cos_fast(self) -> (Self, Self) {
+        nalgebra::ComplexField::sin_cos(self)
+    }
+    #[inline(always)]
     fn lit(x: f64) -> Self {
         x
     }
@@ -51,6 +68,10 @@ impl Real for f32 {
     fn sqrt_hw(self) -> Self {
         sqrt_f32(self)
     }
+    #[inline]
+    fn sin_cos_fast(self) -> (Self, Self) {
+        sin_cos_f32(self)
+    }
     #[inline(always)]
     fn lit(x: f64) -> Self {
         x as f32
@@ -58,6 +79,49 @@ impl Real for f32 {
     #[inline(always)]
     fn to_f64(self) -> f64 {
         self as f64
+    }
+}
+
+/// Largest |x| handled by the single-precision range reduction; beyond it, libm (rare in flight code:
+/// angles are bounded by the laws' geometry).
+const SINCOS_F32_MAX_ARG: f32 = 8192.0;
+
+/// `(sin x, cos x)` in single precision: Cody–Waite reduction by π/2 with a three-part constant (the
+/// split of π/2 whose leading parts multiply a small integer exactly), then Taylor polynomials on
+/// |r| ≤ π/4: sin to r⁹ (truncation < 2e-9) and cos to r¹⁰ (< 2e-10). Error about 1 ulp of the
+/// result for |x| ≤ 8192; NaN for non-finite input.
+#[inline]
+fn sin_cos_f32(x: f32) -> (f32, f32) {
+    if !x.is_finite() {
+        return (f32::NAN, f32::NAN);
+    }
+    if x.abs() > SINCOS_F32_MAX_ARG {
+        return nalgebra::ComplexField::sin_cos(x);
+    }
+    // π/2 = PIO2_1 + PIO2_2 + PIO2_3 (PIO2_1, PIO2_2 with few significant bits).
+    const PIO2_1: f32 = 1.570_312_5;
+    const PIO2_2: f32 = 4.837_512_969_970_703_125e-4_f64 as f32;
+    const PIO2_3: f32 = 7.549_789_954_891_882e-8_f64 as f32;
+    const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
+    let half = if x >= 0.0 { 0.5 } else { -0.5 };
+    // |x·2/π| ≤ 5216: the conversion is exact and saturation cannot occur.
+    let k = (x * FRAC_2_PI + half) as i32;
+    let kf = k as f32;
+    let r = ((x - kf * PIO2_1) - kf * PIO2_2) - kf * PIO2_3;
+    let r2 = r * r;
+    let s = r
+        * (1.0
+            + r2 * (-1.0 / 6.0
+                + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362_880.0)))));
+    let c = 1.0
+        + r2 * (-0.5
+            + r2 * (1.0 / 24.0
+                + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0 + r2 * (-1.0 / 3_628_800.0)))));
+    match k & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
     }
 }
 
@@ -110,6 +174,38 @@ mod tests {
         assert!(f32::NAN.sqrt_hw().is_nan());
         assert_eq!(f32::INFINITY.sqrt_hw(), f32::INFINITY);
         assert_eq!(2.0_f64.sqrt_hw(), core::f64::consts::SQRT_2);
+    }
+
+    #[test]
+    fn sin_cos_f32_against_f64() {
+        // Dense sweep over the reduced range and beyond; reference: f64 libm. f32 results are exact to
+        // about 1 ulp (6e-8 near 1), so 2.5e-7 absolute bounds the error with margin; near large |x|
+        // the f32 argument itself is the limit, which the f64 reference shares (it evaluates the same
+        // f32 value).
+        let mut worst = 0.0_f64;
+        let mut x = -200.0_f32;
+        while x < 200.0 {
+            let (s, c) = x.sin_cos_fast();
+            let (s64, c64) = (x as f64).sin_cos();
+            worst = worst
+                .max((s as f64 - s64).abs())
+                .max((c as f64 - c64).abs());
+            x += 0.0123;
+        }
+        assert!(worst < 2.5e-7, "worst {worst}");
+        for x in [0.0_f32, 1e-20, -1e-20, 1e-3, 8000.0, -8191.0, 1e6, -3.0e7] {
+            let (s, c) = x.sin_cos_fast();
+            let (s64, c64) = (x as f64).sin_cos();
+            assert!(
+                (s as f64 - s64).abs() < 1e-6 && (c as f64 - c64).abs() < 1e-6,
+                "{x}"
+            );
+        }
+        let (s, c) = f32::NAN.sin_cos_fast();
+        assert!(s.is_nan() && c.is_nan());
+        let (s, c) = f32::INFINITY.sin_cos_fast();
+        assert!(s.is_nan() && c.is_nan());
+        assert_eq!(0.5_f64.sin_cos_fast(), 0.5_f64.sin_cos());
     }
 
     #[test]

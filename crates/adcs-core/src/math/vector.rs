@@ -58,15 +58,24 @@ pub fn saturate_box<T: Real>(v: &Vector3<T>, limit: &Vector3<T>) -> Vector3<T> {
     if !all_finite(v) {
         return Vector3::zeros();
     }
+    // Straight-line per axis (no loop, no NaN-aware min/max calls): the firmware probe measured the
+    // looped form at ~180 instructions, this one at a few dozen.
     let mut scale = T::one();
-    for k in 0..3 {
-        let (x, l) = (v[k].abs(), limit[k].max(T::zero()));
-        if x > l {
-            // x > l >= 0, so x > 0: the division is safe and the ratio lies in [0, 1).
-            scale = scale.min(l / x);
-        }
-    }
+    shrink(&mut scale, v.x, limit.x);
+    shrink(&mut scale, v.y, limit.y);
+    shrink(&mut scale, v.z, limit.z);
     v * scale
+}
+
+/// Lowers `scale` so that `|x|·scale <= limit`; a NaN or negative limit counts as 0.
+#[inline(always)]
+fn shrink<T: Real>(scale: &mut T, x: T, limit: T) {
+    let l = if limit > T::zero() { limit } else { T::zero() };
+    let ax = x.abs();
+    if ax * *scale > l {
+        // ax·scale > l ≥ 0 implies ax > 0: the division is safe; the ratio lies in [0, scale).
+        *scale = l / ax;
+    }
 }
 
 /// Scales `v` down so that `|v| <= limit`, keeping its direction; non-finite input gives zero.
