@@ -100,7 +100,7 @@ fn sin_cos_f32(x: f32) -> (f32, f32) {
     }
     // π/2 = PIO2_1 + PIO2_2 + PIO2_3 (PIO2_1, PIO2_2 with few significant bits).
     const PIO2_1: f32 = 1.570_312_5;
-    const PIO2_2: f32 = 4.837_512_969_970_703_125e-4_f64 as f32;
+    const PIO2_2: f32 = 4.837_512_969_970_703e-4_f64 as f32;
     const PIO2_3: f32 = 7.549_789_954_891_882e-8_f64 as f32;
     const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
     let half = if x >= 0.0 { 0.5 } else { -0.5 };
