@@ -1,5 +1,5 @@
 //! SGP4 from a two-line element set, via the `sgp4` crate (Vallado et al. 2006 "Revisiting Spacetrack
-//! Report #3" algorithm, WGS-72 constants), and TEME → GCRF.
+//! Report #3" algorithm, WGS-72 constants as for element-set fitting), and TEME → GCRF.
 //!
 //! TEME → true of date: `r_tod = R₃(−Eq_E) r_teme`, Eq_E = GAST − GMST the equation of equinoxes (TEME's
 //! x axis is the mean equinox projected on the true equator); then GCRF = Pᵀ Nᵀ r_tod with the models of
@@ -44,8 +44,10 @@ impl Tle {
     pub fn from_lines(line1: &str, line2: &str) -> Result<Self, TleError> {
         let el = sgp4::Elements::from_tle(None, line1.as_bytes(), line2.as_bytes())
             .map_err(|e| TleError::Parse(e.to_string()))?;
-        let constants =
-            sgp4::Constants::from_elements(&el).map_err(|e| TleError::Init(e.to_string()))?;
+        // WGS-72 constants, the ones element sets are fitted with (Vallado et al. 2006 recommend them for
+        // TLEs); the crate's AFSPC mode also selects the AFSPC sidereal time, which only deep-space orbits use.
+        let constants = sgp4::Constants::from_elements_afspc_compatibility_mode(&el)
+            .map_err(|e| TleError::Init(e.to_string()))?;
         // Epoch: Julian years of 365.25 days of UTC since 2000-01-01 12:00 UTC.
         let jd_utc = 2_451_545.0 + el.epoch() * 365.25;
         Ok(Self {
