@@ -1,6 +1,9 @@
 //! Orbit models against outside references: python-sgp4, two-body conservation laws and Kepler's
 //! solution, the analytic J2 node rate, and an independent evaluation of the 16×16 GGM03S field.
 
+// Index loops mirror the recursion formulas (n, m) of the independent geopotential.
+#![allow(clippy::needless_range_loop)]
+
 use adcs_sim::frames::EarthRotationModel;
 use adcs_sim::orbit::ggm03s::ggm03s;
 use adcs_sim::orbit::gravity::{SphericalHarmonicField, accel_point_mass_j2};

@@ -20,7 +20,11 @@ use nalgebra::Vector3;
 fn psi_deg(p: &OrbitPropagator) -> f64 {
     let q = q_i_cz(&p.r_i_m(), &p.v_i_m_s()).unwrap();
     let z2 = q * Vector3::y();
-    sun_unit_gcrf(&p.epoch()).dot(&z2).clamp(-1.0, 1.0).acos().to_degrees()
+    sun_unit_gcrf(&p.epoch())
+        .dot(&z2)
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
 }
 
 #[test]

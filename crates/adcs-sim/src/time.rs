@@ -445,7 +445,7 @@ mod tests {
         let e = Epoch::from_utc(2013, 5, 5, 7, 13, 7.0);
         let t = e.centuries_tt();
         let d = (gmst_rad(&e) - era_rad(&e)).to_degrees();
-        let expected = 4612.156_534 * t / 3600.0;
+        let expected = 4_612.156_534 * t / 3600.0;
         assert!((d - expected).abs() < 0.01, "{d} vs {expected}");
     }
 }

@@ -9,6 +9,9 @@
 //! at the requested end time (the last step is shortened), so outputs at given times are obtained by calling
 //! it interval by interval, passing the returned step size on.
 
+// The coefficients are kept with the published 30 digits (rounded by the compiler to f64).
+#![allow(clippy::excessive_precision)]
+
 use nalgebra::SVector;
 
 /// One classical RK4 step of size `h` from `(t, y)`.
