@@ -10,7 +10,11 @@ use adcs_sim::time::Epoch;
 fn csv_rows(text: &str) -> Vec<Vec<f64>> {
     text.lines()
         .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
-        .map(|l| l.split(',').map(|t| t.trim().parse::<f64>().unwrap()).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|t| t.trim().parse::<f64>().unwrap())
+                .collect()
+        })
         .collect()
 }
 
@@ -89,11 +93,21 @@ fn nrlmsise00_matches_pymsis() {
     let m = Nrlmsise00::new(SpaceWeather::SEED_B);
     let mut worst: f64 = 0.0;
     for r in rows {
-        let e = Epoch::from_utc(r[0] as i32, r[1] as u32, r[2] as u32, r[3] as u32, r[4] as u32, r[5]);
+        let e = Epoch::from_utc(
+            r[0] as i32,
+            r[1] as u32,
+            r[2] as u32,
+            r[3] as u32,
+            r[4] as u32,
+            r[5],
+        );
         let (doy, sod) = e.day_of_year_utc();
         let rho = m.density_geodetic(doy, sod, r[7].to_radians(), r[6].to_radians(), r[8] * 1e3);
         let rel = (rho / r[9] - 1.0).abs();
-        println!("MSIS alt {:6.1} km lat {:6.1}: {rho:.5e} vs {:.5e} rel {rel:.2e}", r[8], r[7], r[9]);
+        println!(
+            "MSIS alt {:6.1} km lat {:6.1}: {rho:.5e} vs {:.5e} rel {rel:.2e}",
+            r[8], r[7], r[9]
+        );
         worst = worst.max(rel);
     }
     println!("MSIS worst relative difference {worst:.2e}");
