@@ -1,1 +1,16 @@
 //! Onboard reference models: IGRF-14 geomagnetic field, Sun direction and eclipse, orbit source.
+//!
+//! * [`time`]: integer UTC epoch that keeps precision in `f32` builds; TT, UT1 ≈ UTC, leap seconds.
+//! * [`frames`]: GMST/GAST, precession, nutation; ECEF, TEME, true/mean of date and J2000 rotations.
+//! * [`igrf`] (+ generated [`igrf_coeffs`]): IGRF-14 with secular variation, degree ≤ 13 at run time.
+//! * [`sun`]: low-precision apparent Sun direction (of date and J2000); [`eclipse`]: shadow tests.
+//! * [`orbit_source`]: TLE parsing (always) and SGP4 propagation (feature `sgp4`, host builds).
+
+pub mod eclipse;
+pub mod frames;
+pub mod igrf;
+#[rustfmt::skip]
+pub mod igrf_coeffs;
+pub mod orbit_source;
+pub mod sun;
+pub mod time;
