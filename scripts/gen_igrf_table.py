@@ -128,10 +128,14 @@ def main():
     w("")
 
     def rows_const(name, doc, sel, cfg):
+        w("/// Number of rows in [`%s`]." % name)
+        if cfg:
+            w(cfg)
+        w("pub const N_ROWS: usize = %d;" % len(sel))
         w("/// " + doc)
         if cfg:
             w(cfg)
-        w("pub const %s: [Row; %d] = [" % (name, len(sel)))
+        w("pub static %s: [Row; N_ROWS] = [" % name)
         for k in sel:
             w("    // %d" % int(years[k]))
             w("    Row {")

@@ -32,7 +32,9 @@
 //! Units: tesla in the API (the table is in 0.01 nT), metres, radians.
 
 use super::frames;
-use super::igrf_coeffs::{COL_START, FIRST_YEAR, LAST_YEAR, N_MAX, N_PAIR, RECUR_A, RECUR_B, ROWS};
+use super::igrf_coeffs::{
+    COL_START, FIRST_YEAR, LAST_YEAR, N_MAX, N_PAIR, N_ROWS, RECUR_A, RECUR_B, ROWS,
+};
 use super::time::{Epoch, days_from_civil};
 use crate::Real;
 use nalgebra::Vector3;
@@ -50,9 +52,6 @@ pub const MIN_RADIUS_M: f64 = 0.5 * REFERENCE_RADIUS_M;
 const CENTI_NT_IN_T: f64 = 1e-11;
 /// Floor of sin θ at the poles.
 const MIN_SIN_COLAT: f64 = 1e-9;
-
-/// Number of rows in the table.
-const N_ROWS: usize = ROWS.len();
 
 /// Day number (since 1970-01-01) of each row's epoch, January 1 of `FIRST_YEAR + 5 k`.
 #[allow(clippy::indexing_slicing)] // const evaluation: an out-of-range index is a compile error

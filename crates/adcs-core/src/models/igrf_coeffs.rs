@@ -34,9 +34,12 @@ pub const FIRST_YEAR: i32 = 2000;
 /// Year of the last row of [`ROWS`] (IGRF-14 main field predicted from its secular variation).
 pub const LAST_YEAR: i32 = 2030;
 
+/// Number of rows in [`ROWS`].
+#[cfg(feature = "igrf-historic")]
+pub const N_ROWS: usize = 27;
 /// Epoch rows 1900–2030 (degree 10 before 2000, padded with zeros).
 #[cfg(feature = "igrf-historic")]
-pub const ROWS: [Row; 27] = [
+pub static ROWS: [Row; N_ROWS] = [
     // 1900
     Row {
         g: [
@@ -930,9 +933,12 @@ pub const ROWS: [Row; 27] = [
     },
 ];
 
+/// Number of rows in [`ROWS`].
+#[cfg(not(feature = "igrf-historic"))]
+pub const N_ROWS: usize = 7;
 /// Epoch rows 2000–2030 (flight default; 1900–1995 with feature `igrf-historic`).
 #[cfg(not(feature = "igrf-historic"))]
-pub const ROWS: [Row; 7] = [
+pub static ROWS: [Row; N_ROWS] = [
     // 2000
     Row {
         g: [
