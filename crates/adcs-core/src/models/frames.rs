@@ -186,7 +186,7 @@ pub fn rot_mod_i<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// ```
 /// use adcs_core::models::{frames, time::Epoch};
 /// let n: nalgebra::Matrix3<f64> = frames::rot_tod_mod(Epoch::J2000_UTC);
-/// assert!((n - nalgebra::Matrix3::identity()).norm() < 1e-4); // nutation ≤ 20″
+/// assert!((n - nalgebra::Matrix3::identity()).abs().max() < 1e-4); // nutation ≤ 20″ ≈ 1e-4 rad
 /// ```
 pub fn rot_tod_mod<T: Real>(epoch: Epoch) -> Matrix3<T> {
     let n: Nutation<T> = Nutation::at(epoch);
@@ -261,7 +261,7 @@ pub fn rot_tod_teme<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// use adcs_core::models::{frames, time::Epoch};
 /// let e = Epoch::from_utc(2024, 1, 1, 0, 0, 0, 0).unwrap();
 /// let a: nalgebra::Matrix3<f64> = frames::rot_i_teme(e);
-/// let b: nalgebra::Matrix3<f64> = frames::rot_i_e(e) * frames::rot_e_teme(e);
+/// let b = frames::rot_i_e::<f64>(e) * frames::rot_e_teme::<f64>(e);
 /// assert!((a - b).norm() < 1e-12); // the two paths agree
 /// ```
 pub fn rot_i_teme<T: Real>(epoch: Epoch) -> Matrix3<T> {
