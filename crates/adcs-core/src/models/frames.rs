@@ -262,7 +262,7 @@ pub fn rot_tod_teme<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// let e = Epoch::from_utc(2024, 1, 1, 0, 0, 0, 0).unwrap();
 /// let a: nalgebra::Matrix3<f64> = frames::rot_i_teme(e);
 /// let b = frames::rot_i_e::<f64>(e) * frames::rot_e_teme::<f64>(e);
-/// assert!((a - b).norm() < 1e-12); // the two paths agree
+/// assert!((a - b).norm() < 1e-10); // the two paths agree (GMST ~3e6° in f64 resolves 1e-11 rad)
 /// ```
 pub fn rot_i_teme<T: Real>(epoch: Epoch) -> Matrix3<T> {
     rot_i_tod::<T>(epoch) * rot_tod_teme::<T>(epoch)
@@ -291,7 +291,7 @@ mod tests {
     #[test]
     fn gast_meeus_example_12a() {
         // Meeus example 12.a: 1987-04-10 0h UT, apparent sidereal time 13h10m46.1351s = 197.6922296°.
-        // Tolerance 2e-5 deg (0.07″): the truncated nutation is good to 0.5″ in Δψ, 0.46″ in Eq_eq.
+        // Tolerance 1.5e-4 deg (0.54″): the truncated nutation is good to 0.5″ in Δψ, hence in Eq_eq.
         let e = Epoch::from_utc(1987, 4, 10, 0, 0, 0, 0).unwrap();
         let g: f64 = gast(e);
         assert!(

@@ -15,9 +15,12 @@
 //!
 //! ## Accuracy
 //!
-//! Meeus quotes 0.01° for this method; the neglected terms are the planetary and lunar perturbations
-//! of the Earth's orbit (≤ ~0.003°) and the ecliptic latitude of the Sun (≤ 1.2″). Measured against
-//! astropy over 2000–2050 (tests/tests/models_val_sun.rs): see the README's accuracy table.
+//! Meeus quotes 0.01° for this method. Measured against astropy over 2000–2050
+//! (tests/tests/models_val_sun.rs, 120 instants): max 0.0094° in both frames, f64 and f32; the error
+//! is along the ecliptic, a mean offset of ≈ +9″ (inherent to the method: Meeus' own examples 25.a
+//! and 25.b differ by +10.4″ in apparent longitude) plus ≈ 9″ rms of the neglected lunar (≈ 3″ sin D)
+//! and planetary perturbations. NOTE: this meets the 0.01° target with little margin; a truncated
+//! VSOP87 would be the next step if a sensor ever needs better.
 //! Time arguments are formed in `f64` and reduced before the `T` trigonometry (see [`time`](super::time)).
 
 use super::frames::{self, Nutation};
