@@ -127,27 +127,25 @@ impl<T: Real> Nutation<T> {
     /// ```
     pub fn at(epoch: Epoch) -> Self {
         let t = epoch.centuries_tt();
-        let om: f64 = deg_to_rad_reduced(125.044_52 - 1_934.136_261 * t);
-        let l: f64 = deg_to_rad_reduced(280.466_5 + 36_000.769_8 * t);
-        let lp: f64 = deg_to_rad_reduced(218.316_5 + 481_267.881_3 * t);
-        let (so, co) = libm_sin_cos(om);
-        let (s2o, c2o) = libm_sin_cos(2.0 * om);
-        let (s2l, c2l) = libm_sin_cos(2.0 * l);
-        let (s2lp, c2lp) = libm_sin_cos(2.0 * lp);
-        let dpsi = -17.20 * so - 1.32 * s2l - 0.23 * s2lp + 0.21 * s2o;
-        let deps = 9.20 * co + 0.57 * c2l + 0.10 * c2lp - 0.09 * c2o;
+        // Arguments reduced in f64, series in T (terms ≤ 17.2″: T's rounding is far below 0.01″),
+        // so the f32 build needs no double-precision trigonometry.
+        let om: T = deg_to_rad_reduced(125.044_52 - 1_934.136_261 * t);
+        let l: T = deg_to_rad_reduced(280.466_5 + 36_000.769_8 * t);
+        let lp: T = deg_to_rad_reduced(218.316_5 + 481_267.881_3 * t);
+        let (so, co) = om.sin_cos();
+        let (s2o, c2o) = (om + om).sin_cos();
+        let (s2l, c2l) = (l + l).sin_cos();
+        let (s2lp, c2lp) = (lp + lp).sin_cos();
+        let k = |x: f64| T::lit((x * ARCSEC_DEG).to_radians());
+        let dpsi = k(-17.20) * so - k(1.32) * s2l - k(0.23) * s2lp + k(0.21) * s2o;
+        let deps = k(9.20) * co + k(0.57) * c2l + k(0.10) * c2lp - k(0.09) * c2o;
         let eps0 = 84_381.448 - 46.815_0 * t - 0.000_59 * t * t + 0.001_813 * t * t * t;
         Self {
-            dpsi: T::lit((dpsi * ARCSEC_DEG).to_radians()),
-            deps: T::lit((deps * ARCSEC_DEG).to_radians()),
+            dpsi,
+            deps,
             eps_mean: T::lit((eps0 * ARCSEC_DEG).to_radians()),
         }
     }
-}
-
-/// sin and cos in f64 (no_std).
-fn libm_sin_cos(x: f64) -> (f64, f64) {
-    <f64 as nalgebra::ComplexField>::sin_cos(x)
 }
 
 /// Greenwich apparent sidereal time GAST = GMST + Δψ cos ε, radians in [0, 2π).
@@ -159,8 +157,15 @@ fn libm_sin_cos(x: f64) -> (f64, f64) {
 /// assert!(d.abs() < 9e-5); // |equation of equinoxes| ≤ 1.2 s of time
 /// ```
 pub fn gast<T: Real>(epoch: Epoch) -> T {
-    let n: Nutation<f64> = Nutation::at(epoch);
-    deg_to_rad_reduced(gmst_deg(epoch) + n.equation_of_equinoxes().to_degrees())
+    let n: Nutation<T> = Nutation::at(epoch);
+    let g = gmst::<T>(epoch) + n.equation_of_equinoxes();
+    if g < T::zero() {
+        g + T::two_pi()
+    } else if g >= T::two_pi() {
+        g - T::two_pi()
+    } else {
+        g
+    }
 }
 
 /// IAU 1976 precession, `rot_mod_i`: J2000 mean → mean of date, `R3(−z) R2(θ) R3(−ζ)` (Meeus eq. 21.3).
