@@ -181,7 +181,7 @@ fn segment<T: Real>(theta: T) -> T {
         let t2 = theta * theta;
         theta * t2 * (T::lit(2.0 / 3.0) - t2 * (T::lit(2.0 / 15.0) - t2 * T::lit(4.0 / 315.0)))
     } else {
-        let (s, c) = theta.sin_cos();
+        let (s, c) = theta.sin_cos_fast();
         theta - s * c
     }
 }

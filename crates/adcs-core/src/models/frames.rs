@@ -29,14 +29,14 @@ const ARCSEC_DEG: f64 = 1.0 / 3600.0;
 
 /// Passive rotation about x by `a` (frame rotation): `R1(a) = [[1,0,0],[0,c,s],[0,−s,c]]`.
 pub fn r1<T: Real>(a: T) -> Matrix3<T> {
-    let (s, c) = a.sin_cos();
+    let (s, c) = a.sin_cos_fast();
     let (o, z) = (T::one(), T::zero());
     Matrix3::new(o, z, z, z, c, s, z, -s, c)
 }
 
 /// Passive rotation about y by `a`: `R2(a) = [[c,0,−s],[0,1,0],[s,0,c]]`.
 pub fn r2<T: Real>(a: T) -> Matrix3<T> {
-    let (s, c) = a.sin_cos();
+    let (s, c) = a.sin_cos_fast();
     let (o, z) = (T::one(), T::zero());
     Matrix3::new(c, z, -s, z, o, z, s, z, c)
 }
@@ -51,7 +51,7 @@ pub fn r2<T: Real>(a: T) -> Matrix3<T> {
 /// assert!((v - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
 /// ```
 pub fn r3<T: Real>(a: T) -> Matrix3<T> {
-    let (s, c) = a.sin_cos();
+    let (s, c) = a.sin_cos_fast();
     let (o, z) = (T::one(), T::zero());
     Matrix3::new(c, s, z, -s, c, z, z, z, o)
 }
@@ -109,7 +109,7 @@ impl<T: Real> Nutation<T> {
     /// assert!(n.equation_of_equinoxes().abs() < 9e-5); // |Δψ| ≤ 17.3″ ≈ 8.4e-5 rad
     /// ```
     pub fn equation_of_equinoxes(&self) -> T {
-        self.dpsi * self.eps_true().cos()
+        self.dpsi * self.eps_true().sin_cos_fast().1
     }
 
     /// Nutation at `epoch` (TT): Meeus eq. 22.2 and the four largest terms of table 22.A,
@@ -132,10 +132,10 @@ impl<T: Real> Nutation<T> {
         let om: T = deg_to_rad_reduced(125.044_52 - 1_934.136_261 * t);
         let l: T = deg_to_rad_reduced(280.466_5 + 36_000.769_8 * t);
         let lp: T = deg_to_rad_reduced(218.316_5 + 481_267.881_3 * t);
-        let (so, co) = om.sin_cos();
-        let (s2o, c2o) = (om + om).sin_cos();
-        let (s2l, c2l) = (l + l).sin_cos();
-        let (s2lp, c2lp) = (lp + lp).sin_cos();
+        let (so, co) = om.sin_cos_fast();
+        let (s2o, c2o) = (om + om).sin_cos_fast();
+        let (s2l, c2l) = (l + l).sin_cos_fast();
+        let (s2lp, c2lp) = (lp + lp).sin_cos_fast();
         let k = |x: f64| T::lit((x * ARCSEC_DEG).to_radians());
         let dpsi = k(-17.20) * so - k(1.32) * s2l - k(0.23) * s2lp + k(0.21) * s2o;
         let deps = k(9.20) * co + k(0.57) * c2l + k(0.10) * c2lp - k(0.09) * c2o;

@@ -320,8 +320,8 @@ pub fn field_spherical<T: Real>(
         status.position_valid = false;
         return (Vector3::zeros(), status);
     }
-    let (st, ct) = colat_rad.sin_cos();
-    let (sp, cp) = lon_rad.sin_cos();
+    let (st, ct) = colat_rad.sin_cos_fast();
+    let (sp, cp) = lon_rad.sin_cos_fast();
     let rtp = field_rtp_centi(c, r_m, ct, st, cp, sp, degree_used) * T::lit(CENTI_NT_IN_T);
     (Vector3::new(-rtp.y, rtp.z, -rtp.x), status)
 }
@@ -432,7 +432,7 @@ pub fn geodetic_to_geocentric<T: Real>(lat_gd_rad: T, h_m: T) -> (T, T) {
 
 /// Distance from the axis and height above the equatorial plane of a geodetic point (WGS-84).
 fn geodetic_rho_z<T: Real>(lat_gd_rad: T, h_m: T) -> (T, T) {
-    let (s, c) = lat_gd_rad.sin_cos();
+    let (s, c) = lat_gd_rad.sin_cos_fast();
     let a = T::lit(WGS84_A_M);
     let e2 = T::lit(WGS84_E2);
     let n = a / (T::one() - e2 * s * s).sqrt_hw();
@@ -448,7 +448,7 @@ fn geodetic_rho_z<T: Real>(lat_gd_rad: T, h_m: T) -> (T, T) {
 /// ```
 pub fn geodetic_to_ecef<T: Real>(lat_gd_rad: T, lon_rad: T, h_m: T) -> Vector3<T> {
     let (rho, z) = geodetic_rho_z(lat_gd_rad, h_m);
-    let (s, c) = lon_rad.sin_cos();
+    let (s, c) = lon_rad.sin_cos_fast();
     Vector3::new(rho * c, rho * s, z)
 }
 
@@ -472,7 +472,7 @@ pub fn field_geodetic_ned<T: Real>(
     let colat = T::frac_pi_2() - lat_c;
     let (b, s) = field_spherical(c, r, colat, lon_rad, degree);
     // ψ = geodetic − geocentric latitude: N_d = cos ψ N_c − sin ψ U_c, U_d = sin ψ N_c + cos ψ U_c.
-    let (sp, cp) = (lat_gd_rad - lat_c).sin_cos();
+    let (sp, cp) = (lat_gd_rad - lat_c).sin_cos_fast();
     let (n_c, u_c) = (b.x, -b.z);
     let n_d = cp * n_c - sp * u_c;
     let u_d = sp * n_c + cp * u_c;

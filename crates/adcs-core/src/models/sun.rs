@@ -64,11 +64,11 @@ fn ecliptic<T: Real>(epoch: Epoch) -> (T, T, T) {
     let tt = T::lit(t);
     let deg = |x: f64| T::lit(x.to_radians());
     // Equation of the centre (Meeus eq. in ch. 25), radians.
-    let c = (deg(1.914_602) - deg(0.004_817) * tt - deg(0.000_014) * tt * tt) * m.sin()
-        + (deg(0.019_993) - deg(0.000_101) * tt) * (m + m).sin()
-        + deg(0.000_289) * (m + m + m).sin();
+    let c = (deg(1.914_602) - deg(0.004_817) * tt - deg(0.000_014) * tt * tt) * m.sin_cos_fast().0
+        + (deg(0.019_993) - deg(0.000_101) * tt) * (m + m).sin_cos_fast().0
+        + deg(0.000_289) * (m + m + m).sin_cos_fast().0;
     let nu = m + c;
-    let r_au = T::lit(1.000_001_018) * (T::one() - e * e) / (T::one() + e * nu.cos());
+    let r_au = T::lit(1.000_001_018) * (T::one() - e * e) / (T::one() + e * nu.sin_cos_fast().1);
     let n: Nutation<T> = Nutation::at(epoch);
     let l0: T = deg_to_rad_reduced(l0_deg);
     let aberration = deg(ABERRATION_ARCSEC / 3600.0) / r_au;
@@ -90,8 +90,8 @@ fn ecliptic<T: Real>(epoch: Epoch) -> (T, T, T) {
 /// ```
 pub fn sun_tod<T: Real>(epoch: Epoch) -> SunVector<T> {
     let (lambda, eps, dist) = ecliptic::<T>(epoch);
-    let (sl, cl) = lambda.sin_cos();
-    let (se, ce) = eps.sin_cos();
+    let (sl, cl) = lambda.sin_cos_fast();
+    let (se, ce) = eps.sin_cos_fast();
     SunVector {
         u: Vector3::new(cl, ce * sl, se * sl),
         distance_m: dist,
