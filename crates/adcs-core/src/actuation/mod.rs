@@ -1,1 +1,58 @@
 //! Actuator allocation: the magnetorquer dipole law of seed B eqs. (5)–(7), saturation, rod drive.
+//!
+//! * [`dipole`]: torque demand → dipole `L = B×u/|B|²` with per-axis limits and a minimum-|B| guard.
+//! * [`rod_drive`]: dipole → per-rod current and PWM duty, with a failed-rod mask.
+
+use crate::control::Status;
+use nalgebra::Vector3;
+
+// pub mod dipole;
+// pub mod rod_drive;
+
+/// A magnetic dipole command in body axes (A·m²) with the status of the step that produced it.
+///
+/// ```
+/// use adcs_core::actuation::DipoleCommand;
+/// use adcs_core::control::Status;
+/// let c = DipoleCommand::<f32>::zero(Status::FIELD_WEAK);
+/// assert_eq!(c.dipole_b_am2, nalgebra::Vector3::zeros());
+/// assert!(c.status.contains(Status::FIELD_WEAK | Status::ZEROED));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DipoleCommand<T: nalgebra::Scalar> {
+    /// Commanded dipole in body axes, A·m².
+    pub dipole_b_am2: Vector3<T>,
+    /// Why the dipole is what it is.
+    pub status: Status,
+}
+
+impl<T: crate::Real> DipoleCommand<T> {
+    /// The safe command: zero dipole, `status | ZEROED`.
+    ///
+    /// ```
+    /// let c = adcs_core::actuation::DipoleCommand::<f64>::zero(adcs_core::control::Status::OK);
+    /// assert!(c.status.contains(adcs_core::control::Status::ZEROED));
+    /// ```
+    #[inline]
+    pub fn zero(status: Status) -> Self {
+        Self {
+            dipole_b_am2: Vector3::zeros(),
+            status: status | Status::ZEROED,
+        }
+    }
+}
+
+/// A magnetometer sample as a law sees it.
+///
+/// ```
+/// use adcs_core::actuation::MagSample;
+/// let s = MagSample { b_field_b_t: nalgebra::Vector3::new(2e-5_f32, 0.0, -3e-5), valid: true };
+/// assert!(s.valid);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MagSample<T: nalgebra::Scalar> {
+    /// Measured geomagnetic field in body axes, T.
+    pub b_field_b_t: Vector3<T>,
+    /// Sensor flag: `false` for a missing, stale or corrupted sample.
+    pub valid: bool,
+}
