@@ -6,8 +6,8 @@
 use crate::control::Status;
 use nalgebra::Vector3;
 
-// pub mod dipole;
-// pub mod rod_drive;
+pub mod dipole;
+pub mod rod_drive;
 
 /// A magnetic dipole command in body axes (A·m²) with the status of the step that produced it.
 ///

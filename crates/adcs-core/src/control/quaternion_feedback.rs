@@ -14,7 +14,7 @@
 //! * reference rate and acceleration in body axes `ω_rb = C(q_e)ᵀ ω_r`, `ω̇_rb = C(q_e)ᵀ ω̇_r`;
 //!   rate error `ω_e = ω − ω_rb`;
 //! * `u = −K_p e − K_d ω_e − K_i z + ω×Jω + J(ω̇_rb − ω×ω_rb)`, `z = ∫ e dt` (PID only);
-//! * `τ = saturate_box(u, τ_max)`: scaled down as a whole, so the torque direction is kept.
+//! * `τ = saturate_box(u, τ_max)` ([`saturate_box_exact`]): scaled down as a whole, so the torque direction is kept.
 //!
 //! The last two terms make the rate-error dynamics exactly `J ω̇_e = −K_p e − K_d ω_e − K_i z` (using
 //! `Ċ ω_r = ω × ω_rb` for the body-from-reference matrix), so the loop is the same for regulation and for
@@ -42,7 +42,8 @@ use crate::Real;
 use crate::control::{Status, TorqueCommand};
 use crate::error::{ConfigError, check};
 use crate::math::quat::{error_quat, is_valid};
-use crate::math::vector::{all_finite, saturate_box};
+use crate::actuation::dipole::saturate_box_exact;
+use crate::math::vector::all_finite;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Proportional and derivative gains per body axis: `k_p` in N·m (per unit of error-quaternion vector
@@ -491,7 +492,7 @@ pub fn step<T: Real>(
     let saturated = u.x.abs() > lim.x || u.y.abs() > lim.y || u.z.abs() > lim.z;
     let torque = if saturated {
         status |= Status::SATURATED;
-        saturate_box(&u, lim)
+        saturate_box_exact(&u, lim)
     } else {
         u
     };
