@@ -223,7 +223,7 @@ pub fn realized_torque<T: Real>(dipole_b_am2: &Vector3<T>, b_field_b_t: &Vector3
 #[inline]
 pub fn projected_torque<T: Real>(u: &Vector3<T>, b_field_b_t: &Vector3<T>) -> Option<Vector3<T>> {
     let b2 = b_field_b_t.norm_squared();
-    if !(b2.is_finite() && b2 > T::zero()) || !all_finite(u) {
+    if !(b2.is_finite() && b2 > T::zero() && all_finite(u)) {
         return None;
     }
     Some(u - b_field_b_t * (u.dot(b_field_b_t) / b2))
@@ -265,7 +265,9 @@ pub(crate) mod tests {
         let b2 = b.norm_squared();
         let expected = u - b * (u.dot(&b) / b2);
         assert!((tau - expected).norm() < 1e-18, "{tau} {expected}");
-        assert!(cmd.dipole_b_am2.dot(&b).abs() < 1e-15 * cmd.dipole_b_am2.norm() * b.norm() + 1e-20);
+        assert!(
+            cmd.dipole_b_am2.dot(&b).abs() < 1e-15 * cmd.dipole_b_am2.norm() * b.norm() + 1e-20
+        );
         assert_eq!(projected_torque(&u, &b).unwrap(), expected);
         // A torque ⟂ B is reproduced exactly (to 1e-18): the sign of the cross product matters here.
         let u_perp = expected;
@@ -319,7 +321,11 @@ pub(crate) mod tests {
         );
         assert!(c.status.contains(Status::DEMAND_INVALID) && c.dipole_b_am2 == Vector3::zeros());
         // Demand along B: nothing can be made; the dipole is zero but the status is nominal.
-        let c = allocate(&cfg, &Vector3::new(0.0, 1e-6, 0.0), &mag(Vector3::new(0.0, 3e-5, 0.0)));
+        let c = allocate(
+            &cfg,
+            &Vector3::new(0.0, 1e-6, 0.0),
+            &mag(Vector3::new(0.0, 3e-5, 0.0)),
+        );
         assert!(c.status.is_ok() && c.dipole_b_am2.norm() == 0.0);
     }
 

@@ -13,9 +13,9 @@
 //! Cost: 3 multiplications, the saturation test, 3 multiplications for the duty (reciprocals precomputed).
 
 use crate::Real;
+use crate::actuation::dipole::saturate_box_exact;
 use crate::control::Status;
 use crate::error::{ConfigError, check};
-use crate::actuation::dipole::saturate_box_exact;
 use crate::math::vector::all_finite;
 use nalgebra::Vector3;
 
@@ -43,16 +43,17 @@ impl<T: Real> RodConfig<T> {
     /// use nalgebra::Vector3;
     /// assert!(RodConfig::new(Vector3::new(2.0_f64, 0.0, 2.0), Vector3::repeat(0.1)).is_err());
     /// ```
-    pub fn new(
-        gain_am2_per_a: Vector3<T>,
-        max_current_a: Vector3<T>,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(gain_am2_per_a: Vector3<T>, max_current_a: Vector3<T>) -> Result<Self, ConfigError> {
         check::positive3(&gain_am2_per_a, "gain_am2_per_a")?;
         check::positive3(&max_current_a, "max_current_a")?;
         let inv_gain = gain_am2_per_a.map(|g| T::one() / g);
         let inv_max = max_current_a.map(|i| T::one() / i);
         let max_dipole = gain_am2_per_a.component_mul(&max_current_a);
-        for x in inv_gain.iter().chain(inv_max.iter()).chain(max_dipole.iter()) {
+        for x in inv_gain
+            .iter()
+            .chain(inv_max.iter())
+            .chain(max_dipole.iter())
+        {
             check::positive(*x, "gain_am2_per_a")?;
         }
         Ok(Self {

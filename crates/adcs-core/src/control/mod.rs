@@ -13,14 +13,17 @@
 use core::ops::{BitAnd, BitOr, BitOrAssign};
 use nalgebra::Vector3;
 
-// pub mod bcross;
-// pub mod bdot;
-// pub mod bdot_bang_bang;
+pub mod bcross;
+pub mod bdot;
+pub mod bdot_bang_bang;
 // pub mod momentum_management;
 pub mod quaternion_feedback;
 // pub mod safe_sun_spin;
 // pub mod sun_pointing_seed_b;
-// pub mod time_sharing;
+pub mod time_sharing;
+
+#[cfg(test)]
+pub(crate) mod testkit;
 
 /// Status word of a control or actuation step: a set of flags, `0` when everything was nominal.
 ///

@@ -39,10 +39,10 @@
 //! finite rates) gives zero torque and `OVERFLOW`.
 
 use crate::Real;
+use crate::actuation::dipole::saturate_box_exact;
 use crate::control::{Status, TorqueCommand};
 use crate::error::{ConfigError, check};
 use crate::math::quat::{error_quat, is_valid};
-use crate::actuation::dipole::saturate_box_exact;
 use crate::math::vector::all_finite;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -525,35 +525,13 @@ pub fn step<T: Real>(
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
     use crate::math::quat::{angle, elementary_x, elementary_z, from_wxyz};
     use nalgebra::Quaternion;
     use proptest::prelude::*;
 
-    /// Truth rigid body for the tests: RK4 on `J ω̇ = τ − ω×Jω`, `q̇ = ½ q ⊗ ω` with `τ` held over the step.
-    pub(crate) fn rk4_rigid(
-        j: &Matrix3<f64>,
-        q: &mut UnitQuaternion<f64>,
-        w: &mut Vector3<f64>,
-        tau: &Vector3<f64>,
-        dt: f64,
-    ) {
-        let j_inv = j.try_inverse().unwrap();
-        let f = |q: &Quaternion<f64>, w: &Vector3<f64>| {
-            let wd = j_inv * (tau - w.cross(&(j * w)));
-            let qd = q * Quaternion::from_imag(*w) * 0.5;
-            (qd, wd)
-        };
-        let q0 = q.into_inner();
-        let (k1q, k1w) = f(&q0, w);
-        let (k2q, k2w) = f(&(q0 + k1q * (dt / 2.0)), &(*w + k1w * (dt / 2.0)));
-        let (k3q, k3w) = f(&(q0 + k2q * (dt / 2.0)), &(*w + k2w * (dt / 2.0)));
-        let (k4q, k4w) = f(&(q0 + k3q * dt), &(*w + k3w * dt));
-        let qn = q0 + (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (dt / 6.0);
-        *q = UnitQuaternion::new_normalize(qn);
-        *w += (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (dt / 6.0);
-    }
+    use crate::control::testkit::rk4_rigid;
 
     fn cfg64(j: Vector3<f64>, wn: f64, zeta: f64, max: f64) -> TrackingConfig<f64> {
         cfg64_dt(j, wn, zeta, max, 0.05)
