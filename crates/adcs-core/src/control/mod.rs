@@ -19,7 +19,7 @@ pub mod bdot_bang_bang;
 // pub mod momentum_management;
 pub mod quaternion_feedback;
 // pub mod safe_sun_spin;
-// pub mod sun_pointing_seed_b;
+pub mod sun_pointing_seed_b;
 pub mod time_sharing;
 
 #[cfg(test)]
