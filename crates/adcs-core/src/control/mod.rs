@@ -16,9 +16,9 @@ use nalgebra::Vector3;
 pub mod bcross;
 pub mod bdot;
 pub mod bdot_bang_bang;
-// pub mod momentum_management;
+pub mod momentum_management;
 pub mod quaternion_feedback;
-// pub mod safe_sun_spin;
+pub mod safe_sun_spin;
 pub mod sun_pointing_seed_b;
 pub mod time_sharing;
 

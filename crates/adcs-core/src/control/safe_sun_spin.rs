@@ -1,0 +1,394 @@
+//! Implements a magnetorquer-only, power-positive CubeSat safe mode: spin about the major principal axis
+//! `a` at `ω_s` and point that axis at the Sun. Sources: classical magnetic spin-axis precession control
+//! of spinning spacecraft (Wertz (ed.), *Spacecraft Attitude Determination and Control*, 1978; Sidi,
+//! *Spacecraft Dynamics and Control*, 1997, ch. 7), in the momentum-vector form used for magnetically
+//! actuated spinners by Avanzini, de Angelis & Giulietti, "Spin-axis pointing of a magnetically actuated
+//! spacecraft", Acta Astronautica 94, 2014, with the cross-product dipole of seed B eq. (5).
+//!
+//! # Law as implemented
+//!
+//! With `h = J ω` (body axes, principal axes = body axes), `H = J_a ω_s`, `ŝ` the unit Sun vector (body):
+//!
+//! ```text
+//! τ_spin = −k_n (J ω − H a)                    spin-rate control and nutation damping (body-frame momentum error)
+//! τ_prec = +k_p H (ŝ − (ŝ·a) a)                precession of h = H a toward the Sun: ȧ = τ_prec/H
+//! τ      = τ_spin + τ_prec   (τ_prec only when the Sun is valid)
+//! L      = B×τ/|B|²,  per-axis limits, direction kept
+//! ```
+//!
+//! At the target (`ω = ω_s a`, `a = ŝ`) both terms vanish. `τ_spin` removes transverse rates, so the body
+//! ends in pure spin about `a`, the major axis (stable with energy dissipation); `τ_prec` is perpendicular to
+//! `a` and turns the momentum vector toward the Sun at the rate `k_p sin(angle)`.
+//!
+//! NOTE: the combination of the two terms and the gains are ours; the cited works give the ingredients
+//! (momentum-error feedback and precession toward a target direction through the cross-product law), not
+//! this exact expression. Assumptions: principal axes along body axes; `k_p ≪ ω_s` (gyroscopic regime,
+//! precession slower than spin) and `k_n ≲ ω_s`; an inclined orbit, so that the field direction sweeps and
+//! the component of `τ` along `B` (not realizable at an instant) averages out. The anti-Sun attitude
+//! `a = −ŝ` is an unstable equilibrium of `τ_prec` (`ŝ⊥ = 0`); any perturbation leaves it.
+//!
+//! In eclipse (`sun_valid = false`) only `τ_spin` acts: the spin is kept, the pointing resumes at sunrise;
+//! the status reports `SUN_INVALID`. Invalid rate or field: zero.
+
+use crate::Real;
+use crate::actuation::dipole::{DipoleConfig, allocate};
+use crate::actuation::{DipoleCommand, MagSample};
+use crate::control::Status;
+use crate::error::{ConfigError, check};
+use crate::math::vector::all_finite;
+use nalgebra::Vector3;
+
+/// A body axis.
+///
+/// ```
+/// use adcs_core::control::safe_sun_spin::Axis;
+/// assert_eq!(Axis::Z.unit::<f32>(), nalgebra::Vector3::z());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    /// Body x.
+    X,
+    /// Body y.
+    Y,
+    /// Body z.
+    Z,
+}
+
+impl Axis {
+    /// Unit vector of the axis.
+    ///
+    /// ```
+    /// assert_eq!(adcs_core::control::safe_sun_spin::Axis::X.unit::<f64>().x, 1.0);
+    /// ```
+    pub fn unit<T: Real>(self) -> Vector3<T> {
+        match self {
+            Axis::X => Vector3::x(),
+            Axis::Y => Vector3::y(),
+            Axis::Z => Vector3::z(),
+        }
+    }
+}
+
+/// Validated configuration.
+///
+/// ```
+/// use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig};
+/// use adcs_core::actuation::dipole::DipoleConfig;
+/// use nalgebra::Vector3;
+/// let a = DipoleConfig::new(Vector3::repeat(0.2_f32), 1e-7).unwrap();
+/// let j = Vector3::new(0.02, 0.03, 0.045);
+/// assert!(SafeSunSpinConfig::new(j, Axis::Z, 0.05, 5e-3, 5e-4, a).is_ok());
+/// assert!(SafeSunSpinConfig::new(j, Axis::X, 0.05, 5e-3, 5e-4, a).is_err()); // x is the minor axis
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SafeSunSpinConfig<T: nalgebra::Scalar> {
+    inertia_diag_kgm2: Vector3<T>,
+    axis_b: Vector3<T>,
+    h_ref_b_nms: Vector3<T>,
+    k_n_per_s: T,
+    kp_h_nm: T,
+    alloc: DipoleConfig<T>,
+}
+
+impl<T: Real> SafeSunSpinConfig<T> {
+    /// Principal moments (body axes, each `> 0`, kg·m²), the spin axis (must be the major one), spin rate
+    /// `spin_rate_rad_s > 0`, gains `k_n_per_s > 0` and `k_p_per_s ≥ 0` (s⁻¹), dipole limits / guard.
+    ///
+    /// ```
+    /// # use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig};
+    /// # use adcs_core::actuation::dipole::DipoleConfig;
+    /// # use nalgebra::Vector3;
+    /// # let a = DipoleConfig::new(Vector3::repeat(0.2_f64), 1e-7).unwrap();
+    /// assert!(SafeSunSpinConfig::new(Vector3::new(0.02, 0.03, 0.045), Axis::Z, 0.0, 5e-3, 5e-4, a).is_err());
+    /// ```
+    pub fn new(
+        inertia_diag_kgm2: Vector3<T>,
+        spin_axis: Axis,
+        spin_rate_rad_s: T,
+        k_n_per_s: T,
+        k_p_per_s: T,
+        alloc: DipoleConfig<T>,
+    ) -> Result<Self, ConfigError> {
+        check::positive3(&inertia_diag_kgm2, "inertia_diag_kgm2")?;
+        check::positive(spin_rate_rad_s, "spin_rate_rad_s")?;
+        check::positive(k_n_per_s, "k_n_per_s")?;
+        check::non_negative(k_p_per_s, "k_p_per_s")?;
+        let axis_b = spin_axis.unit::<T>();
+        let j_a = inertia_diag_kgm2.dot(&axis_b);
+        if j_a < inertia_diag_kgm2.max() {
+            return Err(ConfigError::Inconsistent(
+                "spin_axis must be the major principal axis",
+            ));
+        }
+        let h = check::positive(j_a * spin_rate_rad_s, "spin_rate_rad_s")?;
+        Ok(Self {
+            inertia_diag_kgm2,
+            axis_b,
+            h_ref_b_nms: axis_b * h,
+            k_n_per_s,
+            kp_h_nm: check::non_negative(k_p_per_s * h, "k_p_per_s")?,
+            alloc,
+        })
+    }
+
+    /// Target momentum `H a`, body axes, N·m·s.
+    ///
+    /// ```
+    /// # use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig};
+    /// # use adcs_core::actuation::dipole::DipoleConfig;
+    /// # use nalgebra::Vector3;
+    /// # let a = DipoleConfig::new(Vector3::repeat(0.2_f64), 1e-7).unwrap();
+    /// let c = SafeSunSpinConfig::new(Vector3::new(0.02, 0.03, 0.04), Axis::Z, 0.05, 5e-3, 5e-4, a).unwrap();
+    /// assert!((c.h_ref_b_nms().z - 0.002).abs() < 1e-15);
+    /// ```
+    pub fn h_ref_b_nms(&self) -> Vector3<T> {
+        self.h_ref_b_nms
+    }
+}
+
+/// Inputs with flags.
+///
+/// ```
+/// use adcs_core::control::safe_sun_spin::SafeSunSpinInput;
+/// use adcs_core::actuation::MagSample;
+/// use nalgebra::Vector3;
+/// let i = SafeSunSpinInput { omega_ib_b: Vector3::new(0.0_f32, 0.0, 0.05), rate_valid: true,
+///     sun_b: Vector3::z(), sun_valid: true, mag: MagSample { b_field_b_t: Vector3::new(3e-5, 0.0, 0.0), valid: true } };
+/// assert!(i.sun_valid);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SafeSunSpinInput<T: nalgebra::Scalar> {
+    /// Body rate, body axes, rad/s.
+    pub omega_ib_b: Vector3<T>,
+    /// Gyro flag.
+    pub rate_valid: bool,
+    /// Unit Sun vector, body axes (`|·|²` within `[0.9, 1.1]`).
+    pub sun_b: Vector3<T>,
+    /// Sun-sensor flag (false in eclipse).
+    pub sun_valid: bool,
+    /// Magnetometer sample.
+    pub mag: MagSample<T>,
+}
+
+/// One step. Never fails.
+///
+/// ```
+/// use adcs_core::control::safe_sun_spin::{step, Axis, SafeSunSpinConfig, SafeSunSpinInput};
+/// use adcs_core::actuation::{dipole::DipoleConfig, MagSample};
+/// use nalgebra::Vector3;
+/// let cfg = SafeSunSpinConfig::new(Vector3::new(0.02_f64, 0.03, 0.04), Axis::Z, 0.05, 5e-3, 5e-4,
+///     DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap()).unwrap();
+/// // At the target (spinning at 0.05 rad/s about z, z at the Sun) nothing is commanded.
+/// let c = step(&cfg, &SafeSunSpinInput { omega_ib_b: Vector3::new(0.0, 0.0, 0.05), rate_valid: true,
+///     sun_b: Vector3::z(), sun_valid: true, mag: MagSample { b_field_b_t: Vector3::new(3e-5, 0.0, 1e-5), valid: true } });
+/// assert!(c.dipole_b_am2.norm() < 1e-12 && c.status.is_ok());
+/// ```
+#[inline]
+pub fn step<T: Real>(cfg: &SafeSunSpinConfig<T>, input: &SafeSunSpinInput<T>) -> DipoleCommand<T> {
+    if !input.rate_valid || !all_finite(&input.omega_ib_b) {
+        return DipoleCommand::zero(Status::RATE_INVALID);
+    }
+    let h = input.omega_ib_b.component_mul(&cfg.inertia_diag_kgm2);
+    let mut tau = (h - cfg.h_ref_b_nms) * (-cfg.k_n_per_s);
+    let mut status = Status::OK;
+    let s = &input.sun_b;
+    let s2 = s.norm_squared();
+    if input.sun_valid && all_finite(s) && s2 >= T::lit(0.9) && s2 <= T::lit(1.1) {
+        let a = &cfg.axis_b;
+        tau += (s - a * s.dot(a)) * cfg.kp_h_nm;
+    } else {
+        status |= Status::SUN_INVALID;
+    }
+    let mut cmd = allocate(&cfg.alloc, &tau, &input.mag);
+    cmd.status |= status;
+    cmd
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actuation::dipole::realized_torque;
+    use crate::actuation::dipole::tests::{v3, within};
+    use crate::control::testkit::{ORBIT_RATE, dipole_field_i, rk4_rigid};
+    use nalgebra::{Matrix3, UnitQuaternion};
+    use proptest::prelude::*;
+
+    /// Returns (angle axis–Sun in deg, spin rate, transverse rate) after `orbits` from a tumble.
+    fn run(orbits: f64, eclipse: bool) -> (f64, f64, f64) {
+        let jv = Vector3::new(0.02, 0.03, 0.045);
+        let j = Matrix3::from_diagonal(&jv);
+        let cfg = SafeSunSpinConfig::new(
+            jv,
+            Axis::Z,
+            0.05,
+            5e-3,
+            5e-4,
+            DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
+        )
+        .unwrap();
+        let s_i = Vector3::new(1.0, 2.0, 0.5).normalize();
+        let incl = 60f64.to_radians();
+        let mut q = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -2.0, 1.0));
+        let mut w = Vector3::new(0.1, -0.08, 0.06);
+        let dt = 1.0;
+        let period = 2.0 * core::f64::consts::PI / ORBIT_RATE;
+        let n = (orbits * period / dt) as usize;
+        for i in 0..n {
+            let t = i as f64 * dt;
+            let b_b = q.inverse_transform_vector(&dipole_field_i(t, incl));
+            // Eclipse: 35 % of each orbit without Sun.
+            let lit = !eclipse || (t % period) < 0.65 * period;
+            let c = step(
+                &cfg,
+                &SafeSunSpinInput {
+                    omega_ib_b: w,
+                    rate_valid: true,
+                    sun_b: q.inverse_transform_vector(&s_i),
+                    sun_valid: lit,
+                    mag: MagSample {
+                        b_field_b_t: b_b,
+                        valid: true,
+                    },
+                },
+            );
+            rk4_rigid(
+                &j,
+                &mut q,
+                &mut w,
+                &realized_torque(&c.dipole_b_am2, &b_b),
+                dt,
+            );
+        }
+        let axis_i = q * Vector3::z();
+        (
+            axis_i.dot(&s_i).clamp(-1.0, 1.0).acos().to_degrees(),
+            w.z,
+            (w.x * w.x + w.y * w.y).sqrt(),
+        )
+    }
+
+    #[test]
+    fn tumble_to_sun_pointed_major_axis_spin() {
+        // From a ~8°/s tumble with the major axis far off the Sun, 0.2 A·m² rods, 60° orbit: after 8 orbits
+        // the major axis must be within 1° of the Sun, spin within 1 % of 0.05 rad/s, transverse rate below
+        // 5e-4 rad/s (1 % of spin). Measured: 0.001°, 0.05000 rad/s, 2e-8 rad/s; the bounds leave room for
+        // other step sizes, and a sign error in τ_prec (axis driven to the anti-Sun) or τ_spin (spin-up
+        // without bound) fails them by orders of magnitude.
+        let (ang, spin, trans) = run(8.0, false);
+        eprintln!("safe spin: axis-Sun {ang:.3} deg, spin {spin:.5} rad/s, transverse {trans:.2e}");
+        assert!(ang < 1.0, "axis–Sun angle {ang}°");
+        assert!((spin - 0.05).abs() < 0.01 * 0.05, "spin {spin}");
+        assert!(trans < 5e-4, "transverse {trans}");
+        // With 35 % eclipse per orbit the mode still converges (slower): within 2° after 8 orbits
+        // (measured 0.11°).
+        let (ang_e, spin_e, _) = run(8.0, true);
+        eprintln!("safe spin with eclipses: axis-Sun {ang_e:.3} deg, spin {spin_e:.5}");
+        assert!(ang_e < 2.0 && (spin_e - 0.05).abs() < 0.01 * 0.05);
+    }
+
+    #[test]
+    fn precession_torque_direction() {
+        // Spinning exactly at ω_s about z, Sun along x: τ must be +k_p H x̂ (moves h toward x̂), and the
+        // dipole realizes its part ⟂ B exactly (to 1e-18 N·m).
+        let jv = Vector3::new(0.02_f64, 0.03, 0.04);
+        let cfg = SafeSunSpinConfig::new(
+            jv,
+            Axis::Z,
+            0.05,
+            5e-3,
+            5e-4,
+            DipoleConfig::new(Vector3::repeat(100.0), 1e-7).unwrap(),
+        )
+        .unwrap();
+        let b = Vector3::new(0.0, 3e-5, 1e-5);
+        let c = step(
+            &cfg,
+            &SafeSunSpinInput {
+                omega_ib_b: Vector3::new(0.0, 0.0, 0.05),
+                rate_valid: true,
+                sun_b: Vector3::x(),
+                sun_valid: true,
+                mag: MagSample {
+                    b_field_b_t: b,
+                    valid: true,
+                },
+            },
+        );
+        let tau = Vector3::new(5e-4 * 0.04 * 0.05, 0.0, 0.0);
+        let expect = tau - b * (tau.dot(&b) / b.norm_squared());
+        assert!((realized_torque(&c.dipole_b_am2, &b) - expect).norm() < 1e-18);
+    }
+
+    #[test]
+    fn invalid_inputs_and_f32() {
+        let a64 = DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap();
+        let cfg = SafeSunSpinConfig::new(
+            Vector3::new(0.02, 0.03, 0.04),
+            Axis::Z,
+            0.05,
+            5e-3,
+            5e-4,
+            a64,
+        )
+        .unwrap();
+        let mut i = SafeSunSpinInput {
+            omega_ib_b: Vector3::new(0.01, -0.02, 0.03),
+            rate_valid: true,
+            sun_b: Vector3::new(0.6, 0.0, 0.8),
+            sun_valid: true,
+            mag: MagSample {
+                b_field_b_t: Vector3::new(1e-5, 3e-5, -1e-5),
+                valid: true,
+            },
+        };
+        let c32 = SafeSunSpinConfig::new(
+            Vector3::new(0.02_f32, 0.03, 0.04),
+            Axis::Z,
+            0.05,
+            5e-3,
+            5e-4,
+            DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
+        )
+        .unwrap();
+        let a = step(&cfg, &i).dipole_b_am2;
+        let b = step(
+            &c32,
+            &SafeSunSpinInput {
+                omega_ib_b: i.omega_ib_b.cast(),
+                rate_valid: true,
+                sun_b: i.sun_b.cast(),
+                sun_valid: true,
+                mag: MagSample {
+                    b_field_b_t: i.mag.b_field_b_t.cast(),
+                    valid: true,
+                },
+            },
+        )
+        .dipole_b_am2;
+        // f32 within 1e-5 relative (≈20 operations at ε = 1.2e-7, mild cancellation).
+        assert!((a - b.cast::<f64>()).norm() < 1e-5 * a.norm());
+        i.sun_valid = false;
+        let e = step(&cfg, &i);
+        assert!(e.status.contains(Status::SUN_INVALID) && !e.status.contains(Status::ZEROED));
+        i.rate_valid = false;
+        assert!(
+            step(&cfg, &i)
+                .status
+                .contains(Status::RATE_INVALID | Status::ZEROED)
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(100_000))]
+        #[test]
+        fn any_bits_finite_and_limited(w in v3(), s in v3(), b in v3(), flags in any::<[bool; 3]>()) {
+            let lim = Vector3::new(0.2_f32, 0.1, 0.3);
+            let cfg = SafeSunSpinConfig::new(Vector3::new(0.02_f32, 0.03, 0.045), Axis::Z, 0.05, 5e-3, 5e-4,
+                DipoleConfig::new(lim, 1e-7).unwrap()).unwrap();
+            let c = step(&cfg, &SafeSunSpinInput { omega_ib_b: w, rate_valid: flags[0], sun_b: s,
+                sun_valid: flags[1], mag: MagSample { b_field_b_t: b, valid: flags[2] } });
+            prop_assert!(within(&c.dipole_b_am2, &lim));
+            if !(flags[0] && flags[2]) { prop_assert!(c.dipole_b_am2 == Vector3::zeros()); }
+        }
+    }
+}
