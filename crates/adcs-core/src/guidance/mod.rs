@@ -6,5 +6,7 @@
 //! * [`replan`]: duty-cycle re-planning (seed A eqs. (13)–(15)) with a terminal quaternion hold.
 //! * [`fourier`]: Fourier-series torque programme of seed A eq. (18) with the energy of eq. (16).
 
+pub mod fourier;
 pub mod inverse_dynamics;
 pub mod quintic;
+pub mod replan;
