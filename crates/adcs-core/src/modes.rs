@@ -243,8 +243,8 @@ impl<T: Real> ModeConfig<T> {
         Ok(Self {
             exit_rate2: exit_rate_rad_s * exit_rate_rad_s,
             enter_rate2: enter_rate_rad_s * enter_rate_rad_s,
-            cos_acquire: acquire_angle_rad.cos(),
-            cos_lost: lost_angle_rad.cos(),
+            cos_acquire: acquire_angle_rad.sin_cos_fast().1,
+            cos_lost: lost_angle_rad.sin_cos_fast().1,
             calm_steps: steps(calm_s, dt_s, "calm_s")?,
             tumble_steps: steps(tumble_s, dt_s, "tumble_s")?,
             acquire_steps: steps(acquire_s, dt_s, "acquire_s")?,

@@ -53,7 +53,10 @@ pub fn avanzini_giulietti_gain<T: Real>(
         "[0, pi]",
     )?;
     check::positive(j_min_kgm2, "j_min_kgm2")?;
-    Ok(T::lit(2.0) * orbit_rate_rad_s * (T::one() + geomag_inclination_rad.sin()) * j_min_kgm2)
+    Ok(T::lit(2.0)
+        * orbit_rate_rad_s
+        * (T::one() + geomag_inclination_rad.sin_cos_fast().0)
+        * j_min_kgm2)
 }
 
 /// Validated finite-difference differentiator with first-order filter (shared by the B-dot laws).

@@ -75,8 +75,16 @@ impl<T: Real, const M: usize> FourierConfig<T, M> {
             .zip(sin_coeff.iter_mut())
             .zip(amplitude_b_nm.iter().zip(phase_b_rad.iter()))
         {
-            *c = Vector3::new(a.x * ph.x.cos(), a.y * ph.y.cos(), a.z * ph.z.cos());
-            *s = Vector3::new(a.x * ph.x.sin(), a.y * ph.y.sin(), a.z * ph.z.sin());
+            *c = Vector3::new(
+                a.x * ph.x.sin_cos_fast().1,
+                a.y * ph.y.sin_cos_fast().1,
+                a.z * ph.z.sin_cos_fast().1,
+            );
+            *s = Vector3::new(
+                a.x * ph.x.sin_cos_fast().0,
+                a.y * ph.y.sin_cos_fast().0,
+                a.z * ph.z.sin_cos_fast().0,
+            );
         }
         let theta_rate = check::finite(T::pi() / duration_s, "duration_s")?;
         Ok(Self {
@@ -116,7 +124,7 @@ impl<T: Real, const M: usize> FourierConfig<T, M> {
         if !theta.is_finite() {
             return Vector3::zeros();
         }
-        let (s1, c1) = theta.sin_cos();
+        let (s1, c1) = theta.sin_cos_fast();
         let mut m = self.half_a0;
         // cos(nθ), sin(nθ) by angle addition from (cos θ, sin θ).
         let (mut cn, mut sn) = (c1, s1);
