@@ -1,1 +1,1001 @@
-//! placeholder
+//! Multiplicative extended Kalman filter (MEKF) for attitude and gyro bias, after Lefferts, Markley &
+//! Shuster (1982, "Kalman filtering for spacecraft attitude estimation", J. Guidance 5(5)) in the form of
+//! Crassidis & Junkins, *Optimal Estimation of Dynamic Systems* (2nd ed., §7.2.2, Table 7.1), adapted to
+//! the project's Hamilton `q_ib` convention. It is the estimation block of seed A Fig. 4, with the vector
+//! measurement model seed A eq. (3) and the rate-sensor model seed A eq. (4).
+//!
+//! **State.** Global: `q_ib` (body → inertial) and gyro bias `b̂` (rad/s, body). Error (6): `δθ_b` with
+//! `q_true = q̂ ⊗ exp(δθ_b)` (body frame, as in [`observation`](super::observation)) and `δb = b − b̂`.
+//!
+//! **Gyro model** (Farrenkopf): `ω_meas = ω + b + η_v`, `ḃ = η_u`, with angle random walk `σ_v`
+//! (rad/√s) and rate random walk `σ_u` (rad/s/√s).
+//!
+//! **Propagation** over the fixed step `dt` with `ω̂ = ω_meas − b̂` held constant: the attitude by the exact
+//! exponential ([`propagate`](crate::math::propagate::propagate)), the covariance `P ← Φ P Φᵀ + Q` with
+//! (`x = |ω̂| dt`)
+//!
+//! * `Φ₁₁ = I − [ω̂×] sin x/|ω̂| + [ω̂×]² (1 − cos x)/|ω̂|²`,
+//! * `Φ₁₂ = [ω̂×] (1 − cos x)/|ω̂|² − I dt − [ω̂×]² (x − sin x)/|ω̂|³`, `Φ₂₁ = 0`, `Φ₂₂ = I`,
+//! * `Q₁₁ = (σ_v² dt + σ_u² dt³/3) I`, `Q₁₂ = −(σ_u² dt²/2) I`, `Q₂₂ = σ_u² dt I`
+//!
+//! (the series of the three coefficients is used below `x = 0.1`). The product is formed from 3×3 blocks
+//! (`Φ₂₁ = 0`, `Φ₂₂ = I`), about 160 multiply–adds instead of two 6×6 products.
+//!
+//! **Vector update** (one per observation, sequentially). With the predicted `b̂ = q̂⁻¹ r_i` and an
+//! orthonormal pair `e₁, e₂ ⊥ b̂` (`e₂ = b̂ × e₁`), the measured unit vector `b_m` gives the 2-D innovation
+//! `z = (e₁·u, e₂·u)`, `u` the tangent-plane rotation vector carrying `b̂` to `b_m` (equal to `b_m − b̂` to
+//! first order, but defined for any angle, so an anti-parallel outlier gives a large innovation). Since
+//! `b_m ≈ b̂ + b̂ × δθ`, the two rows of `H` are `[−e₂ᵀ, 0]` and `[e₁ᵀ, 0]`; the QUEST noise model gives
+//! `R = σ² I₂`, so the two components are independent scalar updates (no matrix inverse). Each uses the
+//! Joseph form `P ← (I − K h) P (I − K h)ᵀ + σ² K Kᵀ`, evaluated for the rank-one structure as
+//! `M = P − K cᵀ`, `P ← M − (M hᵀ) Kᵀ + σ² K Kᵀ` with `c = P hᵀ` (exactly the Joseph product, valid for any
+//! gain). The error state is then folded in, `q̂ ← q̂ ⊗ exp(δθ)`, `b̂ ← b̂ + δb`.
+//!
+//! **Gating.** Before the update the normalized innovation squared `NIS = zᵀ S⁻¹ z`, `S = H P Hᵀ + σ² I₂`, is
+//! compared with `gate_nis`; under the model it is χ² with 2 degrees of freedom, whose quantile for
+//! probability `p` is exactly `−2 ln(1 − p)` (e.g. 13.8 for p = 0.999). Larger values are rejected and
+//! counted.
+//!
+//! **Keeping P symmetric and positive in f32.** After every update and propagation: `P ← ½(P + Pᵀ)`; the
+//! diagonal is clamped below at `VAR_FLOOR_ATT_RAD2` / `VAR_FLOOR_BIAS` (a negative or zero variance
+//! from f32 cancellation would make the next `S` or gain meaningless); each off-diagonal is clamped to
+//! `|P_ij| ≤ ρ_max √(P_ii P_jj)`, `ρ_max = 0.99999`, so every 2×2 principal minor stays positive. With the
+//! Joseph form (a sum of positive semi-definite terms) these keep the f32 filter consistent; the
+//! Monte Carlo in `tests/tests/estimation_mekf.rs` runs it in f32 and f64.
+//!
+//! **Divergence and reset.** [`check_divergence`] (run by [`step`]) declares divergence when the attitude,
+//! bias or covariance is non-finite or `trace P > max_cov_trace`, and re-initializes from a supplied
+//! attitude (e.g. TRIAD or QUEST of the current vectors) with the initial covariance and zero bias,
+//! flagging and counting it.
+//!
+//! NOTE: the attitude reset after an update ignores the second-order covariance correction of the reset
+//! (Markley 2003), as Crassidis & Junkins do; it is negligible for the small corrections of a converged
+//! filter.
+//!
+//! NOTE: an invalid gyro sample (absent, non-finite or beyond `gyro_range_rad_s`) is replaced by the last
+//! valid estimated rate (zero-order hold) with the normal process noise, and flagged. A long gap is a mode
+//! change, not a filter matter: without a gyro use [`gyroless_rate`](super::gyroless_rate) for detumbling.
+
+use crate::Real;
+use crate::error::{ConfigError, check};
+use crate::estimation::observation::VectorObservation;
+use crate::math::propagate::{exp_rotation, propagate as propagate_q};
+use crate::math::quat::is_valid;
+use crate::math::vector::{all_finite, saturate_box};
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// Vector observations processed per [`step`].
+pub const MEKF_MAX_VECTORS: usize = 4;
+
+/// Smallest attitude-error variance kept on the diagonal (rad²): (0.1 µrad)².
+pub const VAR_FLOOR_ATT_RAD2: f64 = 1e-14;
+/// Smallest bias variance kept on the diagonal ((rad/s)²): (1 nrad/s)².
+pub const VAR_FLOOR_BIAS: f64 = 1e-18;
+/// Largest correlation coefficient kept between two error states.
+pub const RHO_MAX: f64 = 0.99999;
+/// Shortest accepted raw measurement or reference vector (any unit: tesla, amperes, unit vectors).
+pub const MIN_VECTOR_NORM: f64 = 1e-15;
+
+/// Filter parameters (validated by [`MekfConfig::new`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MekfParams<T> {
+    /// Fixed propagation step (s), `> 0`.
+    pub dt_s: T,
+    /// Gyro angle random walk `σ_v` (rad/√s), `≥ 0`. (0.15 °/√h = 4.36e-5 rad/√s.)
+    pub arw_rad_sqrt_s: T,
+    /// Gyro rate random walk `σ_u` (rad/s/√s), `≥ 0`.
+    pub rrw_rad_s_sqrt_s: T,
+    /// Initial 1σ attitude error per axis (rad), `> 0`.
+    pub p0_att_rad: T,
+    /// Initial 1σ bias per axis (rad/s), `> 0`.
+    pub p0_bias_rad_s: T,
+    /// Gate on the 2-dof normalized innovation squared, `> 0` (`−2 ln(1 − p)` for acceptance probability p).
+    pub gate_nis: T,
+    /// Divergence bound on `trace P` (mixed rad² and (rad/s)²), `> trace P₀`.
+    pub max_cov_trace: T,
+    /// Largest plausible bias per axis (rad/s), `> 0`: the estimate is clamped to it.
+    pub max_bias_rad_s: T,
+    /// Gyro measurement range per axis (rad/s), `> 0`: samples beyond are invalid.
+    pub gyro_range_rad_s: T,
+}
+
+/// Validated MEKF configuration with the precomputed process noise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MekfConfig<T> {
+    p: MekfParams<T>,
+    q11: T,
+    q12: T,
+    q22: T,
+}
+
+impl<T: Real> MekfConfig<T> {
+    /// Validates the parameters (every field named in the error).
+    ///
+    /// ```
+    /// use adcs_core::estimation::mekf::{MekfConfig, MekfParams};
+    /// let p = MekfParams { dt_s: 0.1_f32, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+    ///     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+    ///     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+    /// assert!(MekfConfig::new(p).is_ok());
+    /// assert!(MekfConfig::new(MekfParams { dt_s: 0.0, ..p }).is_err());
+    /// ```
+    pub fn new(p: MekfParams<T>) -> Result<Self, ConfigError> {
+        check::positive(p.dt_s, "dt_s")?;
+        check::non_negative(p.arw_rad_sqrt_s, "arw_rad_sqrt_s")?;
+        check::non_negative(p.rrw_rad_s_sqrt_s, "rrw_rad_s_sqrt_s")?;
+        check::in_range(
+            p.p0_att_rad,
+            T::lit(1e-6),
+            T::pi(),
+            "p0_att_rad",
+            "[1e-6, pi]",
+        )?;
+        check::in_range(
+            p.p0_bias_rad_s,
+            T::lit(1e-9),
+            T::one(),
+            "p0_bias_rad_s",
+            "[1e-9, 1]",
+        )?;
+        check::positive(p.gate_nis, "gate_nis")?;
+        check::positive(p.max_cov_trace, "max_cov_trace")?;
+        check::positive(p.max_bias_rad_s, "max_bias_rad_s")?;
+        check::positive(p.gyro_range_rad_s, "gyro_range_rad_s")?;
+        let three = T::lit(3.0);
+        let trace0 = three * (p.p0_att_rad * p.p0_att_rad + p.p0_bias_rad_s * p.p0_bias_rad_s);
+        if p.max_cov_trace <= trace0 {
+            return Err(ConfigError::Inconsistent(
+                "max_cov_trace must exceed trace P0 = 3 (p0_att_rad² + p0_bias_rad_s²)",
+            ));
+        }
+        let (dt, sv2, su2) = (
+            p.dt_s,
+            p.arw_rad_sqrt_s * p.arw_rad_sqrt_s,
+            p.rrw_rad_s_sqrt_s * p.rrw_rad_s_sqrt_s,
+        );
+        let q11 = sv2 * dt + su2 * dt * dt * dt / three;
+        let q12 = -su2 * dt * dt * T::lit(0.5);
+        let q22 = su2 * dt;
+        if !q11.is_finite() || !q22.is_finite() {
+            return Err(ConfigError::Inconsistent(
+                "process noise overflows: arw_rad_sqrt_s, rrw_rad_s_sqrt_s or dt_s too large",
+            ));
+        }
+        Ok(Self { p, q11, q12, q22 })
+    }
+
+    /// The validated parameters.
+    ///
+    /// ```
+    /// # use adcs_core::estimation::mekf::{MekfConfig, MekfParams};
+    /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+    /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+    /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+    /// assert_eq!(MekfConfig::new(p).unwrap().params().dt_s, 0.1);
+    /// ```
+    pub fn params(&self) -> &MekfParams<T> {
+        &self.p
+    }
+
+    /// Initial covariance `P₀ = diag(σ_att² I, σ_b² I)`.
+    ///
+    /// ```
+    /// # use adcs_core::estimation::mekf::{MekfConfig, MekfParams};
+    /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+    /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+    /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+    /// assert_eq!(MekfConfig::new(p).unwrap().p0().m11, 0.25);
+    /// ```
+    pub fn p0(&self) -> Matrix6<T> {
+        let a = self.p.p0_att_rad * self.p.p0_att_rad;
+        let b = self.p.p0_bias_rad_s * self.p.p0_bias_rad_s;
+        Matrix6::from_diagonal(&Vector6::new(a, a, a, b, b, b))
+    }
+}
+
+/// Filter state. `Default` is uninitialized: [`step`] initializes it from the first supplied attitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MekfState<T: Real> {
+    /// Attitude estimate, body → inertial.
+    pub q_ib: UnitQuaternion<T>,
+    /// Gyro bias estimate (rad/s, body).
+    pub bias_b: Vector3<T>,
+    /// Error covariance of `(δθ_b, δb)`.
+    pub p: Matrix6<T>,
+    /// `true` once initialized.
+    pub initialized: bool,
+    /// Last valid bias-corrected rate (rad/s), held over invalid gyro samples.
+    pub omega_ib_b: Vector3<T>,
+    /// Vector updates rejected by the gate since start (saturating).
+    pub rejected_total: u32,
+    /// Divergence resets since start (saturating).
+    pub resets_total: u32,
+}
+
+impl<T: Real> Default for MekfState<T> {
+    fn default() -> Self {
+        Self {
+            q_ib: UnitQuaternion::identity(),
+            bias_b: Vector3::zeros(),
+            p: Matrix6::zeros(),
+            initialized: false,
+            omega_ib_b: Vector3::zeros(),
+            rejected_total: 0,
+            resets_total: 0,
+        }
+    }
+}
+
+/// (Re-)initializes the state at `q_ib` with zero bias and `P₀`; the counters are kept.
+///
+/// ```
+/// use adcs_core::estimation::mekf::{initialize, MekfConfig, MekfParams, MekfState};
+/// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// let mut s = MekfState::default();
+/// initialize(&cfg, &mut s, &nalgebra::UnitQuaternion::identity());
+/// assert!(s.initialized && s.p.m44 == 1e-4);
+/// ```
+pub fn initialize<T: Real>(
+    cfg: &MekfConfig<T>,
+    state: &mut MekfState<T>,
+    q_ib: &UnitQuaternion<T>,
+) {
+    state.q_ib = if is_valid(q_ib) {
+        *q_ib
+    } else {
+        UnitQuaternion::identity()
+    };
+    state.bias_b = Vector3::zeros();
+    state.p = cfg.p0();
+    state.omega_ib_b = Vector3::zeros();
+    state.initialized = true;
+}
+
+/// Outcome of [`propagate`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PropagateStatus {
+    /// Propagated with the gyro sample.
+    Ok,
+    /// The gyro sample was absent, non-finite or out of range: the last rate was held.
+    GyroInvalid,
+    /// The filter is not initialized; nothing done.
+    NotInitialized,
+}
+
+fn gyro_ok<T: Real>(cfg: &MekfConfig<T>, g: &Vector3<T>) -> bool {
+    let r = cfg.p.gyro_range_rad_s;
+    all_finite(g) && g.x.abs() <= r && g.y.abs() <= r && g.z.abs() <= r
+}
+
+/// Propagates attitude and covariance over `dt_s` with the gyro sample `omega_meas_b` (rad/s, body).
+///
+/// ```
+/// use adcs_core::estimation::mekf::*;
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// let mut s = MekfState::default();
+/// initialize(&cfg, &mut s, &UnitQuaternion::identity());
+/// for _ in 0..10 { propagate(&cfg, &mut s, Some(&Vector3::new(0.0, 0.0, 0.1))); }
+/// assert!((s.q_ib.angle() - 0.1).abs() < 1e-12);
+/// assert!(s.p.m11 > 0.25); // covariance grew
+/// ```
+pub fn propagate<T: Real>(
+    cfg: &MekfConfig<T>,
+    state: &mut MekfState<T>,
+    omega_meas_b: Option<&Vector3<T>>,
+) -> PropagateStatus {
+    if !state.initialized {
+        return PropagateStatus::NotInitialized;
+    }
+    let status = match omega_meas_b {
+        Some(g) if gyro_ok(cfg, g) => {
+            state.omega_ib_b = g - state.bias_b;
+            PropagateStatus::Ok
+        }
+        _ => PropagateStatus::GyroInvalid,
+    };
+    let w = state.omega_ib_b;
+    let dt = cfg.p.dt_s;
+    propagate_q(&mut state.q_ib, &w, dt);
+    let (phi11, phi12) = transition(&w, dt);
+    let (a, b, c) = blocks(&state.p);
+    let x = phi11 * a + phi12 * b.transpose();
+    let y = phi11 * b + phi12 * c;
+    let a_new = x * phi11.transpose() + y * phi12.transpose() + Matrix3::identity() * cfg.q11;
+    let b_new = y + Matrix3::identity() * cfg.q12;
+    let c_new = c + Matrix3::identity() * cfg.q22;
+    state.p = assemble(&a_new, &b_new, &c_new);
+    condition(&mut state.p);
+    status
+}
+
+/// `Φ₁₁`, `Φ₁₂` of the module doc for the rate `w` held over `dt`.
+fn transition<T: Real>(w: &Vector3<T>, dt: T) -> (Matrix3<T>, Matrix3<T>) {
+    let w2 = w.norm_squared();
+    let x2 = w2 * dt * dt;
+    let one = T::one();
+    let (ca, cb, cc) = if x2 < T::lit(0.01) {
+        // Series in x = |w| dt, next terms x⁶/5040, x⁶/40320, x⁶/362880: < 3e-10 relative at x = 0.1.
+        (
+            dt * (one - x2 / T::lit(6.0) + x2 * x2 / T::lit(120.0)),
+            dt * dt * (T::lit(0.5) - x2 / T::lit(24.0) + x2 * x2 / T::lit(720.0)),
+            dt * dt * dt * (one / T::lit(6.0) - x2 / T::lit(120.0) + x2 * x2 / T::lit(5040.0)),
+        )
+    } else {
+        let wn = w2.sqrt_hw();
+        let x = wn * dt;
+        let (s, c) = x.sin_cos();
+        (s / wn, (one - c) / w2, (x - s) / (w2 * wn))
+    };
+    let wx = w.cross_matrix();
+    let wx2 = w * w.transpose() - Matrix3::identity() * w2;
+    let phi11 = Matrix3::identity() - wx * ca + wx2 * cb;
+    let phi12 = wx * cb - Matrix3::identity() * dt - wx2 * cc;
+    (phi11, phi12)
+}
+
+fn blocks<T: Real>(p: &Matrix6<T>) -> (Matrix3<T>, Matrix3<T>, Matrix3<T>) {
+    (
+        p.fixed_view::<3, 3>(0, 0).into_owned(),
+        p.fixed_view::<3, 3>(0, 3).into_owned(),
+        p.fixed_view::<3, 3>(3, 3).into_owned(),
+    )
+}
+
+fn assemble<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>, c: &Matrix3<T>) -> Matrix6<T> {
+    let mut p = Matrix6::zeros();
+    p.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+    p.fixed_view_mut::<3, 3>(0, 3).copy_from(b);
+    p.fixed_view_mut::<3, 3>(3, 0).copy_from(&b.transpose());
+    p.fixed_view_mut::<3, 3>(3, 3).copy_from(c);
+    p
+}
+
+/// Symmetrizes, floors the diagonal and clamps correlations (module doc).
+fn condition<T: Real>(p: &mut Matrix6<T>) {
+    let half = T::lit(0.5);
+    let sym = (*p + p.transpose()) * half;
+    *p = sym;
+    let (fa, fb) = (T::lit(VAR_FLOOR_ATT_RAD2), T::lit(VAR_FLOOR_BIAS));
+    let mut diag = p.diagonal();
+    for (k, d) in diag.iter_mut().enumerate() {
+        let floor = if k < 3 { fa } else { fb };
+        // A NaN stays NaN so that `check_divergence` sees it.
+        if *d < floor {
+            *d = floor;
+        }
+    }
+    p.set_diagonal(&diag);
+    let rho2 = T::lit(RHO_MAX * RHO_MAX);
+    for (j, dj) in diag.iter().enumerate() {
+        for (i, di) in diag.iter().enumerate().take(j) {
+            let lim2 = rho2 * *di * *dj;
+            let (pij, pji) = (p.get((i, j)).copied(), p.get((j, i)).copied());
+            if let (Some(v), Some(_)) = (pij, pji) {
+                if v * v > lim2 {
+                    let lim = lim2.sqrt_hw();
+                    let c = if v >= T::zero() { lim } else { -lim };
+                    if let Some(e) = p.get_mut((i, j)) {
+                        *e = c;
+                    }
+                    if let Some(e) = p.get_mut((j, i)) {
+                        *e = c;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Outcome of [`update_vector`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum UpdateOutcome<T> {
+    /// Applied; the 2-dof normalized innovation squared.
+    Applied(T),
+    /// Rejected by the gate (or a non-finite NIS); the NIS (may be infinite).
+    Rejected(T),
+    /// The observation was invalid (non-finite, zero vector, sigma out of range).
+    Invalid,
+    /// The filter is not initialized; nothing done.
+    NotInitialized,
+}
+
+/// One sequential vector update (module doc).
+///
+/// ```
+/// use adcs_core::estimation::{mekf::*, observation::VectorObservation};
+/// use adcs_core::math::quat::elementary_z;
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// let mut s = MekfState::default();
+/// initialize(&cfg, &mut s, &UnitQuaternion::identity());
+/// let truth = elementary_z(0.2_f64);
+/// let obs = VectorObservation { body_b: truth.inverse() * Vector3::x(), reference_i: Vector3::x(), sigma_rad: 0.01 };
+/// assert!(matches!(update_vector(&cfg, &mut s, &obs), UpdateOutcome::Applied(_)));
+/// assert!((s.q_ib.inverse() * Vector3::x() - obs.body_b).norm() < 0.01);
+/// ```
+pub fn update_vector<T: Real>(
+    cfg: &MekfConfig<T>,
+    state: &mut MekfState<T>,
+    obs: &VectorObservation<T>,
+) -> UpdateOutcome<T> {
+    if !state.initialized {
+        return UpdateOutcome::NotInitialized;
+    }
+    let Ok(u) = obs.to_unit(T::lit(MIN_VECTOR_NORM)) else {
+        return UpdateOutcome::Invalid;
+    };
+    let b_pred = state.q_ib.inverse() * u.r;
+    let (e1, e2) = tangent_basis(&b_pred);
+    // Tangent-plane rotation vector from b_pred to the measurement.
+    let perp = u.b - b_pred * b_pred.dot(&u.b);
+    let sin_a = perp.norm_squared().sqrt_hw();
+    let ang = sin_a.atan2(b_pred.dot(&u.b));
+    let (z1, z2) = if sin_a > T::lit(1e-12) {
+        let k = ang / sin_a;
+        (e1.dot(&perp) * k, e2.dot(&perp) * k)
+    } else {
+        // Parallel (z = 0) or exactly anti-parallel (angle π, direction undefined: take e₁).
+        (ang, T::zero())
+    };
+    let (h1, h2) = (-e2, e1);
+    let r = u.sigma_rad * u.sigma_rad;
+
+    let a = state.p.fixed_view::<3, 3>(0, 0).into_owned();
+    let (u1, u2) = (a * h1, a * h2);
+    let (s11, s12, s22) = (h1.dot(&u1) + r, h1.dot(&u2), h2.dot(&u2) + r);
+    let det = s11 * s22 - s12 * s12;
+    let nis = (s22 * z1 * z1 - T::lit(2.0) * s12 * z1 * z2 + s11 * z2 * z2) / det;
+    if !det.is_finite() || det <= T::zero() || !nis.is_finite() || nis > cfg.p.gate_nis {
+        state.rejected_total = state.rejected_total.saturating_add(1);
+        let shown = if nis.is_finite() {
+            nis
+        } else {
+            T::max_value().unwrap_or_else(T::one)
+        };
+        return UpdateOutcome::Rejected(shown);
+    }
+
+    let mut dx = Vector6::zeros();
+    for (h, z) in [(h1, z1), (h2, z2)] {
+        let c: Vector6<T> = state.p.fixed_columns::<3>(0) * h;
+        let s = h.dot(&c.fixed_rows::<3>(0)) + r;
+        let k = c / s;
+        let innov = z - h.dot(&dx.fixed_rows::<3>(0));
+        dx += k * innov;
+        // Joseph form for the rank-one gain: M = (I − K h) P, P = M (I − K h)ᵀ + r K Kᵀ.
+        let mut m = state.p;
+        m.ger(-T::one(), &k, &c, T::one());
+        let d: Vector6<T> = m.fixed_columns::<3>(0) * h;
+        m.ger(-T::one(), &d, &k, T::one());
+        m.ger(r, &k, &k, T::one());
+        state.p = m;
+        condition(&mut state.p);
+    }
+    let dtheta = Vector3::new(dx.x, dx.y, dx.z);
+    let dbias = Vector3::new(dx.w, dx.a, dx.b);
+    state.q_ib *= exp_rotation(&dtheta);
+    state.q_ib.renormalize_fast();
+    let lim = Vector3::repeat(cfg.p.max_bias_rad_s);
+    state.bias_b = clamp_box(&(state.bias_b + dbias), &lim);
+    UpdateOutcome::Applied(nis)
+}
+
+/// Clamps each component to `±lim` (not direction-preserving: each bias axis is bounded on its own).
+fn clamp_box<T: Real>(v: &Vector3<T>, lim: &Vector3<T>) -> Vector3<T> {
+    if !all_finite(v) {
+        return saturate_box(v, lim);
+    }
+    Vector3::new(
+        v.x.max(-lim.x).min(lim.x),
+        v.y.max(-lim.y).min(lim.y),
+        v.z.max(-lim.z).min(lim.z),
+    )
+}
+
+/// Orthonormal `e₁, e₂ ⊥ v` (unit `v`), `e₂ = v × e₁`, from the axis least aligned with `v`.
+fn tangent_basis<T: Real>(v: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
+    let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
+    let axis = if ax <= ay && ax <= az {
+        Vector3::x()
+    } else if ay <= az {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let c = v.cross(&axis);
+    // |c| ≥ sqrt(2/3) for a unit v: no small division.
+    let e1 = c / c.norm_squared().sqrt_hw();
+    (e1, v.cross(&e1))
+}
+
+/// Checks for divergence (non-finite state or covariance, `trace P > max_cov_trace`) and, if found,
+/// re-initializes at `fallback_q_ib` (when valid; else the current attitude if valid; else identity).
+/// Returns `true` on a reset.
+///
+/// ```
+/// use adcs_core::estimation::mekf::*;
+/// use nalgebra::UnitQuaternion;
+/// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// let mut s = MekfState::default();
+/// initialize(&cfg, &mut s, &UnitQuaternion::identity());
+/// s.p.m22 = f64::NAN;
+/// assert!(check_divergence(&cfg, &mut s, None));
+/// assert_eq!(s.resets_total, 1);
+/// assert_eq!(s.p, cfg.p0());
+/// ```
+pub fn check_divergence<T: Real>(
+    cfg: &MekfConfig<T>,
+    state: &mut MekfState<T>,
+    fallback_q_ib: Option<&UnitQuaternion<T>>,
+) -> bool {
+    if !state.initialized {
+        return false;
+    }
+    let tr = state.p.trace();
+    let finite = state.p.iter().all(|x| x.is_finite())
+        && all_finite(&state.bias_b)
+        && all_finite(&state.omega_ib_b)
+        && is_valid(&state.q_ib);
+    if finite && tr <= cfg.p.max_cov_trace {
+        return false;
+    }
+    let q = match fallback_q_ib {
+        Some(q) if is_valid(q) => *q,
+        _ if is_valid(&state.q_ib) => state.q_ib,
+        _ => UnitQuaternion::identity(),
+    };
+    initialize(cfg, state, &q);
+    state.resets_total = state.resets_total.saturating_add(1);
+    true
+}
+
+/// Inputs of one filter cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MekfInput<T: Real> {
+    /// Gyro sample (rad/s, body), the mean rate over the step; `None` when unavailable.
+    pub gyro_b: Option<Vector3<T>>,
+    /// Vector observations at the end of the step (magnetometer against the field model, sun sensor
+    /// against the Sun model, ...); `None` entries are skipped.
+    pub vectors: [Option<VectorObservation<T>>; MEKF_MAX_VECTORS],
+    /// Attitude for (re-)initialization, e.g. TRIAD/QUEST of the same vectors; used only when the filter is
+    /// uninitialized or has diverged.
+    pub fallback_q_ib: Option<UnitQuaternion<T>>,
+}
+
+/// What happened in one [`step`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct MekfStatus {
+    /// The filter holds an estimate (false until a valid `fallback_q_ib` has been supplied).
+    pub initialized: bool,
+    /// Initialized (from `fallback_q_ib`) in this step; no propagation or update was done.
+    pub initialized_now: bool,
+    /// The gyro sample was invalid; the last rate was held.
+    pub gyro_invalid: bool,
+    /// Vector updates applied.
+    pub used: u8,
+    /// Vector updates rejected by the innovation gate.
+    pub rejected: u8,
+    /// Vector observations present but invalid.
+    pub invalid: u8,
+    /// Divergence detected and the filter re-initialized.
+    pub reset: bool,
+}
+
+/// Estimate after one [`step`]; always finite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MekfOutput<T: Real> {
+    /// Attitude estimate (body → inertial).
+    pub q_ib: UnitQuaternion<T>,
+    /// Bias-corrected body rate (rad/s).
+    pub omega_ib_b: Vector3<T>,
+    /// Gyro bias estimate (rad/s).
+    pub bias_b: Vector3<T>,
+    /// 1σ attitude error per body axis (rad), `√diag P₁₁`.
+    pub sigma_att_rad: Vector3<T>,
+    /// Status.
+    pub status: MekfStatus,
+}
+
+/// One filter cycle: initialize if needed, propagate with the gyro, apply the vector updates in order,
+/// check for divergence.
+///
+/// ```
+/// use adcs_core::estimation::{mekf::*, observation::VectorObservation};
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// # let p = MekfParams { dt_s: 0.1_f32, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// let mut s = MekfState::default();
+/// let mut input = MekfInput { gyro_b: Some(Vector3::zeros()), vectors: [None; MEKF_MAX_VECTORS],
+///     fallback_q_ib: Some(UnitQuaternion::identity()) };
+/// assert!(step(&cfg, &mut s, &input).status.initialized_now);
+/// input.vectors[0] = Some(VectorObservation { body_b: Vector3::x(), reference_i: Vector3::x(), sigma_rad: 0.01 });
+/// let out = step(&cfg, &mut s, &input);
+/// assert_eq!(out.status.used, 1);
+/// ```
+pub fn step<T: Real>(
+    cfg: &MekfConfig<T>,
+    state: &mut MekfState<T>,
+    input: &MekfInput<T>,
+) -> MekfOutput<T> {
+    let mut status = MekfStatus::default();
+    if !state.initialized {
+        if let Some(q) = input.fallback_q_ib.as_ref().filter(|q| is_valid(q)) {
+            initialize(cfg, state, q);
+            status.initialized_now = true;
+        }
+    } else {
+        status.gyro_invalid =
+            propagate(cfg, state, input.gyro_b.as_ref()) == PropagateStatus::GyroInvalid;
+        for obs in input.vectors.iter().flatten() {
+            match update_vector(cfg, state, obs) {
+                UpdateOutcome::Applied(_) => status.used += 1,
+                UpdateOutcome::Rejected(_) => status.rejected += 1,
+                UpdateOutcome::Invalid => status.invalid += 1,
+                UpdateOutcome::NotInitialized => {}
+            }
+        }
+        status.reset = check_divergence(cfg, state, input.fallback_q_ib.as_ref());
+    }
+    status.initialized = state.initialized;
+    let d = state.p.diagonal();
+    MekfOutput {
+        q_ib: state.q_ib,
+        omega_ib_b: state.omega_ib_b,
+        bias_b: state.bias_b,
+        sigma_att_rad: Vector3::new(
+            d.x.max(T::zero()).sqrt_hw(),
+            d.y.max(T::zero()).sqrt_hw(),
+            d.z.max(T::zero()).sqrt_hw(),
+        ),
+        status,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::estimation::observation::error_vector_b;
+    use crate::math::quat::{elementary_x, elementary_z, from_wxyz, phi};
+    use proptest::prelude::*;
+
+    fn params<T: Real>() -> MekfParams<T> {
+        MekfParams {
+            dt_s: T::lit(0.1),
+            arw_rad_sqrt_s: T::lit(4.36e-5),
+            rrw_rad_s_sqrt_s: T::lit(3e-6),
+            p0_att_rad: T::lit(0.5),
+            p0_bias_rad_s: T::lit(0.005),
+            gate_nis: T::lit(13.8),
+            max_cov_trace: T::lit(10.0),
+            max_bias_rad_s: T::lit(0.05),
+            gyro_range_rad_s: T::lit(5.0),
+        }
+    }
+
+    fn init<T: Real>(q: UnitQuaternion<T>) -> (MekfConfig<T>, MekfState<T>) {
+        let cfg = MekfConfig::new(params()).unwrap();
+        let mut s = MekfState::default();
+        initialize(&cfg, &mut s, &q);
+        (cfg, s)
+    }
+
+    #[test]
+    fn transition_matches_numerical_exponential() {
+        // Φ = exp(F dt) with F = [[−[ω×], −I], [0, 0]]; compare with a 40-term Taylor series of exp.
+        let w = Vector3::new(0.3_f64, -0.2, 0.5);
+        for dt in [0.1, 2.0] {
+            let (p11, p12) = transition(&w, dt);
+            let mut f = Matrix6::<f64>::zeros();
+            f.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(-w.cross_matrix()));
+            f.fixed_view_mut::<3, 3>(0, 3)
+                .copy_from(&(-Matrix3::identity()));
+            let (mut term, mut sum) = (Matrix6::identity(), Matrix6::identity());
+            for k in 1..40 {
+                term = term * f * dt / k as f64;
+                sum += term;
+            }
+            // Reference series converged to rounding (|F dt| ≤ 2.2). dt = 0.1 (x = 0.06) uses the
+            // truncated series of the coefficients, whose first omitted term is x⁶/5040 ≈ 1e-11 relative.
+            let tol = if dt < 1.0 { 1e-12 } else { 1e-13 };
+            let (e11, e12) = (
+                (sum.fixed_view::<3, 3>(0, 0) - p11).norm(),
+                (sum.fixed_view::<3, 3>(0, 3) - p12).norm(),
+            );
+            assert!(e11 < tol && e12 < tol, "{dt} {e11} {e12}");
+        }
+        // Series branch (x < 0.1) against the closed form just above it: the step in dt (2e-7 / |ω|)
+        // moves Φ by ~1e-6; a branch mismatch would show as more.
+        let (s11, s12) = transition(&w, 0.0999999 / w.norm());
+        let (c11, c12) = transition(&w, 0.1000001 / w.norm());
+        assert!((s11 - c11).norm() < 1e-6 && (s12 - c12).norm() < 1e-6);
+    }
+
+    #[test]
+    fn covariance_growth_without_measurements_matches_closed_form() {
+        // ω = 0: P₁₁(t) = σ_θ0² + σ_b0² t² + σ_v² t + σ_u² t³/3 (Farrenkopf), exact for the discrete model.
+        let (cfg, mut s) = init(UnitQuaternion::<f64>::identity());
+        for _ in 0..100 {
+            propagate(&cfg, &mut s, Some(&Vector3::zeros()));
+        }
+        let t = 10.0;
+        let p = params::<f64>();
+        let want = p.p0_att_rad.powi(2)
+            + p.p0_bias_rad_s.powi(2) * t * t
+            + p.arw_rad_sqrt_s.powi(2) * t
+            + p.rrw_rad_s_sqrt_s.powi(2) * t.powi(3) / 3.0;
+        assert!(
+            (s.p.m11 - want).abs() < 1e-14 * want.max(1.0),
+            "{} {}",
+            s.p.m11,
+            want
+        );
+        let want_ab = -p.p0_bias_rad_s.powi(2) * t - p.rrw_rad_s_sqrt_s.powi(2) * t * t / 2.0;
+        assert!((s.p.m14 - want_ab).abs() < 1e-15);
+    }
+
+    #[test]
+    fn update_reduces_covariance_and_corrects_attitude_f64_f32() {
+        let truth = from_wxyz(0.9_f64, 0.1, -0.2, 0.3).unwrap();
+        let est0 = truth * exp_rotation(&Vector3::new(0.05, -0.03, 0.02));
+        let (cfg, mut s) = init(est0);
+        let (cfg32, mut s32) = init(est0.cast::<f32>());
+        for r in [Vector3::new(1.0, 0.2, 0.1), Vector3::new(-0.1, 0.3, 1.0)] {
+            let o = VectorObservation {
+                body_b: truth.inverse() * r,
+                reference_i: r,
+                sigma_rad: 1e-3,
+            };
+            assert!(matches!(
+                update_vector(&cfg, &mut s, &o),
+                UpdateOutcome::Applied(_)
+            ));
+            let o32 = VectorObservation {
+                body_b: o.body_b.cast::<f32>(),
+                reference_i: r.cast::<f32>(),
+                sigma_rad: 1e-3,
+            };
+            assert!(matches!(
+                update_vector(&cfg32, &mut s32, &o32),
+                UpdateOutcome::Applied(_)
+            ));
+        }
+        // Two exact vectors with σ = 1e-3 against a 0.5 rad prior: the EKF leaves a second-order error of
+        // about |δθ|² ≈ 4e-3 rad from the linearization; a second pass would remove it.
+        assert!(phi(&s.q_ib, &truth) < 5e-3, "{}", phi(&s.q_ib, &truth));
+        assert!(s.p.fixed_view::<3, 3>(0, 0).trace() < 1e-5);
+        // f32 within 1e-4 rad of f64 (rounding in the 0.25 → 1e-6 covariance contraction).
+        assert!(phi(&s32.q_ib.cast::<f64>(), &s.q_ib) < 1e-4);
+        assert!(s.p.symmetric_part() == s.p);
+    }
+
+    #[test]
+    fn measurement_jacobian_sign() {
+        // A small body-frame error δθ: b_true = (I − [δθ×]) b_pred, and the filter must recover δθ's
+        // component perpendicular to b (the parallel one is unobservable).
+        let q_est = UnitQuaternion::<f64>::identity();
+        let d = Vector3::new(0.0, 1e-3, 2e-3);
+        let truth = q_est * exp_rotation(&d);
+        let (cfg, mut s) = init(q_est);
+        let o = VectorObservation {
+            body_b: truth.inverse() * Vector3::x(),
+            reference_i: Vector3::x(),
+            sigma_rad: 1e-6,
+        };
+        update_vector(&cfg, &mut s, &o);
+        let e = error_vector_b(&q_est, &s.q_ib);
+        // σ = 1e-6 ≪ prior: δθ⊥ recovered to 1e-6 relative + second order (1e-6).
+        assert!(
+            (e.y - d.y).abs() < 1e-8 && (e.z - d.z).abs() < 1e-8,
+            "{e:?}"
+        );
+        assert!(e.x.abs() < 1e-9);
+    }
+
+    #[test]
+    fn degenerate_outlier_rejected_and_counted() {
+        let (cfg, mut s) = init(UnitQuaternion::<f64>::identity());
+        // Tighten the prior so that a 30° jump is far outside the gate.
+        s.p = Matrix6::from_diagonal(&Vector6::new(1e-6, 1e-6, 1e-6, 1e-10, 1e-10, 1e-10));
+        let before = s;
+        let o = VectorObservation {
+            body_b: elementary_z(0.5_f64) * Vector3::x(),
+            reference_i: Vector3::x(),
+            sigma_rad: 0.01,
+        };
+        assert!(
+            matches!(update_vector(&cfg, &mut s, &o), UpdateOutcome::Rejected(n) if n > 1000.0)
+        );
+        assert_eq!(s.q_ib, before.q_ib);
+        assert_eq!(s.rejected_total, 1);
+        // Anti-parallel measurement: innovation angle π, rejected too.
+        let o = VectorObservation {
+            body_b: -Vector3::x(),
+            reference_i: Vector3::x(),
+            sigma_rad: 0.01,
+        };
+        assert!(matches!(
+            update_vector(&cfg, &mut s, &o),
+            UpdateOutcome::Rejected(_)
+        ));
+        assert_eq!(s.rejected_total, 2);
+    }
+
+    #[test]
+    fn degenerate_invalid_observation() {
+        let (cfg, mut s) = init(UnitQuaternion::<f32>::identity());
+        let before = s;
+        for o in [
+            VectorObservation {
+                body_b: Vector3::new(f32::NAN, 0.0, 0.0),
+                reference_i: Vector3::x(),
+                sigma_rad: 0.01,
+            },
+            VectorObservation {
+                body_b: Vector3::zeros(),
+                reference_i: Vector3::x(),
+                sigma_rad: 0.01,
+            },
+            VectorObservation {
+                body_b: Vector3::x(),
+                reference_i: Vector3::x(),
+                sigma_rad: -1.0,
+            },
+        ] {
+            assert_eq!(update_vector(&cfg, &mut s, &o), UpdateOutcome::Invalid);
+        }
+        assert_eq!(s, before);
+    }
+
+    #[test]
+    fn degenerate_not_initialized() {
+        let cfg = MekfConfig::new(params::<f64>()).unwrap();
+        let mut s = MekfState::default();
+        assert_eq!(
+            propagate(&cfg, &mut s, Some(&Vector3::zeros())),
+            PropagateStatus::NotInitialized
+        );
+        let input = MekfInput {
+            gyro_b: Some(Vector3::zeros()),
+            vectors: [None; MEKF_MAX_VECTORS],
+            fallback_q_ib: None,
+        };
+        let out = step(&cfg, &mut s, &input);
+        assert!(!out.status.initialized && !s.initialized);
+    }
+
+    #[test]
+    fn degenerate_gyro_invalid_holds_rate() {
+        let (cfg, mut s) = init(UnitQuaternion::<f64>::identity());
+        propagate(&cfg, &mut s, Some(&Vector3::new(0.0, 0.0, 0.2)));
+        for g in [
+            None,
+            Some(Vector3::new(f64::NAN, 0.0, 0.0)),
+            Some(Vector3::new(0.0, 0.0, 9.0)),
+        ] {
+            assert_eq!(
+                propagate(&cfg, &mut s, g.as_ref()),
+                PropagateStatus::GyroInvalid
+            );
+        }
+        // Four steps at the held 0.2 rad/s.
+        assert!((phi(&s.q_ib, &elementary_z(0.08))) < 1e-12);
+    }
+
+    #[test]
+    fn degenerate_divergence_resets_to_fallback() {
+        let (cfg, mut s) = init(UnitQuaternion::<f64>::identity());
+        s.p *= 100.0; // trace 3·25·100 > 10
+        let fb = elementary_x(1.0);
+        assert!(check_divergence(&cfg, &mut s, Some(&fb)));
+        assert_eq!(s.q_ib, fb);
+        assert_eq!(s.p, cfg.p0());
+        assert_eq!(s.resets_total, 1);
+        // A healthy state is left alone.
+        assert!(!check_divergence(
+            &cfg,
+            &mut s,
+            Some(&UnitQuaternion::identity())
+        ));
+        assert_eq!(s.q_ib, fb);
+        // Non-finite bias, no fallback: the current attitude is kept.
+        s.bias_b.x = f64::INFINITY;
+        assert!(check_divergence(&cfg, &mut s, None));
+        assert_eq!(s.q_ib, fb);
+        assert_eq!(s.bias_b, Vector3::zeros());
+    }
+
+    #[test]
+    fn conditioning_keeps_positive_diagonal_and_correlations() {
+        let mut p = Matrix6::<f32>::identity();
+        p.m11 = -1.0;
+        p.m25 = 3.0;
+        p.m52 = 2.0;
+        condition(&mut p);
+        assert_eq!(p.m11, VAR_FLOOR_ATT_RAD2 as f32);
+        assert!(p.m25 == p.m52 && p.m25 <= 1.0 && p.m25 > 0.99);
+    }
+
+    #[test]
+    fn config_rejects_bad_fields() {
+        let p = params::<f64>();
+        assert_eq!(
+            MekfConfig::new(MekfParams {
+                gate_nis: f64::NAN,
+                ..p
+            }),
+            Err(ConfigError::NonFinite("gate_nis"))
+        );
+        assert!(
+            MekfConfig::new(MekfParams {
+                max_cov_trace: 0.5,
+                ..p
+            })
+            .is_err()
+        );
+        assert!(
+            MekfConfig::new(MekfParams {
+                p0_att_rad: 4.0,
+                ..p
+            })
+            .is_err()
+        );
+        assert!(
+            MekfConfig::new(MekfParams {
+                arw_rad_sqrt_s: -1.0,
+                ..p
+            })
+            .is_err()
+        );
+        assert!(
+            MekfConfig::new(MekfParams {
+                arw_rad_sqrt_s: 1e200,
+                ..p
+            })
+            .is_err()
+        );
+    }
+
+    proptest! {
+        #[test]
+        fn garbage_bits_keep_state_finite(bits in prop::collection::vec(any::<u32>(), 40)) {
+            let f = |i: usize| f32::from_bits(bits[i]);
+            let (cfg, mut s) = init(UnitQuaternion::<f32>::identity());
+            for k in 0..3 {
+                let o = 13 * k;
+                let v = |i: usize| Vector3::new(f(o + i), f(o + i + 1), f(o + i + 2));
+                let input = MekfInput {
+                    gyro_b: Some(v(0)),
+                    vectors: [
+                        Some(VectorObservation { body_b: v(3), reference_i: v(6), sigma_rad: f(o + 9) }),
+                        Some(VectorObservation { body_b: v(10), reference_i: v(1), sigma_rad: f(o + 12) }),
+                        None,
+                        None,
+                    ],
+                    fallback_q_ib: crate::math::quat::from_wxyz(f(o), f(o + 4), f(o + 8), f(o + 12)),
+                };
+                let out = step(&cfg, &mut s, &input);
+                prop_assert!(is_valid(&out.q_ib));
+                prop_assert!(all_finite(&out.omega_ib_b) && all_finite(&out.bias_b) && all_finite(&out.sigma_att_rad));
+                prop_assert!(s.p.iter().all(|x| x.is_finite()));
+                prop_assert!(s.p.trace() <= cfg.params().max_cov_trace);
+                prop_assert_eq!(out.status.used + out.status.rejected + out.status.invalid, 2);
+            }
+        }
+    }
+}
