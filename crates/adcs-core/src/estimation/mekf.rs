@@ -36,6 +36,15 @@
 //! probability `p` is exactly `−2 ln(1 − p)` (e.g. 13.8 for p = 0.999). Larger values are rejected and
 //! counted.
 //!
+//! **Re-inflation.** A gate cannot tell an outlier from a filter that is wrong. Converging from a large
+//! error (30°) the first accurate update leaves a second-order error of several degrees in axes the
+//! covariance then calls known to 0.2°, so every later vector would be rejected and the filter would
+//! stay wrong. [`step`] therefore counts consecutive rejections per vector slot; after
+//! `max_consecutive_rejections` the attitude block of `P` is reset to `P₀` (the bias block is kept and the
+//! cross-covariance zeroed), flagged `reinflated` and counted. Each re-inflation shrinks the error
+//! quadratically (30° → ~5° → ~0.2°). A sensor that keeps failing therefore costs periodic
+//! re-inflations, visible in `reinflations_total`; isolating it is the caller's FDIR decision.
+//!
 //! **Keeping P symmetric and positive in f32.** After every update and propagation: `P ← ½(P + Pᵀ)`; the
 //! diagonal is clamped below at `VAR_FLOOR_ATT_RAD2` / `VAR_FLOOR_BIAS` (a negative or zero variance
 //! from f32 cancellation would make the next `S` or gain meaningless); each off-diagonal is clamped to
@@ -97,6 +106,9 @@ pub struct MekfParams<T> {
     pub max_bias_rad_s: T,
     /// Gyro measurement range per axis (rad/s), `> 0`: samples beyond are invalid.
     pub gyro_range_rad_s: T,
+    /// Consecutive gate rejections of one vector slot of [`step`] after which the attitude covariance is
+    /// re-inflated to `P₀` (module doc), `≥ 1`.
+    pub max_consecutive_rejections: u8,
 }
 
 /// Validated MEKF configuration with the precomputed process noise.
@@ -115,7 +127,7 @@ impl<T: Real> MekfConfig<T> {
     /// use adcs_core::estimation::mekf::{MekfConfig, MekfParams};
     /// let p = MekfParams { dt_s: 0.1_f32, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
     ///     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-    ///     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+    ///     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
     /// assert!(MekfConfig::new(p).is_ok());
     /// assert!(MekfConfig::new(MekfParams { dt_s: 0.0, ..p }).is_err());
     /// ```
@@ -141,6 +153,12 @@ impl<T: Real> MekfConfig<T> {
         check::positive(p.max_cov_trace, "max_cov_trace")?;
         check::positive(p.max_bias_rad_s, "max_bias_rad_s")?;
         check::positive(p.gyro_range_rad_s, "gyro_range_rad_s")?;
+        if p.max_consecutive_rejections == 0 {
+            return Err(ConfigError::OutOfRange {
+                field: "max_consecutive_rejections",
+                allowed: "[1, 255]",
+            });
+        }
         let three = T::lit(3.0);
         let trace0 = three * (p.p0_att_rad * p.p0_att_rad + p.p0_bias_rad_s * p.p0_bias_rad_s);
         if p.max_cov_trace <= trace0 {
@@ -170,7 +188,7 @@ impl<T: Real> MekfConfig<T> {
     /// # use adcs_core::estimation::mekf::{MekfConfig, MekfParams};
     /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
     /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-    /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+    /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
     /// assert_eq!(MekfConfig::new(p).unwrap().params().dt_s, 0.1);
     /// ```
     pub fn params(&self) -> &MekfParams<T> {
@@ -183,7 +201,7 @@ impl<T: Real> MekfConfig<T> {
     /// # use adcs_core::estimation::mekf::{MekfConfig, MekfParams};
     /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
     /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-    /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+    /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
     /// assert_eq!(MekfConfig::new(p).unwrap().p0().m11, 0.25);
     /// ```
     pub fn p0(&self) -> Matrix6<T> {
@@ -210,6 +228,10 @@ pub struct MekfState<T: Real> {
     pub rejected_total: u32,
     /// Divergence resets since start (saturating).
     pub resets_total: u32,
+    /// Covariance re-inflations after repeated rejections since start (saturating).
+    pub reinflations_total: u32,
+    /// Consecutive gate rejections per vector slot of [`step`].
+    pub consecutive_rejections: [u8; MEKF_MAX_VECTORS],
 }
 
 impl<T: Real> Default for MekfState<T> {
@@ -222,6 +244,8 @@ impl<T: Real> Default for MekfState<T> {
             omega_ib_b: Vector3::zeros(),
             rejected_total: 0,
             resets_total: 0,
+            reinflations_total: 0,
+            consecutive_rejections: [0; MEKF_MAX_VECTORS],
         }
     }
 }
@@ -232,7 +256,7 @@ impl<T: Real> Default for MekfState<T> {
 /// use adcs_core::estimation::mekf::{initialize, MekfConfig, MekfParams, MekfState};
 /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
 /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
 /// let cfg = MekfConfig::new(p).unwrap();
 /// let mut s = MekfState::default();
 /// initialize(&cfg, &mut s, &nalgebra::UnitQuaternion::identity());
@@ -251,7 +275,29 @@ pub fn initialize<T: Real>(
     state.bias_b = Vector3::zeros();
     state.p = cfg.p0();
     state.omega_ib_b = Vector3::zeros();
+    state.consecutive_rejections = [0; MEKF_MAX_VECTORS];
     state.initialized = true;
+}
+
+/// Resets the attitude block of `P` to `P₀`, zeroes the attitude–bias cross-covariance and keeps the bias
+/// block (see the module doc, re-inflation).
+///
+/// ```
+/// use adcs_core::estimation::mekf::*;
+/// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// let mut s = MekfState::default();
+/// initialize(&cfg, &mut s, &nalgebra::UnitQuaternion::identity());
+/// s.p *= 1e-6;
+/// reinflate(&cfg, &mut s);
+/// assert_eq!(s.p.m11, 0.25);
+/// assert_eq!(s.p.m44, 1e-10);
+/// ```
+pub fn reinflate<T: Real>(cfg: &MekfConfig<T>, state: &mut MekfState<T>) {
+    state.p = cfg.p0();
+    state.reinflations_total = state.reinflations_total.saturating_add(1);
 }
 
 /// Outcome of [`propagate`].
@@ -277,7 +323,7 @@ fn gyro_ok<T: Real>(cfg: &MekfConfig<T>, g: &Vector3<T>) -> bool {
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
 /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
 /// let cfg = MekfConfig::new(p).unwrap();
 /// let mut s = MekfState::default();
 /// initialize(&cfg, &mut s, &UnitQuaternion::identity());
@@ -414,7 +460,7 @@ pub enum UpdateOutcome<T> {
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
 /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
 /// let cfg = MekfConfig::new(p).unwrap();
 /// let mut s = MekfState::default();
 /// initialize(&cfg, &mut s, &UnitQuaternion::identity());
@@ -527,7 +573,7 @@ fn tangent_basis<T: Real>(v: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
 /// use nalgebra::UnitQuaternion;
 /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
 /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
 /// let cfg = MekfConfig::new(p).unwrap();
 /// let mut s = MekfState::default();
 /// initialize(&cfg, &mut s, &UnitQuaternion::identity());
@@ -592,6 +638,8 @@ pub struct MekfStatus {
     pub invalid: u8,
     /// Divergence detected and the filter re-initialized.
     pub reset: bool,
+    /// The attitude covariance was re-inflated after repeated rejections.
+    pub reinflated: bool,
 }
 
 /// Estimate after one [`step`]; always finite.
@@ -617,7 +665,7 @@ pub struct MekfOutput<T: Real> {
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// # let p = MekfParams { dt_s: 0.1_f32, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
 /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
-/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0 };
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
 /// let cfg = MekfConfig::new(p).unwrap();
 /// let mut s = MekfState::default();
 /// let mut input = MekfInput { gyro_b: Some(Vector3::zeros()), vectors: [None; MEKF_MAX_VECTORS],
@@ -641,14 +689,28 @@ pub fn step<T: Real>(
     } else {
         status.gyro_invalid =
             propagate(cfg, state, input.gyro_b.as_ref()) == PropagateStatus::GyroInvalid;
-        for obs in input.vectors.iter().flatten() {
+        let mut counts = state.consecutive_rejections;
+        for (obs, count) in input.vectors.iter().zip(counts.iter_mut()) {
+            let Some(obs) = obs else { continue };
             match update_vector(cfg, state, obs) {
-                UpdateOutcome::Applied(_) => status.used += 1,
-                UpdateOutcome::Rejected(_) => status.rejected += 1,
+                UpdateOutcome::Applied(_) => {
+                    status.used += 1;
+                    *count = 0;
+                }
+                UpdateOutcome::Rejected(_) => {
+                    status.rejected += 1;
+                    *count = count.saturating_add(1);
+                    if *count >= cfg.p.max_consecutive_rejections {
+                        reinflate(cfg, state);
+                        status.reinflated = true;
+                        *count = 0;
+                    }
+                }
                 UpdateOutcome::Invalid => status.invalid += 1,
                 UpdateOutcome::NotInitialized => {}
             }
         }
+        state.consecutive_rejections = counts;
         status.reset = check_divergence(cfg, state, input.fallback_q_ib.as_ref());
     }
     status.initialized = state.initialized;
@@ -684,6 +746,7 @@ mod tests {
             max_cov_trace: T::lit(10.0),
             max_bias_rad_s: T::lit(0.05),
             gyro_range_rad_s: T::lit(5.0),
+            max_consecutive_rejections: 5,
         }
     }
 
