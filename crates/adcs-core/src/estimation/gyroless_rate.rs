@@ -16,7 +16,8 @@
 //! to `B₁`'s is the angle `α = atan2(|B₀ × B₁|, B₀·B₁)` about `B₀ × B₁`; the body turned the opposite way:
 //! `ω⊥ = −α (B₀ × B₁)/(|B₀ × B₁| dt)`. It equals the continuous formula to first order and stays exact
 //! (for a rate perpendicular to `B` and constant over the step) up to `α < π`, i.e. `|ω⊥| dt < π`; faster
-//! tumbles alias. An optional first-order low-pass `ω̄ ← ω̄ + k(ω⊥ − ω̄)` smooths magnetometer noise.
+//! tumbles alias. With a rate component along `B` the field sweeps a cone and the chord's direction is off
+//! by half the turn, an error first order in `|ω| dt`. An optional first-order low-pass `ω̄ ← ω̄ + k(ω⊥ − ω̄)` smooths magnetometer noise.
 //!
 //! NOTE: the field direction also turns in inertial space along the orbit (about twice the orbital rate,
 //! ≈ 2e-3 rad/s in LEO); that motion appears as a rate error of that size. It is negligible against
@@ -114,10 +115,11 @@ pub struct GyrolessOutput<T: Real> {
 /// // Body spinning at 0.3 rad/s about z: the body-frame field turns the other way.
 /// step(&cfg, &mut s, &b_i);
 /// let out = step(&cfg, &mut s, &(elementary_z(0.03).inverse() * b_i));
-/// // Only the part of ω perpendicular to B is seen.
+/// // Only the part of ω perpendicular to B is seen. With a component along B the field moves on a cone
+/// // and the chord tilts by half the turn (0.015 rad), so agreement is first order in |ω| dt: 0.3 × 0.015.
 /// let b = b_i.normalize();
 /// let want = Vector3::new(0.0, 0.0, 0.3) - b * b.z * 0.3;
-/// assert!((out.omega_perp_b - want).norm() < 1e-3);
+/// assert!((out.omega_perp_b - want).norm() < 6e-3);
 /// ```
 pub fn step<T: Real>(
     cfg: &GyrolessConfig<T>,

@@ -40,9 +40,12 @@
 //! error (30°) the first accurate update leaves a second-order error of several degrees in axes the
 //! covariance then calls known to 0.2°, so every later vector would be rejected and the filter would
 //! stay wrong. [`step`] therefore counts consecutive rejections per vector slot; after
-//! `max_consecutive_rejections` the attitude block of `P` is reset to `P₀` (the bias block is kept and the
-//! cross-covariance zeroed), flagged `reinflated` and counted. Each re-inflation shrinks the error
-//! quadratically (30° → ~5° → ~0.2°). A sensor that keeps failing therefore costs periodic
+//! `max_consecutive_rejections` the filter is re-initialized at its current attitude: bias estimate back
+//! to the prior mean (zero) and `P ← P₀`, flagged `reinflated` and counted. (Keeping the bias estimate
+//! with `P₀` was tried and fails: the bias estimate is what the early nonlinear updates corrupt, and a bias
+//! error of 0.5 °/s with a covariance claiming 0.1 °/s keeps every later vector outside the gate — measured
+//! as runs with over a hundred re-inflations in the 200-run Monte Carlo.) Each re-inflation shrinks the
+//! attitude error quadratically (30° → ~5° → ~0.2°). A sensor that keeps failing therefore costs periodic
 //! re-inflations, visible in `reinflations_total`; isolating it is the caller's FDIR decision.
 //!
 //! **Keeping P symmetric and positive in f32.** After every update and propagation: `P ← ½(P + Pᵀ)`; the
@@ -279,8 +282,8 @@ pub fn initialize<T: Real>(
     state.initialized = true;
 }
 
-/// Resets the attitude block of `P` to `P₀`, zeroes the attitude–bias cross-covariance and keeps the bias
-/// block (see the module doc, re-inflation).
+/// Re-inflation (module doc): keeps the attitude, sets the bias estimate to zero and `P ← P₀`; counted in
+/// `reinflations_total`.
 ///
 /// ```
 /// use adcs_core::estimation::mekf::*;
@@ -291,12 +294,15 @@ pub fn initialize<T: Real>(
 /// let mut s = MekfState::default();
 /// initialize(&cfg, &mut s, &nalgebra::UnitQuaternion::identity());
 /// s.p *= 1e-6;
+/// s.bias_b.x = 0.01;
 /// reinflate(&cfg, &mut s);
-/// assert_eq!(s.p.m11, 0.25);
-/// assert_eq!(s.p.m44, 1e-10);
+/// assert_eq!(s.p, cfg.p0());
+/// assert_eq!(s.bias_b.x, 0.0);
+/// assert_eq!(s.reinflations_total, 1);
 /// ```
 pub fn reinflate<T: Real>(cfg: &MekfConfig<T>, state: &mut MekfState<T>) {
     state.p = cfg.p0();
+    state.bias_b = Vector3::zeros();
     state.reinflations_total = state.reinflations_total.saturating_add(1);
 }
 
