@@ -144,10 +144,10 @@ fn run<T: Real>(seed: u64, opt: &RunOptions, mut on_sample: impl FnMut(&Sample))
                 .solution
                 .map(|s| s.q_ib);
         }
-        if let Some(tc) = opt.corrupt_at_s {
-            if (t1 - tc).abs() < DT / 2.0 {
-                state.p *= T::lit(1e12);
-            }
+        if let Some(tc) = opt.corrupt_at_s
+            && (t1 - tc).abs() < DT / 2.0
+        {
+            state.p *= T::lit(1e12);
         }
         let out = mekf::step(&cfg, &mut state, &input);
         stats.rejected += u32::from(out.status.rejected);

@@ -90,12 +90,11 @@ impl Source {
                 }
                 continue;
             }
-            if current == table {
-                if let Some((k, _)) = line.split_once('=') {
-                    if k.trim().trim_matches('"') == key {
-                        return i + 1;
-                    }
-                }
+            if current == table
+                && let Some((k, _)) = line.split_once('=')
+                && k.trim().trim_matches('"') == key
+            {
+                return i + 1;
             }
         }
         header_line

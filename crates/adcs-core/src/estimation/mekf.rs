@@ -429,16 +429,16 @@ fn condition<T: Real>(p: &mut Matrix6<T>) {
         for (i, di) in diag.iter().enumerate().take(j) {
             let lim2 = rho2 * *di * *dj;
             let (pij, pji) = (p.get((i, j)).copied(), p.get((j, i)).copied());
-            if let (Some(v), Some(_)) = (pij, pji) {
-                if v * v > lim2 {
-                    let lim = lim2.sqrt_hw();
-                    let c = if v >= T::zero() { lim } else { -lim };
-                    if let Some(e) = p.get_mut((i, j)) {
-                        *e = c;
-                    }
-                    if let Some(e) = p.get_mut((j, i)) {
-                        *e = c;
-                    }
+            if let (Some(v), Some(_)) = (pij, pji)
+                && v * v > lim2
+            {
+                let lim = lim2.sqrt_hw();
+                let c = if v >= T::zero() { lim } else { -lim };
+                if let Some(e) = p.get_mut((i, j)) {
+                    *e = c;
+                }
+                if let Some(e) = p.get_mut((j, i)) {
+                    *e = c;
                 }
             }
         }

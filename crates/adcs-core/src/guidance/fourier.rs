@@ -205,11 +205,11 @@ pub fn step<T: Real, const M: usize>(
             status: Status::OVERFLOW | Status::ZEROED,
         };
     }
-    if let Some(l) = &cfg.max_torque_b_nm {
-        if m.x.abs() > l.x || m.y.abs() > l.y || m.z.abs() > l.z {
-            m = crate::actuation::dipole::saturate_box_exact(&m, l);
-            status |= Status::SATURATED;
-        }
+    if let Some(l) = &cfg.max_torque_b_nm
+        && (m.x.abs() > l.x || m.y.abs() > l.y || m.z.abs() > l.z)
+    {
+        m = crate::actuation::dipole::saturate_box_exact(&m, l);
+        status |= Status::SATURATED;
     }
     let e = state.energy_nms + norm(&m) * cfg.dt_s;
     if e.is_finite() {

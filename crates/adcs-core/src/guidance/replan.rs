@@ -362,33 +362,34 @@ pub fn step<T: Real, D: DisturbanceModel<T>>(
         // Re-plan at a segment start.
         let mut replanned = false;
         let boundary = T::lit(f64::from(state.segment)) * cfg.segment_s;
-        if state.segment < p.n_skv && t + p.dt_s * half >= boundary {
-            if let Some((q, w_rel)) = estimate {
-                let w_dot0 = match (p.start_acceleration, &state.program) {
-                    (StartAcceleration::PreviousProgram, Some(old)) => old
-                        .evaluate(t)
-                        .map_or(Vector3::zeros(), |pt| pt.omega_dot_rel_b),
-                    _ => Vector3::zeros(),
-                };
-                let start = BoundaryState {
-                    q_ob: q,
-                    omega_rel_b: w_rel,
-                    omega_dot_rel_b: w_dot0,
-                };
-                match Quintic::plan(&start, &p.target, t, remaining) {
-                    Some(prog) => {
-                        state.program = Some(match p.variant {
-                            ReplanVariant::LocalTime => prog,
-                            ReplanVariant::AbsoluteTime => prog.to_absolute_time(),
-                        });
-                        replanned = true;
-                        // Skip boundaries already passed (after a retry); bounded by n_skv.
-                        let passed = ((t + p.dt_s * half) / cfg.segment_s).floor();
-                        let next = passed.to_f64() as u32;
-                        state.segment = next.saturating_add(1).max(state.segment.saturating_add(1));
-                    }
-                    None => status |= Status::GEOMETRY_DEGENERATE,
+        if state.segment < p.n_skv
+            && t + p.dt_s * half >= boundary
+            && let Some((q, w_rel)) = estimate
+        {
+            let w_dot0 = match (p.start_acceleration, &state.program) {
+                (StartAcceleration::PreviousProgram, Some(old)) => old
+                    .evaluate(t)
+                    .map_or(Vector3::zeros(), |pt| pt.omega_dot_rel_b),
+                _ => Vector3::zeros(),
+            };
+            let start = BoundaryState {
+                q_ob: q,
+                omega_rel_b: w_rel,
+                omega_dot_rel_b: w_dot0,
+            };
+            match Quintic::plan(&start, &p.target, t, remaining) {
+                Some(prog) => {
+                    state.program = Some(match p.variant {
+                        ReplanVariant::LocalTime => prog,
+                        ReplanVariant::AbsoluteTime => prog.to_absolute_time(),
+                    });
+                    replanned = true;
+                    // Skip boundaries already passed (after a retry); bounded by n_skv.
+                    let passed = ((t + p.dt_s * half) / cfg.segment_s).floor();
+                    let next = passed.to_f64() as u32;
+                    state.segment = next.saturating_add(1).max(state.segment.saturating_add(1));
                 }
+                None => status |= Status::GEOMETRY_DEGENERATE,
             }
         }
         let t_eval = t + p.dt_s * half;
@@ -488,13 +489,13 @@ fn hold<T: Real, D: DisturbanceModel<T>>(
     let out = qf::step(&p.hold, &mut state.hold, &tin);
     let mut status = status | out.status;
     let mut m = out.torque_b_nm;
-    if !out.status.contains(Status::ZEROED) {
-        if let Some(q) = normalize(input.q_ob.into_inner()) {
-            let w_rel = input.omega_ib_b - orbit_rate_b(&q, w0);
-            let d = model.torque_b(&q, &w_rel, t);
-            if all_finite(&d) {
-                m -= d;
-            }
+    if !out.status.contains(Status::ZEROED)
+        && let Some(q) = normalize(input.q_ob.into_inner())
+    {
+        let w_rel = input.omega_ib_b - orbit_rate_b(&q, w0);
+        let d = model.torque_b(&q, &w_rel, t);
+        if all_finite(&d) {
+            m -= d;
         }
     }
     let (m, sat) = saturate(&m, &p.max_torque_b_nm);

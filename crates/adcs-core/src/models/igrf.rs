@@ -138,10 +138,11 @@ impl<T: Real> IgrfCoeffs<T> {
         } else {
             let mut k = 0;
             for (i, w) in ROW_DAYS.windows(2).enumerate() {
-                if let [d0, d1] = *w {
-                    if day >= d0 && day < d1 {
-                        k = i;
-                    }
+                if let [d0, d1] = *w
+                    && day >= d0
+                    && day < d1
+                {
+                    k = i;
                 }
             }
             let d0 = ROW_DAYS.get(k).copied().unwrap_or(first);
