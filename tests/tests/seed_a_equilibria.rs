@@ -270,14 +270,12 @@ fn table3_every_cell_counts_sets_and_fixed_points() {
     }
 }
 
+/// `(combination, ψ, φ, α)` of Table 4.
+type Eq4 = (usize, f64, f64, f64);
+
 /// Table 4 combinations (DIGEST A.5.2, [A-u8]): returns the equilibria `(combination, ψ, φ, α)` and, for
 /// the conditional combinations whose condition fails, the formula's angle as a "rejected" candidate.
-fn table4(
-    xd: f64,
-    k_s: f64,
-    th1: f64,
-    th2: f64,
-) -> (Vec<(usize, f64, f64, f64)>, Vec<(usize, f64, f64, f64)>) {
+fn table4(xd: f64, k_s: f64, th1: f64, th2: f64) -> (Vec<Eq4>, Vec<Eq4>) {
     let mut eq = Vec::new();
     let mut rejected = Vec::new();
     for k in 0..4 {

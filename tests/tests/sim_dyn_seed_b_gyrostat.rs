@@ -54,9 +54,10 @@ fn vector_form_equals_printed_component_form() {
         let l = dipole_b / i1;
         let r = xb.norm();
         let nu = 3.0 * EARTH_MU_M3_S2 / r.powi(5);
+        let (s_b, z_b) = (33.0, -1.0); // DIGEST B.3
         let p = rho
             * (PI * 1.3 * 1.3 * 0.3 / i1 * v.x.abs()
-                + 33.0 * -1.0 / i1 * v.y.abs()
+                + s_b * z_b / i1 * v.y.abs()
                 + 2.0 * 1.3 * 5.0 * 0.3 / i1 * (v.y * v.y + v.z * v.z).sqrt());
         let (w1, w2, w3) = (omega.x, omega.y, omega.z);
         let (x1, x2, x3) = (xb.x, xb.y, xb.z);

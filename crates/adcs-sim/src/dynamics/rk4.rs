@@ -77,8 +77,8 @@ pub fn derivative<const N: usize, E: Environment<N>>(
 /// use nalgebra::{Matrix3, Vector3};
 /// let sc = Spacecraft::<0>::rigid(Matrix3::identity(), false).unwrap();
 /// let mut x = State::<0>::at_rest(Vector3::zeros(), Vector3::zeros()).with_rate(Vector3::z() * 0.1);
-/// for _ in 0..10 { assert!(rk4_step(&sc, &mut TorqueFree { mu_m3_s2: 0.0 }, &mut x, &Inputs::default(), 0.0, 1.0)); }
-/// assert!((x.attitude().angle() - 1.0).abs() < 1e-12);
+/// for _ in 0..100 { assert!(rk4_step(&sc, &mut TorqueFree { mu_m3_s2: 0.0 }, &mut x, &Inputs::default(), 0.0, 0.1)); }
+/// assert!((x.attitude().angle() - 1.0).abs() < 1e-9); // RK4 truncation, (ω h)⁴ ≈ 1e-8 per unit angle
 /// ```
 #[inline]
 pub fn rk4_step<const N: usize, E: Environment<N>>(

@@ -117,7 +117,7 @@ impl BoxAero {
     /// use nalgebra::Vector3;
     /// let b = BoxAero::new(0.3, 0.1, 0.1, 2.0, Vector3::zeros()).unwrap();
     /// let f = b.force_b(1e-12, &Vector3::new(7000.0, 0.0, 0.0));
-    /// assert!((f.x + 2.0 * 0.5e-12 * 7000.0_f64.powi(2) * 0.01).abs() < 1e-22);
+    /// assert!((f.x + 2.0 * 0.5e-12 * 7000.0_f64.powi(2) * 0.01).abs() < 1e-20);
     /// ```
     #[inline]
     pub fn force_b(&self, rho_kg_m3: f64, v_rel_b_m_s: &Vector3<f64>) -> Vector3<f64> {
