@@ -6,7 +6,8 @@
         frame sizes from the `.stack_sizes` section, a call graph from the disassembly (direct `bl`/`b`
         calls and tail calls; an indirect call may reach any function whose address appears in .rodata,
         i.e. every vtable or function-pointer entry, except that an indirect edge closing a cycle is
-        dropped), the deepest path from `Reset`, plus the deepest exception handler and the 104-byte
+        dropped and that `timing::batch`, which calls a `&dyn Fn` closure, is not taken to call an entry
+        of the step table), the deepest path from `Reset`, plus the deepest exception handler and the 104-byte
         extended (FPU) exception frame it pushes. A cycle of direct calls (recursion) is reported.
 
     report.py doc --log QEMU_LOG --size SIZE_TXT --nm NM_TXT --budgets BUDGETS_TOML [--stack STACK_JSON]
@@ -29,8 +30,8 @@ import tomllib
 
 # ---------------------------------------------------------------------------------------------- names
 
-STEP_CLOSURE = re.compile(r"adcs_fw_probe::timing::time::<.*adcs_fw_probe::steps::(\w+<\w+>)::\{closure#0\}>::\{closure#0\}$")
-VTABLE_SHIM = re.compile(r"^<adcs_fw_probe::timing::time<.*adcs_fw_probe::steps::(\w+<\w+>)::\{closure#0\}>::\{closure#0\} "
+STEP_CLOSURE = re.compile(r"adcs_fw_probe::timing::time::<.*adcs_fw_probe::(?:steps|laws)::(\w+<\w+>)::\{closure#0\}>::\{closure#0\}$")
+VTABLE_SHIM = re.compile(r"^<adcs_fw_probe::timing::time<.*adcs_fw_probe::(?:steps|laws)::(\w+<\w+>)::\{closure#0\}>::\{closure#0\} "
                          r"as core::ops::function::FnOnce<\(usize,\)>>::call_once::\{shim:vtable#0\}$")
 
 
@@ -133,6 +134,13 @@ def stack(elf: str, objdump_txt: str, nm_txt: str, out_json: str) -> None:
             if w & 1 and (w & ~1) in entries:
                 taken.add(w & ~1)
     indirect_calls = {f: taken - calls.get(f, set()) for f in indirect}
+    # Refinement for this harness: `timing::batch` calls a `&dyn Fn(usize)` (a timed closure's vtable
+    # entry), never an entry of the step table (`fn() -> Stats` in `steps`/`laws`, called by `main`).
+    step_fn = re.compile(r"^adcs_fw_probe::(?:steps|laws)::\w+(?:::<[^>]*>)?$")
+    table = {f for f in taken if step_fn.match(names.get(f, ""))}
+    for f in indirect:
+        if names.get(f, "").startswith("adcs_fw_probe::timing::batch"):
+            indirect_calls[f] = indirect_calls[f] - table
 
     unknown: set[int] = set()
     memo: dict[int, tuple[int, list[int]]] = {}

@@ -22,7 +22,8 @@
 //!
 //! For each step and input, a batch of `CALLS` (1000) calls through a `&dyn Fn` (so nothing is inlined into
 //! the loop) is timed, then the same batch of an empty closure that only fetches the input; the difference
-//! times 40 divided by `CALLS` is the cost of one call: the step, its prologue/epilogue and the stores of
+//! times 40 divided by the number of calls is the cost of one call (steps above 10 000 instructions run
+//! fewer calls, down to 10, so that a batch stays near 10 million instructions; see `timing::time`): the step, its prologue/epilogue and the stores of
 //! its result. Inputs live in statics and pass through `core::hint::black_box` on every call, so nothing
 //! is constant-folded. The SysTick granularity of one tick (40 instructions) at each end of the two
 //! batches bounds the error at ±80 instructions per batch pair, ±0.08 instructions per call; execution
@@ -48,6 +49,8 @@
 #![no_main]
 
 mod inputs;
+mod law_inputs;
+mod laws;
 mod out;
 mod steps;
 mod timing;
@@ -90,15 +93,53 @@ static STEPS: &[Step] = &steps! {
     "math.seed_b_from_quat" => "math.angles_from_quat", seed_b_from_quat, [f32, f64];
     "math.saturate_box" => "math.saturate_box", saturate_box, [f32, f64];
     "scalar.sqrt_hw" => "scalar.sqrt_hw", sqrt_hw, [f32, f64];
+    "control.quaternion_feedback" => "control.quat_pd_tracking", quat_pd, [f32, f64];
+    "control.bdot" => "control.bdot_bcross", bdot, [f32, f64];
+    "control.bcross" => "control.bdot_bcross", bcross, [f32, f64];
+    "control.bdot_bang_bang" => "control.bdot_bcross", bdot_bang_bang, [f32, f64];
+    "control.time_sharing+gate" => "control.time_sharing", time_sharing, [f32, f64];
+    "control.sun_pointing_seed_b" => "guidance.sun_pointing", sun_pointing, [f32, f64];
+    "control.safe_sun_spin" => "control.safe_sun_spin", safe_sun_spin, [f32, f64];
+    "control.momentum_management" => "control.momentum_management", momentum, [f32, f64];
+    "actuation.dipole_allocate" => "actuation.dipole_allocation", dipole_allocate, [f32, f64];
+    "actuation.rod_drive" => "actuation.rod_drive", rod_drive, [f32, f64];
+    "modes.step" => "modes.step", modes, [f32, f64];
+    "guidance.quintic_plan" => "guidance.quintic_replan", quintic_plan, [f32, f64];
+    "guidance.quintic_evaluate" => "guidance.quintic_eval", quintic_eval, [f32, f64];
+    "guidance.inverse_dynamics" => "guidance.inverse_dynamics", inverse_dynamics, [f32, f64];
+    "guidance.replan(re-plan)" => "guidance.replan_replanning", replan_replanning, [f32, f64];
+    "guidance.replan(ordinary)" => "guidance.replan_ordinary", replan_ordinary, [f32, f64];
+    "guidance.fourier_m6" => "guidance.fourier_m6", fourier, [f32, f64];
+    "estimation.triad" => "estimation.triad", triad, [f32, f64];
+    "estimation.quest3" => "estimation.quest", quest, [f32, f64];
+    "estimation.mekf_propagate" => "estimation.mekf_propagate", mekf_propagate, [f32, f64];
+    "estimation.mekf_update_vector" => "estimation.mekf_update_one_vector", mekf_update, [f32, f64];
+    "estimation.css" => "estimation.css", css, [f32, f64];
+    "estimation.gyroless_rate" => "estimation.gyroless_rate", gyroless_rate, [f32, f64];
+    "estimation.mag_calibration" => "estimation.mag_calibration", mag_calibration, [f32, f64];
+    "models.igrf_coeffs_at" => "models.igrf_coeffs_at", igrf_coeffs_at, [f32, f64];
+    "models.igrf_field_deg10" => "models.igrf14_deg10", igrf_deg10, [f32, f64];
+    "models.igrf_field_deg13" => "models.igrf14_deg13", igrf_deg13, [f32, f64];
+    "models.sun_j2000" => "models.sun_j2000", sun_j2000, [f32, f64];
+    "models.eclipse_conical" => "models.eclipse_conical", eclipse_conical, [f32, f64];
+    "models.rot_i_e" => "models.rot_i_e", rot_i_e, [f32, f64];
 };
 
 /// Steps with a single scalar (listed after [`STEPS`]).
-static EXTRA: &[Step] = &[Step {
-    name: "scalar.libm_sqrtf",
-    budget: "scalar.libm_sqrtf",
-    scalar: "f32",
-    run: steps::libm_sqrtf,
-}];
+static EXTRA: &[Step] = &[
+    Step {
+        name: "scalar.libm_sqrtf",
+        budget: "scalar.libm_sqrtf",
+        scalar: "f32",
+        run: steps::libm_sqrtf,
+    },
+    Step {
+        name: "models.tle_parse",
+        budget: "models.tle_parse",
+        scalar: "f64",
+        run: steps::tle_parse,
+    },
+];
 
 /// Loop length of the start-up calibration (2 instructions per iteration).
 const CALIB_ITERATIONS: u32 = 100_000;

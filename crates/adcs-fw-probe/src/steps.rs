@@ -19,6 +19,8 @@
 //!
 //! (`Stats::default()` has zero inputs, which the report script flags as a missing measurement.)
 
+pub use crate::laws::*;
+
 use crate::inputs::{self, Inputs};
 use crate::timing::{Stats, time};
 use adcs_core::Real;

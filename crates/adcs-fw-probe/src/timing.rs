@@ -10,6 +10,14 @@ use cortex_m_rt::exception;
 /// and of its empty-loop twin gives at most ±80 instructions per batch pair, i.e. ±0.08 per call.
 pub const CALLS: u32 = 1000;
 
+/// Instructions a batch of an expensive step should take at least (see [`calls_for`]): 10 million, so
+/// a batch of `n` calls has a granularity error of ±80 / n instructions per call, i.e. at most
+/// ±8e-6 of the step's own cost.
+const BATCH_INSNS: u64 = 10_000_000;
+
+/// Fewest calls per batch of an expensive step.
+const MIN_CALLS: u32 = 10;
+
 /// Instructions per SysTick tick under `-icount shift=0` (1 ns per instruction) with the 25 MHz core
 /// clock of QEMU's MPS2 AN386 model (40 ns per tick); checked at start-up by [`calibrate`].
 pub const INSNS_PER_TICK: u64 = 40;
@@ -61,10 +69,10 @@ pub fn now() -> u64 {
 /// Ticks taken by [`CALLS`] calls of `f(input)`, each through the vtable (so the call cannot be inlined
 /// or hoisted out of the loop).
 #[inline(never)]
-fn batch(f: &dyn Fn(usize), input: usize) -> u64 {
+fn batch(f: &dyn Fn(usize), input: usize, calls: u32) -> u64 {
     let f = black_box(f);
     let t0 = now();
-    for _ in 0..CALLS {
+    for _ in 0..calls {
         f(black_box(input));
     }
     now().wrapping_sub(t0)
@@ -85,9 +93,21 @@ pub struct Stats {
     pub each: [u32; MAX_INPUTS],
 }
 
-/// Times `f` on every input: for each, a batch of [`CALLS`] calls minus the same batch of an empty
-/// closure that only fetches and black-boxes the input, converted to instructions and divided by
-/// [`CALLS`] (rounded to nearest). The result of `f` is passed through `black_box`, so the few stores that
+/// Calls per batch for a step that costs about `insns_per_call` (from one untimed-quality call):
+/// [`CALLS`] for ordinary steps, fewer for steps above 10 000 instructions so that a batch stays near
+/// [`BATCH_INSNS`] (a double-precision IGRF evaluation costs millions of instructions, and QEMU's run
+/// time is bounded), never fewer than [`MIN_CALLS`]. The error bound per call is then ±80 / calls.
+fn calls_for(insns_per_call: u64) -> u32 {
+    if insns_per_call <= BATCH_INSNS / u64::from(CALLS) {
+        return CALLS;
+    }
+    let n = BATCH_INSNS / insns_per_call.max(1);
+    u32::try_from(n).unwrap_or(CALLS).clamp(MIN_CALLS, CALLS)
+}
+
+/// Times `f` on every input: for each, a batch of [`CALLS`] calls (fewer for expensive steps, see
+/// [`calls_for`]) minus the same batch of an empty closure that only fetches and black-boxes the input,
+/// converted to instructions and divided by the number of calls (rounded to nearest). The result of `f` is passed through `black_box`, so the few stores that
 /// write it out are counted as part of the step.
 pub fn time<I, O>(inputs: &[I], f: impl Fn(&I) -> O) -> Stats {
     let step = |i: usize| {
@@ -103,9 +123,11 @@ pub fn time<I, O>(inputs: &[I], f: impl Fn(&I) -> O) -> Stats {
     let mut counts = [0_u32; MAX_INPUTS];
     let n = inputs.len().min(MAX_INPUTS);
     for (i, count) in counts.iter_mut().enumerate().take(n) {
-        let t_step = batch(&step, i);
-        let t_empty = batch(&empty, i);
-        *count = per_call(t_step.saturating_sub(t_empty));
+        // One call (plus warm-up) to size the batch: ±80 instructions is ample for that.
+        let calls = calls_for(batch(&step, i, 1) * INSNS_PER_TICK);
+        let t_step = batch(&step, i, calls);
+        let t_empty = batch(&empty, i, calls);
+        *count = per_call(t_step.saturating_sub(t_empty), calls);
     }
     match counts.get(..n) {
         Some(c) if !c.is_empty() => Stats {
@@ -116,9 +138,10 @@ pub fn time<I, O>(inputs: &[I], f: impl Fn(&I) -> O) -> Stats {
     }
 }
 
-/// Instructions per call for a batch of `ticks` (rounded to nearest).
-fn per_call(ticks: u64) -> u32 {
-    let insns = (ticks * INSNS_PER_TICK + u64::from(CALLS / 2)) / u64::from(CALLS);
+/// Instructions per call for a batch of `calls` calls that took `ticks` (rounded to nearest).
+fn per_call(ticks: u64, calls: u32) -> u32 {
+    let calls = u64::from(calls.max(1));
+    let insns = (ticks * INSNS_PER_TICK + calls / 2) / calls;
     u32::try_from(insns).unwrap_or(u32::MAX)
 }
 
@@ -128,7 +151,7 @@ pub fn empty_call_cost() -> u32 {
     let empty = |i: usize| {
         black_box(i);
     };
-    per_call(batch(&empty, 0))
+    per_call(batch(&empty, 0, CALLS), CALLS)
 }
 
 /// Measures an assembly loop of exactly `2 · iterations` instructions (`subs` + `bne`) and returns its

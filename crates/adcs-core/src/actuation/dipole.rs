@@ -161,10 +161,26 @@ pub fn limit<T: Real>(
 pub fn saturate_box_exact<T: Real>(v: &Vector3<T>, limit: &Vector3<T>) -> Vector3<T> {
     let s = saturate_box(v, limit);
     Vector3::new(
-        s.x.max(-limit.x).min(limit.x),
-        s.y.max(-limit.y).min(limit.y),
-        s.z.max(-limit.z).min(limit.z),
+        clamp_sym(s.x, limit.x),
+        clamp_sym(s.y, limit.y),
+        clamp_sym(s.z, limit.z),
     )
+}
+
+/// `x.max(-l).min(l)` for `l ≥ 0` with plain comparisons (NaN maps to `-l`, as with `max`/`min`).
+///
+/// NOTE: `RealField::max`/`min` on `f32` compile to libm's NaN-aware `fmaxf`/`fminf` calls on the
+/// Cortex-M4F (about 12 instructions each, measured by the firmware probe); two compares do the same for
+/// a non-NaN limit.
+#[inline]
+pub(crate) fn clamp_sym<T: Real>(x: T, l: T) -> T {
+    if x > l {
+        l
+    } else if x >= -l {
+        x
+    } else {
+        -l
+    }
 }
 
 /// Seed B eq. (5): the dipole `L = B×u/|B|²` for the demanded body torque `torque_b_nm`, limited per axis.

@@ -39,7 +39,7 @@
 //! finite rates) gives zero torque and `OVERFLOW`.
 
 use crate::Real;
-use crate::actuation::dipole::saturate_box_exact;
+use crate::actuation::dipole::{clamp_sym, saturate_box_exact};
 use crate::control::{Status, TorqueCommand};
 use crate::error::{ConfigError, check};
 use crate::math::quat::{error_quat, is_valid};
@@ -505,9 +505,9 @@ pub fn step<T: Real>(
             let z = state.integral_s + e * cfg.dt_s;
             let l = &cfg.integral_limit_s;
             let clamped = Vector3::new(
-                z.x.max(-l.x).min(l.x),
-                z.y.max(-l.y).min(l.y),
-                z.z.max(-l.z).min(l.z),
+                clamp_sym(z.x, l.x),
+                clamp_sym(z.y, l.y),
+                clamp_sym(z.z, l.z),
             );
             if clamped != z {
                 status |= Status::INTEGRATOR_HELD;

@@ -382,7 +382,8 @@ fn transition<T: Real>(w: &Vector3<T>, dt: T) -> (Matrix3<T>, Matrix3<T>) {
     } else {
         let wn = w2.sqrt_hw();
         let x = wn * dt;
-        let (s, c) = x.sin_cos();
+        // NOTE: `sin_cos_fast`, not libm's `sincosf` (f64 kernels, ~2 500 instructions on the M4F).
+        let (s, c) = x.sin_cos_fast();
         (s / wn, (one - c) / w2, (x - s) / (w2 * wn))
     };
     let wx = w.cross_matrix();

@@ -417,11 +417,28 @@ impl Epoch {
     }
 }
 
+/// First UTC day (from 1970-01-01) of each entry of [`LEAP_SECONDS`], evaluated at compile time.
+///
+/// NOTE: evaluating `days_from_civil` at run time costs five 64-bit divisions per entry (software on
+/// the Cortex-M4F): the firmware probe measured about 17 000 instructions per call of
+/// [`tai_minus_utc_s`], which every TT conversion (Sun, frames) makes several times.
+#[allow(clippy::indexing_slicing)] // const evaluation: an out-of-range index is a compile error
+const LEAP_DAYS: [(i64, i32); LEAP_SECONDS.len()] = {
+    let mut d = [(0_i64, 0_i32); LEAP_SECONDS.len()];
+    let mut k = 0;
+    while k < LEAP_SECONDS.len() {
+        let (y, m, s) = LEAP_SECONDS[k];
+        d[k] = (days_from_civil(y, m, 1), s);
+        k += 1;
+    }
+    d
+};
+
 /// TAI − UTC (s) for a UTC day counted from 1970-01-01.
 fn tai_minus_utc_s(unix_day: i64) -> i32 {
     let mut v = 10;
-    for &(y, m, s) in LEAP_SECONDS.iter() {
-        if unix_day >= days_from_civil(y, m, 1) {
+    for &(first_day, s) in LEAP_DAYS.iter() {
+        if unix_day >= first_day {
             v = s;
         }
     }
