@@ -64,7 +64,7 @@ fn run(policy: Policy) -> State<0> {
     let mut calls = 0usize;
     let mut gg_held = Vector3::zeros();
     let mut env = FnEnvironment(|t: f64, x: &State<0>, u: &Inputs<0>| {
-        if !hold_gg || calls % 4 == 0 {
+        if !hold_gg || calls.is_multiple_of(4) {
             gg_held = gravity_gradient::torque_b(EARTH_MU_M3_S2, &x.to_body(&x.r_i_m), &j);
         }
         calls += 1;

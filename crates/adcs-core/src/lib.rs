@@ -40,10 +40,12 @@
 //! ## Modules
 //!
 //! * [`math`]: the attitude math every law shares (quaternions, propagation, angle sets, DCMs, Φ).
+//! * [`app`]: the whole flight cycle (determination, modes, law, allocation) an OBC task calls.
 //! * [`control`], [`actuation`], [`guidance`], [`estimation`], [`models`], [`modes`]: the laws.
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 
 pub mod actuation;
+pub mod app;
 pub mod control;
 pub mod error;
 pub mod estimation;

@@ -1,0 +1,691 @@
+//! The flight application: one fixed-rate ADCS cycle, as an on-board computer's ADCS task runs it.
+//!
+//! Each [`step`] chains, in this order:
+//!
+//! 1. **Reference models** — IGRF-14 in the inertial frame at the spacecraft position, evaluated once per
+//!    `igrf_period_steps` cycles and extrapolated linearly in between (the field turns about 0.13°/s along
+//!    a LEO orbit, so holding it for 1 s would cost up to 0.13° of reference error; the linear
+//!    extrapolation leaves about 1e-3°), and the Sun direction (J2000), every cycle.
+//! 2. **Determination** — the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
+//!    the magnetometer and the Sun sensor against those models; initialised (and re-initialised on
+//!    divergence) from TRIAD ([`crate::estimation::triad`]). In *perfect-knowledge* mode the caller's truth
+//!    replaces the estimate (analysis only, e.g. seed B's study).
+//! 3. **Mode management** ([`crate::modes`]) — which law runs.
+//! 4. **The active law** — B-dot for detumbling, the major-axis Sun spin for Sun acquisition and safe mode,
+//!    seed B's law (9) or (10) (or the spin again) for Sun pointing, quaternion feedback for target tracking.
+//! 5. **Allocation** — the dipole law of seed B eq. (5) with per-axis limits (inside each law) or, for
+//!    quaternion feedback, torque to dipole by [`crate::actuation::dipole::allocate`]; the torque demand is
+//!    also returned for a wheel-equipped spacecraft.
+//!
+//! Everything is bounded: no loop depends on data, no allocation, and every output is finite and within
+//! the configured limits for any input.
+
+use crate::Real;
+use crate::actuation::dipole::{self, DipoleConfig};
+use crate::actuation::{DipoleCommand, MagSample};
+use crate::control::quaternion_feedback::{self, TrackingConfig, TrackingInput, TrackingState};
+use crate::control::safe_sun_spin::{self, SafeSunSpinConfig, SafeSunSpinInput};
+use crate::control::sun_pointing_seed_b::{self, SunPointingConfig, SunPointingInput};
+use crate::control::{Status, bdot};
+use crate::error::ConfigError;
+use crate::estimation::mekf::{
+    self, MEKF_MAX_VECTORS, MekfConfig, MekfInput, MekfState, MekfStatus,
+};
+use crate::estimation::observation::VectorObservation;
+use crate::estimation::triad::{self, TriadConfig};
+use crate::math::vector::{all_finite, normalize};
+use crate::models::igrf::{self, IgrfCoeffs};
+use crate::models::{frames, sun, time::Epoch};
+use crate::modes::{self, ActiveLaw, ModeCommand, ModeConfig, ModeInput, ModeState, ModeStatus};
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// What the Sun-pointing mode runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SunPointingLaw {
+    /// Keep the major-axis Sun spin of Sun acquisition (a CubeSat's power-positive mode).
+    Spin,
+    /// Seed B law (9) or (10) with the dipole law (6) (a gyrostat with momentum along x1).
+    SeedB,
+}
+
+/// Sub-configurations of the cycle (each validated by its own constructor).
+#[derive(Debug, Clone, Copy)]
+pub struct FswParams<T: Real> {
+    /// Cycle period, s (the laws' own `dt_s` must equal it).
+    pub dt_s: T,
+    /// Estimator.
+    pub mekf: MekfConfig<T>,
+    /// Initialisation of the estimator.
+    pub triad: TriadConfig<T>,
+    /// Magnetometer direction noise, 1σ rad (MEKF and TRIAD weight).
+    pub mag_sigma_rad: T,
+    /// Sun sensor direction noise, 1σ rad.
+    pub sun_sigma_rad: T,
+    /// Mode manager.
+    pub modes: ModeConfig<T>,
+    /// Detumbling law.
+    pub bdot: bdot::BdotConfig<T>,
+    /// Sun acquisition / safe mode law.
+    pub spin: SafeSunSpinConfig<T>,
+    /// Sun-pointing mode law.
+    pub sun_pointing_law: SunPointingLaw,
+    /// Seed B law (used when `sun_pointing_law` is `SeedB`).
+    pub seed_b: Option<SunPointingConfig<T>>,
+    /// Quaternion feedback for target tracking.
+    pub tracking: TrackingConfig<T>,
+    /// Torque → dipole allocation for quaternion feedback.
+    pub dipole: DipoleConfig<T>,
+    /// IGRF degree (1..=13).
+    pub igrf_degree: usize,
+    /// IGRF evaluated every this many cycles, `>= 1`.
+    pub igrf_period_steps: u32,
+}
+
+/// Validated configuration of the flight cycle.
+#[derive(Debug, Clone, Copy)]
+pub struct FswConfig<T: Real> {
+    p: FswParams<T>,
+}
+
+impl<T: Real> FswConfig<T> {
+    /// Checks the parameters that are not already checked by the sub-configurations.
+    ///
+    /// ```
+    /// # use adcs_core::app::*;
+    /// let p = adcs_core::app::example_params::<f32>();
+    /// assert!(FswConfig::new(p).is_ok());
+    /// assert!(FswConfig::new(FswParams { igrf_period_steps: 0, ..p }).is_err());
+    /// assert!(FswConfig::new(FswParams { sun_pointing_law: SunPointingLaw::SeedB, seed_b: None, ..p }).is_err());
+    /// ```
+    pub fn new(p: FswParams<T>) -> Result<Self, ConfigError> {
+        crate::error::check::positive(p.dt_s, "dt_s")?;
+        crate::error::check::in_range(
+            p.mag_sigma_rad,
+            T::lit(1e-7),
+            T::pi(),
+            "mag_sigma_rad",
+            "[1e-7, pi]",
+        )?;
+        crate::error::check::in_range(
+            p.sun_sigma_rad,
+            T::lit(1e-7),
+            T::pi(),
+            "sun_sigma_rad",
+            "[1e-7, pi]",
+        )?;
+        if !(1..=13).contains(&p.igrf_degree) {
+            return Err(ConfigError::OutOfRange {
+                field: "igrf_degree",
+                allowed: "[1, 13]",
+            });
+        }
+        if p.igrf_period_steps == 0 || p.igrf_period_steps > 100_000 {
+            return Err(ConfigError::OutOfRange {
+                field: "igrf_period_steps",
+                allowed: "[1, 100000]",
+            });
+        }
+        if p.sun_pointing_law == SunPointingLaw::SeedB && p.seed_b.is_none() {
+            return Err(ConfigError::Inconsistent(
+                "sun_pointing_law = SeedB needs a seed_b configuration",
+            ));
+        }
+        Ok(Self { p })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &FswParams<T> {
+        &self.p
+    }
+}
+
+/// State of the flight cycle.
+#[derive(Debug, Clone, Copy)]
+pub struct FswState<T: Real> {
+    /// Estimator state.
+    pub mekf: MekfState<T>,
+    /// Mode manager state.
+    pub modes: ModeState,
+    /// B-dot state.
+    pub bdot: bdot::BdotState<T>,
+    /// Quaternion feedback state.
+    pub tracking: TrackingState<T>,
+    /// Cycles until the next IGRF evaluation.
+    igrf_countdown: u32,
+    /// Last two IGRF evaluations (inertial, T), for the linear extrapolation.
+    b_ref_prev_i: Vector3<T>,
+    b_ref_last_i: Vector3<T>,
+    b_ref_valid: bool,
+    b_ref_have_two: bool,
+    /// Cycles since the last IGRF evaluation.
+    igrf_age: u32,
+    /// Cycles run.
+    pub cycles: u64,
+}
+
+impl<T: Real> Default for FswState<T> {
+    fn default() -> Self {
+        Self {
+            mekf: MekfState::default(),
+            modes: ModeState::default(),
+            bdot: bdot::BdotState::default(),
+            tracking: TrackingState::default(),
+            igrf_countdown: 0,
+            b_ref_prev_i: Vector3::zeros(),
+            b_ref_last_i: Vector3::zeros(),
+            b_ref_valid: false,
+            b_ref_have_two: false,
+            igrf_age: 0,
+            cycles: 0,
+        }
+    }
+}
+
+/// Sensor samples and commands of one cycle. `None` = no valid sample.
+#[derive(Debug, Clone, Copy)]
+pub struct FswInput<T: Real> {
+    /// On-board time (UTC).
+    pub epoch: Epoch,
+    /// Magnetometer, calibrated, body axes, T.
+    pub mag_b_t: Option<Vector3<T>>,
+    /// Gyro, body axes, rad/s (mean over the cycle).
+    pub gyro_b_rad_s: Option<Vector3<T>>,
+    /// Sun sensor unit vector, body axes (`None` in eclipse or outside the field of view).
+    pub sun_b: Option<Vector3<T>>,
+    /// Position, inertial (J2000), m (GNSS or the orbit source).
+    pub r_i_m: Option<Vector3<T>>,
+    /// Velocity, inertial, m/s.
+    pub v_i_m_s: Option<Vector3<T>>,
+    /// Ground or on-board mode command.
+    pub command: ModeCommand,
+    /// Target attitude for target tracking (`q_ir`, reference → inertial), held.
+    pub target_q_ir: Option<UnitQuaternion<T>>,
+    /// Perfect knowledge (analysis only): true `(q_ib, ω_ib_b)` replacing the estimate.
+    pub truth: Option<(UnitQuaternion<T>, Vector3<T>)>,
+}
+
+/// The attitude knowledge the laws used this cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Knowledge<T: Real> {
+    /// Attitude, body → inertial.
+    pub q_ib: UnitQuaternion<T>,
+    /// Body rate, rad/s.
+    pub omega_ib_b: Vector3<T>,
+    /// Gyro bias estimate, rad/s.
+    pub bias_b: Vector3<T>,
+    /// 1σ attitude error per axis, rad.
+    pub sigma_att_rad: Vector3<T>,
+    /// The attitude is usable (estimator initialised, or truth given).
+    pub attitude_valid: bool,
+    /// The rate is usable.
+    pub rate_valid: bool,
+}
+
+/// Result of one cycle.
+#[derive(Debug, Clone, Copy)]
+pub struct FswOutput<T: Real> {
+    /// Magnetorquer dipole command, body axes, A·m² (finite, within limits).
+    pub dipole_b_am2: Vector3<T>,
+    /// Torque the active law asked for, body axes, N·m (for logs or a wheel-equipped spacecraft).
+    pub torque_demand_b_nm: Vector3<T>,
+    /// Mode manager result (its `word()` packs mode, reason and faults for the log).
+    pub mode: ModeStatus,
+    /// Status of the active law.
+    pub law_status: Status,
+    /// Knowledge used.
+    pub knowledge: Knowledge<T>,
+    /// Estimator status.
+    pub mekf: MekfStatus,
+    /// Field model at the spacecraft, inertial, T (zero if no position).
+    pub b_ref_i_t: Vector3<T>,
+    /// Sun model, inertial, unit.
+    pub sun_i: Vector3<T>,
+}
+
+fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
+    v.filter(all_finite)
+}
+
+/// Updates the IGRF reference (every `igrf_period_steps`, extrapolated in between); `None` without a
+/// position.
+fn field_reference<T: Real>(
+    cfg: &FswParams<T>,
+    st: &mut FswState<T>,
+    epoch: Epoch,
+    r_i_m: Option<Vector3<T>>,
+) -> Option<Vector3<T>> {
+    let r = r_i_m?;
+    if st.igrf_countdown == 0 || !st.b_ref_valid {
+        let (coeffs, _) = IgrfCoeffs::<T>::at(epoch);
+        let rot_ie = frames::rot_i_e::<T>(epoch);
+        let r_e = rot_ie.transpose() * r;
+        let (b_e, status) = igrf::field_ecef_with(&coeffs, &r_e, cfg.igrf_degree);
+        if !status.position_valid {
+            st.b_ref_valid = false;
+            return None;
+        }
+        let b_i = rot_ie * b_e;
+        st.b_ref_have_two = st.b_ref_valid;
+        st.b_ref_prev_i = st.b_ref_last_i;
+        st.b_ref_last_i = b_i;
+        st.b_ref_valid = true;
+        st.igrf_countdown = cfg.igrf_period_steps;
+        st.igrf_age = 0;
+    }
+    st.igrf_countdown = st.igrf_countdown.saturating_sub(1);
+    let b = if st.b_ref_have_two {
+        let f = T::lit(f64::from(st.igrf_age)) / T::lit(f64::from(cfg.igrf_period_steps));
+        st.b_ref_last_i + (st.b_ref_last_i - st.b_ref_prev_i) * f
+    } else {
+        st.b_ref_last_i
+    };
+    st.igrf_age = st.igrf_age.saturating_add(1);
+    Some(b)
+}
+
+/// One flight-software cycle.
+///
+/// ```
+/// use adcs_core::app::*;
+/// use adcs_core::models::time::Epoch;
+/// use nalgebra::Vector3;
+/// let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
+/// let mut st = FswState::default();
+/// let epoch = Epoch::from_seconds_since_j2000_utc(7.0e8).unwrap();
+/// let input = FswInput { epoch, mag_b_t: Some(Vector3::new(2e-5, -1e-5, 3e-5)),
+///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)), sun_b: None,
+///     r_i_m: Some(Vector3::new(6.8e6, 0.0, 0.0)), v_i_m_s: Some(Vector3::new(0.0, 7.6e3, 0.0)),
+///     command: adcs_core::modes::ModeCommand::None, target_q_ir: None, truth: None };
+/// let out = step(&cfg, &mut st, &input);
+/// assert_eq!(out.mode.mode, adcs_core::modes::Mode::Detumble);
+/// assert!(out.dipole_b_am2.iter().all(|x| x.is_finite()));
+/// ```
+pub fn step<T: Real>(
+    cfg: &FswConfig<T>,
+    st: &mut FswState<T>,
+    input: &FswInput<T>,
+) -> FswOutput<T> {
+    let p = &cfg.p;
+    st.cycles = st.cycles.saturating_add(1);
+    let mag_b = finite_or_none(input.mag_b_t);
+    let gyro_b = finite_or_none(input.gyro_b_rad_s);
+    let sun_meas_b = finite_or_none(input.sun_b).and_then(|s| normalize(&s, T::lit(1e-3)));
+    let r_i = finite_or_none(input.r_i_m);
+    let v_i = finite_or_none(input.v_i_m_s);
+
+    // 1. Reference models.
+    let b_ref_i = field_reference(p, st, input.epoch, r_i);
+    let sun_i = sun::sun_j2000::<T>(input.epoch).u;
+
+    // 2. Determination.
+    let mag_obs = match (mag_b, b_ref_i) {
+        (Some(b), Some(r)) => Some(VectorObservation {
+            body_b: b,
+            reference_i: r,
+            sigma_rad: p.mag_sigma_rad,
+        }),
+        _ => None,
+    };
+    let sun_obs = sun_meas_b.map(|s| VectorObservation {
+        body_b: s,
+        reference_i: sun_i,
+        sigma_rad: p.sun_sigma_rad,
+    });
+    let mut mekf_status = MekfStatus::default();
+    let knowledge = if let Some((q, w)) = input.truth {
+        Knowledge {
+            q_ib: q,
+            omega_ib_b: w,
+            bias_b: Vector3::zeros(),
+            sigma_att_rad: Vector3::zeros(),
+            attitude_valid: crate::math::quat::is_valid(&q),
+            rate_valid: all_finite(&w),
+        }
+    } else {
+        let fallback = if st.mekf.initialized && st.mekf.p.iter().all(|x| x.is_finite()) {
+            None
+        } else {
+            triad::step(&p.triad, &mag_obs, &sun_obs)
+                .solution
+                .map(|s| s.q_ib)
+        };
+        let mut vectors = [None; MEKF_MAX_VECTORS];
+        if let Some(slot) = vectors.get_mut(0) {
+            *slot = mag_obs;
+        }
+        if let Some(slot) = vectors.get_mut(1) {
+            *slot = sun_obs;
+        }
+        let out = mekf::step(
+            &p.mekf,
+            &mut st.mekf,
+            &MekfInput {
+                gyro_b,
+                vectors,
+                fallback_q_ib: fallback,
+            },
+        );
+        mekf_status = out.status;
+        let initialized = out.status.initialized;
+        Knowledge {
+            q_ib: out.q_ib,
+            // Before initialisation the raw gyro is the best rate.
+            omega_ib_b: if initialized {
+                out.omega_ib_b
+            } else {
+                gyro_b.unwrap_or_else(Vector3::zeros)
+            },
+            bias_b: out.bias_b,
+            sigma_att_rad: out.sigma_att_rad,
+            attitude_valid: initialized && !out.status.initialized_now,
+            rate_valid: gyro_b.is_some(),
+        }
+    };
+
+    // Sun in body axes: the sensor, else the model through the estimate (eclipse: seed B §B.6 keeps the
+    // laws running on an ephemeris Sun).
+    let sun_model_b = knowledge.q_ib.inverse() * sun_i;
+    let (sun_b, sun_valid) = match sun_meas_b {
+        Some(s) => (s, true),
+        None => (sun_model_b, knowledge.attitude_valid),
+    };
+    let mag = MagSample {
+        b_field_b_t: mag_b.unwrap_or_else(Vector3::zeros),
+        valid: mag_b.is_some(),
+    };
+
+    // 3. Mode.
+    let mode = modes::step(
+        &p.modes,
+        &mut st.modes,
+        &ModeInput {
+            omega_ib_b: knowledge.omega_ib_b,
+            rate_valid: knowledge.rate_valid,
+            // The mode manager judges acquisition by what the sensor sees.
+            sun_b: sun_meas_b.unwrap_or(sun_model_b),
+            sun_valid: sun_meas_b.is_some(),
+            attitude_valid: knowledge.attitude_valid,
+            mag_valid: mag.valid,
+            sensor_fault: false,
+            actuator_fault: false,
+            command: input.command,
+        },
+    );
+
+    // 4–5. Law and allocation.
+    let spin = |m: &MagSample<T>| {
+        safe_sun_spin::step(
+            &p.spin,
+            &SafeSunSpinInput {
+                omega_ib_b: knowledge.omega_ib_b,
+                rate_valid: knowledge.rate_valid,
+                sun_b,
+                sun_valid,
+                mag: *m,
+            },
+        )
+    };
+    let (cmd, torque): (DipoleCommand<T>, Vector3<T>) = match mode.law {
+        ActiveLaw::Off => (DipoleCommand::zero(Status::ZEROED), Vector3::zeros()),
+        ActiveLaw::Detumble => (bdot::step(&p.bdot, &mut st.bdot, &mag), Vector3::zeros()),
+        ActiveLaw::SafeSunSpin => {
+            let c = spin(&mag);
+            (
+                c,
+                dipole::realized_torque(&c.dipole_b_am2, &mag.b_field_b_t),
+            )
+        }
+        ActiveLaw::SunPointing => match (p.sun_pointing_law, &p.seed_b) {
+            (SunPointingLaw::SeedB, Some(sb)) => {
+                // s⊥: in the orbit plane, ⟂ s, with the sign that makes law (10) stable (DIGEST B.5).
+                let n_b = match (r_i, v_i) {
+                    (Some(r), Some(v)) => {
+                        normalize(&r.cross(&v), T::lit(1.0)).map(|n| knowledge.q_ib.inverse() * n)
+                    }
+                    _ => None,
+                };
+                let perp =
+                    n_b.and_then(|n| sun_pointing_seed_b::sun_perp_b(&n, &sun_b, T::lit(1e-4)));
+                let out = sun_pointing_seed_b::step(
+                    sb,
+                    &SunPointingInput {
+                        sun_b,
+                        sun_valid,
+                        sun_perp_b: perp.unwrap_or_else(Vector3::zeros),
+                        sun_perp_valid: perp.is_some() && knowledge.attitude_valid,
+                        omega_ib_b: knowledge.omega_ib_b,
+                        rate_valid: knowledge.rate_valid,
+                        mag,
+                    },
+                );
+                (out.command, out.torque_demand_b_nm)
+            }
+            _ => {
+                let c = spin(&mag);
+                (
+                    c,
+                    dipole::realized_torque(&c.dipole_b_am2, &mag.b_field_b_t),
+                )
+            }
+        },
+        ActiveLaw::QuaternionFeedback => {
+            let q_ir = input.target_q_ir.unwrap_or(knowledge.q_ib);
+            let out = quaternion_feedback::step(
+                &p.tracking,
+                &mut st.tracking,
+                &TrackingInput::regulate(knowledge.q_ib, knowledge.omega_ib_b, q_ir),
+            );
+            let c = dipole::allocate(&p.dipole, &out.torque_b_nm, &mag);
+            let status = c.status | out.status;
+            (
+                DipoleCommand {
+                    dipole_b_am2: c.dipole_b_am2,
+                    status,
+                },
+                out.torque_b_nm,
+            )
+        }
+    };
+    let dipole_b_am2 = if all_finite(&cmd.dipole_b_am2) {
+        cmd.dipole_b_am2
+    } else {
+        Vector3::zeros()
+    };
+    FswOutput {
+        dipole_b_am2,
+        torque_demand_b_nm: if all_finite(&torque) {
+            torque
+        } else {
+            Vector3::zeros()
+        },
+        mode,
+        law_status: cmd.status,
+        knowledge,
+        mekf: mekf_status,
+        b_ref_i_t: b_ref_i.unwrap_or_else(Vector3::zeros),
+        sun_i,
+    }
+}
+
+/// A complete, valid parameter set for a 3U CubeSat (3 kg, 0.1×0.1×0.3 m, J = diag(0.005, 0.025,
+/// 0.025) kg·m², 0.2 A·m² rods, 10 Hz), used by doctests, the firmware probe and as a starting point.
+///
+/// ```
+/// let p = adcs_core::app::example_params::<f64>().unwrap();
+/// assert!(adcs_core::app::FswConfig::new(p).is_ok());
+/// ```
+pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
+    let l = T::lit;
+    let dt = l(0.1);
+    let j = Vector3::new(l(0.005), l(0.025), l(0.025));
+    let alloc = DipoleConfig::new(Vector3::new(l(0.2), l(0.2), l(0.2)), l(1e-6))?;
+    let mekf = MekfConfig::new(mekf::MekfParams {
+        dt_s: dt,
+        arw_rad_sqrt_s: l(4.4e-5),
+        rrw_rad_s_sqrt_s: l(1e-6),
+        p0_att_rad: l(0.5),
+        p0_bias_rad_s: l(0.01),
+        gate_nis: l(13.8),
+        max_cov_trace: l(10.0),
+        max_bias_rad_s: l(0.05),
+        gyro_range_rad_s: l(5.0),
+        max_consecutive_rejections: 5,
+    })?;
+    let orbit_rate = l(1.1e-3);
+    let gain = bdot::avanzini_giulietti_gain(orbit_rate, l(1.0), l(0.005))?;
+    let bdot_cfg =
+        bdot::BdotConfig::new(gain, alloc, bdot::DifferentiatorConfig::new(dt, l(1.0), 3)?)?;
+    let spin =
+        SafeSunSpinConfig::new(j, safe_sun_spin::Axis::Z, l(0.035), l(5e-3), l(2e-3), alloc)?;
+    let modes = ModeConfig::new(
+        dt,
+        l(0.0175),
+        l(0.05),
+        l(60.0),
+        l(30.0),
+        l(0.35),
+        l(0.6),
+        l(60.0),
+        l(5.0),
+        l(600.0),
+    )?
+    .with_pointing_axis(Vector3::z())?;
+    let inertia = nalgebra::Matrix3::from_diagonal(&j);
+    let gains = quaternion_feedback::PdGains::design(
+        &j,
+        &Vector3::repeat(l(0.05)),
+        &Vector3::repeat(l(0.9)),
+    )?;
+    let tracking =
+        TrackingConfig::new(inertia, gains, Vector3::new(l(1e-5), l(1e-5), l(1e-5)), dt)?;
+    Ok(FswParams {
+        dt_s: dt,
+        mekf,
+        triad: TriadConfig::new(l(0.1), l(1e-12))?,
+        mag_sigma_rad: l(0.01),
+        sun_sigma_rad: l(0.02),
+        modes,
+        bdot: bdot_cfg,
+        spin,
+        sun_pointing_law: SunPointingLaw::Spin,
+        seed_b: None,
+        tracking,
+        dipole: alloc,
+        igrf_degree: 10,
+        igrf_period_steps: 10,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::quat::phi;
+
+    fn epoch() -> Epoch {
+        Epoch::from_seconds_since_j2000_utc(7.5e8).unwrap()
+    }
+
+    fn input<T: Real>(mag: Vector3<T>, gyro: Vector3<T>) -> FswInput<T> {
+        FswInput {
+            epoch: epoch(),
+            mag_b_t: Some(mag),
+            gyro_b_rad_s: Some(gyro),
+            sun_b: None,
+            r_i_m: Some(Vector3::new(T::lit(6.8e6), T::zero(), T::zero())),
+            v_i_m_s: Some(Vector3::new(T::zero(), T::lit(7.6e3), T::zero())),
+            command: ModeCommand::None,
+            target_q_ir: None,
+            truth: None,
+        }
+    }
+
+    #[test]
+    fn detumble_dipole_opposes_field_rate() {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        let b0 = Vector3::new(2e-5, 0.0, 1e-5);
+        let bdot_b = Vector3::new(0.0, 1e-7, 0.0);
+        let mut out = step(&cfg, &mut st, &input(b0, Vector3::new(0.5, 0.5, 0.5)));
+        for k in 1..20 {
+            out = step(
+                &cfg,
+                &mut st,
+                &input(b0 + bdot_b * (k as f64 * 0.1), Vector3::new(0.5, 0.5, 0.5)),
+            );
+        }
+        assert_eq!(out.mode.mode, crate::modes::Mode::Detumble);
+        // B-dot: m = −k Ḃ⊥/|B|² with the A&G gain k = 2 ω_orb (1 + sin ξ) J_min of the example
+        // (ω_orb = 1.1e-3, ξ = 1 rad, J_min = 0.005); Ḃ is constant, so the filter has converged. 5%
+        // covers the growth of |B| along the sequence and the small Ḃ component along B.
+        let k = 2.0 * 1.1e-3 * (1.0 + 1.0_f64.sin()) * 0.005;
+        let b_end = b0 + bdot_b * 1.9;
+        let expect = -k * 1e-7 / b_end.norm_squared();
+        assert!(
+            (out.dipole_b_am2.y - expect).abs() < 0.05 * expect.abs(),
+            "{:?} vs {expect}",
+            out.dipole_b_am2
+        );
+        assert!(out.dipole_b_am2.iter().all(|x| x.abs() <= 0.2 + 1e-12));
+    }
+
+    #[test]
+    fn estimator_initialises_from_triad_and_reports_reference() {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        let q_true = crate::math::quat::from_wxyz(0.9, 0.1, -0.3, 0.2).unwrap();
+        // Build consistent measurements from the models.
+        let mut inp = input(Vector3::zeros(), Vector3::zeros());
+        let b_i = igrf::field_eci(epoch(), &inp.r_i_m.unwrap(), 10).0;
+        let s_i = sun::sun_j2000::<f64>(epoch()).u;
+        inp.mag_b_t = Some(q_true.inverse() * b_i);
+        inp.sun_b = Some(q_true.inverse() * s_i);
+        let first = step(&cfg, &mut st, &inp);
+        assert!(first.mekf.initialized_now);
+        let second = step(&cfg, &mut st, &inp);
+        assert!(second.knowledge.attitude_valid);
+        // Noise-free vectors: the estimate is the truth to the field-model extrapolation (1e-6 rad).
+        assert!(
+            phi(&second.knowledge.q_ib, &q_true) < 1e-5,
+            "{}",
+            phi(&second.knowledge.q_ib, &q_true)
+        );
+        assert!((second.b_ref_i_t - b_i).norm() < 1e-9 * b_i.norm() + 1e-12);
+    }
+
+    #[test]
+    fn garbage_input_gives_finite_limited_output() {
+        let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        for x in [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, 1e38, -1e-38] {
+            let mut inp = input(Vector3::new(x, 1e-5, x), Vector3::new(x, x, 0.1));
+            inp.sun_b = Some(Vector3::new(x, 0.0, 1.0));
+            inp.r_i_m = Some(Vector3::new(x, 0.0, 7e6));
+            let out = step(&cfg, &mut st, &inp);
+            assert!(
+                out.dipole_b_am2
+                    .iter()
+                    .all(|d| d.is_finite() && d.abs() <= 0.2 + 1e-6),
+                "{x}"
+            );
+            assert!(out.torque_demand_b_nm.iter().all(|d| d.is_finite()));
+        }
+    }
+
+    #[test]
+    fn f32_matches_f64_on_a_detumble_sequence() {
+        let c64 = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let c32 = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
+        let (mut s64, mut s32) = (FswState::default(), FswState::default());
+        let mut last = (Vector3::zeros(), Vector3::zeros());
+        for k in 0..50 {
+            let t = k as f64 * 0.1;
+            let b = Vector3::new(2e-5 * (0.3 * t).cos(), 2e-5 * (0.3 * t).sin(), 1e-5);
+            let w = Vector3::new(0.3, -0.2, 0.1);
+            let o64 = step(&c64, &mut s64, &input(b, w));
+            let o32 = step(&c32, &mut s32, &input(b.cast::<f32>(), w.cast::<f32>()));
+            last = (o64.dipole_b_am2, o32.dipole_b_am2.cast::<f64>());
+        }
+        // Single precision on a filtered finite difference of 1e-5 T fields: 1e-3 relative of the 0.2 A·m² limit.
+        assert!((last.0 - last.1).norm() < 2e-4, "{:?} {:?}", last.0, last.1);
+    }
+}
