@@ -92,7 +92,7 @@ impl<T: Real> FswConfig<T> {
     ///
     /// ```
     /// # use adcs_core::app::*;
-    /// let p = adcs_core::app::example_params::<f32>();
+    /// let p = adcs_core::app::example_params::<f32>().unwrap();
     /// assert!(FswConfig::new(p).is_ok());
     /// assert!(FswConfig::new(FswParams { igrf_period_steps: 0, ..p }).is_err());
     /// assert!(FswConfig::new(FswParams { sun_pointing_law: SunPointingLaw::SeedB, seed_b: None, ..p }).is_err());
