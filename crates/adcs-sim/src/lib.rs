@@ -12,6 +12,7 @@ pub mod fsw;
 pub mod log;
 pub mod mc;
 pub mod orbit;
+pub mod run;
 pub mod scenario;
 pub mod sensors;
 pub mod time;

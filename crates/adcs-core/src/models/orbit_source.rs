@@ -296,6 +296,7 @@ pub struct OrbitState {
 }
 
 impl OrbitState {
+    #[cfg(feature = "sgp4")]
     fn invalid() -> Self {
         Self {
             r_m: Vector3::zeros(),

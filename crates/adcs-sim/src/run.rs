@@ -1,0 +1,942 @@
+//! The closed loop: truth models, sensors, the flight software of `adcs-core`, actuators, MCAP log and
+//! summary.
+//!
+//! Once per flight-software tick (`1 / fsw.rate_hz`):
+//!
+//! 1. truth environment at the tick start: IGRF-14 (degree `environment.igrf_degree`) in the inertial
+//!    frame through the IAU-76/80 Earth rotation, Sun and conical eclipse, atmospheric density;
+//! 2. sensors: magnetometer (sampled in the rods-off window), gyro (mean rate of the previous tick), six
+//!    coarse sun sensors on the body faces, GNSS position and velocity;
+//! 3. the flight cycle [`adcs_core::app::step`] in `f32` or `f64` (coarse-sun-sensor processing by
+//!    [`adcs_core::estimation::css`] in the same scalar), exactly as the on-board task runs it;
+//! 4. magnetorquers: the dipole command becomes a rods-off window plus the driven segment (zero-order
+//!    hold); the truth state is integrated with RK4 over each segment with gravity gradient, aerodynamic
+//!    torque, `L × B` of rods and residual dipole, internal momentum, and point-mass + J2 orbit.
+//!
+//! The environment field, density and Sun are held over the tick (0.1 s at 10 Hz; the field turns by
+//! 0.013° in that time along LEO, far below the sensor noise). The truth stays f64 whatever the flight
+//! scalar is.
+
+use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
+use crate::dynamics::{self, FnEnvironment, Inputs, Loads, Spacecraft, State};
+use crate::environment::atmosphere::{self, Atmosphere};
+use crate::environment::{eclipse, sun as truth_sun};
+use crate::frames::{EarthFrame, EarthRotationModel};
+use crate::log::{Channel, LogError, McapLog, frame_transform, frame_transform_schema, object_schema};
+use crate::orbit::{self, kepler::KeplerElements};
+use crate::scenario::{Scenario, ScenarioError, parse_epoch};
+use crate::sensors::coarse_sun::CoarseSunSensors;
+use crate::sensors::gnss::Gnss;
+use crate::sensors::gyro::{Gyro, GyroConfig};
+use crate::sensors::magnetometer::{Magnetometer, MagnetometerConfig};
+use crate::time::Epoch as SimEpoch;
+use crate::torques::{aero_box::BoxAero, aero_cylinder::CylinderPanels, gravity_gradient};
+use adcs_core::Real;
+use adcs_core::app::{self, FswConfig, FswInput, FswParams, FswState, SunPointingLaw};
+use adcs_core::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
+use adcs_core::estimation::css::{self, CssConfig, CssThresholds, CSS_MAX_SENSORS};
+use adcs_core::estimation::{mekf, triad::TriadConfig};
+use adcs_core::models::time::Epoch as CoreEpoch;
+use adcs_core::modes::{Mode, ModeCommand, ModeConfig};
+use adcs_core::{ConfigError, actuation::dipole::DipoleConfig};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Options of a run (command-line overrides).
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// MCAP output path; `None` for no log.
+    pub out: Option<PathBuf>,
+    /// Override of `duration_s`.
+    pub duration_s: Option<f64>,
+    /// Override of `seed`.
+    pub seed: Option<u64>,
+    /// Show a progress bar (on a terminal).
+    pub progress: bool,
+    /// Set to stop the run early (Ctrl-C); the log is finished and the summary covers what ran.
+    pub stop: Option<Arc<AtomicBool>>,
+    /// Keep the time series in memory (for Python and tests).
+    pub keep_series: bool,
+}
+
+/// Errors of a run.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The scenario is inconsistent with a model's constraints.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A model rejected a derived parameter.
+    #[error("{context}: {source}")]
+    Config {
+        /// Which model.
+        context: &'static str,
+        /// The model's message.
+        source: ConfigError,
+    },
+    /// The log failed.
+    #[error(transparent)]
+    Log(#[from] LogError),
+    /// The truth integration produced a non-finite state.
+    #[error("truth integration diverged at t = {t_s} s")]
+    Diverged {
+        /// Time, s.
+        t_s: f64,
+    },
+}
+
+fn cfg_err(context: &'static str) -> impl Fn(ConfigError) -> RunError {
+    move |source| RunError::Config { context, source }
+}
+
+/// End-of-run figures.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Flight scalar.
+    pub scalar: String,
+    /// Simulated time, s.
+    pub simulated_s: f64,
+    /// The run stopped before its duration (Ctrl-C or divergence).
+    pub stopped_early: bool,
+    /// Initial |ω|, deg/s.
+    pub initial_rate_deg_s: f64,
+    /// Final |ω|, deg/s.
+    pub final_rate_deg_s: f64,
+    /// First time |ω| fell below 1°/s and stayed below it to the end, s (None if never).
+    pub time_to_1deg_s: Option<f64>,
+    /// The same in orbits.
+    pub orbits_to_1deg: Option<f64>,
+    /// Orbital period, s.
+    pub orbit_period_s: f64,
+    /// Final mode.
+    pub final_mode: String,
+    /// Mode transitions `(t_s, mode)`.
+    pub mode_timeline: Vec<(f64, String)>,
+    /// Angle between the Sun-pointing axis and the Sun in sunlight after the first entry into Sun
+    /// pointing, deg: mean, max.
+    pub sun_angle_mean_deg: Option<f64>,
+    /// Maximum of the same.
+    pub sun_angle_max_deg: Option<f64>,
+    /// Maximum |ω_i| of any axis in Sun pointing (after 1 orbit in it), deg/s.
+    pub sun_pointing_max_axis_rate_deg_s: Option<f64>,
+    /// Attitude knowledge error (estimate vs truth) after initialisation, deg: RMS.
+    pub knowledge_error_rms_deg: Option<f64>,
+    /// Ohmic energy in the rods, J.
+    pub rod_energy_j: f64,
+    /// Messages in the MCAP (0 without a log).
+    pub log_messages: u64,
+    /// Wall-clock time of the run, s.
+    pub wall_s: f64,
+    /// Simulated seconds per wall second.
+    pub speed: f64,
+}
+
+impl std::fmt::Display for Summary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let opt = |x: Option<f64>, unit: &str| x.map_or("—".to_owned(), |v| format!("{v:.3} {unit}"));
+        writeln!(f, "scenario            {} ({} flight code)", self.scenario, self.scalar)?;
+        writeln!(
+            f,
+            "simulated           {:.0} s ({:.2} orbits){}",
+            self.simulated_s,
+            self.simulated_s / self.orbit_period_s,
+            if self.stopped_early { " — stopped early" } else { "" }
+        )?;
+        writeln!(f, "body rate           {:.3} deg/s -> {:.4} deg/s", self.initial_rate_deg_s, self.final_rate_deg_s)?;
+        writeln!(
+            f,
+            "below 1 deg/s from  {} ({})",
+            opt(self.time_to_1deg_s, "s"),
+            opt(self.orbits_to_1deg, "orbits")
+        )?;
+        let modes: Vec<String> = self.mode_timeline.iter().map(|(t, m)| format!("{m}@{t:.0}s")).collect();
+        writeln!(f, "modes               {}", modes.join(" -> "))?;
+        writeln!(
+            f,
+            "sun angle (lit)     mean {} max {}",
+            opt(self.sun_angle_mean_deg, "deg"),
+            opt(self.sun_angle_max_deg, "deg")
+        )?;
+        writeln!(f, "max axis rate (SP)  {}", opt(self.sun_pointing_max_axis_rate_deg_s, "deg/s"))?;
+        writeln!(f, "knowledge error     {}", opt(self.knowledge_error_rms_deg, "deg RMS"))?;
+        writeln!(f, "rod energy          {:.3} J", self.rod_energy_j)?;
+        write!(
+            f,
+            "speed               {:.0} simulated s per wall s ({:.2} s wall), {} log messages",
+            self.speed, self.wall_s, self.log_messages
+        )
+    }
+}
+
+/// Time series at the log rate (kept when [`RunOptions::keep_series`]).
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Series {
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// True attitude, wxyz.
+    pub q_ib: Vec<[f64; 4]>,
+    /// True body rate, rad/s.
+    pub omega_ib_b: Vec<[f64; 3]>,
+    /// Estimated attitude, wxyz.
+    pub q_est_ib: Vec<[f64; 4]>,
+    /// Dipole command, A·m².
+    pub dipole_b_am2: Vec<[f64; 3]>,
+    /// Mode (`Mode as u8`).
+    pub mode: Vec<u8>,
+    /// Angle between the pointing axis and the Sun, deg.
+    pub sun_angle_deg: Vec<f64>,
+    /// Sunlit fraction.
+    pub sunlit: Vec<f64>,
+}
+
+/// What a run returns.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Summary.
+    pub summary: Summary,
+    /// Series (empty unless asked for).
+    pub series: Series,
+    /// The MCAP written, if any.
+    pub mcap: Option<PathBuf>,
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+fn arr3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
+    [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
+}
+
+fn axis_of(s: &str) -> (safe_sun_spin::Axis, Vector3<f64>) {
+    match s {
+        "x" => (safe_sun_spin::Axis::X, Vector3::x()),
+        "y" => (safe_sun_spin::Axis::Y, Vector3::y()),
+        _ => (safe_sun_spin::Axis::Z, Vector3::z()),
+    }
+}
+
+/// Flight-software parameters from a scenario, in the flight scalar `T`.
+pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswParams<T>, RunError> {
+    let l = T::lit;
+    let f = &sc.fsw;
+    let dt = 1.0 / f.rate_hz;
+    let j = sc.spacecraft.inertia_kgm2;
+    let jv = Vector3::new(l(j[0]), l(j[1]), l(j[2]));
+    let max_m = sc.actuators.max_dipole_am2;
+    let alloc = DipoleConfig::new(Vector3::new(l(max_m[0]), l(max_m[1]), l(max_m[2])), l(1e-7))
+        .map_err(cfg_err("actuators.max_dipole_am2"))?;
+    let s = &sc.sensors;
+    let mekf = mekf::MekfConfig::new(mekf::MekfParams {
+        dt_s: l(dt),
+        arw_rad_sqrt_s: l(s.gyro_arw_rad_sqrt_s.max(1e-7)),
+        rrw_rad_s_sqrt_s: l(s.gyro_rrw_rad_s_sqrt_s.max(1e-8)),
+        p0_att_rad: l(0.5),
+        p0_bias_rad_s: l(0.01),
+        gate_nis: l(13.8),
+        max_cov_trace: l(10.0),
+        max_bias_rad_s: l(0.05),
+        gyro_range_rad_s: l(5.0),
+        max_consecutive_rejections: 10,
+    })
+    .map_err(cfg_err("MEKF from sensors.gyro_*"))?;
+    // Direction noise of the magnetometer on a ~25 µT field, plus the on-board model error (degree
+    // `fsw.igrf_degree` against the truth's 13: a few tens of nT) and time-sharing residuals.
+    let mag_sigma = ((s.mag_noise_t / 25e-6).powi(2) + 0.004f64.powi(2)).sqrt();
+    let j_min = j[0].min(j[1]).min(j[2]);
+    let gain = if f.bdot_gain_nms > 0.0 {
+        f.bdot_gain_nms
+    } else {
+        // Avanzini & Giulietti: ξ_m, the inclination to the geomagnetic equator, ≈ orbit inclination.
+        bdot::avanzini_giulietti_gain(orbit_rate_rad_s, sc.orbit.inclination_deg.to_radians(), j_min)
+            .map_err(cfg_err("B-dot gain"))?
+    };
+    let diff = bdot::DifferentiatorConfig::new(l(dt), l(3.0 * dt), 3).map_err(cfg_err("B-dot filter"))?;
+    let bdot_cfg = bdot::BdotConfig::new(l(gain), alloc, diff).map_err(cfg_err("B-dot"))?;
+    let (axis, axis_b) = axis_of(&f.spin_axis);
+    let spin_rate = f.spin_rate_deg_s.to_radians();
+    let spin = safe_sun_spin::SafeSunSpinConfig::new(
+        jv,
+        axis,
+        l(spin_rate),
+        l(2e-3),
+        l(1e-3),
+        alloc,
+    )
+    .map_err(cfg_err("Sun spin (fsw.spin_*)"))?;
+    let (law, seed_b) = match f.sun_pointing_law.as_str() {
+        "seed_b_9" | "seed_b_10" => {
+            let law = if f.sun_pointing_law == "seed_b_9" {
+                sun_pointing_seed_b::SeedBLaw::Law9
+            } else {
+                sun_pointing_seed_b::SeedBLaw::Law10
+            };
+            // Seed B's λ = I1/I3, μ = (I2 − I3)/I1.
+            let lambda = j[0] / j[2];
+            let mu = (j[1] - j[2]) / j[0];
+            let c = sun_pointing_seed_b::SunPointingConfig::new(
+                l(lambda),
+                l(mu),
+                l(f.xi_per_s),
+                l(j[0]),
+                law,
+                alloc,
+            )
+            .map_err(cfg_err("seed B law (fsw.xi_per_s, spacecraft.inertia_kgm2)"))?;
+            (SunPointingLaw::SeedB, Some(c))
+        }
+        _ => (SunPointingLaw::Spin, None),
+    };
+    let pointing_axis = if law == SunPointingLaw::SeedB { Vector3::y() } else { axis_b };
+    let exit = f.detumble_exit_deg_s.to_radians();
+    let modes = ModeConfig::new(
+        l(dt),
+        l(exit),
+        l(3.0 * exit),
+        l(f.detumble_calm_s),
+        l(30.0),
+        l(20f64.to_radians()),
+        l(40f64.to_radians()),
+        l(120.0),
+        l(5.0),
+        l(0.0),
+    )
+    .and_then(|m| m.with_pointing_axis(pointing_axis.cast::<T>()))
+    .map_err(cfg_err("mode manager (fsw.detumble_*)"))?;
+    let inertia = Matrix3::from_diagonal(&jv);
+    let gains = quaternion_feedback::PdGains::design(&jv, &Vector3::repeat(l(0.02)), &Vector3::repeat(l(0.9)))
+        .map_err(cfg_err("tracking gains"))?;
+    let tracking = quaternion_feedback::TrackingConfig::new(inertia, gains, Vector3::repeat(l(1e-3)), l(dt))
+        .map_err(cfg_err("tracking"))?;
+    let rate_hz_steps = f.rate_hz.round().max(1.0) as u32;
+    let p = FswParams {
+        dt_s: l(dt),
+        mekf,
+        triad: TriadConfig::new(l(0.1), l(1e-12)).map_err(cfg_err("TRIAD"))?,
+        mag_sigma_rad: l(mag_sigma),
+        sun_sigma_rad: l(0.02),
+        modes,
+        bdot: bdot_cfg,
+        spin,
+        sun_pointing_law: law,
+        seed_b,
+        tracking,
+        dipole: alloc,
+        igrf_degree: f.igrf_degree,
+        igrf_period_steps: rate_hz_steps,
+    };
+    Ok(p)
+}
+
+/// Coarse-sun-sensor processing configuration for the six body faces.
+fn css_config<T: Real>() -> Result<CssConfig<T>, RunError> {
+    let l = T::lit;
+    let normals = [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+        -Vector3::z(),
+    ];
+    let imax = [T::one(); 6];
+    CssConfig::new(
+        &normals,
+        &imax,
+        CssThresholds {
+            eclipse_threshold: l(0.05),
+            lit_threshold: l(0.02),
+            glint_max: l(1.3),
+            max_residual: l(0.2),
+            max_norm_error: l(0.4),
+        },
+    )
+    .map_err(cfg_err("coarse sun sensors"))
+}
+
+/// The flight software in its scalar.
+enum Flight<T: Real> {
+    Cycle { cfg: FswConfig<T>, st: FswState<T>, css: CssConfig<T> },
+}
+
+/// One cycle's flight output in f64 for the harness.
+#[derive(Debug, Clone, Copy)]
+struct FlightOut {
+    dipole_b_am2: Vector3<f64>,
+    mode: Mode,
+    mode_word: u32,
+    law_status: u32,
+    q_est: UnitQuaternion<f64>,
+    omega_est: Vector3<f64>,
+    bias_est: Vector3<f64>,
+    sigma_att: Vector3<f64>,
+    attitude_valid: bool,
+    sun_b_meas: Option<Vector3<f64>>,
+}
+
+struct FlightIn<'a> {
+    epoch: CoreEpoch,
+    mag_b_t: Vector3<f64>,
+    gyro_b: Vector3<f64>,
+    css_currents: &'a [f64],
+    r_i: Vector3<f64>,
+    v_i: Vector3<f64>,
+    truth: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
+}
+
+impl<T: Real> Flight<T> {
+    fn new(sc: &Scenario, orbit_rate: f64) -> Result<Self, RunError> {
+        let cfg = FswConfig::new(fsw_params::<T>(sc, orbit_rate)?).map_err(cfg_err("flight cycle"))?;
+        let mut st = FswState::default();
+        if sc.fsw.initial_mode == "sun_pointing" {
+            st.modes.mode = Mode::SunPointing;
+            st.modes.previous = Mode::SunPointing;
+        }
+        Ok(Flight::Cycle { cfg, st, css: css_config::<T>()? })
+    }
+
+    fn step(&mut self, i: &FlightIn<'_>) -> FlightOut {
+        let Flight::Cycle { cfg, st, css } = self;
+        let c = |v: &Vector3<f64>| v.cast::<T>();
+        let mut currents = [T::zero(); CSS_MAX_SENSORS];
+        for (slot, x) in currents.iter_mut().zip(i.css_currents) {
+            *slot = T::lit(*x);
+        }
+        let css_out = css::step(css, &currents);
+        let input = FswInput {
+            epoch: i.epoch,
+            mag_b_t: Some(c(&i.mag_b_t)),
+            gyro_b_rad_s: Some(c(&i.gyro_b)),
+            sun_b: css_out.sun_b,
+            r_i_m: Some(c(&i.r_i)),
+            v_i_m_s: Some(c(&i.v_i)),
+            command: ModeCommand::None,
+            target_q_ir: None,
+            truth: i.truth.map(|(q, w)| (q.cast::<T>(), c(&w))),
+        };
+        let out = app::step(cfg, st, &input);
+        let k = &out.knowledge;
+        FlightOut {
+            dipole_b_am2: out.dipole_b_am2.map(|x| x.to_f64()),
+            mode: out.mode.mode,
+            mode_word: out.mode.word(),
+            law_status: out.law_status.bits(),
+            q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(k.q_ib.w.to_f64(), k.q_ib.i.to_f64(), k.q_ib.j.to_f64(), k.q_ib.k.to_f64())),
+            omega_est: k.omega_ib_b.map(|x| x.to_f64()),
+            bias_est: k.bias_b.map(|x| x.to_f64()),
+            sigma_att: k.sigma_att_rad.map(|x| x.to_f64()),
+            attitude_valid: k.attitude_valid,
+            sun_b_meas: css_out.sun_b.map(|s| s.map(|x| x.to_f64())),
+        }
+    }
+}
+
+enum AnyFlight {
+    F32(Box<Flight<f32>>),
+    F64(Box<Flight<f64>>),
+}
+
+impl AnyFlight {
+    fn step(&mut self, i: &FlightIn<'_>) -> FlightOut {
+        match self {
+            AnyFlight::F32(f) => f.step(i),
+            AnyFlight::F64(f) => f.step(i),
+        }
+    }
+}
+
+/// Initial orbit state (GCRF) from the scenario.
+pub fn initial_orbit(sc: &Scenario, epoch: &SimEpoch) -> Result<(Vector3<f64>, Vector3<f64>), RunError> {
+    let o = &sc.orbit;
+    if let (Some(l1), Some(l2)) = (&o.tle_line1, &o.tle_line2) {
+        let tle = orbit::tle::Tle::from_lines(l1, l2).map_err(|e| {
+            RunError::Scenario(ScenarioError {
+                file: String::new(),
+                line: 0,
+                field: "orbit.tle_line1".into(),
+                message: e.to_string(),
+            })
+        })?;
+        return tle.state_gcrf(epoch).map_err(|e| {
+            RunError::Scenario(ScenarioError {
+                file: String::new(),
+                line: 0,
+                field: "orbit.tle_line1".into(),
+                message: e.to_string(),
+            })
+        });
+    }
+    let hp = o.perigee_altitude_m.unwrap_or(500e3);
+    let ha = o.apogee_altitude_m.unwrap_or(hp);
+    let re = 6_378_137.0;
+    let (rp, ra) = (re + hp, re + ha);
+    let el = KeplerElements {
+        a_m: 0.5 * (rp + ra),
+        e: (ra - rp) / (ra + rp),
+        i_rad: o.inclination_deg.to_radians(),
+        raan_rad: o.raan_deg.to_radians(),
+        argp_rad: o.arg_perigee_deg.to_radians(),
+        nu_rad: o.true_anomaly_deg.to_radians(),
+    };
+    Ok(el.to_state(orbit::MU_EARTH_M3_S2))
+}
+
+/// Seed B's initial attitude (DIGEST B.6): body y along the Sun, body x in the orbit plane.
+fn seed_b_sun_attitude(sun_i: &Vector3<f64>, r_i: &Vector3<f64>, v_i: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let y = sun_i.normalize();
+    let n = r_i.cross(v_i).normalize();
+    // x ⟂ y and in the orbit plane (⟂ n): x ∥ n × y.
+    let x = n.cross(&y);
+    let x = if x.norm() > 1e-6 { x.normalize() } else { r_i.normalize() };
+    let z = x.cross(&y);
+    let m = Matrix3::from_columns(&[x, y, z]);
+    UnitQuaternion::from_matrix(&m)
+}
+
+struct Channels {
+    truth: Channel,
+    est: Channel,
+    sens: Channel,
+    cmd: Channel,
+    env: Channel,
+    mode: Channel,
+    tf: Channel,
+}
+
+fn open_log(path: &PathBuf, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError> {
+    let mut log = McapLog::create(path, epoch_unix_ns, 2.0)?;
+    let ch = Channels {
+        truth: log.add_channel(
+            "/truth/attitude",
+            "adcs.TruthAttitude",
+            &object_schema(
+                "adcs.TruthAttitude",
+                &[
+                    ("t_s", "number"),
+                    ("q_ib_wxyz", "array<4>"),
+                    ("omega_ib_b_rad_s", "array<3>"),
+                    ("rate_deg_s", "number"),
+                    ("r_i_m", "array<3>"),
+                    ("sun_angle_deg", "number"),
+                ],
+            ),
+        )?,
+        est: log.add_channel(
+            "/fsw/estimate",
+            "adcs.Estimate",
+            &object_schema(
+                "adcs.Estimate",
+                &[
+                    ("t_s", "number"),
+                    ("q_ib_wxyz", "array<4>"),
+                    ("omega_ib_b_rad_s", "array<3>"),
+                    ("bias_b_rad_s", "array<3>"),
+                    ("sigma_att_deg", "array<3>"),
+                    ("attitude_valid", "boolean"),
+                    ("error_deg", "number"),
+                ],
+            ),
+        )?,
+        sens: log.add_channel(
+            "/sensors",
+            "adcs.Sensors",
+            &object_schema(
+                "adcs.Sensors",
+                &[
+                    ("t_s", "number"),
+                    ("mag_b_t", "array<3>"),
+                    ("gyro_b_rad_s", "array<3>"),
+                    ("sun_b", "array<3>"),
+                    ("sun_valid", "boolean"),
+                ],
+            ),
+        )?,
+        cmd: log.add_channel(
+            "/fsw/command",
+            "adcs.Command",
+            &object_schema(
+                "adcs.Command",
+                &[("t_s", "number"), ("dipole_b_am2", "array<3>"), ("law_status", "integer")],
+            ),
+        )?,
+        env: log.add_channel(
+            "/environment",
+            "adcs.Environment",
+            &object_schema(
+                "adcs.Environment",
+                &[
+                    ("t_s", "number"),
+                    ("b_field_i_t", "array<3>"),
+                    ("b_field_b_t", "array<3>"),
+                    ("sun_i", "array<3>"),
+                    ("sunlit_fraction", "number"),
+                    ("density_kg_m3", "number"),
+                ],
+            ),
+        )?,
+        mode: log.add_channel(
+            "/fsw/mode",
+            "adcs.Mode",
+            &object_schema(
+                "adcs.Mode",
+                &[("t_s", "number"), ("mode", "integer"), ("mode_name", "string"), ("status_word", "integer")],
+            ),
+        )?,
+        tf: log.add_channel("/tf", "foxglove.FrameTransform", &frame_transform_schema())?,
+    };
+    Ok((log, ch))
+}
+
+fn mode_name(m: Mode) -> &'static str {
+    match m {
+        Mode::Safe => "safe",
+        Mode::Detumble => "detumble",
+        Mode::SunAcquisition => "sun_acquisition",
+        Mode::SunPointing => "sun_pointing",
+        Mode::TargetTracking => "target_tracking",
+    }
+}
+
+/// Runs a scenario end to end.
+pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
+    let wall0 = std::time::Instant::now();
+    let duration = opts.duration_s.unwrap_or(sc.duration_s);
+    let seed = opts.seed.unwrap_or(sc.seed);
+    let (y, mo, d, h, mi, s, ns) = parse_epoch(&sc.epoch_utc).ok_or_else(|| ScenarioError {
+        file: String::new(),
+        line: 0,
+        field: "epoch_utc".into(),
+        message: "unparsable".into(),
+    })?;
+    let epoch0 = SimEpoch::from_utc(y, mo, d, h, mi, f64::from(s) + f64::from(ns) * 1e-9);
+    let core_epoch0 = CoreEpoch::from_utc(y, mo, d, h, mi, s, ns).map_err(cfg_err("epoch_utc"))?;
+    let unix_ns = {
+        let days = adcs_core::models::time::days_from_civil(y, mo, d) - adcs_core::models::time::days_from_civil(1970, 1, 1);
+        (days as i128 * 86_400_000_000_000 + (i128::from(h) * 3600 + i128::from(mi) * 60 + i128::from(s)) * 1_000_000_000 + i128::from(ns))
+            .max(0) as u64
+    };
+
+    // Truth spacecraft.
+    let j = sc.spacecraft.inertia_kgm2;
+    let inertia = Matrix3::from_diagonal(&v3(j));
+    let body = Spacecraft::<0>::new(inertia, v3(sc.spacecraft.internal_momentum_b_nms), [], true)
+        .map_err(cfg_err("spacecraft.inertia_kgm2 / internal_momentum_b_nms"))?;
+    let (r0, v0) = initial_orbit(sc, &epoch0)?;
+    let a = {
+        let e = v0.norm_squared() / 2.0 - orbit::MU_EARTH_M3_S2 / r0.norm();
+        -orbit::MU_EARTH_M3_S2 / (2.0 * e)
+    };
+    let n_orb = (orbit::MU_EARTH_M3_S2 / a.powi(3)).sqrt();
+    let period = 2.0 * std::f64::consts::PI / n_orb;
+    let sun0 = truth_sun::sun_unit_gcrf(&epoch0);
+    let q0 = match sc.initial.attitude.as_str() {
+        "seed_b_sun" => seed_b_sun_attitude(&sun0, &r0, &v0),
+        _ => {
+            let w = sc.initial.q_ib_wxyz;
+            UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
+        }
+    };
+    let omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
+    let mut x = State::<0>::at_rest(r0, v0).with_attitude(q0).with_rate(omega0);
+
+    let aero_box = match (sc.spacecraft.aero.as_str(), sc.spacecraft.box_dims_m) {
+        ("box", Some(dm)) => Some(
+            BoxAero::new(dm[0], dm[1], dm[2], sc.spacecraft.drag_coefficient, v3(sc.spacecraft.cop_offset_b_m))
+                .map_err(cfg_err("spacecraft.box_dims_m / cop_offset_b_m"))?,
+        ),
+        _ => None,
+    };
+    let aero_cyl = (sc.spacecraft.aero == "seed_b_cylinder").then(CylinderPanels::seed_b);
+    let atmosphere: Option<Box<dyn Atmosphere>> = match sc.environment.atmosphere.as_str() {
+        "exponential" => Some(Box::new(atmosphere::exponential::Exponential)),
+        "us1976" => Some(Box::new(atmosphere::us1976::Us1976)),
+        "nrlmsise00" => Some(Box::new(atmosphere::msis::Nrlmsise00::new(atmosphere::msis::SpaceWeather {
+            f107_sfu: sc.environment.f107,
+            f107a_sfu: sc.environment.f107a,
+            ap: sc.environment.ap,
+        }))),
+        _ => None,
+    };
+    let residual = v3(sc.spacecraft.residual_dipole_b_am2);
+    let j2 = sc.orbit.gravity == "j2";
+
+    // Sensors and actuators (each with its own random stream of the seed).
+    let se = &sc.sensors;
+    let dt = 1.0 / sc.fsw.rate_hz;
+    let mut mag = Magnetometer::new(
+        MagnetometerConfig { bias_t: v3(se.mag_bias_t), ..MagnetometerConfig::white(se.mag_noise_t) },
+        seed,
+        1,
+    )
+    .map_err(cfg_err("sensors.mag_*"))?;
+    let mut gyro = Gyro::new(
+        GyroConfig {
+            initial_bias_rad_s: v3(se.gyro_bias_rad_s),
+            ..GyroConfig::random_walks(dt, se.gyro_arw_rad_sqrt_s, se.gyro_rrw_rad_s_sqrt_s)
+        },
+        seed,
+        2,
+    )
+    .map_err(cfg_err("sensors.gyro_*"))?;
+    let mut css_sensors =
+        CoarseSunSensors::cube(1.0, 85f64.to_radians(), se.css_noise, seed, 3).map_err(cfg_err("sensors.css_noise"))?;
+    let mut gnss = Gnss::new(se.gnss_noise_m, 0.1, seed, 4).map_err(cfg_err("sensors.gnss_noise_m"))?;
+    let rods = Magnetorquers::new(MagnetorquerConfig {
+        max_dipole_am2: v3(sc.actuators.max_dipole_am2),
+        steps: 0,
+        drive: Drive::Linear,
+        tick_s: dt,
+        measurement_window_s: sc.actuators.measurement_window_s,
+    })
+    .map_err(cfg_err("actuators.*"))?;
+
+    let mut flight = match sc.fsw.scalar.as_str() {
+        "f64" => AnyFlight::F64(Box::new(Flight::<f64>::new(sc, n_orb)?)),
+        _ => AnyFlight::F32(Box::new(Flight::<f32>::new(sc, n_orb)?)),
+    };
+    let perfect = sc.fsw.knowledge == "perfect";
+    let (_, pointing_axis_b) = axis_of(&sc.fsw.spin_axis);
+    let pointing_axis_b =
+        if sc.fsw.sun_pointing_law.starts_with("seed_b") { Vector3::y() } else { pointing_axis_b };
+
+    let mut log = match &opts.out {
+        Some(p) => Some(open_log(p, unix_ns)?),
+        None => None,
+    };
+    let log_every = ((sc.fsw.rate_hz / sc.log.rate_hz).round() as u64).max(1);
+    let n_ticks = (duration / dt).round() as u64;
+    let progress = (opts.progress && n_ticks > 0).then(|| {
+        let pb = indicatif::ProgressBar::new(n_ticks);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% sim {msg} eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        pb
+    });
+
+    let mut earth = EarthFrame::new(&epoch0, EarthRotationModel::PrecessionNutation);
+    let mut earth_t0 = 0.0;
+    let mut field_coeffs_epoch = f64::NEG_INFINITY;
+    let mut coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch0).0;
+    let mut currents = Vec::with_capacity(6);
+    let mut omega_prev_mean = omega0;
+    let mut timeline: Vec<(f64, String)> = Vec::new();
+    let mut last_mode: Option<Mode> = None;
+    let mut first_sp: Option<f64> = None;
+    let (mut sa_sum, mut sa_n, mut sa_max) = (0.0, 0u64, 0.0f64);
+    let mut sp_axis_max: Option<f64> = None;
+    let (mut ke_sum, mut ke_n) = (0.0, 0u64);
+    let mut rod_energy = 0.0;
+    let mut below_since: Option<f64> = None;
+    let mut series = Series::default();
+    let mut stopped = false;
+    let rod_k = sc.actuators.rod_am2_per_a;
+    let rod_r = sc.actuators.rod_resistance_ohm;
+    let mut t = 0.0;
+
+    let result: Result<(), RunError> = (|| {
+        for k in 0..n_ticks {
+            if opts.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed)) {
+                stopped = true;
+                break;
+            }
+            t = k as f64 * dt;
+            let epoch = epoch0.add_seconds(t);
+            let core_epoch = core_epoch0.add_seconds(t);
+            if t - earth_t0 > orbit::propagator::EARTH_FRAME_REFRESH_S {
+                earth = EarthFrame::new(&epoch, EarthRotationModel::PrecessionNutation);
+                earth_t0 = t;
+            }
+            if t - field_coeffs_epoch > 86_400.0 {
+                coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch).0;
+                field_coeffs_epoch = t;
+            }
+            let q_true = x.attitude();
+            let rot_ei = earth.ecef_from_gcrf(t - earth_t0);
+            let r_e = rot_ei * x.r_i_m;
+            let (b_e, _) = adcs_core::models::igrf::field_ecef_with(&coeffs, &r_e, sc.environment.igrf_degree);
+            let b_i = rot_ei.transpose() * b_e;
+            let sun_pos = truth_sun::sun_position_gcrf_m(&epoch);
+            let sun_i = sun_pos.normalize();
+            let lit = eclipse::sunlit_fraction(&x.r_i_m, &sun_pos);
+            let rho = atmosphere.as_ref().map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
+            let b_b = q_true.inverse() * b_i;
+            let sun_b_true = q_true.inverse() * sun_i;
+
+            // Sensors.
+            let mag_meas = mag.measure(&b_b, &Vector3::zeros());
+            let gyro_meas = gyro.measure(&omega_prev_mean);
+            css_sensors.measure(&sun_b_true, lit, None, &mut currents);
+            let (r_meas, v_meas) = gnss.measure(&x.r_i_m, &x.v_i_m_s);
+
+            // Flight software.
+            let fo = flight.step(&FlightIn {
+                epoch: core_epoch,
+                mag_b_t: mag_meas,
+                gyro_b: gyro_meas,
+                css_currents: &currents,
+                r_i: r_meas,
+                v_i: v_meas,
+                truth: perfect.then_some((q_true, x.omega_ib_b)),
+            });
+
+            // Statistics and log at the tick start.
+            let rate = x.omega_ib_b.norm();
+            if rate < 1f64.to_radians() {
+                below_since.get_or_insert(t);
+            } else {
+                below_since = None;
+            }
+            if last_mode != Some(fo.mode) {
+                timeline.push((t, mode_name(fo.mode).to_owned()));
+                last_mode = Some(fo.mode);
+            }
+            let sun_angle = (q_true * pointing_axis_b).dot(&sun_i).clamp(-1.0, 1.0).acos().to_degrees();
+            if fo.mode == Mode::SunPointing {
+                let t_sp = *first_sp.get_or_insert(t);
+                if lit > 0.99 {
+                    sa_sum += sun_angle;
+                    sa_n += 1;
+                    sa_max = sa_max.max(sun_angle);
+                }
+                if t - t_sp > period {
+                    let m = x.omega_ib_b.abs().max().to_degrees();
+                    sp_axis_max = Some(sp_axis_max.map_or(m, |p: f64| p.max(m)));
+                }
+            }
+            let err = if fo.attitude_valid && !perfect {
+                let e = adcs_core::math::quat::phi(&fo.q_est, &q_true);
+                ke_sum += e * e;
+                ke_n += 1;
+                e.to_degrees()
+            } else {
+                f64::NAN
+            };
+            if k % log_every == 0 {
+                let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
+                if let Some((log, ch)) = log.as_mut() {
+                    log.write(ch.truth, t, &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&q_true),
+                        "omega_ib_b_rad_s": arr3(&x.omega_ib_b), "rate_deg_s": rate.to_degrees(),
+                        "r_i_m": arr3(&x.r_i_m), "sun_angle_deg": sun_angle}))?;
+                    log.write(ch.est, t, &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&fo.q_est),
+                        "omega_ib_b_rad_s": arr3(&fo.omega_est), "bias_b_rad_s": arr3(&fo.bias_est),
+                        "sigma_att_deg": arr3(&fo.sigma_att.map(f64::to_degrees)),
+                        "attitude_valid": fo.attitude_valid, "error_deg": if err.is_finite() { err } else { -1.0 }}))?;
+                    let sun_meas = fo.sun_b_meas.unwrap_or_else(Vector3::zeros);
+                    log.write(ch.sens, t, &serde_json::json!({"t_s": t, "mag_b_t": arr3(&mag_meas),
+                        "gyro_b_rad_s": arr3(&gyro_meas), "sun_b": arr3(&sun_meas),
+                        "sun_valid": fo.sun_b_meas.is_some()}))?;
+                    log.write(ch.cmd, t, &serde_json::json!({"t_s": t, "dipole_b_am2": arr3(&fo.dipole_b_am2),
+                        "law_status": fo.law_status}))?;
+                    log.write(ch.env, t, &serde_json::json!({"t_s": t, "b_field_i_t": arr3(&b_i),
+                        "b_field_b_t": arr3(&b_b), "sun_i": arr3(&sun_i), "sunlit_fraction": lit,
+                        "density_kg_m3": rho}))?;
+                    log.write(ch.mode, t, &serde_json::json!({"t_s": t, "mode": fo.mode as u8,
+                        "mode_name": mode_name(fo.mode), "status_word": fo.mode_word}))?;
+                    log.write(ch.tf, t, &frame_transform(unix_ns, t, "eci", "body", [0.0; 3], wxyz(&q_true)))?;
+                }
+                if opts.keep_series {
+                    series.t_s.push(t);
+                    series.q_ib.push(wxyz(&q_true));
+                    series.omega_ib_b.push(arr3(&x.omega_ib_b));
+                    series.q_est_ib.push(wxyz(&fo.q_est));
+                    series.dipole_b_am2.push(arr3(&fo.dipole_b_am2));
+                    series.mode.push(fo.mode as u8);
+                    series.sun_angle_deg.push(sun_angle);
+                    series.sunlit.push(lit);
+                }
+            }
+
+            // Actuators and truth integration over the tick.
+            let schedule = rods.schedule(&fo.dipole_b_am2);
+            let w_before = x.omega_ib_b;
+            let mut ts = t;
+            for seg in schedule.segments() {
+                let i_a = seg.dipole_b_am2 / rod_k;
+                rod_energy += i_a.norm_squared() * rod_r * seg.duration_s;
+                let mut env = FnEnvironment(|_t: f64, s: &State<0>, u: &Inputs<0>| {
+                    let q = s.attitude();
+                    let r_b = q.inverse() * s.r_i_m;
+                    let mut torque = (u.dipole_b_am2 + residual).cross(&b_b);
+                    if sc.environment.gravity_gradient {
+                        torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, &inertia);
+                    }
+                    if rho > 0.0 {
+                        let v_rel_i = s.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
+                        let v_rel_b = q.inverse() * v_rel_i;
+                        if let Some(a) = &aero_box {
+                            torque += a.torque_b(rho, &v_rel_b);
+                        }
+                        if let Some(c) = &aero_cyl {
+                            torque += c.torque_b(rho, &v_rel_b);
+                        }
+                    }
+                    let accel = if j2 {
+                        orbit::gravity::accel_point_mass_j2(&s.r_i_m, orbit::MU_EARTH_M3_S2, orbit::R_EARTH_M, orbit::J2)
+                    } else {
+                        dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
+                    };
+                    Loads { torque_b_nm: torque, accel_i_m_s2: accel }
+                });
+                let u = Inputs { dipole_b_am2: seg.dipole_b_am2, ..Inputs::default() };
+                ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, 0.1)
+                    .ok_or(RunError::Diverged { t_s: ts })?;
+            }
+            omega_prev_mean = 0.5 * (w_before + x.omega_ib_b);
+            if let Some(pb) = &progress {
+                if k % 1000 == 0 {
+                    pb.set_position(k);
+                    pb.set_message(format!("{t:.0} s"));
+                }
+            }
+        }
+        t = n_ticks as f64 * dt;
+        Ok(())
+    })();
+
+    if let Some(pb) = &progress {
+        pb.finish_and_clear();
+    }
+    // Finish the log on every path, error included.
+    let mut log_messages = 0;
+    let mcap = if let Some((mut l, _)) = log {
+        let path = l.path().to_path_buf();
+        log_messages = l.finish()?.messages;
+        Some(path)
+    } else {
+        None
+    };
+    let diverged = result.is_err();
+    result?;
+
+    let wall = wall0.elapsed().as_secs_f64();
+    let time_to_1deg = below_since;
+    let summary = Summary {
+        scenario: sc.name.clone(),
+        scalar: sc.fsw.scalar.clone(),
+        simulated_s: t,
+        stopped_early: stopped || diverged,
+        initial_rate_deg_s: omega0.norm().to_degrees(),
+        final_rate_deg_s: x.omega_ib_b.norm().to_degrees(),
+        time_to_1deg_s: time_to_1deg,
+        orbits_to_1deg: time_to_1deg.map(|t| t / period),
+        orbit_period_s: period,
+        final_mode: last_mode.map_or("none", mode_name).to_owned(),
+        mode_timeline: timeline,
+        sun_angle_mean_deg: (sa_n > 0).then(|| sa_sum / sa_n as f64),
+        sun_angle_max_deg: (sa_n > 0).then_some(sa_max),
+        sun_pointing_max_axis_rate_deg_s: sp_axis_max,
+        knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
+        rod_energy_j: rod_energy,
+        log_messages,
+        wall_s: wall,
+        speed: if wall > 0.0 { t / wall } else { 0.0 },
+    };
+    Ok(RunResult { summary, series, mcap })
+}
