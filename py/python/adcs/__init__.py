@@ -1,0 +1,52 @@
+"""``adcs``: the flight code of the adcs attitude determination and control library, from Python.
+
+The functions and classes here call the Rust code that flies (``adcs-core``) through a pyo3 extension
+(``adcs._adcs``); numpy arrays in and out, SI units, radians, quaternions scalar first ``(w, x, y, z)``
+(Hamilton, ``q_ab`` maps b-components to a).
+
+* :mod:`adcs.math` (also as ``adcs.quat``, ``adcs.dcm``, ...): quaternions, Φ, propagation, DCMs, the
+  seeds' angle sets, vectorised over leading axes.
+* :class:`AttitudePropagator`: fixed-step propagation sample by sample (the shape every law wrapper has:
+  validated config + state + ``step``).
+* :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``).
+
+Errors: :class:`AdcsError` is the base; :class:`ConfigError` and :class:`InputError` are ``ValueError``
+subclasses whose message names the field, :class:`SimulationError` a ``RuntimeError``.
+"""
+
+from adcs._adcs import (
+    AdcsError,
+    AttitudePropagator,
+    ConfigError,
+    InputError,
+    ScenarioError,
+    SimulationError,
+    __version__,
+)
+from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
+
+__all__ = [
+    "AdcsError",
+    "AttitudePropagator",
+    "ConfigError",
+    "InputError",
+    "ScenarioError",
+    "SimulationError",
+    "__version__",
+    "angles_seed_a",
+    "angles_seed_b",
+    "dcm",
+    "plot",
+    "propagate",
+    "quat",
+    "vector",
+]
+
+
+def __getattr__(name: str) -> object:
+    # `adcs.plot` is imported on first use so that `import adcs` does not need matplotlib.
+    if name == "plot":
+        import importlib
+
+        return importlib.import_module("adcs.plot")
+    raise AttributeError(f"module 'adcs' has no attribute {name!r}")

@@ -1,0 +1,12 @@
+"""Direction-cosine matrices (``adcs_core::math::dcm``).
+
+``from_quat(q_ab)`` is seed B's ``b`` (B-u2), body → reference: ``v_a = b @ v_b``; ``seed_a_b(q_ob)`` is
+seed A's ``b = Rᵀ`` (trajectory → body); ``to_quat(m)`` is Shepperd's method with ``w ≥ 0``. Matrices are
+numpy row-major ``(..., 3, 3)``.
+"""
+
+from adcs._adcs import dcm_from_quat as from_quat
+from adcs._adcs import dcm_seed_a_b as seed_a_b
+from adcs._adcs import dcm_to_quat as to_quat
+
+__all__ = ["from_quat", "seed_a_b", "to_quat"]

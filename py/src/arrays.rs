@@ -1,0 +1,387 @@
+//! numpy in, numpy out: argument conversion, shape checks, broadcasting over leading axes and the row loop
+//! every vectorised wrapper shares.
+//!
+//! A wrapper declares each argument's *inner* shape (`[4]` for a quaternion, `[3]` for a vector, `[3, 3]`
+//! for a matrix, `[]` for a scalar). Any leading axes are batch axes and are broadcast with numpy's rules,
+//! so `multiply(q (4,), p (N, 4))` works. Inputs are converted with `numpy.asarray(x, dtype=float64)`
+//! (lists, tuples, ints are fine), must be finite, and errors name the argument and the row.
+
+use crate::errors::input_error;
+use numpy::ndarray::{ArrayD, Axis, CowArray, IxDyn, Slice};
+use numpy::{Element, IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::IntoPyObjectExt;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+
+/// One argument of a vectorised call.
+pub struct Arg<'a, 'py> {
+    /// The Python object passed.
+    pub obj: &'a Bound<'py, PyAny>,
+    /// Its Python parameter name (used in messages).
+    pub name: &'static str,
+    /// Shape of one element (`[4]` quaternion, `[3]` vector, `[3, 3]` matrix, `[]` scalar).
+    pub inner: &'static [usize],
+    /// Reject NaN/Inf with `InputError` (true for every math argument; false lets the row function see
+    /// them, e.g. `quat.is_valid`).
+    pub finite: bool,
+}
+
+/// Shorthand constructor of an [`Arg`].
+pub fn arg<'a, 'py>(
+    obj: &'a Bound<'py, PyAny>,
+    name: &'static str,
+    inner: &'static [usize],
+) -> Arg<'a, 'py> {
+    Arg {
+        obj,
+        name,
+        inner,
+        finite: true,
+    }
+}
+
+/// An [`Arg`] whose non-finite values are passed to the row function instead of raising.
+pub fn arg_nonfinite<'a, 'py>(
+    obj: &'a Bound<'py, PyAny>,
+    name: &'static str,
+    inner: &'static [usize],
+) -> Arg<'a, 'py> {
+    Arg {
+        obj,
+        name,
+        inner,
+        finite: false,
+    }
+}
+
+fn shape_str(s: &[usize]) -> String {
+    match s {
+        [] => "()".to_owned(),
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            s.iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+fn inner_str(inner: &[usize]) -> String {
+    if inner.is_empty() {
+        "a scalar or an array of scalars".to_owned()
+    } else {
+        let parts: Vec<String> = inner.iter().map(|n| n.to_string()).collect();
+        format!("shape {} or (..., {})", shape_str(inner), parts.join(", "))
+    }
+}
+
+/// Converts `obj` to a float64 ndarray (no copy when it already is one).
+pub fn to_f64_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let py = obj.py();
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(a.clone());
+    }
+    static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+    let asarray = ASARRAY.import(py, "numpy", "asarray")?;
+    let converted = asarray.call1((obj, "float64")).map_err(|e| {
+        input_error(
+            py,
+            format!("`{name}` cannot be converted to a float array: {e}"),
+        )
+    })?;
+    converted
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| input_error(py, format!("`{name}` cannot be converted to a float array")))
+}
+
+/// numpy broadcasting of two leading shapes.
+fn broadcast(a: &[usize], b: &[usize]) -> Option<Vec<usize>> {
+    let n = a.len().max(b.len());
+    let mut out = vec![0; n];
+    for (k, o) in out.iter_mut().rev().enumerate() {
+        let x = if k < a.len() {
+            a.get(a.len() - 1 - k).copied().unwrap_or(1)
+        } else {
+            1
+        };
+        let y = if k < b.len() {
+            b.get(b.len() - 1 - k).copied().unwrap_or(1)
+        } else {
+            1
+        };
+        *o = if x == y || y == 1 {
+            x
+        } else if x == 1 {
+            y
+        } else {
+            return None;
+        };
+    }
+    Some(out)
+}
+
+/// Flat row number → numpy index text, for messages: `[2, 1]`.
+fn row_index(lead: &[usize], mut r: usize) -> String {
+    let mut idx = vec![0; lead.len()];
+    for (i, n) in idx.iter_mut().zip(lead.iter()).rev() {
+        if *n > 0 {
+            *i = r % n;
+            r /= n;
+        }
+    }
+    format!(
+        "[{}]",
+        idx.iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// The result of a vectorised call before conversion: its leading (batch) shape and the flat values.
+pub struct Mapped<O> {
+    /// Broadcast leading shape (empty for an unbatched call).
+    pub lead: Vec<usize>,
+    /// Output element shape.
+    pub out_inner: Vec<usize>,
+    /// Row-major values, `prod(lead) * prod(out_inner)` of them.
+    pub data: Vec<O>,
+}
+
+impl<O: Element> Mapped<O> {
+    /// As an ndarray of shape `lead + out_inner`.
+    pub fn into_array<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<O>>> {
+        let shape: Vec<usize> = self
+            .lead
+            .iter()
+            .chain(self.out_inner.iter())
+            .copied()
+            .collect();
+        let a = ArrayD::from_shape_vec(IxDyn(&shape), self.data)
+            .map_err(|e| input_error(py, format!("internal shape error: {e}")))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    /// A Python scalar for an unbatched call with scalar output, else an ndarray.
+    pub fn into_scalar_or_array<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>
+    where
+        O: IntoPyObject<'py> + Copy,
+    {
+        if self.lead.is_empty() && self.out_inner.is_empty() {
+            if let Some(x) = self.data.first() {
+                return (*x).into_bound_py_any(py);
+            }
+        }
+        Ok(self.into_array(py)?.into_any())
+    }
+
+    /// Splits the last output axis: `(out[..., :k], out[..., k])` (the column `k` loses that axis).
+    pub fn head_and_column(self, py: Python<'_>, k: usize) -> PyResult<(ArrayD<O>, ArrayD<O>)>
+    where
+        O: Clone,
+    {
+        let shape: Vec<usize> = self
+            .lead
+            .iter()
+            .chain(self.out_inner.iter())
+            .copied()
+            .collect();
+        let a = ArrayD::from_shape_vec(IxDyn(&shape), self.data)
+            .map_err(|e| input_error(py, format!("internal shape error: {e}")))?;
+        let last = Axis(shape.len().saturating_sub(1));
+        if shape.last().copied().unwrap_or(0) <= k {
+            return Err(input_error(py, "internal shape error: column out of range"));
+        }
+        let head = a.slice_axis(last, Slice::from(..k)).to_owned();
+        let col = a.index_axis(last, k).to_owned();
+        Ok((head, col))
+    }
+}
+
+/// A 0-d array as a Python scalar, any other as an ndarray.
+pub fn scalar_or_array<'py, O>(py: Python<'py>, a: ArrayD<O>) -> PyResult<Bound<'py, PyAny>>
+where
+    O: Element + Copy + IntoPyObject<'py>,
+{
+    if a.ndim() == 0 {
+        if let Some(x) = a.iter().next() {
+            return (*x).into_bound_py_any(py);
+        }
+    }
+    Ok(a.into_pyarray(py).into_any())
+}
+
+/// Three floats from a numpy array of shape (3,), a list or a tuple. NaN/Inf are passed through (a law's
+/// step must see them and report them in its status); a wrong length raises `InputError`.
+pub fn vec3_any(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
+    let py = obj.py();
+    let bad = || input_error(py, format!("`{name}` must be 3 floats (shape (3,))"));
+    if let Ok(a) = obj.cast::<numpy::PyArray1<f64>>() {
+        let ro = a.try_readonly().map_err(|_| bad())?;
+        let v = ro.as_array();
+        let mut it = v.iter();
+        return match (it.next(), it.next(), it.next(), it.next()) {
+            (Some(x), Some(y), Some(z), None) => Ok([*x, *y, *z]),
+            _ => Err(bad()),
+        };
+    }
+    if let Ok(v) = obj.extract::<[f64; 3]>() {
+        return Ok(v);
+    }
+    let a = to_f64_array(obj, name)?;
+    let ro = a.try_readonly().map_err(|_| bad())?;
+    let v = ro.as_array();
+    if v.shape() != [3] {
+        return Err(bad());
+    }
+    let mut it = v.iter();
+    match (it.next(), it.next(), it.next()) {
+        (Some(x), Some(y), Some(z)) => Ok([*x, *y, *z]),
+        _ => Err(bad()),
+    }
+}
+
+/// Applies `f` to every broadcast row of the arguments.
+///
+/// `f(rows, out)` receives one row of each argument (flattened inner element, all finite) and writes one
+/// output element (`prod(out_inner)` values); it returns `Err(reason)` for a degenerate row, which is
+/// raised as `InputError("`name`[row]: reason")` naming the first argument.
+pub fn map<'py, const N: usize, O, F>(
+    py: Python<'py>,
+    args: [Arg<'_, 'py>; N],
+    out_inner: &[usize],
+    mut f: F,
+) -> PyResult<Mapped<O>>
+where
+    O: Copy + Default,
+    F: FnMut([&[f64]; N], &mut [O]) -> Result<(), String>,
+{
+    let mut arrays = Vec::with_capacity(N);
+    let mut lead: Vec<usize> = Vec::new();
+    for a in args.iter() {
+        let arr = to_f64_array(a.obj, a.name)?;
+        let shape = arr.shape().to_vec();
+        let nd = shape.len();
+        let k = a.inner.len();
+        let ok = nd >= k && shape.get(nd - k..) == Some(a.inner);
+        if !ok {
+            return Err(input_error(
+                py,
+                format!(
+                    "`{}` must have {}; got shape {}",
+                    a.name,
+                    inner_str(a.inner),
+                    shape_str(&shape)
+                ),
+            ));
+        }
+        let this_lead = shape.get(..nd - k).unwrap_or(&[]).to_vec();
+        lead = broadcast(&lead, &this_lead).ok_or_else(|| {
+            input_error(
+                py,
+                format!(
+                    "`{}` has batch shape {} that does not broadcast with the other arguments' {}",
+                    a.name,
+                    shape_str(&this_lead),
+                    shape_str(&lead)
+                ),
+            )
+        })?;
+        arrays.push(arr);
+    }
+    let readonly: Vec<_> = arrays
+        .iter()
+        .map(|a| a.try_readonly())
+        .collect::<Result<_, _>>()
+        .map_err(|e| {
+            input_error(
+                py,
+                format!("argument array is being written elsewhere: {e}"),
+            )
+        })?;
+    let rows: usize = lead.iter().product();
+    let mut datas: Vec<CowArray<'_, f64, IxDyn>> = Vec::with_capacity(N);
+    let mut widths: Vec<usize> = Vec::with_capacity(N);
+    for (a, ro) in args.iter().zip(readonly.iter()) {
+        let view = ro.as_array();
+        let bad = if a.finite {
+            view.iter().position(|x| !x.is_finite())
+        } else {
+            None
+        };
+        if let Some(pos) = bad {
+            let width: usize = a.inner.iter().product();
+            let own_lead = view
+                .shape()
+                .get(..view.ndim() - a.inner.len())
+                .unwrap_or(&[]);
+            let at = if own_lead.is_empty() {
+                String::new()
+            } else {
+                row_index(own_lead, pos / width.max(1))
+            };
+            return Err(input_error(
+                py,
+                format!("`{}`{at} contains NaN or Inf", a.name),
+            ));
+        }
+        let full: Vec<usize> = lead.iter().chain(a.inner.iter()).copied().collect();
+        let cow = if view.shape() == full.as_slice() && view.is_standard_layout() {
+            CowArray::from(view)
+        } else {
+            let b = view.broadcast(IxDyn(&full)).ok_or_else(|| {
+                input_error(
+                    py,
+                    format!("`{}` cannot be broadcast to {}", a.name, shape_str(&full)),
+                )
+            })?;
+            CowArray::from(b.as_standard_layout().into_owned())
+        };
+        datas.push(cow);
+        widths.push(a.inner.iter().product());
+    }
+    let out_width: usize = out_inner.iter().product();
+    let mut out = vec![O::default(); rows * out_width];
+    let slices: Vec<&[f64]> = datas.iter().map(|d| d.as_slice().unwrap_or(&[])).collect();
+    for (r, chunk) in out.chunks_exact_mut(out_width.max(1)).enumerate() {
+        let row: [&[f64]; N] = std::array::from_fn(|i| {
+            let w = widths.get(i).copied().unwrap_or(0);
+            slices
+                .get(i)
+                .and_then(|s| s.get(r * w..(r + 1) * w))
+                .unwrap_or(&[])
+        });
+        if let Err(reason) = f(row, chunk) {
+            let name = args.first().map(|a| a.name).unwrap_or("argument");
+            let at = if lead.is_empty() {
+                String::new()
+            } else {
+                row_index(&lead, r)
+            };
+            return Err(input_error(py, format!("`{name}`{at}: {reason}")));
+        }
+    }
+    Ok(Mapped {
+        lead,
+        out_inner: out_inner.to_vec(),
+        data: out,
+    })
+}
+
+/// A row as a fixed-size array (the wrappers' row length is fixed by the declared inner shape).
+pub fn fixed<const K: usize>(row: &[f64]) -> Result<[f64; K], String> {
+    row.try_into()
+        .map_err(|_| format!("internal error: expected {K} values, got {}", row.len()))
+}
+
+/// First (only) value of a scalar row.
+pub fn scalar(row: &[f64]) -> Result<f64, String> {
+    row.first()
+        .copied()
+        .ok_or_else(|| "internal error: empty scalar row".to_owned())
+}

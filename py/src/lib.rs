@@ -1,0 +1,32 @@
+//! `adcs._adcs`: the Rust half of the `adcs` Python package (pyo3 + rust-numpy, abi3).
+//!
+//! Thin wrappers of the flight code. The Python package (`py/python/adcs/`) re-exports these under the Rust
+//! module names (`adcs.quat.multiply` is `quat_multiply` here) and adds the plotting helpers.
+//!
+//! Layout: one Rust file per wrapped area, each with a `register(m)` called below.
+//! * `errors`: exception hierarchy (`AdcsError`, `ConfigError`, `InputError`, ...), Rust error conversion.
+//! * `arrays`: numpy conversion, shape checks, broadcasting and the row loop of vectorised functions.
+//! * `math`: `adcs_core::math` (quaternions, Φ, propagation, DCMs, seed A/B angles, saturation).
+//! * `propagator`: `AttitudePropagator`, the template of every stateful (law/estimator) wrapper.
+//!
+//! To add a wrapper: write it in a new file here with a `register`, call it from `_adcs` below, declare it
+//! in `python/adcs/_adcs.pyi`, re-export it in the Python facade, and test it in `py/tests/` (the stub
+//! test fails until the `.pyi` matches). No panic may cross the boundary: the crate denies `unwrap`,
+//! `expect`, `panic!` and indexing, as the flight crate does.
+
+mod arrays;
+mod errors;
+mod math;
+mod propagator;
+
+use pyo3::prelude::*;
+
+/// Rust extension of the `adcs` package; import `adcs` instead.
+#[pymodule]
+fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    math::register(m)?;
+    propagator::register(m)?;
+    Ok(())
+}

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Builds the `adcs` Python wheel (py/) and runs its pytest suite.
+#
+#   scripts/py-test.sh            build (release profile of py/Cargo.toml), install into py/.venv, pytest
+#   scripts/py-test.sh -k quat    extra arguments go to pytest
+#
+# Idempotent and CI-safe: creates py/.venv on first use, installs the Python tools only when missing,
+# rebuilds the wheel incrementally (py/target/), reinstalls it, and runs pytest (stub check included).
+# Environment: PYTHON (interpreter for the venv, default python3), ADCS_PY_VENV (venv path),
+# ADCS_PY_SKIP_BUILD=1 (reuse the installed wheel), ADCS_PY_CLIPPY=1 (also clippy the binding crate).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+py_dir="$root/py"
+venv="${ADCS_PY_VENV:-$py_dir/.venv}"
+python="${PYTHON:-python3}"
+
+log() { printf '[py-test] %s\n' "$*" >&2; }
+
+if [[ ! -x "$venv/bin/python" ]]; then
+    log "creating venv $venv"
+    "$python" -m venv "$venv"
+fi
+vpy="$venv/bin/python"
+
+# Tools: installed once, then only checked (no network when present).
+need=()
+"$vpy" -c 'import maturin' 2>/dev/null || need+=("maturin>=1.9,<2")
+"$vpy" -c 'import numpy' 2>/dev/null || need+=("numpy")
+"$vpy" -c 'import pytest' 2>/dev/null || need+=("pytest")
+"$vpy" -c 'import matplotlib' 2>/dev/null || need+=("matplotlib")
+"$vpy" -c 'import mypy' 2>/dev/null || need+=("mypy")
+if ((${#need[@]})); then
+    log "installing ${need[*]}"
+    "$vpy" -m pip install --quiet --disable-pip-version-check "${need[@]}"
+fi
+# pandas is optional (Result.to_pandas); install it if asked.
+if [[ "${ADCS_PY_PANDAS:-0}" == 1 ]]; then
+    "$vpy" -c 'import pandas' 2>/dev/null || "$vpy" -m pip install --quiet pandas
+fi
+
+if [[ "${ADCS_PY_CLIPPY:-0}" == 1 ]]; then
+    log "cargo clippy (py/)"
+    cargo clippy --manifest-path "$py_dir/Cargo.toml" --all-targets -- -D warnings
+fi
+
+if [[ "${ADCS_PY_SKIP_BUILD:-0}" != 1 ]]; then
+    wheels="$py_dir/target/wheels"
+    rm -rf "$wheels"
+    log "maturin build --release"
+    # maturin from the venv; it uses the venv's interpreter only to tag the abi3 wheel.
+    (cd "$py_dir" && "$venv/bin/maturin" build --release --quiet --interpreter "$vpy" --out "$wheels")
+    shopt -s nullglob
+    whl=("$wheels"/adcs-*.whl)
+    shopt -u nullglob
+    if ((${#whl[@]} != 1)); then
+        log "expected one wheel in $wheels, found ${#whl[@]}"
+        exit 1
+    fi
+    log "installing ${whl[0]##*/}"
+    "$vpy" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "${whl[0]}"
+fi
+
+log "pytest"
+cd "$py_dir"
+# Matplotlib must never try a GUI backend in CI.
+export MPLBACKEND=Agg
+exec "$vpy" -m pytest -q -p no:cacheprovider tests "$@"
