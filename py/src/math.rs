@@ -450,7 +450,9 @@ pub fn dcm_seed_a_b<'py>(py: Python<'py>, q_ob: &Bound<'py, PyAny>) -> PyResult<
     .into_array(py)
 }
 
-/// Quaternion `q_ab` (`w ≥ 0`) of body → reference matrix(ces) `m` by Shepperd's method.
+/// Quaternion `q_ab` (`w ≥ 0`) of body → reference matrix(ces) `m` by Shepperd's method. As in Rust, a
+/// matrix that is only approximately orthonormal gives the nearest normalized quaternion of the chosen
+/// branch (no orthonormality check).
 #[pyfunction]
 #[pyo3(signature = (m))]
 pub fn dcm_to_quat<'py>(py: Python<'py>, m: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {

@@ -1,0 +1,405 @@
+"""Figures a reviewer expects, drawn with matplotlib and saved as PNG.
+
+matplotlib is imported here only (``import adcs`` does not need it). Figures are built with the
+object-oriented API on the Agg canvas, never through ``pyplot``, so nothing opens a window and nothing is
+kept in a global figure list: each function returns its :class:`matplotlib.figure.Figure` and, when
+``path`` is given, writes a PNG there (parent folders created).
+
+Arrays are numpy, time first: ``t_s`` has shape ``(N,)``, a 3-vector channel ``(N, 3)``. Angles are
+radians in and degrees on the axes; rates rad/s in and deg/s on the axes.
+
+Generic figures: :func:`attitude_angles`, :func:`body_rates`, :func:`dipoles`, :func:`pointing_error`,
+:func:`mode_timeline`, and :func:`overview` (all of those a result has).
+Seed B's figure set (Figs. 1–4): :func:`seed_b_figures` writes γ, δ, β; α₁, α₂, φ; ω; L, with optional
+reference curves (seed B draws the idealised law (7) in red over law (6) in black);
+:func:`sun_deviation_angles` computes α₁, α₂, φ of (B-u12).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Optional, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+__all__ = [
+    "attitude_angles",
+    "body_rates",
+    "dipoles",
+    "mode_timeline",
+    "overview",
+    "pointing_error",
+    "seed_b_figures",
+    "sun_deviation_angles",
+]
+
+_DPI = 120
+
+
+def _figure(nrows: int = 1, *, height: float = 3.0) -> tuple[Figure, list[Axes]]:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8.0, height * nrows + 0.6), dpi=_DPI, layout="constrained")
+    axes = fig.subplots(nrows, 1, sharex=True, squeeze=False)[:, 0]
+    return fig, list(axes)
+
+
+def _save(fig: Figure, path: Optional[PathLike]) -> Figure:
+    if path is not None:
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(p, format="png")
+    return fig
+
+
+def _time(t_s: ArrayLike) -> tuple[NDArray[np.float64], str]:
+    """Time in the most readable unit for the span (s, min, h or days)."""
+    t = np.asarray(t_s, dtype=np.float64)
+    if t.ndim != 1:
+        raise ValueError(f"`t_s` must have shape (N,); got {t.shape}")
+    span = float(t[-1] - t[0]) if t.size else 0.0
+    for scale, unit in ((86400.0, "days"), (3600.0, "h"), (60.0, "min")):
+        if span >= 3 * scale:
+            return t / scale, unit
+    return t, "s"
+
+
+def _series(name: str, x: ArrayLike, n: int, width: Optional[int]) -> NDArray[np.float64]:
+    a = np.asarray(x, dtype=np.float64)
+    if width is None:
+        ok = a.shape == (n,)
+    else:
+        ok = a.shape == (n, width)
+    if not ok:
+        want = f"({n},)" if width is None else f"({n}, {width})"
+        raise ValueError(f"`{name}` must have shape {want} to match `t_s`; got {a.shape}")
+    return a
+
+
+def _lines(
+    ax: Axes,
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    labels: Sequence[str],
+    *,
+    style: str = "-",
+    color: Optional[str] = None,
+    suffix: str = "",
+) -> None:
+    for k, label in enumerate(labels):
+        ax.plot(t, y[:, k], style, color=color, lw=1.0, label=label + suffix)
+
+
+def attitude_angles(
+    t_s: ArrayLike,
+    angles_rad: ArrayLike,
+    *,
+    labels: Sequence[str] = ("ψ", "α_n", "φ"),
+    title: str = "Attitude angles",
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """Three attitude angles (rad in, deg on the axis), one panel each; ``labels`` default to seed A's."""
+    t, unit = _time(t_s)
+    a = np.degrees(_series("angles_rad", angles_rad, t.size, 3))
+    fig, axes = _figure(3, height=1.8)
+    for k, (ax, label) in enumerate(zip(axes, labels)):
+        ax.plot(t, a[:, k], lw=1.0)
+        ax.set_ylabel(f"{label} (deg)")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(title)
+    axes[-1].set_xlabel(f"t ({unit})")
+    return _save(fig, path)
+
+
+def body_rates(
+    t_s: ArrayLike,
+    omega_b: ArrayLike,
+    *,
+    title: str = "Body rates ω (body frame)",
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """Body angular rate components (rad/s in, deg/s on the axis) and their norm."""
+    t, unit = _time(t_s)
+    w = np.degrees(_series("omega_b", omega_b, t.size, 3))
+    fig, (ax,) = _figure(1)
+    _lines(ax, t, w, ("ω₁", "ω₂", "ω₃"))
+    ax.plot(t, np.linalg.norm(w, axis=1), "k:", lw=1.0, label="|ω|")
+    ax.set_ylabel("deg/s")
+    ax.set_xlabel(f"t ({unit})")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return _save(fig, path)
+
+
+def dipoles(
+    t_s: ArrayLike,
+    dipole_b_am2: ArrayLike,
+    *,
+    max_dipole_am2: Optional[ArrayLike] = None,
+    title: str = "Magnetic dipole L (body frame)",
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """Commanded dipole components (A·m²), with the actuator limits dashed when given."""
+    t, unit = _time(t_s)
+    m = _series("dipole_b_am2", dipole_b_am2, t.size, 3)
+    fig, axes = _figure(3, height=1.6)
+    lim = None if max_dipole_am2 is None else np.broadcast_to(np.asarray(max_dipole_am2, float), (3,))
+    for k, ax in enumerate(axes):
+        ax.plot(t, m[:, k], lw=0.8)
+        if lim is not None:
+            ax.axhline(lim[k], color="r", ls="--", lw=0.8)
+            ax.axhline(-lim[k], color="r", ls="--", lw=0.8)
+        ax.set_ylabel(f"L{k + 1} (A·m²)")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(title)
+    axes[-1].set_xlabel(f"t ({unit})")
+    return _save(fig, path)
+
+
+def pointing_error(
+    t_s: ArrayLike,
+    error_rad: ArrayLike,
+    *,
+    label: str = "Φ",
+    log: bool = False,
+    title: str = "Pointing error",
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """A pointing/reorientation error angle (rad in, deg on the axis), optionally on a log axis."""
+    t, unit = _time(t_s)
+    e = np.degrees(_series("error_rad", error_rad, t.size, None))
+    fig, (ax,) = _figure(1)
+    ax.plot(t, e, lw=1.0)
+    if log:
+        ax.set_yscale("log")
+    ax.set_ylabel(f"{label} (deg)")
+    ax.set_xlabel(f"t ({unit})")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3, which="both")
+    return _save(fig, path)
+
+
+def mode_timeline(
+    t_s: ArrayLike,
+    mode: ArrayLike,
+    *,
+    names: Optional[Union[Sequence[str], Mapping[int, str]]] = None,
+    title: str = "Mode timeline",
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """Mode (integer code per sample) as coloured bands; ``names`` maps codes to labels."""
+    t, unit = _time(t_s)
+    m = np.asarray(mode)
+    if m.shape != t.shape:
+        raise ValueError(f"`mode` must have shape {t.shape} to match `t_s`; got {m.shape}")
+    codes = sorted({int(c) for c in np.unique(m)}) if m.size else []
+
+    def name(c: int) -> str:
+        if names is None:
+            return str(c)
+        if isinstance(names, Mapping):
+            return str(names.get(c, c))
+        return str(names[c]) if 0 <= c < len(names) else str(c)
+
+    fig, (ax,) = _figure(1, height=1.6)
+    if m.size:
+        change = np.flatnonzero(np.diff(m.astype(np.int64))) + 1
+        starts = np.concatenate(([0], change))
+        ends = np.concatenate((change, [m.size]))
+        colors = {c: f"C{i % 10}" for i, c in enumerate(codes)}
+        for s, e in zip(starts, ends):
+            c = int(m[s])
+            t1 = t[e] if e < t.size else t[-1]
+            ax.axvspan(t[s], t1, ymin=0.1, ymax=0.9, color=colors[c], lw=0)
+        for c in codes:
+            ax.plot([], [], color=colors[c], lw=6, label=name(c))
+        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="small", frameon=False)
+    ax.set_yticks([])
+    ax.set_xlabel(f"t ({unit})")
+    ax.set_title(title)
+    return _save(fig, path)
+
+
+def sun_deviation_angles(
+    q_gb: ArrayLike, sun_g: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Seed B (B-u12): deviations α₁ (east), α₂ (north) and total φ (rad) of body axis ``x₂`` from the
+    Sun direction, from the attitude ``q_gb`` (body → Greenwich) and the Sun direction ``sun_g`` in
+    Greenwich axes (need not be unit). Shapes ``(..., 4)`` and ``(..., 3)``.
+
+    Uses the verified forms ``sin α₁ = e₂·east``, ``sin α₂ = e₂·north`` with ``east = (−S₂, S₁, 0)/ρ``,
+    ``north = (y₃ − S₃ s)/ρ``, ``ρ = √(S₁² + S₂²)`` (DIGEST B.6); undefined (NaN) when the Sun is at a
+    pole (ρ = 0).
+    """
+    from adcs.math import dcm
+
+    b = dcm.from_quat(q_gb)
+    e2 = b[..., :, 1]  # body x2 in Greenwich axes: (b12, b22, b32)
+    s = np.asarray(sun_g, dtype=np.float64)
+    s = s / np.linalg.norm(s, axis=-1, keepdims=True)
+    s1, s2, s3 = s[..., 0], s[..., 1], s[..., 2]
+    rho = np.hypot(s1, s2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sin_a1 = (e2[..., 1] * s1 - e2[..., 0] * s2) / rho
+        sin_a2 = e2[..., 2] * rho - s3 * (e2[..., 0] * s1 + e2[..., 1] * s2) / rho
+    alpha1 = np.arcsin(np.clip(sin_a1, -1.0, 1.0))
+    alpha2 = np.arcsin(np.clip(sin_a2, -1.0, 1.0))
+    phi = np.arccos(np.clip(np.sum(e2 * s, axis=-1), -1.0, 1.0))
+    alpha1 = np.where(rho > 0, alpha1, np.nan)
+    alpha2 = np.where(rho > 0, alpha2, np.nan)
+    return alpha1, alpha2, phi
+
+
+def _three_panel(
+    t: NDArray[np.float64],
+    unit: str,
+    main: NDArray[np.float64],
+    ref: Optional[NDArray[np.float64]],
+    labels: Sequence[str],
+    ylabel_unit: str,
+    title: str,
+    main_label: str,
+    ref_label: str,
+) -> Figure:
+    fig, axes = _figure(3, height=1.7)
+    for k, ax in enumerate(axes):
+        ax.plot(t, main[:, k], "k-", lw=0.8, label=main_label)
+        if ref is not None:
+            ax.plot(t, ref[:, k], "r-", lw=0.8, label=ref_label)
+        ax.set_ylabel(f"{labels[k]} ({ylabel_unit})")
+        ax.grid(True, alpha=0.3)
+    if ref is not None:
+        axes[0].legend(loc="best", fontsize="small")
+    axes[0].set_title(title)
+    axes[-1].set_xlabel(f"t ({unit})")
+    return fig
+
+
+def seed_b_figures(
+    out_dir: PathLike,
+    t_s: ArrayLike,
+    *,
+    gamma_delta_beta_rad: ArrayLike,
+    alpha1_alpha2_phi_rad: ArrayLike,
+    omega_b: ArrayLike,
+    dipole_b_am2: ArrayLike,
+    reference: Optional[Mapping[str, ArrayLike]] = None,
+    main_label: str = "law (6)",
+    reference_label: str = "law (7)",
+    prefix: str = "seed_b",
+) -> list[Path]:
+    """Seed B's figure set (B.6, Figs. 1–4 / 5–8), written to ``out_dir``:
+    ``<prefix>_fig1_gamma_delta_beta.png``, ``_fig2_alpha1_alpha2_phi.png``, ``_fig3_omega.png``,
+    ``_fig4_dipole.png``. Each 3-column array has shape ``(N, 3)``; angles in rad (drawn in degrees),
+    rates in rad/s (drawn in deg/s), dipoles in A·m². ``reference`` (optional) holds the same keys for the
+    red curves of the idealised law (7) on Figs. 1–3. Returns the paths written.
+    """
+    t, unit = _time(t_s)
+    n = t.size
+    gdb = np.degrees(_series("gamma_delta_beta_rad", gamma_delta_beta_rad, n, 3))
+    aap = np.degrees(_series("alpha1_alpha2_phi_rad", alpha1_alpha2_phi_rad, n, 3))
+    w = np.degrees(_series("omega_b", omega_b, n, 3))
+    m = _series("dipole_b_am2", dipole_b_am2, n, 3)
+    ref = dict(reference or {})
+    unknown = set(ref) - {"gamma_delta_beta_rad", "alpha1_alpha2_phi_rad", "omega_b"}
+    if unknown:
+        raise ValueError(f"`reference` has unknown keys {sorted(unknown)}")
+
+    def r(key: str, scale: float = 1.0) -> Optional[NDArray[np.float64]]:
+        if key not in ref:
+            return None
+        return np.degrees(_series(f"reference[{key!r}]", ref[key], n, 3)) * scale
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    figs = [
+        (
+            "fig1_gamma_delta_beta",
+            _three_panel(t, unit, gdb, r("gamma_delta_beta_rad"), ("γ", "δ", "β"), "deg",
+                         "Seed B Fig. 1: angles γ, δ, β", main_label, reference_label),
+        ),
+        (
+            "fig2_alpha1_alpha2_phi",
+            _three_panel(t, unit, aap, r("alpha1_alpha2_phi_rad"), ("α₁", "α₂", "φ"), "deg",
+                         "Seed B Fig. 2: Sun deviations α₁, α₂, φ", main_label, reference_label),
+        ),
+        (
+            "fig3_omega",
+            _three_panel(t, unit, w, r("omega_b"), ("ω₁", "ω₂", "ω₃"), "deg/s",
+                         "Seed B Fig. 3: body rates ω", main_label, reference_label),
+        ),
+        (
+            "fig4_dipole",
+            _three_panel(t, unit, m, None, ("L₁", "L₂", "L₃"), "A·m²",
+                         "Seed B Fig. 4: dipole L", main_label, reference_label),
+        ),
+    ]
+    paths = []
+    for name, fig in figs:
+        p = out / f"{prefix}_{name}.png"
+        _save(fig, p)
+        paths.append(p)
+    return paths
+
+
+def _channel(result: Any, *names: str) -> Optional[NDArray[Any]]:
+    for n in names:
+        if isinstance(result, Mapping) and n in result:
+            return np.asarray(result[n])
+        v = getattr(result, n, None)
+        if v is not None:
+            return np.asarray(v)
+    return None
+
+
+def overview(result: Any, out_dir: PathLike, *, prefix: str = "run") -> list[Path]:
+    """Every generic figure the channels of ``result`` allow, written to ``out_dir``.
+
+    ``result`` is a mapping or an object with attributes (a simulation result). Channels looked up:
+    ``t_s`` (required); ``angles_rad`` or ``q_ob`` (seed A angles are computed from ``q_ob``);
+    ``omega_b``/``omega_ib_b``; ``dipole_b_am2``; ``pointing_error_rad``/``phi_rad``; ``mode``
+    (with ``mode_names``). Returns the paths written.
+    """
+    t = _channel(result, "t_s")
+    if t is None:
+        raise ValueError("`result` has no `t_s` channel")
+    out = Path(out_dir)
+    paths: list[Path] = []
+
+    def emit(name: str, fig: Figure) -> None:
+        p = out / f"{prefix}_{name}.png"
+        _save(fig, p)
+        paths.append(p)
+
+    angles = _channel(result, "angles_rad")
+    q_ob = _channel(result, "q_ob")
+    if angles is None and q_ob is not None:
+        from adcs.math import angles_seed_a
+
+        angles = angles_seed_a.from_quat(q_ob)[0]
+    if angles is not None:
+        emit("attitude_angles", attitude_angles(t, angles))
+    w = _channel(result, "omega_b", "omega_ib_b")
+    if w is not None:
+        emit("body_rates", body_rates(t, w))
+    m = _channel(result, "dipole_b_am2")
+    if m is not None:
+        emit("dipoles", dipoles(t, m, max_dipole_am2=_channel(result, "max_dipole_am2")))
+    e = _channel(result, "pointing_error_rad", "phi_rad")
+    if e is not None:
+        emit("pointing_error", pointing_error(t, e))
+    mode = _channel(result, "mode")
+    if mode is not None:
+        names = result.get("mode_names") if isinstance(result, Mapping) else getattr(result, "mode_names", None)
+        emit("mode_timeline", mode_timeline(t, mode, names=names))
+    return paths
