@@ -7,11 +7,12 @@
 //! (lists, tuples, ints are fine), must be finite, and errors name the argument and the row.
 
 use crate::errors::input_error;
-use numpy::ndarray::{ArrayD, Axis, CowArray, IxDyn, Slice};
-use numpy::{Element, IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::ndarray::{ArrayD, ArrayViewD, Axis, CowArray, IxDyn, Slice};
+use numpy::{Element, IntoPyArray, PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn};
 use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyFloat, PyInt, PyList, PyTuple};
 
 /// One argument of a vectorised call.
 pub struct Arg<'a, 'py> {
@@ -99,6 +100,50 @@ pub fn to_f64_array<'py>(
         .map_err(|_| input_error(py, format!("`{name}` cannot be converted to a float array")))
 }
 
+/// An argument's values: a borrowed numpy array, or a small owned array built without numpy from a
+/// Python float/int or a flat list/tuple (the common single-sample call; about 1 µs cheaper than
+/// `numpy.asarray`).
+enum Held<'py> {
+    Ro(PyReadonlyArrayDyn<'py, f64>),
+    Own(ArrayD<f64>),
+}
+
+impl Held<'_> {
+    fn view(&self) -> ArrayViewD<'_, f64> {
+        match self {
+            Held::Ro(r) => r.as_array(),
+            Held::Own(a) => a.view(),
+        }
+    }
+}
+
+fn hold<'py>(obj: &Bound<'py, PyAny>, name: &str, inner: &[usize]) -> PyResult<Held<'py>> {
+    let py = obj.py();
+    let busy = |e: numpy::BorrowError| {
+        input_error(py, format!("`{name}` is being written elsewhere: {e}"))
+    };
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return a.try_readonly().map(Held::Ro).map_err(busy);
+    }
+    if inner.is_empty() && (obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>()) {
+        if let Ok(x) = obj.extract::<f64>() {
+            return Ok(Held::Own(ArrayD::from_elem(IxDyn(&[]), x)));
+        }
+    }
+    if inner.len() == 1 && (obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
+        if let Ok(v) = obj.extract::<Vec<f64>>() {
+            let n = v.len();
+            if let Ok(a) = ArrayD::from_shape_vec(IxDyn(&[n]), v) {
+                return Ok(Held::Own(a));
+            }
+        }
+    }
+    to_f64_array(obj, name)?
+        .try_readonly()
+        .map(Held::Ro)
+        .map_err(busy)
+}
+
 /// numpy broadcasting of two leading shapes.
 fn broadcast(a: &[usize], b: &[usize]) -> Option<Vec<usize>> {
     let n = a.len().max(b.len());
@@ -156,6 +201,10 @@ pub struct Mapped<O> {
 impl<O: Element> Mapped<O> {
     /// As an ndarray of shape `lead + out_inner`.
     pub fn into_array<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<O>>> {
+        if self.lead.is_empty() && self.out_inner.len() == 1 {
+            // One element of shape (k,): a plain copy is cheaper than handing numpy the Vec.
+            return Ok(PyArray1::from_slice(py, &self.data).to_dyn().clone());
+        }
         let shape: Vec<usize> = self
             .lead
             .iter()
@@ -261,11 +310,11 @@ where
     O: Copy + Default,
     F: FnMut([&[f64]; N], &mut [O]) -> Result<(), String>,
 {
-    let mut arrays = Vec::with_capacity(N);
+    let mut held = Vec::with_capacity(N);
     let mut lead: Vec<usize> = Vec::new();
     for a in args.iter() {
-        let arr = to_f64_array(a.obj, a.name)?;
-        let shape = arr.shape().to_vec();
+        let h = hold(a.obj, a.name, a.inner)?;
+        let shape = h.view().shape().to_vec();
         let nd = shape.len();
         let k = a.inner.len();
         let ok = nd >= k && shape.get(nd - k..) == Some(a.inner);
@@ -292,23 +341,13 @@ where
                 ),
             )
         })?;
-        arrays.push(arr);
+        held.push(h);
     }
-    let readonly: Vec<_> = arrays
-        .iter()
-        .map(|a| a.try_readonly())
-        .collect::<Result<_, _>>()
-        .map_err(|e| {
-            input_error(
-                py,
-                format!("argument array is being written elsewhere: {e}"),
-            )
-        })?;
     let rows: usize = lead.iter().product();
     let mut datas: Vec<CowArray<'_, f64, IxDyn>> = Vec::with_capacity(N);
     let mut widths: Vec<usize> = Vec::with_capacity(N);
-    for (a, ro) in args.iter().zip(readonly.iter()) {
-        let view = ro.as_array();
+    for (a, h) in args.iter().zip(held.iter()) {
+        let view = h.view();
         let bad = if a.finite {
             view.iter().position(|x| !x.is_finite())
         } else {
