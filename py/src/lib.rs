@@ -8,6 +8,7 @@
 //! * `arrays`: numpy conversion, shape checks, broadcasting and the row loop of vectorised functions.
 //! * `math`: `adcs_core::math` (quaternions, Φ, propagation, DCMs, seed A/B angles, saturation).
 //! * `propagator`: `AttitudePropagator`, the template of every stateful (law/estimator) wrapper.
+//! * `control`: `control::Status` bits, `DipoleCommand`, `Bdot`, the A&G gain, dipole allocation.
 //!
 //! To add a wrapper: write it in a new file here with a `register`, call it from `_adcs` below, declare it
 //! in `python/adcs/_adcs.pyi`, re-export it in the Python facade, and test it in `py/tests/` (the stub
@@ -15,6 +16,7 @@
 //! `expect`, `panic!` and indexing, as the flight crate does.
 
 mod arrays;
+mod control;
 mod errors;
 mod math;
 mod propagator;
@@ -28,5 +30,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     math::register(m)?;
     propagator::register(m)?;
+    control::register(m)?;
     Ok(())
 }

@@ -8,6 +8,8 @@ The functions and classes here call the Rust code that flies (``adcs-core``) thr
   seeds' angle sets, vectorised over leading axes.
 * :class:`AttitudePropagator`: fixed-step propagation sample by sample (the shape every law wrapper has:
   validated config + state + ``step``).
+* :mod:`adcs.control` (:class:`Bdot`, ``Status``), :mod:`adcs.actuation` (dipole allocation): the flight
+  laws, each a class with ``step``.
 * :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``).
 
 Errors: :class:`AdcsError` is the base; :class:`ConfigError` and :class:`InputError` are ``ValueError``
@@ -23,18 +25,24 @@ from adcs._adcs import (
     SimulationError,
     __version__,
 )
+from adcs import actuation, control
+from adcs._adcs import Bdot, DipoleCommand
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 
 __all__ = [
     "AdcsError",
     "AttitudePropagator",
+    "Bdot",
     "ConfigError",
+    "DipoleCommand",
     "InputError",
     "ScenarioError",
     "SimulationError",
     "__version__",
+    "actuation",
     "angles_seed_a",
     "angles_seed_b",
+    "control",
     "dcm",
     "plot",
     "propagate",

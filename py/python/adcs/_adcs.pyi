@@ -51,6 +51,11 @@ __all__ = [
     "vector_saturate_box",
     "vector_saturate_norm",
     "AttitudePropagator",
+    "DipoleCommand",
+    "Bdot",
+    "control_status_bits",
+    "control_avanzini_giulietti_gain",
+    "actuation_allocate",
 ]
 
 __version__: str
@@ -127,3 +132,44 @@ class AttitudePropagator:
     def precision(self) -> str: ...
     @property
     def steps(self) -> int: ...
+
+# control / actuation (adcs_core::control, adcs_core::actuation)
+def control_status_bits() -> dict[str, int]: ...
+def control_avanzini_giulietti_gain(
+    orbit_rate_rad_s: float, geomag_inclination_rad: float, j_min_kgm2: float
+) -> float: ...
+def actuation_allocate(
+    torque_b_nm: ArrayLike,
+    b_field_b_t: ArrayLike,
+    max_dipole_b_am2: ArrayLike,
+    min_field_t: float,
+    valid: bool = True,
+) -> DipoleCommand: ...
+@final
+class DipoleCommand:
+    @property
+    def dipole_b_am2(self) -> _FloatArray: ...
+    @property
+    def status(self) -> int: ...
+
+@final
+class Bdot:
+    def __new__(
+        cls,
+        gain_nms: float,
+        max_dipole_b_am2: ArrayLike,
+        min_field_t: float,
+        dt_s: float,
+        filter_tau_s: float = 0.0,
+        max_gap_samples: int = 0,
+        *,
+        precision: str = "f64",
+    ) -> Bdot: ...
+    def step(self, b_field_b_t: ArrayLike, valid: bool = True) -> DipoleCommand: ...
+    def reset(self) -> None: ...
+    @property
+    def bdot_b_t_s(self) -> _FloatArray: ...
+    @property
+    def gain_nms(self) -> float: ...
+    @property
+    def precision(self) -> str: ...
