@@ -37,7 +37,13 @@ def main():
     def noop(a, b):
         return a
 
-    env = dict(adcs=adcs, q=q, p=p, w=w, wl=wl, prop=prop, prop32=prop32, noop=noop, np=np)
+    bdot = adcs.Bdot(1e-4, [0.2, 0.2, 0.2], 1e-7, 1.0)
+    bdot32 = adcs.Bdot(1e-4, [0.2, 0.2, 0.2], 1e-7, 1.0, precision="f32")
+    b = np.array([2e-5, -1e-5, 3e-5])
+    env = dict(
+        adcs=adcs, q=q, p=p, w=w, wl=wl, prop=prop, prop32=prop32, noop=noop, np=np,
+        bdot=bdot, bdot32=bdot32, b=b,
+    )
     single = [
         ("python no-op call noop(q, p)", "noop(q, p)"),
         ("numpy np.add(q, p) on (4,)", "np.add(q, p)"),
@@ -48,6 +54,8 @@ def main():
         ("AttitudePropagator.step(ndarray) f64", "prop.step(w)"),
         ("AttitudePropagator.step(list) f64", "prop.step(wl)"),
         ("AttitudePropagator.step(ndarray) f32", "prop32.step(w)"),
+        ("Bdot.step(ndarray) f64 -> DipoleCommand", "bdot.step(b)"),
+        ("Bdot.step(ndarray) f32 -> DipoleCommand", "bdot32.step(b)"),
     ]
     print(f"{'case':48s} {'ns/call':>10s}")
     for label, stmt in single:
