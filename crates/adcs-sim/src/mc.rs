@@ -108,13 +108,22 @@ pub fn monte_carlo(
         .into_par_iter()
         .map(|k| {
             let s = dispersed(sc, base_seed + k as u64);
-            run(&s, &RunOptions { duration_s, ..RunOptions::default() })
-                .map(|r| r.summary)
-                .map_err(|source| McError::Run { run: k, source })
+            run(
+                &s,
+                &RunOptions {
+                    duration_s,
+                    ..RunOptions::default()
+                },
+            )
+            .map(|r| r.summary)
+            .map_err(|source| McError::Run { run: k, source })
         })
         .collect();
     let summaries: Vec<Summary> = results.into_iter().collect::<Result<_, _>>()?;
-    let io = |source| McError::Io { path: csv.display().to_string(), source };
+    let io = |source| McError::Io {
+        path: csv.display().to_string(),
+        source,
+    };
     if let Some(dir) = csv.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
@@ -128,10 +137,12 @@ pub fn monte_carlo(
             base_seed + k as u64,
             s.initial_rate_deg_s,
             s.final_rate_deg_s,
-            s.time_to_1deg_s.map_or(String::new(), |t| format!("{t:.1}")),
+            s.time_to_1deg_s
+                .map_or(String::new(), |t| format!("{t:.1}")),
             s.final_mode,
             s.rod_energy_j,
-            s.knowledge_error_rms_deg.map_or(String::new(), |e| format!("{e:.4}")),
+            s.knowledge_error_rms_deg
+                .map_or(String::new(), |e| format!("{e:.4}")),
         )
         .map_err(io)?;
     }

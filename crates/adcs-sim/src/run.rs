@@ -22,7 +22,9 @@ use crate::dynamics::{self, FnEnvironment, Inputs, Loads, Spacecraft, State};
 use crate::environment::atmosphere::{self, Atmosphere};
 use crate::environment::{eclipse, sun as truth_sun};
 use crate::frames::{EarthFrame, EarthRotationModel};
-use crate::log::{Channel, LogError, McapLog, frame_transform, frame_transform_schema, object_schema};
+use crate::log::{
+    Channel, LogError, McapLog, frame_transform, frame_transform_schema, object_schema,
+};
 use crate::orbit::{self, kepler::KeplerElements};
 use crate::scenario::{Scenario, ScenarioError, parse_epoch};
 use crate::sensors::coarse_sun::CoarseSunSensors;
@@ -34,7 +36,7 @@ use crate::torques::{aero_box::BoxAero, aero_cylinder::CylinderPanels, gravity_g
 use adcs_core::Real;
 use adcs_core::app::{self, FswConfig, FswInput, FswParams, FswState, SunPointingLaw};
 use adcs_core::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
-use adcs_core::estimation::css::{self, CssConfig, CssThresholds, CSS_MAX_SENSORS};
+use adcs_core::estimation::css::{self, CSS_MAX_SENSORS, CssConfig, CssThresholds};
 use adcs_core::estimation::{mekf, triad::TriadConfig};
 use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_core::modes::{Mode, ModeCommand, ModeConfig};
@@ -44,6 +46,12 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Period of the truth IGRF evaluation, s (extrapolated linearly in between).
+pub const FIELD_PERIOD_S: f64 = 1.0;
+
+/// How long |ω| must stay below 1°/s to count as detumbled, s.
+pub const DETUMBLED_HOLD_S: f64 = 60.0;
 
 /// Options of a run (command-line overrides).
 #[derive(Debug, Clone, Default)]
@@ -106,7 +114,7 @@ pub struct Summary {
     pub initial_rate_deg_s: f64,
     /// Final |ω|, deg/s.
     pub final_rate_deg_s: f64,
-    /// First time |ω| fell below 1°/s and stayed below it to the end, s (None if never).
+    /// First time |ω| fell below 1°/s and stayed below it for [`DETUMBLED_HOLD_S`], s (None if never).
     pub time_to_1deg_s: Option<f64>,
     /// The same in orbits.
     pub orbits_to_1deg: Option<f64>,
@@ -137,23 +145,40 @@ pub struct Summary {
 
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let opt = |x: Option<f64>, unit: &str| x.map_or("—".to_owned(), |v| format!("{v:.3} {unit}"));
-        writeln!(f, "scenario            {} ({} flight code)", self.scenario, self.scalar)?;
+        let opt =
+            |x: Option<f64>, unit: &str| x.map_or("—".to_owned(), |v| format!("{v:.3} {unit}"));
+        writeln!(
+            f,
+            "scenario            {} ({} flight code)",
+            self.scenario, self.scalar
+        )?;
         writeln!(
             f,
             "simulated           {:.0} s ({:.2} orbits){}",
             self.simulated_s,
             self.simulated_s / self.orbit_period_s,
-            if self.stopped_early { " — stopped early" } else { "" }
+            if self.stopped_early {
+                " — stopped early"
+            } else {
+                ""
+            }
         )?;
-        writeln!(f, "body rate           {:.3} deg/s -> {:.4} deg/s", self.initial_rate_deg_s, self.final_rate_deg_s)?;
+        writeln!(
+            f,
+            "body rate           {:.3} deg/s -> {:.4} deg/s",
+            self.initial_rate_deg_s, self.final_rate_deg_s
+        )?;
         writeln!(
             f,
             "below 1 deg/s from  {} ({})",
             opt(self.time_to_1deg_s, "s"),
             opt(self.orbits_to_1deg, "orbits")
         )?;
-        let modes: Vec<String> = self.mode_timeline.iter().map(|(t, m)| format!("{m}@{t:.0}s")).collect();
+        let modes: Vec<String> = self
+            .mode_timeline
+            .iter()
+            .map(|(t, m)| format!("{m}@{t:.0}s"))
+            .collect();
         writeln!(f, "modes               {}", modes.join(" -> "))?;
         writeln!(
             f,
@@ -161,8 +186,16 @@ impl std::fmt::Display for Summary {
             opt(self.sun_angle_mean_deg, "deg"),
             opt(self.sun_angle_max_deg, "deg")
         )?;
-        writeln!(f, "max axis rate (SP)  {}", opt(self.sun_pointing_max_axis_rate_deg_s, "deg/s"))?;
-        writeln!(f, "knowledge error     {}", opt(self.knowledge_error_rms_deg, "deg RMS"))?;
+        writeln!(
+            f,
+            "max axis rate (SP)  {}",
+            opt(self.sun_pointing_max_axis_rate_deg_s, "deg/s")
+        )?;
+        writeln!(
+            f,
+            "knowledge error     {}",
+            opt(self.knowledge_error_rms_deg, "deg RMS")
+        )?;
         writeln!(f, "rod energy          {:.3} J", self.rod_energy_j)?;
         write!(
             f,
@@ -254,22 +287,21 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         f.bdot_gain_nms
     } else {
         // Avanzini & Giulietti: ξ_m, the inclination to the geomagnetic equator, ≈ orbit inclination.
-        bdot::avanzini_giulietti_gain(orbit_rate_rad_s, sc.orbit.inclination_deg.to_radians(), j_min)
-            .map_err(cfg_err("B-dot gain"))?
+        bdot::avanzini_giulietti_gain(
+            orbit_rate_rad_s,
+            sc.orbit.inclination_deg.to_radians(),
+            j_min,
+        )
+        .map_err(cfg_err("B-dot gain"))?
     };
-    let diff = bdot::DifferentiatorConfig::new(l(dt), l(3.0 * dt), 3).map_err(cfg_err("B-dot filter"))?;
+    let diff =
+        bdot::DifferentiatorConfig::new(l(dt), l(3.0 * dt), 3).map_err(cfg_err("B-dot filter"))?;
     let bdot_cfg = bdot::BdotConfig::new(l(gain), alloc, diff).map_err(cfg_err("B-dot"))?;
     let (axis, axis_b) = axis_of(&f.spin_axis);
     let spin_rate = f.spin_rate_deg_s.to_radians();
-    let spin = safe_sun_spin::SafeSunSpinConfig::new(
-        jv,
-        axis,
-        l(spin_rate),
-        l(2e-3),
-        l(1e-3),
-        alloc,
-    )
-    .map_err(cfg_err("Sun spin (fsw.spin_*)"))?;
+    let spin =
+        safe_sun_spin::SafeSunSpinConfig::new(jv, axis, l(spin_rate), l(5e-3), l(5e-4), alloc)
+            .map_err(cfg_err("Sun spin (fsw.spin_*)"))?;
     let (law, seed_b) = match f.sun_pointing_law.as_str() {
         "seed_b_9" | "seed_b_10" => {
             let law = if f.sun_pointing_law == "seed_b_9" {
@@ -288,17 +320,25 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
                 law,
                 alloc,
             )
-            .map_err(cfg_err("seed B law (fsw.xi_per_s, spacecraft.inertia_kgm2)"))?;
+            .map_err(cfg_err(
+                "seed B law (fsw.xi_per_s, spacecraft.inertia_kgm2)",
+            ))?;
             (SunPointingLaw::SeedB, Some(c))
         }
         _ => (SunPointingLaw::Spin, None),
     };
-    let pointing_axis = if law == SunPointingLaw::SeedB { Vector3::y() } else { axis_b };
+    let pointing_axis = if law == SunPointingLaw::SeedB {
+        Vector3::y()
+    } else {
+        axis_b
+    };
     let exit = f.detumble_exit_deg_s.to_radians();
+    // Re-enter detumbling only well above the Sun-spin rate: the spin law itself runs at `spin_rate`.
+    let enter = (3.0 * exit).max(2.0 * f.spin_rate_deg_s.to_radians() + exit);
     let modes = ModeConfig::new(
         l(dt),
         l(exit),
-        l(3.0 * exit),
+        l(enter),
         l(f.detumble_calm_s),
         l(30.0),
         l(20f64.to_radians()),
@@ -310,10 +350,15 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
     .and_then(|m| m.with_pointing_axis(pointing_axis.cast::<T>()))
     .map_err(cfg_err("mode manager (fsw.detumble_*)"))?;
     let inertia = Matrix3::from_diagonal(&jv);
-    let gains = quaternion_feedback::PdGains::design(&jv, &Vector3::repeat(l(0.02)), &Vector3::repeat(l(0.9)))
-        .map_err(cfg_err("tracking gains"))?;
-    let tracking = quaternion_feedback::TrackingConfig::new(inertia, gains, Vector3::repeat(l(1e-3)), l(dt))
-        .map_err(cfg_err("tracking"))?;
+    let gains = quaternion_feedback::PdGains::design(
+        &jv,
+        &Vector3::repeat(l(0.02)),
+        &Vector3::repeat(l(0.9)),
+    )
+    .map_err(cfg_err("tracking gains"))?;
+    let tracking =
+        quaternion_feedback::TrackingConfig::new(inertia, gains, Vector3::repeat(l(1e-3)), l(dt))
+            .map_err(cfg_err("tracking"))?;
     let rate_hz_steps = f.rate_hz.round().max(1.0) as u32;
     let p = FswParams {
         dt_s: l(dt),
@@ -350,8 +395,8 @@ fn css_config<T: Real>() -> Result<CssConfig<T>, RunError> {
         &normals,
         &imax,
         CssThresholds {
-            eclipse_threshold: l(0.05),
-            lit_threshold: l(0.02),
+            eclipse_threshold: l(0.02),
+            lit_threshold: l(0.05),
             glint_max: l(1.3),
             max_residual: l(0.2),
             max_norm_error: l(0.4),
@@ -362,7 +407,11 @@ fn css_config<T: Real>() -> Result<CssConfig<T>, RunError> {
 
 /// The flight software in its scalar.
 enum Flight<T: Real> {
-    Cycle { cfg: FswConfig<T>, st: FswState<T>, css: CssConfig<T> },
+    Cycle {
+        cfg: FswConfig<T>,
+        st: FswState<T>,
+        css: CssConfig<T>,
+    },
 }
 
 /// One cycle's flight output in f64 for the harness.
@@ -392,13 +441,18 @@ struct FlightIn<'a> {
 
 impl<T: Real> Flight<T> {
     fn new(sc: &Scenario, orbit_rate: f64) -> Result<Self, RunError> {
-        let cfg = FswConfig::new(fsw_params::<T>(sc, orbit_rate)?).map_err(cfg_err("flight cycle"))?;
+        let cfg =
+            FswConfig::new(fsw_params::<T>(sc, orbit_rate)?).map_err(cfg_err("flight cycle"))?;
         let mut st = FswState::default();
         if sc.fsw.initial_mode == "sun_pointing" {
             st.modes.mode = Mode::SunPointing;
             st.modes.previous = Mode::SunPointing;
         }
-        Ok(Flight::Cycle { cfg, st, css: css_config::<T>()? })
+        Ok(Flight::Cycle {
+            cfg,
+            st,
+            css: css_config::<T>()?,
+        })
     }
 
     fn step(&mut self, i: &FlightIn<'_>) -> FlightOut {
@@ -427,7 +481,12 @@ impl<T: Real> Flight<T> {
             mode: out.mode.mode,
             mode_word: out.mode.word(),
             law_status: out.law_status.bits(),
-            q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(k.q_ib.w.to_f64(), k.q_ib.i.to_f64(), k.q_ib.j.to_f64(), k.q_ib.k.to_f64())),
+            q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+                k.q_ib.w.to_f64(),
+                k.q_ib.i.to_f64(),
+                k.q_ib.j.to_f64(),
+                k.q_ib.k.to_f64(),
+            )),
             omega_est: k.omega_ib_b.map(|x| x.to_f64()),
             bias_est: k.bias_b.map(|x| x.to_f64()),
             sigma_att: k.sigma_att_rad.map(|x| x.to_f64()),
@@ -452,7 +511,10 @@ impl AnyFlight {
 }
 
 /// Initial orbit state (GCRF) from the scenario.
-pub fn initial_orbit(sc: &Scenario, epoch: &SimEpoch) -> Result<(Vector3<f64>, Vector3<f64>), RunError> {
+pub fn initial_orbit(
+    sc: &Scenario,
+    epoch: &SimEpoch,
+) -> Result<(Vector3<f64>, Vector3<f64>), RunError> {
     let o = &sc.orbit;
     if let (Some(l1), Some(l2)) = (&o.tle_line1, &o.tle_line2) {
         let tle = orbit::tle::Tle::from_lines(l1, l2).map_err(|e| {
@@ -488,12 +550,20 @@ pub fn initial_orbit(sc: &Scenario, epoch: &SimEpoch) -> Result<(Vector3<f64>, V
 }
 
 /// Seed B's initial attitude (DIGEST B.6): body y along the Sun, body x in the orbit plane.
-fn seed_b_sun_attitude(sun_i: &Vector3<f64>, r_i: &Vector3<f64>, v_i: &Vector3<f64>) -> UnitQuaternion<f64> {
+fn seed_b_sun_attitude(
+    sun_i: &Vector3<f64>,
+    r_i: &Vector3<f64>,
+    v_i: &Vector3<f64>,
+) -> UnitQuaternion<f64> {
     let y = sun_i.normalize();
     let n = r_i.cross(v_i).normalize();
     // x ⟂ y and in the orbit plane (⟂ n): x ∥ n × y.
     let x = n.cross(&y);
-    let x = if x.norm() > 1e-6 { x.normalize() } else { r_i.normalize() };
+    let x = if x.norm() > 1e-6 {
+        x.normalize()
+    } else {
+        r_i.normalize()
+    };
     let z = x.cross(&y);
     let m = Matrix3::from_columns(&[x, y, z]);
     UnitQuaternion::from_matrix(&m)
@@ -562,7 +632,11 @@ fn open_log(path: &PathBuf, epoch_unix_ns: u64) -> Result<(McapLog, Channels), L
             "adcs.Command",
             &object_schema(
                 "adcs.Command",
-                &[("t_s", "number"), ("dipole_b_am2", "array<3>"), ("law_status", "integer")],
+                &[
+                    ("t_s", "number"),
+                    ("dipole_b_am2", "array<3>"),
+                    ("law_status", "integer"),
+                ],
             ),
         )?,
         env: log.add_channel(
@@ -585,7 +659,12 @@ fn open_log(path: &PathBuf, epoch_unix_ns: u64) -> Result<(McapLog, Channels), L
             "adcs.Mode",
             &object_schema(
                 "adcs.Mode",
-                &[("t_s", "number"), ("mode", "integer"), ("mode_name", "string"), ("status_word", "integer")],
+                &[
+                    ("t_s", "number"),
+                    ("mode", "integer"),
+                    ("mode_name", "string"),
+                    ("status_word", "integer"),
+                ],
             ),
         )?,
         tf: log.add_channel("/tf", "foxglove.FrameTransform", &frame_transform_schema())?,
@@ -617,9 +696,12 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let epoch0 = SimEpoch::from_utc(y, mo, d, h, mi, f64::from(s) + f64::from(ns) * 1e-9);
     let core_epoch0 = CoreEpoch::from_utc(y, mo, d, h, mi, s, ns).map_err(cfg_err("epoch_utc"))?;
     let unix_ns = {
-        let days = adcs_core::models::time::days_from_civil(y, mo, d) - adcs_core::models::time::days_from_civil(1970, 1, 1);
-        (days as i128 * 86_400_000_000_000 + (i128::from(h) * 3600 + i128::from(mi) * 60 + i128::from(s)) * 1_000_000_000 + i128::from(ns))
-            .max(0) as u64
+        let days = adcs_core::models::time::days_from_civil(y, mo, d)
+            - adcs_core::models::time::days_from_civil(1970, 1, 1);
+        (days as i128 * 86_400_000_000_000
+            + (i128::from(h) * 3600 + i128::from(mi) * 60 + i128::from(s)) * 1_000_000_000
+            + i128::from(ns))
+        .max(0) as u64
     };
 
     // Truth spacecraft.
@@ -643,12 +725,20 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
     };
     let omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
-    let mut x = State::<0>::at_rest(r0, v0).with_attitude(q0).with_rate(omega0);
+    let mut x = State::<0>::at_rest(r0, v0)
+        .with_attitude(q0)
+        .with_rate(omega0);
 
     let aero_box = match (sc.spacecraft.aero.as_str(), sc.spacecraft.box_dims_m) {
         ("box", Some(dm)) => Some(
-            BoxAero::new(dm[0], dm[1], dm[2], sc.spacecraft.drag_coefficient, v3(sc.spacecraft.cop_offset_b_m))
-                .map_err(cfg_err("spacecraft.box_dims_m / cop_offset_b_m"))?,
+            BoxAero::new(
+                dm[0],
+                dm[1],
+                dm[2],
+                sc.spacecraft.drag_coefficient,
+                v3(sc.spacecraft.cop_offset_b_m),
+            )
+            .map_err(cfg_err("spacecraft.box_dims_m / cop_offset_b_m"))?,
         ),
         _ => None,
     };
@@ -656,11 +746,13 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let atmosphere: Option<Box<dyn Atmosphere>> = match sc.environment.atmosphere.as_str() {
         "exponential" => Some(Box::new(atmosphere::exponential::Exponential)),
         "us1976" => Some(Box::new(atmosphere::us1976::Us1976)),
-        "nrlmsise00" => Some(Box::new(atmosphere::msis::Nrlmsise00::new(atmosphere::msis::SpaceWeather {
-            f107_sfu: sc.environment.f107,
-            f107a_sfu: sc.environment.f107a,
-            ap: sc.environment.ap,
-        }))),
+        "nrlmsise00" => Some(Box::new(atmosphere::msis::Nrlmsise00::new(
+            atmosphere::msis::SpaceWeather {
+                f107_sfu: sc.environment.f107,
+                f107a_sfu: sc.environment.f107a,
+                ap: sc.environment.ap,
+            },
+        ))),
         _ => None,
     };
     let residual = v3(sc.spacecraft.residual_dipole_b_am2);
@@ -670,7 +762,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let se = &sc.sensors;
     let dt = 1.0 / sc.fsw.rate_hz;
     let mut mag = Magnetometer::new(
-        MagnetometerConfig { bias_t: v3(se.mag_bias_t), ..MagnetometerConfig::white(se.mag_noise_t) },
+        MagnetometerConfig {
+            bias_t: v3(se.mag_bias_t),
+            ..MagnetometerConfig::white(se.mag_noise_t)
+        },
         seed,
         1,
     )
@@ -684,9 +779,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         2,
     )
     .map_err(cfg_err("sensors.gyro_*"))?;
-    let mut css_sensors =
-        CoarseSunSensors::cube(1.0, 85f64.to_radians(), se.css_noise, seed, 3).map_err(cfg_err("sensors.css_noise"))?;
-    let mut gnss = Gnss::new(se.gnss_noise_m, 0.1, seed, 4).map_err(cfg_err("sensors.gnss_noise_m"))?;
+    let mut css_sensors = CoarseSunSensors::cube(1.0, 85f64.to_radians(), se.css_noise, seed, 3)
+        .map_err(cfg_err("sensors.css_noise"))?;
+    let mut gnss =
+        Gnss::new(se.gnss_noise_m, 0.1, seed, 4).map_err(cfg_err("sensors.gnss_noise_m"))?;
     let rods = Magnetorquers::new(MagnetorquerConfig {
         max_dipole_am2: v3(sc.actuators.max_dipole_am2),
         steps: 0,
@@ -702,8 +798,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     };
     let perfect = sc.fsw.knowledge == "perfect";
     let (_, pointing_axis_b) = axis_of(&sc.fsw.spin_axis);
-    let pointing_axis_b =
-        if sc.fsw.sun_pointing_law.starts_with("seed_b") { Vector3::y() } else { pointing_axis_b };
+    let pointing_axis_b = if sc.fsw.sun_pointing_law.starts_with("seed_b") {
+        Vector3::y()
+    } else {
+        pointing_axis_b
+    };
 
     let mut log = match &opts.out {
         Some(p) => Some(open_log(p, unix_ns)?),
@@ -725,6 +824,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut field_coeffs_epoch = f64::NEG_INFINITY;
     let mut coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch0).0;
     let mut currents = Vec::with_capacity(6);
+    let (mut field_b, mut field_rate, mut field_t, mut field_next_t) =
+        (Vector3::zeros(), Vector3::zeros(), f64::NAN, 0.0);
     let mut omega_prev_mean = omega0;
     let mut timeline: Vec<(f64, String)> = Vec::new();
     let mut last_mode: Option<Mode> = None;
@@ -734,6 +835,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let (mut ke_sum, mut ke_n) = (0.0, 0u64);
     let mut rod_energy = 0.0;
     let mut below_since: Option<f64> = None;
+    let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
     let mut stopped = false;
     let rod_k = sc.actuators.rod_am2_per_a;
@@ -742,7 +844,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
 
     let result: Result<(), RunError> = (|| {
         for k in 0..n_ticks {
-            if opts.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed)) {
+            if opts
+                .stop
+                .as_ref()
+                .is_some_and(|s| s.load(Ordering::Relaxed))
+            {
                 stopped = true;
                 break;
             }
@@ -760,12 +866,32 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let q_true = x.attitude();
             let rot_ei = earth.ecef_from_gcrf(t - earth_t0);
             let r_e = rot_ei * x.r_i_m;
-            let (b_e, _) = adcs_core::models::igrf::field_ecef_with(&coeffs, &r_e, sc.environment.igrf_degree);
-            let b_i = rot_ei.transpose() * b_e;
+            // Truth field every FIELD_PERIOD_S, linearly extrapolated in between (the field along the
+            // orbit is smooth: the second-order term over 1 s is ~1e-5 of |B|; measured by sim_dyn's
+            // env-sampling test as 3e-5 deg of attitude over an orbit).
+            if t >= field_next_t {
+                let (b_e, _) = adcs_core::models::igrf::field_ecef_with(
+                    &coeffs,
+                    &r_e,
+                    sc.environment.igrf_degree,
+                );
+                let b_new = rot_ei.transpose() * b_e;
+                field_rate = if field_t.is_finite() {
+                    (b_new - field_b) / (t - field_t)
+                } else {
+                    Vector3::zeros()
+                };
+                field_b = b_new;
+                field_t = t;
+                field_next_t = t + FIELD_PERIOD_S - 1e-9;
+            }
+            let b_i = field_b + field_rate * (t - field_t);
             let sun_pos = truth_sun::sun_position_gcrf_m(&epoch);
             let sun_i = sun_pos.normalize();
             let lit = eclipse::sunlit_fraction(&x.r_i_m, &sun_pos);
-            let rho = atmosphere.as_ref().map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
+            let rho = atmosphere
+                .as_ref()
+                .map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
             let b_b = q_true.inverse() * b_i;
             let sun_b_true = q_true.inverse() * sun_i;
 
@@ -789,7 +915,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             // Statistics and log at the tick start.
             let rate = x.omega_ib_b.norm();
             if rate < 1f64.to_radians() {
-                below_since.get_or_insert(t);
+                let since = *below_since.get_or_insert(t);
+                if t - since >= DETUMBLED_HOLD_S && detumbled_at.is_none() {
+                    detumbled_at = Some(since);
+                }
             } else {
                 below_since = None;
             }
@@ -797,7 +926,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 timeline.push((t, mode_name(fo.mode).to_owned()));
                 last_mode = Some(fo.mode);
             }
-            let sun_angle = (q_true * pointing_axis_b).dot(&sun_i).clamp(-1.0, 1.0).acos().to_degrees();
+            let sun_angle = (q_true * pointing_axis_b)
+                .dot(&sun_i)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees();
             if fo.mode == Mode::SunPointing {
                 let t_sp = *first_sp.get_or_insert(t);
                 if lit > 0.99 {
@@ -821,25 +954,49 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             if k % log_every == 0 {
                 let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
                 if let Some((log, ch)) = log.as_mut() {
-                    log.write(ch.truth, t, &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&q_true),
+                    log.write(
+                        ch.truth,
+                        t,
+                        &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&q_true),
                         "omega_ib_b_rad_s": arr3(&x.omega_ib_b), "rate_deg_s": rate.to_degrees(),
-                        "r_i_m": arr3(&x.r_i_m), "sun_angle_deg": sun_angle}))?;
+                        "r_i_m": arr3(&x.r_i_m), "sun_angle_deg": sun_angle}),
+                    )?;
                     log.write(ch.est, t, &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&fo.q_est),
                         "omega_ib_b_rad_s": arr3(&fo.omega_est), "bias_b_rad_s": arr3(&fo.bias_est),
                         "sigma_att_deg": arr3(&fo.sigma_att.map(f64::to_degrees)),
                         "attitude_valid": fo.attitude_valid, "error_deg": if err.is_finite() { err } else { -1.0 }}))?;
                     let sun_meas = fo.sun_b_meas.unwrap_or_else(Vector3::zeros);
-                    log.write(ch.sens, t, &serde_json::json!({"t_s": t, "mag_b_t": arr3(&mag_meas),
+                    log.write(
+                        ch.sens,
+                        t,
+                        &serde_json::json!({"t_s": t, "mag_b_t": arr3(&mag_meas),
                         "gyro_b_rad_s": arr3(&gyro_meas), "sun_b": arr3(&sun_meas),
-                        "sun_valid": fo.sun_b_meas.is_some()}))?;
-                    log.write(ch.cmd, t, &serde_json::json!({"t_s": t, "dipole_b_am2": arr3(&fo.dipole_b_am2),
-                        "law_status": fo.law_status}))?;
-                    log.write(ch.env, t, &serde_json::json!({"t_s": t, "b_field_i_t": arr3(&b_i),
+                        "sun_valid": fo.sun_b_meas.is_some()}),
+                    )?;
+                    log.write(
+                        ch.cmd,
+                        t,
+                        &serde_json::json!({"t_s": t, "dipole_b_am2": arr3(&fo.dipole_b_am2),
+                        "law_status": fo.law_status}),
+                    )?;
+                    log.write(
+                        ch.env,
+                        t,
+                        &serde_json::json!({"t_s": t, "b_field_i_t": arr3(&b_i),
                         "b_field_b_t": arr3(&b_b), "sun_i": arr3(&sun_i), "sunlit_fraction": lit,
-                        "density_kg_m3": rho}))?;
-                    log.write(ch.mode, t, &serde_json::json!({"t_s": t, "mode": fo.mode as u8,
-                        "mode_name": mode_name(fo.mode), "status_word": fo.mode_word}))?;
-                    log.write(ch.tf, t, &frame_transform(unix_ns, t, "eci", "body", [0.0; 3], wxyz(&q_true)))?;
+                        "density_kg_m3": rho}),
+                    )?;
+                    log.write(
+                        ch.mode,
+                        t,
+                        &serde_json::json!({"t_s": t, "mode": fo.mode as u8,
+                        "mode_name": mode_name(fo.mode), "status_word": fo.mode_word}),
+                    )?;
+                    log.write(
+                        ch.tf,
+                        t,
+                        &frame_transform(unix_ns, t, "eci", "body", [0.0; 3], wxyz(&q_true)),
+                    )?;
                 }
                 if opts.keep_series {
                     series.t_s.push(t);
@@ -868,7 +1025,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                         torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, &inertia);
                     }
                     if rho > 0.0 {
-                        let v_rel_i = s.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
+                        let v_rel_i = s.v_i_m_s
+                            - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
                         let v_rel_b = q.inverse() * v_rel_i;
                         if let Some(a) = &aero_box {
                             torque += a.torque_b(rho, &v_rel_b);
@@ -878,13 +1036,24 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                         }
                     }
                     let accel = if j2 {
-                        orbit::gravity::accel_point_mass_j2(&s.r_i_m, orbit::MU_EARTH_M3_S2, orbit::R_EARTH_M, orbit::J2)
+                        orbit::gravity::accel_point_mass_j2(
+                            &s.r_i_m,
+                            orbit::MU_EARTH_M3_S2,
+                            orbit::R_EARTH_M,
+                            orbit::J2,
+                        )
                     } else {
                         dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
                     };
-                    Loads { torque_b_nm: torque, accel_i_m_s2: accel }
+                    Loads {
+                        torque_b_nm: torque,
+                        accel_i_m_s2: accel,
+                    }
                 });
-                let u = Inputs { dipole_b_am2: seg.dipole_b_am2, ..Inputs::default() };
+                let u = Inputs {
+                    dipole_b_am2: seg.dipole_b_am2,
+                    ..Inputs::default()
+                };
                 ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, 0.1)
                     .ok_or(RunError::Diverged { t_s: ts })?;
             }
@@ -916,7 +1085,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     result?;
 
     let wall = wall0.elapsed().as_secs_f64();
-    let time_to_1deg = below_since;
+    let time_to_1deg = detumbled_at;
     let summary = Summary {
         scenario: sc.name.clone(),
         scalar: sc.fsw.scalar.clone(),
@@ -938,5 +1107,9 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         wall_s: wall,
         speed: if wall > 0.0 { t / wall } else { 0.0 },
     };
-    Ok(RunResult { summary, series, mcap })
+    Ok(RunResult {
+        summary,
+        series,
+        mcap,
+    })
 }

@@ -553,7 +553,11 @@ pub fn parse_epoch(s: &str) -> Option<(i32, u32, u32, u32, u32, u32, u32)> {
     let s = s.trim().trim_end_matches('Z');
     let (date, time) = s.split_once('T')?;
     let mut d = date.split('-');
-    let (y, mo, da) = (d.next()?.parse().ok()?, d.next()?.parse().ok()?, d.next()?.parse().ok()?);
+    let (y, mo, da) = (
+        d.next()?.parse().ok()?,
+        d.next()?.parse().ok()?,
+        d.next()?.parse().ok()?,
+    );
     let mut t = time.split(':');
     let (h, mi) = (t.next()?.parse().ok()?, t.next()?.parse().ok()?);
     let sec: f64 = t.next()?.parse().ok()?;
@@ -561,7 +565,15 @@ pub fn parse_epoch(s: &str) -> Option<(i32, u32, u32, u32, u32, u32, u32)> {
         return None;
     }
     let whole = sec.floor();
-    Some((y, mo, da, h, mi, whole as u32, ((sec - whole) * 1e9).round().min(999_999_999.0) as u32))
+    Some((
+        y,
+        mo,
+        da,
+        h,
+        mi,
+        whole as u32,
+        ((sec - whole) * 1e9).round().min(999_999_999.0) as u32,
+    ))
 }
 
 impl Scenario {
@@ -576,7 +588,10 @@ impl Scenario {
     pub fn validate(&self, src: &Source) -> Result<(), ScenarioError> {
         let mut c = Checker::new(src);
         if parse_epoch(&self.epoch_utc).is_none() {
-            c.fail("epoch_utc", format!("{:?} is not YYYY-MM-DDTHH:MM:SS[.fff][Z]", self.epoch_utc));
+            c.fail(
+                "epoch_utc",
+                format!("{:?} is not YYYY-MM-DDTHH:MM:SS[.fff][Z]", self.epoch_utc),
+            );
         }
         c.positive("duration_s", self.duration_s, 1e8);
         let o = &self.orbit;
@@ -588,20 +603,29 @@ impl Scenario {
                     c.range("orbit.apogee_altitude_m", ha, hp, 1e8);
                 }
             }
-            _ => c.fail("orbit", "give either perigee_altitude_m (elements) or tle_line1 and tle_line2"),
+            _ => c.fail(
+                "orbit",
+                "give either perigee_altitude_m (elements) or tle_line1 and tle_line2",
+            ),
         }
         c.range("orbit.inclination_deg", o.inclination_deg, 0.0, 180.0);
         c.range("orbit.raan_deg", o.raan_deg, -360.0, 360.0);
         c.range("orbit.arg_perigee_deg", o.arg_perigee_deg, -360.0, 360.0);
         c.range("orbit.true_anomaly_deg", o.true_anomaly_deg, -360.0, 360.0);
         if !matches!(o.gravity.as_str(), "point_mass" | "j2") {
-            c.fail("orbit.gravity", format!("{:?}; allowed \"point_mass\", \"j2\"", o.gravity));
+            c.fail(
+                "orbit.gravity",
+                format!("{:?}; allowed \"point_mass\", \"j2\"", o.gravity),
+            );
         }
         let s = &self.spacecraft;
         c.range_all("spacecraft.inertia_kgm2", &s.inertia_kgm2, 1e-6, 1e7);
         let j = s.inertia_kgm2;
         if j[0] + j[1] < j[2] || j[1] + j[2] < j[0] || j[0] + j[2] < j[1] {
-            c.fail("spacecraft.inertia_kgm2", "violates the triangle inequality (not a rigid body)");
+            c.fail(
+                "spacecraft.inertia_kgm2",
+                "violates the triangle inequality (not a rigid body)",
+            );
         }
         c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
         match s.aero.as_str() {
@@ -617,23 +641,50 @@ impl Scenario {
         }
         c.range_all("spacecraft.cop_offset_b_m", &s.cop_offset_b_m, -10.0, 10.0);
         c.range("spacecraft.drag_coefficient", s.drag_coefficient, 0.0, 5.0);
-        c.range_all("spacecraft.residual_dipole_b_am2", &s.residual_dipole_b_am2, -100.0, 100.0);
-        c.range_all("spacecraft.internal_momentum_b_nms", &s.internal_momentum_b_nms, -1e4, 1e4);
+        c.range_all(
+            "spacecraft.residual_dipole_b_am2",
+            &s.residual_dipole_b_am2,
+            -100.0,
+            100.0,
+        );
+        c.range_all(
+            "spacecraft.internal_momentum_b_nms",
+            &s.internal_momentum_b_nms,
+            -1e4,
+            1e4,
+        );
         let i = &self.initial;
         if !matches!(i.attitude.as_str(), "quaternion" | "seed_b_sun") {
-            c.fail("initial.attitude", format!("{:?}; allowed \"quaternion\", \"seed_b_sun\"", i.attitude));
+            c.fail(
+                "initial.attitude",
+                format!("{:?}; allowed \"quaternion\", \"seed_b_sun\"", i.attitude),
+            );
         }
         let qn = i.q_ib_wxyz.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !qn.is_finite() || qn < 1e-6 {
-            c.fail("initial.q_ib_wxyz", "must be a non-zero quaternion (it is normalised)");
+            c.fail(
+                "initial.q_ib_wxyz",
+                "must be a non-zero quaternion (it is normalised)",
+            );
         }
-        c.range_all("initial.omega_ib_b_deg_s", &i.omega_ib_b_deg_s, -720.0, 720.0);
+        c.range_all(
+            "initial.omega_ib_b_deg_s",
+            &i.omega_ib_b_deg_s,
+            -720.0,
+            720.0,
+        );
         let e = &self.environment;
         c.range("environment.igrf_degree", e.igrf_degree as f64, 1.0, 13.0);
-        if !matches!(e.atmosphere.as_str(), "none" | "exponential" | "us1976" | "nrlmsise00") {
+        if !matches!(
+            e.atmosphere.as_str(),
+            "none" | "exponential" | "us1976" | "nrlmsise00"
+        ) {
             c.fail(
                 "environment.atmosphere",
-                format!("{:?}; allowed \"none\", \"exponential\", \"us1976\", \"nrlmsise00\"", e.atmosphere),
+                format!(
+                    "{:?}; allowed \"none\", \"exponential\", \"us1976\", \"nrlmsise00\"",
+                    e.atmosphere
+                ),
             );
         }
         c.range("environment.f107", e.f107, 50.0, 400.0);
@@ -642,8 +693,18 @@ impl Scenario {
         let se = &self.sensors;
         c.range("sensors.mag_noise_t", se.mag_noise_t, 0.0, 1e-5);
         c.range_all("sensors.mag_bias_t", &se.mag_bias_t, -1e-4, 1e-4);
-        c.range("sensors.gyro_arw_rad_sqrt_s", se.gyro_arw_rad_sqrt_s, 0.0, 1e-2);
-        c.range("sensors.gyro_rrw_rad_s_sqrt_s", se.gyro_rrw_rad_s_sqrt_s, 0.0, 1e-3);
+        c.range(
+            "sensors.gyro_arw_rad_sqrt_s",
+            se.gyro_arw_rad_sqrt_s,
+            0.0,
+            1e-2,
+        );
+        c.range(
+            "sensors.gyro_rrw_rad_s_sqrt_s",
+            se.gyro_rrw_rad_s_sqrt_s,
+            0.0,
+            1e-3,
+        );
         c.range_all("sensors.gyro_bias_rad_s", &se.gyro_bias_rad_s, -0.05, 0.05);
         c.range("sensors.css_noise", se.css_noise, 0.0, 0.5);
         c.range("sensors.gnss_noise_m", se.gnss_noise_m, 0.0, 1e5);
@@ -651,14 +712,31 @@ impl Scenario {
         c.range_all("actuators.max_dipole_am2", &a.max_dipole_am2, 1e-6, 1e5);
         let f = &self.fsw;
         c.range("fsw.rate_hz", f.rate_hz, 0.01, 1000.0);
-        c.range("actuators.measurement_window_s", a.measurement_window_s, 0.0, 0.9 / f.rate_hz.max(0.01));
+        c.range(
+            "actuators.measurement_window_s",
+            a.measurement_window_s,
+            0.0,
+            0.9 / f.rate_hz.max(0.01),
+        );
         c.positive("actuators.rod_am2_per_a", a.rod_am2_per_a, 1e6);
         c.positive("actuators.rod_resistance_ohm", a.rod_resistance_ohm, 1e6);
         for (field, v, allowed) in [
             ("fsw.scalar", f.scalar.as_str(), &["f32", "f64"][..]),
-            ("fsw.knowledge", f.knowledge.as_str(), &["estimated", "perfect"][..]),
-            ("fsw.initial_mode", f.initial_mode.as_str(), &["detumble", "sun_pointing"][..]),
-            ("fsw.sun_pointing_law", f.sun_pointing_law.as_str(), &["spin", "seed_b_9", "seed_b_10"][..]),
+            (
+                "fsw.knowledge",
+                f.knowledge.as_str(),
+                &["estimated", "perfect"][..],
+            ),
+            (
+                "fsw.initial_mode",
+                f.initial_mode.as_str(),
+                &["detumble", "sun_pointing"][..],
+            ),
+            (
+                "fsw.sun_pointing_law",
+                f.sun_pointing_law.as_str(),
+                &["spin", "seed_b_9", "seed_b_10"][..],
+            ),
             ("fsw.spin_axis", f.spin_axis.as_str(), &["x", "y", "z"][..]),
         ] {
             if !allowed.contains(&v) {
@@ -673,8 +751,18 @@ impl Scenario {
         c.range("fsw.igrf_degree", f.igrf_degree as f64, 1.0, 13.0);
         c.positive("log.rate_hz", self.log.rate_hz, f.rate_hz.max(0.01));
         let d = &self.dispersions;
-        c.range("dispersions.initial_rate_sigma_deg_s", d.initial_rate_sigma_deg_s, 0.0, 100.0);
-        c.range("dispersions.inertia_sigma_rel", d.inertia_sigma_rel, 0.0, 0.3);
+        c.range(
+            "dispersions.initial_rate_sigma_deg_s",
+            d.initial_rate_sigma_deg_s,
+            0.0,
+            100.0,
+        );
+        c.range(
+            "dispersions.inertia_sigma_rel",
+            d.inertia_sigma_rel,
+            0.0,
+            0.3,
+        );
         c.finish()
     }
 }

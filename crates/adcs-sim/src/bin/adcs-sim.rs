@@ -19,7 +19,11 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Parser)]
-#[command(name = "adcs-sim", version, about = "Closed-loop ADCS simulation with the adcs-core flight code in the loop")]
+#[command(
+    name = "adcs-sim",
+    version,
+    about = "Closed-loop ADCS simulation with the adcs-core flight code in the loop"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -92,7 +96,14 @@ fn main() -> ExitCode {
             }
             Err(code) => code,
         },
-        Cmd::Run { scenario, out, no_log, duration, seed, json } => {
+        Cmd::Run {
+            scenario,
+            out,
+            no_log,
+            duration,
+            seed,
+            json,
+        } => {
             let sc = match load(&scenario) {
                 Ok(sc) => sc,
                 Err(code) => return code,
@@ -100,7 +111,11 @@ fn main() -> ExitCode {
             let stop = Arc::new(AtomicBool::new(false));
             let s2 = stop.clone();
             let _ = ctrlc::set_handler(move || s2.store(true, Ordering::Relaxed));
-            let out = if no_log { None } else { Some(out.unwrap_or_else(|| PathBuf::from(format!("out/{}.mcap", sc.name)))) };
+            let out = if no_log {
+                None
+            } else {
+                Some(out.unwrap_or_else(|| PathBuf::from(format!("out/{}.mcap", sc.name))))
+            };
             let opts = RunOptions {
                 out: out.clone(),
                 duration_s: duration,
@@ -112,25 +127,44 @@ fn main() -> ExitCode {
             match run(&sc, &opts) {
                 Ok(r) => {
                     if json {
-                        println!("{}", serde_json::to_string_pretty(&r.summary).unwrap_or_default());
+                        println!(
+                            "{}",
+                            serde_json::to_string_pretty(&r.summary).unwrap_or_default()
+                        );
                     } else {
                         println!("{}", r.summary);
                         if let Some(p) = &r.mcap {
-                            println!("log                 {} (open it in Foxglove: File > Open local file)", p.display());
+                            println!(
+                                "log                 {} (open it in Foxglove: File > Open local file)",
+                                p.display()
+                            );
                         }
                     }
-                    if stop.load(Ordering::Relaxed) { ExitCode::from(130) } else { ExitCode::SUCCESS }
+                    if stop.load(Ordering::Relaxed) {
+                        ExitCode::from(130)
+                    } else {
+                        ExitCode::SUCCESS
+                    }
                 }
                 Err(e) => {
                     eprintln!("error: {e}");
-                    if let Some(p) = out {
-                        eprintln!("the log of what ran is finished and readable: {}", p.display());
+                    if let Some(p) = out.filter(|p| p.exists()) {
+                        eprintln!(
+                            "the log of what ran is finished and readable: {}",
+                            p.display()
+                        );
                     }
                     ExitCode::from(3)
                 }
             }
         }
-        Cmd::Mc { scenario, runs, csv, duration, seed } => {
+        Cmd::Mc {
+            scenario,
+            runs,
+            csv,
+            duration,
+            seed,
+        } => {
             let sc = match load(&scenario) {
                 Ok(sc) => sc,
                 Err(code) => return code,
