@@ -579,7 +579,7 @@ struct Channels {
     tf: Channel,
 }
 
-fn open_log(path: &PathBuf, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError> {
+fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError> {
     let mut log = McapLog::create(path, epoch_unix_ns, 2.0)?;
     let ch = Channels {
         truth: log.add_channel(
@@ -1058,11 +1058,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     .ok_or(RunError::Diverged { t_s: ts })?;
             }
             omega_prev_mean = 0.5 * (w_before + x.omega_ib_b);
-            if let Some(pb) = &progress {
-                if k % 1000 == 0 {
-                    pb.set_position(k);
-                    pb.set_message(format!("{t:.0} s"));
-                }
+            if let Some(pb) = &progress
+                && k % 1000 == 0
+            {
+                pb.set_position(k);
+                pb.set_message(format!("{t:.0} s"));
             }
         }
         t = n_ticks as f64 * dt;

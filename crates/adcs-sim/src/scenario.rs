@@ -383,7 +383,7 @@ fn identity_wxyz() -> [f64; 4] {
 
 /// Environment models.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct EnvironmentSpec {
     /// IGRF degree of the truth field (1..=13).
     pub igrf_degree: usize,
@@ -414,7 +414,7 @@ impl Default for EnvironmentSpec {
 
 /// Sensor parameters.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct SensorsSpec {
     /// Magnetometer white noise per axis, T.
     pub mag_noise_t: f64,
@@ -472,7 +472,7 @@ fn default_rod_r() -> f64 {
 
 /// Flight-software configuration.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct FswSpec {
     /// Cycle rate, Hz.
     pub rate_hz: f64,
@@ -521,7 +521,7 @@ impl Default for FswSpec {
 
 /// Logging.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct LogSpec {
     /// Messages per second per channel (decimation of the FSW rate).
     pub rate_hz: f64,
