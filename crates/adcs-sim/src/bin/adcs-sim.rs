@@ -75,7 +75,7 @@ enum Cmd {
     },
 }
 
-fn load(path: &PathBuf) -> Result<Scenario, ExitCode> {
+fn load(path: &std::path::Path) -> Result<Scenario, ExitCode> {
     let src = Source::from_path(path).map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(2)
