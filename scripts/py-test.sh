@@ -30,6 +30,7 @@ need=()
 "$vpy" -c 'import pytest' 2>/dev/null || need+=("pytest")
 "$vpy" -c 'import matplotlib' 2>/dev/null || need+=("matplotlib")
 "$vpy" -c 'import mypy' 2>/dev/null || need+=("mypy")
+"$vpy" -c 'import mcap' 2>/dev/null || need+=("mcap")
 if ((${#need[@]})); then
     log "installing ${need[*]}"
     "$vpy" -m pip install --quiet --disable-pip-version-check "${need[@]}"
