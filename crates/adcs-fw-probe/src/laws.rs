@@ -806,3 +806,108 @@ pub fn rot_i_e<T: Scalar>() -> Stats {
 pub fn tle_parse() -> Stats {
     time(&li::TLES, |&(l1, l2): &(&[u8], &[u8])| Tle::parse(l1, l2))
 }
+
+// ---- the whole flight cycle -------------------------------------------------------------------------
+
+/// Cycles per timed call of [`cycle`]: one IGRF period of `app::example_params` (IGRF at 1 Hz, 10 Hz
+/// cycle), so every call contains exactly one IGRF evaluation and the per-cycle figure is amortised.
+pub const CYCLES_PER_CALL: u32 = 10;
+
+/// One case of the cycle probe: the mode held at entry, and whether the Sun sensor sees the Sun.
+pub struct CycleCase {
+    mode: Mode,
+    sun_seen: bool,
+}
+
+/// Sun pointing (sensor lit), sun pointing in eclipse (model Sun), detumble.
+static CYCLE_CASES: [CycleCase; 3] = [
+    CycleCase {
+        mode: Mode::SunPointing,
+        sun_seen: true,
+    },
+    CycleCase {
+        mode: Mode::SunPointing,
+        sun_seen: false,
+    },
+    CycleCase {
+        mode: Mode::Detumble,
+        sun_seen: true,
+    },
+];
+
+/// `app::step`, the whole 10 Hz flight-software cycle of `app::example_params` (reference models with
+/// IGRF degree 10 at 1 Hz, TRIAD fallback, MEKF with two vectors, modes, law, allocation): one call runs
+/// [`CYCLES_PER_CALL`] consecutive cycles (the probe divides the count by it), from an MEKF initialised
+/// by 20 untimed cycles on consistent measurements (truth attitude [`li::Q_ATT`], the same IGRF and Sun
+/// models), with the mode forced at entry.
+pub fn cycle<T: Scalar>() -> Stats {
+    use adcs_core::app;
+    let Some(setup) = cycle_setup::<T>() else {
+        return Stats::default();
+    };
+    let (cfg, base, nominal, gyro_pointing, gyro_tumble) = setup;
+    let epoch0 = nominal.epoch;
+    let sun_b = nominal.sun_b;
+    time(&CYCLE_CASES, |c: &CycleCase| {
+        let mut s = base;
+        let mut input = nominal;
+        s.modes = ModeState {
+            mode: c.mode,
+            previous: c.mode,
+            ..ModeState::default()
+        };
+        input.sun_b = if c.sun_seen { sun_b } else { None };
+        input.gyro_b_rad_s = Some(if c.mode == Mode::Detumble {
+            gyro_tumble
+        } else {
+            gyro_pointing
+        });
+        let mut out = None;
+        for k in 0..CYCLES_PER_CALL {
+            input.epoch = epoch0.add_ns(i64::from(k) * 100_000_000);
+            out = Some(app::step(&cfg, &mut s, &input));
+        }
+        out
+    })
+}
+
+/// Configuration, initialised state, nominal input and the two gyro readings of [`cycle`] (untimed).
+#[allow(clippy::type_complexity)]
+fn cycle_setup<T: Scalar>() -> Option<(
+    adcs_core::app::FswConfig<T>,
+    adcs_core::app::FswState<T>,
+    adcs_core::app::FswInput<T>,
+    Vector3<T>,
+    Vector3<T>,
+)> {
+    use adcs_core::app;
+    let cfg = app::FswConfig::new(app::example_params::<T>().ok()?).ok()?;
+    let epoch = Epoch::from_seconds_since_j2000_utc(7.5e8).ok()?;
+    let r_i: Vector3<T> = lit3(6.8e6, 0.0, 0.0);
+    let [w, x, y, z] = li::Q_ATT;
+    let q = adcs_core::math::quat::from_wxyz(T::lit(w), T::lit(x), T::lit(y), T::lit(z))?;
+    // Measurements consistent with the onboard models at the start epoch.
+    let (coeffs, _) = igrf::IgrfCoeffs::<T>::at(epoch);
+    let rot_ie = frames::rot_i_e::<T>(epoch);
+    let (b_e, _) = igrf::field_ecef_with(&coeffs, &(rot_ie.transpose() * r_i), 10);
+    let mag_b = q.inverse() * (rot_ie * b_e);
+    let sun_b = q.inverse() * sun::sun_j2000::<T>(epoch).u;
+    let gyro_pointing = lit3(1e-4, -2e-4, 5e-5);
+    let input = app::FswInput {
+        epoch,
+        mag_b_t: Some(mag_b),
+        gyro_b_rad_s: Some(gyro_pointing),
+        sun_b: Some(sun_b),
+        r_i_m: Some(r_i),
+        v_i_m_s: Some(lit3(0.0, 7.6e3, 0.0)),
+        command: ModeCommand::None,
+        target_q_ir: None,
+        truth: None,
+    };
+    let mut st = app::FswState::default();
+    for _ in 0..20 {
+        app::step(&cfg, &mut st, &input);
+    }
+    st.mekf.initialized.then_some(())?;
+    Some((cfg, st, input, gyro_pointing, lit3(0.1, -0.05, 0.08)))
+}

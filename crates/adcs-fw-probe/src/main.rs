@@ -66,6 +66,8 @@ struct Step {
     budget: &'static str,
     scalar: &'static str,
     run: fn() -> Stats,
+    /// Repetitions of the step inside one timed call (the counts are divided by it).
+    per_call: u32,
 }
 
 /// Builds the [`Step`] table, one line per step: `"name" => "budget key", function, [scalars];` (the function
@@ -78,6 +80,7 @@ macro_rules! steps {
                 budget: $budget,
                 scalar: <$t as steps::Scalar>::NAME,
                 run: steps::$run::<$t> as fn() -> Stats,
+                per_call: 1,
             },
         )+)*]
     };
@@ -125,19 +128,30 @@ static STEPS: &[Step] = &steps! {
     "models.rot_i_e" => "models.rot_i_e", rot_i_e, [f32, f64];
 };
 
-/// Steps with a single scalar (listed after [`STEPS`]).
+/// Steps with a single scalar (listed after [`STEPS`]). The whole cycle (`app::step`) is timed in f32
+/// only: its f64 instantiation (the whole flight software again in soft-float) does not fit the 256 KiB
+/// flash of `memory.x` next to everything else.
 static EXTRA: &[Step] = &[
     Step {
         name: "scalar.libm_sqrtf",
         budget: "scalar.libm_sqrtf",
         scalar: "f32",
         run: steps::libm_sqrtf,
+        per_call: 1,
     },
     Step {
         name: "models.tle_parse",
         budget: "models.tle_parse",
         scalar: "f64",
         run: steps::tle_parse,
+        per_call: 1,
+    },
+    Step {
+        name: "cycle.app_step",
+        budget: "cycle.10hz",
+        scalar: "f32",
+        run: steps::cycle::<f32>,
+        per_call: steps::CYCLES_PER_CALL,
     },
 ];
 
@@ -167,7 +181,7 @@ fn main() -> ! {
         .num(u64::from(timing::empty_call_cost()))
         .emit();
     for step in STEPS.iter().chain(EXTRA) {
-        let s = (step.run)();
+        let s = (step.run)().divided(step.per_call);
         Line::new("STEP")
             .word(step.name)
             .word(step.budget)

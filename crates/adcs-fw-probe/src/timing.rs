@@ -105,6 +105,22 @@ fn calls_for(insns_per_call: u64) -> u32 {
     u32::try_from(n).unwrap_or(CALLS).clamp(MIN_CALLS, CALLS)
 }
 
+impl Stats {
+    /// The same statistics per repetition, for a timed call that repeats a step `n` times (rounded to
+    /// nearest; `n = 0` is taken as 1).
+    pub fn divided(self, n: u32) -> Self {
+        let n = n.max(1);
+        let d = |x: u32| (x + n / 2) / n;
+        Self {
+            inputs: self.inputs,
+            min: d(self.min),
+            median: d(self.median),
+            max: d(self.max),
+            each: self.each.map(d),
+        }
+    }
+}
+
 /// Times `f` on every input: for each, a batch of [`CALLS`] calls (fewer for expensive steps, see
 /// [`calls_for`]) minus the same batch of an empty closure that only fetches and black-boxes the input,
 /// converted to instructions and divided by the number of calls (rounded to nearest). The result of `f` is passed through `black_box`, so the few stores that
