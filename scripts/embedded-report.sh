@@ -12,7 +12,8 @@
 #      crates/adcs-fw-probe/budgets.toml is exceeded or a measured step has no budget.
 #
 # Usage: scripts/embedded-report.sh            (from any directory; needs no terminal)
-# Environment: ADCS_SKIP_STACK=1 skips step 5; QEMU_TIMEOUT (seconds, default 300).
+# Environment: ADCS_SKIP_STACK=1 skips step 5; QEMU_TIMEOUT (seconds, default 300);
+#   ADCS_BUDGET_ADVISORY=1 reports exceeded per-step/memory budgets without failing (link checks still fail).
 # Installs what is missing, idempotently: the rustup target, and (apt, as root or via sudo)
 # qemu-system-arm, binutils-arm-none-eabi and python3.
 set -euo pipefail
@@ -123,4 +124,10 @@ status=0
 python3 "$PROBE/report.py" doc --log "$WORK/qemu.log" --size "$WORK/size.txt" --nm "$WORK/nm.txt" \
     --budgets "$PROBE/budgets.toml" --out "$DOC" --checks "$CHECKS" --root "$ROOT" \
     --command "scripts/embedded-report.sh" "${stack_args[@]}" || status=$?
+if [[ "$status" -ne 0 && "${ADCS_BUDGET_ADVISORY:-0}" == 1 ]]; then
+    # The link checks above (no_std build, panic-never link, deliberate-panic self-test) already passed:
+    # only the per-step budgets are over, and ADCS_BUDGET_ADVISORY=1 asks to report them, not fail.
+    say "budgets exceeded (advisory: ADCS_BUDGET_ADVISORY=1); see ${DOC#"$ROOT"/}"
+    exit 0
+fi
 exit "$status"

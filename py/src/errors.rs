@@ -120,13 +120,11 @@ pub fn input_error(py: Python<'_>, msg: impl Into<String>) -> PyErr {
 }
 
 /// `ScenarioError(msg)` (for the simulation wrappers).
-#[allow(dead_code)]
 pub fn scenario_error(py: Python<'_>, msg: impl Into<String>) -> PyErr {
     raise(py, &SCENARIO_ERROR, msg.into(), &[])
 }
 
 /// `SimulationError(msg)` (for the simulation wrappers).
-#[allow(dead_code)]
 pub fn simulation_error(py: Python<'_>, msg: impl Into<String>) -> PyErr {
     raise(py, &SIMULATION_ERROR, msg.into(), &[])
 }

@@ -9,6 +9,7 @@
 //! * `math`: `adcs_core::math` (quaternions, Φ, propagation, DCMs, seed A/B angles, saturation).
 //! * `propagator`: `AttitudePropagator`, the template of every stateful (law/estimator) wrapper.
 //! * `control`: `control::Status` bits, `DipoleCommand`, `Bdot`, the A&G gain, dipole allocation.
+//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo (GIL released while running).
 //!
 //! To add a wrapper: write it in a new file here with a `register`, call it from `_adcs` below, declare it
 //! in `python/adcs/_adcs.pyi`, re-export it in the Python facade, and test it in `py/tests/` (the stub
@@ -20,6 +21,7 @@ mod control;
 mod errors;
 mod math;
 mod propagator;
+mod sim;
 
 use pyo3::prelude::*;
 
@@ -31,5 +33,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     math::register(m)?;
     propagator::register(m)?;
     control::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

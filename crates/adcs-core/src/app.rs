@@ -5,7 +5,8 @@
 //! 1. **Reference models** — IGRF-14 in the inertial frame at the spacecraft position, evaluated once per
 //!    `igrf_period_steps` cycles and extrapolated linearly in between (the field turns about 0.13°/s along
 //!    a LEO orbit, so holding it for 1 s would cost up to 0.13° of reference error; the linear
-//!    extrapolation leaves about 1e-3°), and the Sun direction (J2000), every cycle.
+//!    extrapolation leaves about 1e-3°), and the Sun direction (J2000) at the same rate (it moves about
+//!    1°/day, so holding it for 1 s costs 1e-5°).
 //! 2. **Determination** — the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
 //!    the magnetometer and the Sun sensor against those models; initialised (and re-initialised on
 //!    divergence) from TRIAD ([`crate::estimation::triad`]). In *perfect-knowledge* mode the caller's truth
@@ -159,6 +160,10 @@ pub struct FswState<T: Real> {
     b_ref_have_two: bool,
     /// Cycles since the last IGRF evaluation.
     igrf_age: u32,
+    /// Sun model (inertial, unit), held between evaluations.
+    sun_i: Vector3<T>,
+    sun_valid: bool,
+    sun_countdown: u32,
     /// Cycles run.
     pub cycles: u64,
 }
@@ -176,6 +181,9 @@ impl<T: Real> Default for FswState<T> {
             b_ref_valid: false,
             b_ref_have_two: false,
             igrf_age: 0,
+            sun_i: Vector3::x(),
+            sun_valid: false,
+            sun_countdown: 0,
             cycles: 0,
         }
     }
@@ -315,7 +323,14 @@ pub fn step<T: Real>(
 
     // 1. Reference models.
     let b_ref_i = field_reference(p, st, input.epoch, r_i);
-    let sun_i = sun::sun_j2000::<T>(input.epoch).u;
+    // The Sun moves ~1°/day in J2000: evaluated with the IGRF (every `igrf_period_steps`), held between.
+    if st.sun_countdown == 0 || !st.sun_valid {
+        st.sun_i = sun::sun_j2000::<T>(input.epoch).u;
+        st.sun_valid = all_finite(&st.sun_i);
+        st.sun_countdown = p.igrf_period_steps;
+    }
+    st.sun_countdown = st.sun_countdown.saturating_sub(1);
+    let sun_i = st.sun_i;
 
     // 2. Determination.
     let mag_obs = match (mag_b, b_ref_i) {

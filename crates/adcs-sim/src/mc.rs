@@ -79,10 +79,13 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
         s.initial.attitude = "quaternion".into();
         s.initial.q_ib_wxyz = q;
     }
-    for j in s.spacecraft.inertia_kgm2.iter_mut() {
+    // The truth inertia is dispersed; the flight software keeps the nominal (its knowledge).
+    let mut jt = sc.spacecraft.inertia_kgm2;
+    for j in jt.iter_mut() {
         let n: f64 = StandardNormal.sample(&mut rng);
         *j *= (1.0 + d.inertia_sigma_rel * n).max(0.5);
     }
+    s.spacecraft.truth_inertia_kgm2 = Some(jt);
     let _ = rng.random::<u64>();
     s
 }

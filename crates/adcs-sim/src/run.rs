@@ -705,7 +705,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     };
 
     // Truth spacecraft.
-    let j = sc.spacecraft.inertia_kgm2;
+    let j = sc
+        .spacecraft
+        .truth_inertia_kgm2
+        .unwrap_or(sc.spacecraft.inertia_kgm2);
     let inertia = Matrix3::from_diagonal(&v3(j));
     let body = Spacecraft::<0>::new(inertia, v3(sc.spacecraft.internal_momentum_b_nms), [], true)
         .map_err(cfg_err("spacecraft.inertia_kgm2 / internal_momentum_b_nms"))?;

@@ -327,8 +327,11 @@ fn default_gravity() -> String {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpacecraftSpec {
-    /// Principal moments of inertia (body axes are principal), kg·m².
+    /// Principal moments of inertia (body axes are principal), kg·m²: what the flight software knows.
     pub inertia_kgm2: [f64; 3],
+    /// True inertia when it differs from `inertia_kgm2` (Monte Carlo dispersions set it), kg·m².
+    #[serde(default)]
+    pub truth_inertia_kgm2: Option<[f64; 3]>,
     /// Mass, kg (documentation and drag).
     #[serde(default)]
     pub mass_kg: f64,
@@ -626,6 +629,9 @@ impl Scenario {
                 "spacecraft.inertia_kgm2",
                 "violates the triangle inequality (not a rigid body)",
             );
+        }
+        if let Some(t) = s.truth_inertia_kgm2 {
+            c.range_all("spacecraft.truth_inertia_kgm2", &t, 1e-6, 1e7);
         }
         c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
         match s.aero.as_str() {

@@ -28,8 +28,12 @@ from adcs._adcs import (
 from adcs import actuation, control
 from adcs._adcs import Bdot, DipoleCommand
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
+from adcs.sim import SimulationResult, monte_carlo, simulate
 
 __all__ = [
+    "SimulationResult",
+    "monte_carlo",
+    "simulate",
     "AdcsError",
     "AttitudePropagator",
     "Bdot",

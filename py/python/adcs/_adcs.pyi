@@ -53,6 +53,8 @@ __all__ = [
     "AttitudePropagator",
     "DipoleCommand",
     "Bdot",
+    "sim_run",
+    "sim_monte_carlo",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
     "actuation_allocate",
@@ -173,3 +175,19 @@ class Bdot:
     def gain_nms(self) -> float: ...
     @property
     def precision(self) -> str: ...
+
+def sim_run(
+    kind: str,
+    text: str,
+    out: Optional[str] = None,
+    duration_s: Optional[float] = None,
+    seed: Optional[int] = None,
+) -> Tuple[str, str, Optional[str]]: ...
+def sim_monte_carlo(
+    kind: str,
+    text: str,
+    runs: int,
+    csv: str,
+    seed: Optional[int] = None,
+    duration_s: Optional[float] = None,
+) -> Tuple[int, int, Optional[float], Optional[float], float, float]: ...

@@ -1,0 +1,119 @@
+"""Closed-loop simulation from Python: the same ``adcs-sim`` code the CLI runs, GIL released while it runs.
+
+``simulate(scenario)`` takes a path (``str`` ending in ``.toml`` or :class:`pathlib.Path`), a TOML string or a
+dict with the scenario's keys, and returns a :class:`SimulationResult` with numpy arrays per channel, the
+summary and the MCAP path when ``out`` was given.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+import pathlib
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
+
+import numpy as np
+from numpy.typing import NDArray
+
+from adcs import _adcs
+
+ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+def _kind(scenario: ScenarioLike) -> Tuple[str, str]:
+    if isinstance(scenario, Mapping):
+        try:
+            return "json", json.dumps(scenario, allow_nan=False)
+        except ValueError as e:  # NaN/Inf cannot be a scenario value
+            raise _adcs.ScenarioError(f"scenario dict: non-finite number ({e})") from None
+    if isinstance(scenario, os.PathLike):
+        return "path", os.fspath(scenario)
+    if isinstance(scenario, str):
+        if "\n" not in scenario and scenario.strip().endswith(".toml"):
+            return "path", scenario
+        return "toml", scenario
+    raise TypeError(f"scenario must be a path, a TOML string or a dict, not {type(scenario).__name__}")
+
+
+class SimulationResult:
+    """Result of :func:`simulate`: ``summary`` (dict), numpy arrays per channel, ``mcap`` path."""
+
+    summary: Dict[str, Any]
+    mcap: Optional[pathlib.Path]
+    t_s: NDArray[np.float64]
+    q_ib: NDArray[np.float64]
+    omega_ib_b: NDArray[np.float64]
+    q_est_ib: NDArray[np.float64]
+    dipole_b_am2: NDArray[np.float64]
+    mode: NDArray[np.uint8]
+    sun_angle_deg: NDArray[np.float64]
+    sunlit: NDArray[np.float64]
+
+    def __init__(self, summary: Dict[str, Any], series: Dict[str, Any], mcap: Optional[str]) -> None:
+        self.summary = summary
+        self.mcap = pathlib.Path(mcap) if mcap else None
+        self.t_s = np.asarray(series["t_s"], dtype=np.float64)
+        n = self.t_s.shape[0]
+        self.q_ib = np.asarray(series["q_ib"], dtype=np.float64).reshape(n, 4)
+        self.omega_ib_b = np.asarray(series["omega_ib_b"], dtype=np.float64).reshape(n, 3)
+        self.q_est_ib = np.asarray(series["q_est_ib"], dtype=np.float64).reshape(n, 4)
+        self.dipole_b_am2 = np.asarray(series["dipole_b_am2"], dtype=np.float64).reshape(n, 3)
+        self.mode = np.asarray(series["mode"], dtype=np.uint8)
+        self.sun_angle_deg = np.asarray(series["sun_angle_deg"], dtype=np.float64)
+        self.sunlit = np.asarray(series["sunlit"], dtype=np.float64)
+
+    def to_pandas(self) -> Any:
+        """The series as a ``pandas.DataFrame`` indexed by time (needs pandas)."""
+        pd: Any = importlib.import_module("pandas")  # optional dependency
+
+        cols: Dict[str, Any] = {}
+        for name, width in (("q_ib", 4), ("omega_ib_b", 3), ("q_est_ib", 4), ("dipole_b_am2", 3)):
+            arr = getattr(self, name)
+            for k in range(width):
+                cols[f"{name}_{k}"] = arr[:, k]
+        cols["mode"] = self.mode
+        cols["sun_angle_deg"] = self.sun_angle_deg
+        cols["sunlit"] = self.sunlit
+        return pd.DataFrame(cols, index=pd.Index(self.t_s, name="t_s"))
+
+
+def simulate(
+    scenario: ScenarioLike,
+    *,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    duration_s: Optional[float] = None,
+    seed: Optional[int] = None,
+) -> SimulationResult:
+    """Runs ``scenario`` end to end (see the module doc); raises :class:`adcs.ScenarioError` for a bad scenario
+    (the message names the field and the allowed range) and :class:`adcs.SimulationError` if the run fails."""
+    kind, text = _kind(scenario)
+    summary, series, mcap = _adcs.sim_run(
+        kind, text, os.fspath(out) if out is not None else None, duration_s, seed
+    )
+    return SimulationResult(json.loads(summary), json.loads(series), mcap)
+
+
+def monte_carlo(
+    scenario: ScenarioLike,
+    runs: int,
+    *,
+    csv: Union[str, "os.PathLike[str]"] = "out/mc.csv",
+    seed: Optional[int] = None,
+    duration_s: Optional[float] = None,
+) -> Dict[str, Any]:
+    """Monte Carlo over the scenario's ``[dispersions]`` (parallel, deterministic per seed); one CSV line per
+    run in ``csv``; returns the campaign statistics."""
+    kind, text = _kind(scenario)
+    n, detumbled, med, p95, final, wall = _adcs.sim_monte_carlo(
+        kind, text, runs, os.fspath(csv), seed, duration_s
+    )
+    return {
+        "runs": n,
+        "detumbled": detumbled,
+        "median_time_to_1deg_s": med,
+        "p95_time_to_1deg_s": p95,
+        "median_final_rate_deg_s": final,
+        "wall_s": wall,
+        "csv": pathlib.Path(os.fspath(csv)),
+    }

@@ -1,0 +1,90 @@
+"""``adcs.simulate`` / ``adcs.monte_carlo``: the simulator's own run, from a path, a TOML string or a dict."""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import subprocess
+import tomllib
+
+import numpy as np
+import pytest
+
+import adcs
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENARIO = ROOT / "scenarios" / "detumble-3u.toml"
+INITIAL_RATE = (30**2 + 28**2 + 28**2) ** 0.5
+
+
+def _core(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k not in ("wall_s", "speed")}
+
+
+def test_path_toml_and_dict_give_the_same_run() -> None:
+    a = adcs.simulate(SCENARIO, duration_s=30.0)
+    b = adcs.simulate(SCENARIO.read_text(), duration_s=30.0)
+    with SCENARIO.open("rb") as f:
+        c = adcs.simulate(tomllib.load(f), duration_s=30.0)
+    assert _core(a.summary) == _core(b.summary) == _core(c.summary)
+    assert abs(a.summary["initial_rate_deg_s"] - INITIAL_RATE) < 1e-9
+    # 1 Hz log rate over 30 s.
+    assert a.t_s.shape == (30,) and a.q_ib.shape == (30, 4) and a.omega_ib_b.shape == (30, 3)
+    assert np.allclose(np.linalg.norm(a.q_ib, axis=1), 1.0, atol=1e-12)
+    assert np.all(np.abs(a.dipole_b_am2) <= 0.2 * (1 + 1e-6))
+    assert a.mcap is None
+
+
+def test_matches_the_cli(tmp_path: pathlib.Path) -> None:
+    out = tmp_path / "run.mcap"
+    r = adcs.simulate(str(SCENARIO), duration_s=20.0, seed=5, out=out)
+    assert r.mcap == out and out.exists()
+    cli = subprocess.run(
+        ["cargo", "run", "--release", "-q", "-p", "adcs-sim", "--bin", "adcs-sim", "--",
+         "run", str(SCENARIO), "--duration", "20", "--seed", "5", "--no-log", "--json"],
+        cwd=ROOT, check=True, capture_output=True, text=True,
+    )
+    s = json.loads(cli.stdout)
+    # Same code, same seed: the same trajectory to the last bit.
+    assert s["final_rate_deg_s"] == r.summary["final_rate_deg_s"]
+    assert s["rod_energy_j"] == r.summary["rod_energy_j"]
+
+
+def test_bad_scenarios_name_the_field() -> None:
+    with SCENARIO.open("rb") as f:
+        d = tomllib.load(f)
+    d["fsw"]["rate_hzz"] = 10.0
+    with pytest.raises(adcs.ScenarioError, match="rate_hzz"):
+        adcs.simulate(d)
+    with SCENARIO.open("rb") as f:
+        d = tomllib.load(f)
+    d["actuators"]["max_dipole_am2"] = [0.2, -0.2, 0.2]
+    with pytest.raises(adcs.ScenarioError, match=r"actuators\.max_dipole_am2.*allowed"):
+        adcs.simulate(d)
+    d["actuators"]["max_dipole_am2"] = [0.2, float("nan"), 0.2]
+    with pytest.raises(adcs.ScenarioError, match="non-finite"):
+        adcs.simulate(d)
+    with pytest.raises(adcs.ScenarioError, match="cannot read"):
+        adcs.simulate("no/such/file.toml")
+    with pytest.raises(TypeError):
+        adcs.simulate(42)  # type: ignore[arg-type]
+    assert issubclass(adcs.ScenarioError, ValueError)
+
+
+def test_monte_carlo(tmp_path: pathlib.Path) -> None:
+    csv = tmp_path / "mc.csv"
+    s = adcs.monte_carlo(SCENARIO, 4, csv=csv, duration_s=20.0, seed=10)
+    assert s["runs"] == 4
+    lines = csv.read_text().splitlines()
+    assert len(lines) == 5 and lines[0].startswith("run,seed,")
+    # Deterministic per seed.
+    s2 = adcs.monte_carlo(SCENARIO, 4, csv=tmp_path / "mc2.csv", duration_s=20.0, seed=10)
+    assert (tmp_path / "mc2.csv").read_text() == csv.read_text()
+    assert s2["median_final_rate_deg_s"] == s["median_final_rate_deg_s"]
+
+
+def test_to_pandas_if_available() -> None:
+    pd = pytest.importorskip("pandas")
+    r = adcs.simulate(SCENARIO, duration_s=5.0)
+    df = r.to_pandas()
+    assert isinstance(df, pd.DataFrame) and len(df) == 5 and "omega_ib_b_0" in df.columns
