@@ -215,3 +215,20 @@ fn seed_b_six_days_laws_9_and_10() {
     // Measured mean φ: 5.17° (law 9), 4.10° (law 10); max 12.4° and 10.4°.
     assert!(r10.sun_angle_mean_deg.unwrap() <= r9.sun_angle_mean_deg.unwrap());
 }
+
+/// Seed A §A.4–A.6: with the centre of pressure behind the centre of mass (x_d < 0) the 3U at 300 km keeps
+/// its long axis near the flow (an undamped oscillation: no damper on board); with it ahead (x_d > 0) the
+/// same release turns over.
+#[test]
+#[ignore = "two 6 h runs: run in release by scripts/test.sh"]
+fn passive_aero_3u_stable_only_with_cop_behind() {
+    let sc = scenario("passive-aero-3u");
+    let stable = run(&sc, &RunOptions::default()).unwrap().summary;
+    let mut flipped = sc.clone();
+    flipped.spacecraft.cop_offset_b_m[0] = 0.01;
+    let unstable = run(&flipped, &RunOptions::default()).unwrap().summary;
+    println!("x_d = -1 cm: {stable}\nx_d = +1 cm: {unstable}");
+    // Measured 63° (x_d < 0) against a turn-over beyond 90° (x_d > 0).
+    assert!(stable.attack_angle_max_late_deg < 80.0, "{stable}");
+    assert!(unstable.attack_angle_max_late_deg > 100.0, "{unstable}");
+}

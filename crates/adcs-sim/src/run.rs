@@ -135,6 +135,8 @@ pub struct Summary {
     pub knowledge_error_rms_deg: Option<f64>,
     /// Ohmic energy in the rods, J.
     pub rod_energy_j: f64,
+    /// Largest spatial angle of attack (body x against the flow) over the second half of the run, deg.
+    pub attack_angle_max_late_deg: f64,
     /// Messages in the MCAP (0 without a log).
     pub log_messages: u64,
     /// Wall-clock time of the run, s.
@@ -197,6 +199,11 @@ impl std::fmt::Display for Summary {
             opt(self.knowledge_error_rms_deg, "deg RMS")
         )?;
         writeln!(f, "rod energy          {:.3} J", self.rod_energy_j)?;
+        writeln!(
+            f,
+            "angle of attack     max {:.2} deg over the second half",
+            self.attack_angle_max_late_deg
+        )?;
         write!(
             f,
             "speed               {:.0} simulated s per wall s ({:.2} s wall), {} log messages",
@@ -837,6 +844,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut sp_axis_max: Option<f64> = None;
     let (mut ke_sum, mut ke_n) = (0.0, 0u64);
     let mut rod_energy = 0.0;
+    let mut attack_max_late = 0.0f64;
     let mut below_since: Option<f64> = None;
     let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
@@ -934,6 +942,18 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 .clamp(-1.0, 1.0)
                 .acos()
                 .to_degrees();
+            // Spatial angle of attack α_n (seed A): body x against the flow (velocity relative to the
+            // co-rotating atmosphere).
+            let v_rel_i =
+                x.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&x.r_i_m);
+            let attack = (q_true * Vector3::x())
+                .dot(&v_rel_i.normalize())
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees();
+            if t >= 0.5 * duration {
+                attack_max_late = attack_max_late.max(attack);
+            }
             if fo.mode == Mode::SunPointing {
                 let t_sp = *first_sp.get_or_insert(t);
                 if lit > 0.99 {
@@ -1014,7 +1034,12 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             }
 
             // Actuators and truth integration over the tick.
-            let schedule = rods.schedule(&fo.dipole_b_am2);
+            let command = if sc.actuators.magnetorquers_enabled {
+                fo.dipole_b_am2
+            } else {
+                Vector3::zeros()
+            };
+            let schedule = rods.schedule(&command);
             let w_before = x.omega_ib_b;
             let mut ts = t;
             for seg in schedule.segments() {
@@ -1106,6 +1131,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         sun_pointing_max_axis_rate_deg_s: sp_axis_max,
         knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
         rod_energy_j: rod_energy,
+        attack_angle_max_late_deg: attack_max_late,
         log_messages,
         wall_s: wall,
         speed: if wall > 0.0 { t / wall } else { 0.0 },

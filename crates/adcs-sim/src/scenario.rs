@@ -464,6 +464,14 @@ pub struct ActuatorsSpec {
     /// Rod coil resistance, Ω (for the energy figure).
     #[serde(default = "default_rod_r")]
     pub rod_resistance_ohm: f64,
+    /// Rods driven by the flight software; `false` keeps them off (a passive spacecraft; the flight
+    /// software still runs, estimates and logs).
+    #[serde(default = "default_true")]
+    pub magnetorquers_enabled: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn default_rod_k() -> f64 {
