@@ -6,7 +6,7 @@
 With a scenario it calls ``adcs.simulate`` (the closed-loop simulator, ``adcs_sim::run``) and expects
 the result channels ``t_s``, ``q_zb`` (body → CZ), ``q_gb`` (body → Greenwich), ``sun_g``, ``omega_b``,
 ``dipole_b_am2``. ``--synthetic`` draws the same figures from made-up smooth signals, to check the plotting
-path before the simulator is wired.
+path without running the simulator.
 """
 
 from __future__ import annotations

@@ -88,3 +88,21 @@ def test_to_pandas_if_available() -> None:
     r = adcs.simulate(SCENARIO, duration_s=5.0)
     df = r.to_pandas()
     assert isinstance(df, pd.DataFrame) and len(df) == 5 and "omega_ib_b_0" in df.columns
+
+
+def test_seed_b_example_writes_its_figures(tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("matplotlib")
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("sun_pointing", ROOT / "py" / "examples" / "sun_pointing.py")
+    assert spec is not None and spec.loader is not None
+    ex = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ex)
+    r = adcs.simulate(ROOT / "scenarios" / "sun-pointing-gyrostat.toml", duration_s=12000.0)
+    # CZ attitude is a unit quaternion everywhere (the frame is defined on this orbit).
+    assert np.allclose(np.linalg.norm(r.q_zb, axis=1), 1.0, atol=1e-9)
+    # Seed B's initial attitude: Ox2 on the Sun, so φ starts near 0.
+    _, _, phi = adcs.plot.sun_deviation_angles(r.q_gb, r.sun_g)
+    assert np.degrees(phi[0]) < 1.0
+    paths = ex.figures_from_result(r, tmp_path)
+    assert len(paths) == 4 and all(p.exists() and p.stat().st_size > 1000 for p in paths)

@@ -231,6 +231,12 @@ pub struct Series {
     pub sun_angle_deg: Vec<f64>,
     /// Sunlit fraction.
     pub sunlit: Vec<f64>,
+    /// True attitude relative to seed B's CZ frame (body → CZ), wxyz.
+    pub q_zb: Vec<[f64; 4]>,
+    /// True attitude relative to the Greenwich (Earth-fixed) frame (body → Greenwich), wxyz.
+    pub q_gb: Vec<[f64; 4]>,
+    /// Sun direction in the Greenwich frame.
+    pub sun_g: Vec<[f64; 3]>,
 }
 
 /// What a run returns.
@@ -1030,6 +1036,12 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     series.mode.push(fo.mode as u8);
                     series.sun_angle_deg.push(sun_angle);
                     series.sunlit.push(lit);
+                    let q_zb = crate::frames::q_i_cz(&x.r_i_m, &x.v_i_m_s)
+                        .map_or([f64::NAN; 4], |q_iz| wxyz(&(q_iz.inverse() * q_true)));
+                    series.q_zb.push(q_zb);
+                    let q_ei = UnitQuaternion::from_matrix(&rot_ei);
+                    series.q_gb.push(wxyz(&(q_ei * q_true)));
+                    series.sun_g.push(arr3(&(rot_ei * sun_i)));
                 }
             }
 

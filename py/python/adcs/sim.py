@@ -37,7 +37,10 @@ def _kind(scenario: ScenarioLike) -> Tuple[str, str]:
 
 
 class SimulationResult:
-    """Result of :func:`simulate`: ``summary`` (dict), numpy arrays per channel, ``mcap`` path."""
+    """Result of :func:`simulate`: ``summary`` (dict), numpy arrays per channel at the log rate (``t_s``,
+    ``q_ib``, ``omega_ib_b`` (= ``omega_b``), ``q_est_ib``, ``dipole_b_am2``, ``mode``, ``sun_angle_deg``,
+    ``sunlit``, and for seed B's figures ``q_zb`` (body → CZ), ``q_gb`` (body → Greenwich), ``sun_g``), ``mcap``
+    path."""
 
     summary: Dict[str, Any]
     mcap: Optional[pathlib.Path]
@@ -49,6 +52,10 @@ class SimulationResult:
     mode: NDArray[np.uint8]
     sun_angle_deg: NDArray[np.float64]
     sunlit: NDArray[np.float64]
+    q_zb: NDArray[np.float64]
+    q_gb: NDArray[np.float64]
+    sun_g: NDArray[np.float64]
+    omega_b: NDArray[np.float64]
 
     def __init__(self, summary: Dict[str, Any], series: Dict[str, Any], mcap: Optional[str]) -> None:
         self.summary = summary
@@ -62,6 +69,10 @@ class SimulationResult:
         self.mode = np.asarray(series["mode"], dtype=np.uint8)
         self.sun_angle_deg = np.asarray(series["sun_angle_deg"], dtype=np.float64)
         self.sunlit = np.asarray(series["sunlit"], dtype=np.float64)
+        self.q_zb = np.asarray(series["q_zb"], dtype=np.float64).reshape(n, 4)
+        self.q_gb = np.asarray(series["q_gb"], dtype=np.float64).reshape(n, 4)
+        self.sun_g = np.asarray(series["sun_g"], dtype=np.float64).reshape(n, 3)
+        self.omega_b = self.omega_ib_b
 
     def to_pandas(self) -> Any:
         """The series as a ``pandas.DataFrame`` indexed by time (needs pandas)."""
