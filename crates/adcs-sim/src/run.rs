@@ -593,7 +593,7 @@ struct Channels {
 }
 
 fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError> {
-    let mut log = McapLog::create(path, epoch_unix_ns, 2.0)?;
+    let mut log = McapLog::create(path, epoch_unix_ns, 1.0)?;
     let ch = Channels {
         truth: log.add_channel(
             "/truth/attitude",
@@ -840,6 +840,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut field_coeffs_epoch = f64::NEG_INFINITY;
     let mut coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch0).0;
     let mut currents = Vec::with_capacity(6);
+    let (mut sun_pos, mut rho) = (Vector3::x(), 0.0);
     let (mut field_b, mut field_rate, mut field_t, mut field_next_t) =
         (Vector3::zeros(), Vector3::zeros(), f64::NAN, 0.0);
     let mut omega_prev_mean = omega0;
@@ -901,14 +902,16 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 field_b = b_new;
                 field_t = t;
                 field_next_t = t + FIELD_PERIOD_S - 1e-9;
+                // The Sun (≈1°/day) and the density (scale height ≥ 50 km against ≤ 10 m/s of radial
+                // speed on these orbits) are refreshed at the same 1 s period and held.
+                sun_pos = truth_sun::sun_position_gcrf_m(&epoch);
+                rho = atmosphere
+                    .as_ref()
+                    .map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
             }
             let b_i = field_b + field_rate * (t - field_t);
-            let sun_pos = truth_sun::sun_position_gcrf_m(&epoch);
             let sun_i = sun_pos.normalize();
             let lit = eclipse::sunlit_fraction(&x.r_i_m, &sun_pos);
-            let rho = atmosphere
-                .as_ref()
-                .map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
             let b_b = q_true.inverse() * b_i;
             let sun_b_true = q_true.inverse() * sun_i;
 

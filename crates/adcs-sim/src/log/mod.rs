@@ -2,8 +2,9 @@
 //!
 //! One channel per stream, JSON-encoded messages with a JSON schema per channel, so Foxglove opens and
 //! plots the file directly (and a `foxglove.FrameTransform` channel drives its 3D view). Chunks are zstd
-//! compressed. The writer flushes a chunk at least every `flush_interval_s` of simulated time, so a
-//! killed run loses at most that much; every orderly exit path (end of run, error, Ctrl-C) calls
+//! compressed. The writer flushes a chunk at least every `flush_interval_s` of wall-clock time, so a
+//! killed run loses at most the last that-many seconds of work (flushing by simulated time instead would
+//! make thousands of tiny chunks per second on a fast run); every orderly exit path (end of run, error, Ctrl-C) calls
 //! [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop ignores write
 //! errors, so nothing panics).
 
@@ -65,8 +66,8 @@ pub struct McapLog {
     topics: Vec<String>,
     sequence: u32,
     epoch_unix_ns: u64,
-    flush_interval_ns: u64,
-    last_flush_ns: u64,
+    flush_interval: std::time::Duration,
+    last_flush: std::time::Instant,
     messages: u64,
     buf: Vec<u8>,
 }
@@ -84,7 +85,7 @@ impl std::fmt::Debug for McapLog {
 impl McapLog {
     /// Creates `path` (parent directories too). Message times are `epoch_unix_ns` plus simulated time, so
     /// Foxglove shows the scenario's UTC time. A chunk is flushed at least every `flush_interval_s` of
-    /// simulated time.
+    /// wall-clock time.
     pub fn create(
         path: &Path,
         epoch_unix_ns: u64,
@@ -116,8 +117,8 @@ impl McapLog {
             topics: Vec::new(),
             sequence: 0,
             epoch_unix_ns,
-            flush_interval_ns: (flush_interval_s.max(0.0) * 1e9) as u64,
-            last_flush_ns: 0,
+            flush_interval: std::time::Duration::from_secs_f64(flush_interval_s.clamp(0.0, 3600.0)),
+            last_flush: std::time::Instant::now(),
             messages: 0,
             buf: Vec::with_capacity(512),
         })
@@ -201,8 +202,8 @@ impl McapLog {
             other => other,
         })?;
         self.messages += 1;
-        if t_ns >= self.last_flush_ns.saturating_add(self.flush_interval_ns) {
-            self.last_flush_ns = t_ns;
+        if self.last_flush.elapsed() >= self.flush_interval {
+            self.last_flush = std::time::Instant::now();
             let res = self.writer()?.flush();
             res.map_err(|e| self.mcap_err(e))?;
         }
