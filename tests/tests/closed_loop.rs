@@ -232,3 +232,23 @@ fn passive_aero_3u_stable_only_with_cop_behind() {
     assert!(stable.attack_angle_max_late_deg < 80.0, "{stable}");
     assert!(unstable.attack_angle_max_late_deg > 100.0, "{unstable}");
 }
+
+/// Seed A (10a) → (10b) in the closed loop (DIGEST A.11): re-planned inverse dynamics, f32 flight code.
+/// With perfect knowledge the manoeuvre ends on target (the onboard model omits GG and aero, the
+/// re-planning absorbs them); with the MEKF's knowledge (≈ 1.5° RMS here) the final Φ is bounded by it.
+#[test]
+fn reorientation_3u_reaches_10b() {
+    let sc = scenario("reorientation-3u");
+    let est = run(&sc, &RunOptions::default()).unwrap().summary;
+    let mut perfect = sc.clone();
+    perfect.fsw.knowledge = "perfect".into();
+    let ideal = run(&perfect, &RunOptions::default()).unwrap().summary;
+    println!("estimated: {est}\nperfect: {ideal}");
+    // Measured 0.002° and 1.36°; the manoeuvre itself is 119.2°.
+    assert!(ideal.reorientation_error_deg.unwrap() < 0.05, "{ideal}");
+    assert!(est.reorientation_error_deg.unwrap() < 3.0, "{est}");
+    let mut no_torque = sc.clone();
+    no_torque.actuators.torque_limit_nm = Some([1e-9; 3]);
+    let stuck = run(&no_torque, &RunOptions::default()).unwrap().summary;
+    assert!(stuck.reorientation_error_deg.unwrap() > 100.0, "{stuck}");
+}

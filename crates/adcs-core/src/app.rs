@@ -34,6 +34,8 @@ use crate::estimation::mekf::{
 };
 use crate::estimation::observation::VectorObservation;
 use crate::estimation::triad::{self, TriadConfig};
+use crate::guidance::inverse_dynamics::NoDisturbance;
+use crate::guidance::replan::{self, ReplanConfig, ReplanInput, ReplanState};
 use crate::math::vector::{all_finite, normalize};
 use crate::models::igrf::{self, IgrfCoeffs};
 use crate::models::{frames, sun, time::Epoch};
@@ -76,6 +78,10 @@ pub struct FswParams<T: Real> {
     pub tracking: TrackingConfig<T>,
     /// Torque → dipole allocation for quaternion feedback.
     pub dipole: DipoleConfig<T>,
+    /// Seed A reorientation (quintic programs, inverse dynamics, re-planning, terminal hold) for the
+    /// target-tracking mode; its torque goes to a torque actuator (reaction wheels), not to the rods.
+    /// `None`: target tracking is quaternion feedback to `FswInput::target_q_ir` through the rods.
+    pub replan: Option<ReplanConfig<T>>,
     /// IGRF degree (1..=13).
     pub igrf_degree: usize,
     /// IGRF evaluated every this many cycles, `>= 1`.
@@ -151,6 +157,8 @@ pub struct FswState<T: Real> {
     pub bdot: bdot::BdotState<T>,
     /// Quaternion feedback state.
     pub tracking: TrackingState<T>,
+    /// Re-planning guidance state.
+    pub replan: ReplanState<T>,
     /// Cycles until the next IGRF evaluation.
     igrf_countdown: u32,
     /// Last two IGRF evaluations (inertial, T), for the linear extrapolation.
@@ -175,6 +183,7 @@ impl<T: Real> Default for FswState<T> {
             modes: ModeState::default(),
             bdot: bdot::BdotState::default(),
             tracking: TrackingState::default(),
+            replan: ReplanState::default(),
             igrf_countdown: 0,
             b_ref_prev_i: Vector3::zeros(),
             b_ref_last_i: Vector3::zeros(),
@@ -483,6 +492,33 @@ pub fn step<T: Real>(
                 )
             }
         },
+        ActiveLaw::QuaternionFeedback if p.replan.is_some() => {
+            // Seed A guidance in the trajectory frame (X along v, Z along r, Y along the orbit normal).
+            let q_io = match (r_i, v_i) {
+                (Some(r), Some(v)) => trajectory_frame(&r, &v),
+                _ => None,
+            };
+            match (&p.replan, q_io) {
+                (Some(rc), Some(q_io)) => {
+                    let out = replan::step(
+                        rc,
+                        &mut st.replan,
+                        &ReplanInput {
+                            q_ob: q_io.inverse() * knowledge.q_ib,
+                            omega_ib_b: knowledge.omega_ib_b,
+                            attitude_valid: knowledge.attitude_valid,
+                            rate_valid: knowledge.rate_valid,
+                        },
+                        &NoDisturbance,
+                    );
+                    (DipoleCommand::zero(out.status), out.torque_b_nm)
+                }
+                _ => (
+                    DipoleCommand::zero(Status::REFERENCE_INVALID | Status::ZEROED),
+                    Vector3::zeros(),
+                ),
+            }
+        }
         ActiveLaw::QuaternionFeedback => {
             let q_ir = input.target_q_ir.unwrap_or(knowledge.q_ib);
             let out = quaternion_feedback::step(
@@ -520,6 +556,22 @@ pub fn step<T: Real>(
         b_ref_i_t: b_ref_i.unwrap_or_else(Vector3::zeros),
         sun_i,
     }
+}
+
+/// Seed A's trajectory frame `q_io` (DIGEST A.3): `X` along the velocity, `Y = r̂ × v̂` along the orbit
+/// normal, `Z = X × Y` (radial, up, on a circular orbit); `None` for a degenerate `r`, `v`.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// let q = adcs_core::app::trajectory_frame(&Vector3::new(7e6_f64, 0.0, 0.0), &Vector3::new(0.0, 7.5e3, 0.0)).unwrap();
+/// assert!((q * Vector3::x() - Vector3::y()).norm() < 1e-12);   // X along v
+/// assert!((q * Vector3::z() - Vector3::x()).norm() < 1e-12);   // Z along r
+/// ```
+pub fn trajectory_frame<T: Real>(r_i: &Vector3<T>, v_i: &Vector3<T>) -> Option<UnitQuaternion<T>> {
+    let x = normalize(v_i, T::lit(1e-9))?;
+    let y = normalize(&r_i.cross(v_i), T::lit(1e-9))?;
+    let z = x.cross(&y);
+    crate::math::dcm::to_quat(&nalgebra::Matrix3::from_columns(&[x, y, z]))
 }
 
 /// A complete, valid parameter set for a 3U CubeSat (3 kg, 0.1×0.1×0.3 m, J = diag(0.005, 0.025,
@@ -586,6 +638,7 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
         seed_b: None,
         tracking,
         dipole: alloc,
+        replan: None,
         igrf_degree: 10,
         igrf_period_steps: 10,
     })

@@ -135,6 +135,8 @@ pub struct Summary {
     pub knowledge_error_rms_deg: Option<f64>,
     /// Ohmic energy in the rods, J.
     pub rod_energy_j: f64,
+    /// Seed A eq. (12) Φ between the achieved and the target attitude in the trajectory frame at the end, deg.
+    pub reorientation_error_deg: Option<f64>,
     /// Largest spatial angle of attack (body x against the flow) over the second half of the run, deg.
     pub attack_angle_max_late_deg: f64,
     /// Messages in the MCAP (0 without a log).
@@ -203,6 +205,11 @@ impl std::fmt::Display for Summary {
             f,
             "angle of attack     max {:.2} deg over the second half",
             self.attack_angle_max_late_deg
+        )?;
+        writeln!(
+            f,
+            "reorientation Φ     {}",
+            opt(self.reorientation_error_deg, "deg")
         )?;
         write!(
             f,
@@ -373,6 +380,47 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         quaternion_feedback::TrackingConfig::new(inertia, gains, Vector3::repeat(l(1e-3)), l(dt))
             .map_err(cfg_err("tracking"))?;
     let rate_hz_steps = f.rate_hz.round().max(1.0) as u32;
+    let replan = match (f.target_q_ob_wxyz, sc.actuators.torque_limit_nm) {
+        (Some(q), Some(lim)) => {
+            use adcs_core::guidance::{
+                inverse_dynamics::InverseDynamicsConfig, quintic::BoundaryState, replan,
+            };
+            let target = adcs_core::math::quat::from_wxyz(l(q[0]), l(q[1]), l(q[2]), l(q[3]))
+                .ok_or(RunError::Config {
+                    context: "fsw.target_q_ob_wxyz",
+                    source: ConfigError::NonFinite("target"),
+                })?;
+            let lim = Vector3::new(l(lim[0]), l(lim[1]), l(lim[2]));
+            let hold_gains = quaternion_feedback::PdGains::design(
+                &jv,
+                &Vector3::repeat(l(0.1)),
+                &Vector3::repeat(l(0.9)),
+            )
+            .map_err(cfg_err("terminal hold gains"))?;
+            let hold = quaternion_feedback::TrackingConfig::new(inertia, hold_gains, lim, l(dt))
+                .map_err(cfg_err("terminal hold"))?;
+            let cfg = replan::ReplanConfig::new(&replan::ReplanParams {
+                variant: if f.replan_variant == 1 {
+                    replan::ReplanVariant::AbsoluteTime
+                } else {
+                    replan::ReplanVariant::LocalTime
+                },
+                start_acceleration: replan::StartAcceleration::PreviousProgram,
+                n_skv: f.n_skv,
+                duration_s: l(f.manoeuvre_s),
+                dt_s: l(dt),
+                target: BoundaryState::at_rest(target),
+                handover_remaining_s: l(f.handover_s),
+                dynamics: InverseDynamicsConfig::new(jv, l(orbit_rate_rad_s))
+                    .map_err(cfg_err("inverse dynamics"))?,
+                hold,
+                max_torque_b_nm: lim,
+            })
+            .map_err(cfg_err("re-planning (fsw.manoeuvre_s, n_skv, handover_s)"))?;
+            Some(cfg)
+        }
+        _ => None,
+    };
     let p = FswParams {
         dt_s: l(dt),
         mekf,
@@ -386,6 +434,7 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         seed_b,
         tracking,
         dipole: alloc,
+        replan,
         igrf_degree: f.igrf_degree,
         igrf_period_steps: rate_hz_steps,
     };
@@ -431,6 +480,7 @@ enum Flight<T: Real> {
 #[derive(Debug, Clone, Copy)]
 struct FlightOut {
     dipole_b_am2: Vector3<f64>,
+    torque_b_nm: Vector3<f64>,
     mode: Mode,
     mode_word: u32,
     law_status: u32,
@@ -457,9 +507,14 @@ impl<T: Real> Flight<T> {
         let cfg =
             FswConfig::new(fsw_params::<T>(sc, orbit_rate)?).map_err(cfg_err("flight cycle"))?;
         let mut st = FswState::default();
-        if sc.fsw.initial_mode == "sun_pointing" {
-            st.modes.mode = Mode::SunPointing;
-            st.modes.previous = Mode::SunPointing;
+        let initial = match sc.fsw.initial_mode.as_str() {
+            "sun_pointing" => Some(Mode::SunPointing),
+            "target_tracking" => Some(Mode::TargetTracking),
+            _ => None,
+        };
+        if let Some(m) = initial {
+            st.modes.mode = m;
+            st.modes.previous = m;
         }
         Ok(Flight::Cycle {
             cfg,
@@ -491,6 +546,7 @@ impl<T: Real> Flight<T> {
         let k = &out.knowledge;
         FlightOut {
             dipole_b_am2: out.dipole_b_am2.map(|x| x.to_f64()),
+            torque_b_nm: out.torque_demand_b_nm.map(|x| x.to_f64()),
             mode: out.mode.mode,
             mode_word: out.mode.word(),
             law_status: out.law_status.bits(),
@@ -560,6 +616,13 @@ pub fn initial_orbit(
         nu_rad: o.true_anomaly_deg.to_radians(),
     };
     Ok(el.to_state(orbit::MU_EARTH_M3_S2))
+}
+
+/// Mean motion of the orbit through `r`, `v`, rad/s.
+fn n_orb_of(r: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
+    let e = v.norm_squared() / 2.0 - orbit::MU_EARTH_M3_S2 / r.norm();
+    let a = -orbit::MU_EARTH_M3_S2 / (2.0 * e);
+    (orbit::MU_EARTH_M3_S2 / a.powi(3)).sqrt()
 }
 
 /// Seed B's initial attitude (DIGEST B.6): body y along the Sun, body x in the orbit plane.
@@ -649,6 +712,7 @@ fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Chan
                     ("t_s", "number"),
                     ("dipole_b_am2", "array<3>"),
                     ("law_status", "integer"),
+                    ("torque_b_nm", "array<3>"),
                 ],
             ),
         )?,
@@ -733,14 +797,24 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let n_orb = (orbit::MU_EARTH_M3_S2 / a.powi(3)).sqrt();
     let period = 2.0 * std::f64::consts::PI / n_orb;
     let sun0 = truth_sun::sun_unit_gcrf(&epoch0);
+    let q_io0 = adcs_core::app::trajectory_frame(&r0, &v0).unwrap_or_else(UnitQuaternion::identity);
     let q0 = match sc.initial.attitude.as_str() {
         "seed_b_sun" => seed_b_sun_attitude(&sun0, &r0, &v0),
+        "trajectory" => {
+            let w = sc.initial.q_ib_wxyz;
+            q_io0
+                * UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
+        }
         _ => {
             let w = sc.initial.q_ib_wxyz;
             UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
         }
     };
-    let omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
+    let mut omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
+    if sc.initial.attitude == "trajectory" {
+        // Relative rate given: add the trajectory frame's own rate (n about its Y axis) in body axes.
+        omega0 += q0.inverse() * (q_io0 * Vector3::new(0.0, n_orb_of(&r0, &v0), 0.0));
+    }
     let mut x = State::<0>::at_rest(r0, v0)
         .with_attitude(q0)
         .with_rate(omega0);
@@ -983,6 +1057,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             } else {
                 f64::NAN
             };
+            let torque_log = fo.torque_b_nm;
             if k % log_every == 0 {
                 let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
                 if let Some((log, ch)) = log.as_mut() {
@@ -1008,7 +1083,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     log.write(
                         ch.cmd,
                         t,
-                        &serde_json::json!({"t_s": t, "dipole_b_am2": arr3(&fo.dipole_b_am2),
+                        &serde_json::json!({"t_s": t, "dipole_b_am2": arr3(&fo.dipole_b_am2), "torque_b_nm": arr3(&torque_log),
                         "law_status": fo.law_status}),
                     )?;
                     log.write(
@@ -1055,6 +1130,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 Vector3::zeros()
             };
             let schedule = rods.schedule(&command);
+            let torque_cmd = match sc.actuators.torque_limit_nm {
+                Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),
+                None => Vector3::zeros(),
+            };
             let w_before = x.omega_ib_b;
             let mut ts = t;
             for seg in schedule.segments() {
@@ -1063,7 +1142,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 let mut env = FnEnvironment(|_t: f64, s: &State<0>, u: &Inputs<0>| {
                     let q = s.attitude();
                     let r_b = q.inverse() * s.r_i_m;
-                    let mut torque = (u.dipole_b_am2 + residual).cross(&b_b);
+                    let mut torque = (u.dipole_b_am2 + residual).cross(&b_b) + u.torque_b_nm;
                     if sc.environment.gravity_gradient {
                         torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, &inertia);
                     }
@@ -1095,6 +1174,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 });
                 let u = Inputs {
                     dipole_b_am2: seg.dipole_b_am2,
+                    torque_b_nm: torque_cmd,
                     ..Inputs::default()
                 };
                 ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, 0.1)
@@ -1147,6 +1227,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
         rod_energy_j: rod_energy,
         attack_angle_max_late_deg: attack_max_late,
+        reorientation_error_deg: sc.fsw.target_q_ob_wxyz.and_then(|q| {
+            let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;
+            let q_io = adcs_core::app::trajectory_frame(&x.r_i_m, &x.v_i_m_s)?;
+            Some(adcs_core::math::quat::phi(&target, &(q_io.inverse() * x.attitude())).to_degrees())
+        }),
         log_messages,
         wall_s: wall,
         speed: if wall > 0.0 { t / wall } else { 0.0 },

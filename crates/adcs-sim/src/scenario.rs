@@ -366,7 +366,9 @@ fn default_c0() -> f64 {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
-    /// `quaternion` (use `q_ib_wxyz`) or `seed_b_sun` (body y at the Sun, body x in the orbit plane).
+    /// `quaternion` (`q_ib_wxyz` is body → inertial), `trajectory` (`q_ib_wxyz` is body → seed A trajectory
+    /// frame and `omega_ib_b_deg_s` the rate relative to it) or `seed_b_sun` (body y at the Sun, body x in
+    /// the orbit plane).
     #[serde(default = "default_attitude")]
     pub attitude: String,
     /// Body → inertial quaternion, scalar first.
@@ -468,6 +470,9 @@ pub struct ActuatorsSpec {
     /// software still runs, estimates and logs).
     #[serde(default = "default_true")]
     pub magnetorquers_enabled: bool,
+    /// Ideal torque actuator (a reaction-wheel set, momentum unlimited) per-axis limit, N·m; absent = none.
+    #[serde(default)]
+    pub torque_limit_nm: Option<[f64; 3]>,
 }
 
 fn default_true() -> bool {
@@ -509,6 +514,17 @@ pub struct FswSpec {
     pub bdot_gain_nms: f64,
     /// IGRF degree on board.
     pub igrf_degree: usize,
+    /// Seed A reorientation target, body → trajectory frame, wxyz (enables the re-planning guidance in
+    /// target tracking; needs `actuators.torque_limit_nm`).
+    pub target_q_ob_wxyz: Option<[f64; 4]>,
+    /// Manoeuvre time T, s.
+    pub manoeuvre_s: f64,
+    /// Re-planning segments n_skv (1 = open loop).
+    pub n_skv: u32,
+    /// Re-planning variant: 1 (absolute time, eqs. (13)–(14)) or 2 (local time, eq. (15)).
+    pub replan_variant: u32,
+    /// Remaining time below which the terminal quaternion PD hold takes over, s.
+    pub handover_s: f64,
 }
 
 impl Default for FswSpec {
@@ -526,6 +542,11 @@ impl Default for FswSpec {
             spin_rate_deg_s: 2.0,
             bdot_gain_nms: 0.0,
             igrf_degree: 10,
+            target_q_ob_wxyz: None,
+            manoeuvre_s: 300.0,
+            n_skv: 40,
+            replan_variant: 2,
+            handover_s: 15.0,
         }
     }
 }
@@ -668,10 +689,16 @@ impl Scenario {
             1e4,
         );
         let i = &self.initial;
-        if !matches!(i.attitude.as_str(), "quaternion" | "seed_b_sun") {
+        if !matches!(
+            i.attitude.as_str(),
+            "quaternion" | "trajectory" | "seed_b_sun"
+        ) {
             c.fail(
                 "initial.attitude",
-                format!("{:?}; allowed \"quaternion\", \"seed_b_sun\"", i.attitude),
+                format!(
+                    "{:?}; allowed \"quaternion\", \"trajectory\", \"seed_b_sun\"",
+                    i.attitude
+                ),
             );
         }
         let qn = i.q_ib_wxyz.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -744,7 +771,7 @@ impl Scenario {
             (
                 "fsw.initial_mode",
                 f.initial_mode.as_str(),
-                &["detumble", "sun_pointing"][..],
+                &["detumble", "sun_pointing", "target_tracking"][..],
             ),
             (
                 "fsw.sun_pointing_law",
@@ -763,6 +790,24 @@ impl Scenario {
         c.range("fsw.spin_rate_deg_s", f.spin_rate_deg_s, 0.0, 30.0);
         c.range("fsw.bdot_gain_nms", f.bdot_gain_nms, 0.0, 1e3);
         c.range("fsw.igrf_degree", f.igrf_degree as f64, 1.0, 13.0);
+        c.positive("fsw.manoeuvre_s", f.manoeuvre_s, 1e6);
+        c.range("fsw.n_skv", f64::from(f.n_skv), 1.0, 100_000.0);
+        c.range("fsw.replan_variant", f64::from(f.replan_variant), 1.0, 2.0);
+        c.range("fsw.handover_s", f.handover_s, 0.0, f.manoeuvre_s);
+        if let Some(q) = f.target_q_ob_wxyz {
+            if q.iter().map(|x| x * x).sum::<f64>().sqrt() < 1e-6 {
+                c.fail("fsw.target_q_ob_wxyz", "must be a non-zero quaternion");
+            }
+            if self.actuators.torque_limit_nm.is_none() {
+                c.fail(
+                    "actuators.torque_limit_nm",
+                    "required with fsw.target_q_ob_wxyz (the guidance commands torque)",
+                );
+            }
+        }
+        if let Some(l) = self.actuators.torque_limit_nm {
+            c.range_all("actuators.torque_limit_nm", &l, 1e-9, 10.0);
+        }
         c.positive("log.rate_hz", self.log.rate_hz, f.rate_hz.max(0.01));
         let d = &self.dispersions;
         c.range(
