@@ -65,7 +65,7 @@ pub struct DipoleCommand {
 }
 
 impl DipoleCommand {
-    fn of<T: Real>(c: &CoreDipoleCommand<T>) -> Self {
+    pub(crate) fn of<T: Real>(c: &CoreDipoleCommand<T>) -> Self {
         Self {
             dipole: to_f64(&c.dipole_b_am2),
             status: c.status.bits(),

@@ -9,6 +9,9 @@
 //! * `math`: `adcs_core::math` (quaternions, Φ, propagation, DCMs, seed A/B angles, saturation).
 //! * `propagator`: `AttitudePropagator`, the template of every stateful (law/estimator) wrapper.
 //! * `control`: `control::Status` bits, `DipoleCommand`, `Bdot`, the A&G gain, dipole allocation.
+//! * `estimation`: TRIAD and QUEST (functions over observation tuples), `Mekf` (stateful class).
+//! * `laws`: `QuaternionFeedback`, `Bcross`, `SunPointingSeedB`, `SafeSunSpin`, PD gain design, seed B `s⊥`.
+//! * `models`: IGRF-14 field (ECEF) and Sun direction (J2000), vectorised over epochs and points.
 //! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo (GIL released while running).
 //!
 //! To add a wrapper: write it in a new file here with a `register`, call it from `_adcs` below, declare it
@@ -19,7 +22,10 @@
 mod arrays;
 mod control;
 mod errors;
+mod estimation;
+mod laws;
 mod math;
+mod models;
 mod propagator;
 mod sim;
 
@@ -33,6 +39,9 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     math::register(m)?;
     propagator::register(m)?;
     control::register(m)?;
+    estimation::register(m)?;
+    laws::register(m)?;
+    models::register(m)?;
     sim::register(m)?;
     Ok(())
 }

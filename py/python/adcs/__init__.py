@@ -10,6 +10,8 @@ The functions and classes here call the Rust code that flies (``adcs-core``) thr
   validated config + state + ``step``).
 * :mod:`adcs.control` (:class:`Bdot`, ``Status``), :mod:`adcs.actuation` (dipole allocation): the flight
   laws, each a class with ``step``.
+* :mod:`adcs.estimation` (:func:`~adcs.estimation.triad`, :func:`~adcs.estimation.quest`,
+  :class:`Mekf`): the attitude estimators; :mod:`adcs.models`: IGRF field and Sun, vectorised.
 * :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``).
 
 Errors: :class:`AdcsError` is the base; :class:`ConfigError` and :class:`InputError` are ``ValueError``
@@ -25,8 +27,8 @@ from adcs._adcs import (
     SimulationError,
     __version__,
 )
-from adcs import actuation, control
-from adcs._adcs import Bdot, DipoleCommand
+from adcs import actuation, control, estimation, models
+from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 from adcs.sim import SimulationResult, monte_carlo, simulate
 
@@ -39,6 +41,7 @@ __all__ = [
     "Bdot",
     "ConfigError",
     "DipoleCommand",
+    "Mekf",
     "InputError",
     "ScenarioError",
     "SimulationError",
@@ -48,6 +51,8 @@ __all__ = [
     "angles_seed_b",
     "control",
     "dcm",
+    "estimation",
+    "models",
     "plot",
     "propagate",
     "quat",

@@ -5,7 +5,7 @@
 # Shapes: a quaternion is (..., 4) scalar first (w, x, y, z); a vector (..., 3); a matrix (..., 3, 3);
 # leading axes broadcast with numpy's rules. Units SI, angles in radians.
 
-from typing import Optional, Tuple, Union
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 from typing_extensions import final
 
@@ -58,6 +58,18 @@ __all__ = [
     "control_status_bits",
     "control_avanzini_giulietti_gain",
     "actuation_allocate",
+    "Mekf",
+    "estimation_triad",
+    "estimation_quest",
+    "QuaternionFeedback",
+    "Bcross",
+    "SunPointingSeedB",
+    "SafeSunSpin",
+    "control_pd_gains",
+    "control_sun_perp_b",
+    "models_igrf_field_ecef",
+    "models_sun_j2000",
+    "models_sun_distance_m",
 ]
 
 __version__: str
@@ -191,3 +203,180 @@ def sim_monte_carlo(
     seed: Optional[int] = None,
     duration_s: Optional[float] = None,
 ) -> Tuple[int, int, Optional[float], Optional[float], float, float]: ...
+
+# estimation
+_Observation = Tuple[ArrayLike, ArrayLike, float]
+
+def estimation_triad(
+    first: _Observation,
+    second: _Observation,
+    min_separation_rad: float = 0.01,
+    min_norm: float = 1e-12,
+    *,
+    precision: str = "f64",
+) -> Dict[str, Any]: ...
+def estimation_quest(
+    vectors: Sequence[Optional[_Observation]],
+    max_iterations: int = 5,
+    min_separation_rad: float = 0.01,
+    min_norm: float = 1e-12,
+    *,
+    precision: str = "f64",
+) -> Dict[str, Any]: ...
+
+@final
+class Mekf:
+    def __new__(
+        cls,
+        *,
+        dt_s: float,
+        arw_rad_sqrt_s: float,
+        rrw_rad_s_sqrt_s: float,
+        p0_att_rad: float,
+        p0_bias_rad_s: float,
+        gate_nis: float,
+        max_cov_trace: float,
+        max_bias_rad_s: float,
+        gyro_range_rad_s: float,
+        max_consecutive_rejections: int,
+        precision: str = "f64",
+    ) -> Mekf: ...
+    def step(
+        self,
+        gyro_b: Optional[ArrayLike],
+        vectors: Optional[Sequence[Optional[_Observation]]] = None,
+        fallback_q_ib: Optional[ArrayLike] = None,
+    ) -> Dict[str, Any]: ...
+    def reset(self) -> None: ...
+    @property
+    def initialized(self) -> bool: ...
+    @property
+    def covariance(self) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+# laws
+@final
+class QuaternionFeedback:
+    def __new__(
+        cls,
+        inertia_b_kgm2: ArrayLike,
+        kp: ArrayLike,
+        kd: ArrayLike,
+        max_torque_b_nm: ArrayLike,
+        dt_s: float,
+        ki: Optional[ArrayLike] = None,
+        integral_limit_s: Optional[ArrayLike] = None,
+        *,
+        gyroscopic: bool = True,
+        feedforward: bool = True,
+        precision: str = "f64",
+    ) -> QuaternionFeedback: ...
+    def step(
+        self,
+        q_ib: ArrayLike,
+        omega_ib_b: ArrayLike,
+        q_ir: Optional[ArrayLike] = None,
+        omega_ir_r: Optional[ArrayLike] = None,
+        omega_dot_ir_r: Optional[ArrayLike] = None,
+        attitude_valid: bool = True,
+        rate_valid: bool = True,
+        reference_valid: bool = True,
+    ) -> Dict[str, Any]: ...
+    def reset(self) -> None: ...
+    @property
+    def integral_s(self) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+def control_pd_gains(
+    inertia_diag_kgm2: ArrayLike, omega_n_rad_s: ArrayLike, zeta: ArrayLike
+) -> Tuple[_FloatArray, _FloatArray]: ...
+
+@final
+class Bcross:
+    def __new__(
+        cls,
+        gain_nms: float,
+        max_dipole_b_am2: ArrayLike,
+        min_field_t: float,
+        *,
+        precision: str = "f64",
+    ) -> Bcross: ...
+    def step(
+        self,
+        omega_ib_b: ArrayLike,
+        b_field_b_t: ArrayLike,
+        rate_valid: bool = True,
+        mag_valid: bool = True,
+    ) -> DipoleCommand: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class SunPointingSeedB:
+    def __new__(
+        cls,
+        lambda_: float,
+        mu: float,
+        xi_per_s: float,
+        i1_kgm2: float,
+        law: int,
+        max_dipole_b_am2: ArrayLike,
+        min_field_t: float,
+        *,
+        precision: str = "f64",
+    ) -> SunPointingSeedB: ...
+    def step(
+        self,
+        sun_b: ArrayLike,
+        omega_ib_b: ArrayLike,
+        b_field_b_t: ArrayLike,
+        sun_perp_b: Optional[ArrayLike] = None,
+        sun_valid: bool = True,
+        rate_valid: bool = True,
+        mag_valid: bool = True,
+    ) -> Tuple[DipoleCommand, _FloatArray]: ...
+    @property
+    def law(self) -> int: ...
+    @property
+    def precision(self) -> str: ...
+
+def control_sun_perp_b(
+    orbit_normal_b: ArrayLike, sun_b: ArrayLike, min_sin2: float = 1e-4
+) -> Optional[_FloatArray]: ...
+
+@final
+class SafeSunSpin:
+    def __new__(
+        cls,
+        inertia_diag_kgm2: ArrayLike,
+        spin_axis: str,
+        spin_rate_rad_s: float,
+        k_n_per_s: float,
+        k_p_per_s: float,
+        max_dipole_b_am2: ArrayLike,
+        min_field_t: float,
+        *,
+        precision: str = "f64",
+    ) -> SafeSunSpin: ...
+    def step(
+        self,
+        omega_ib_b: ArrayLike,
+        sun_b: ArrayLike,
+        b_field_b_t: ArrayLike,
+        rate_valid: bool = True,
+        sun_valid: bool = True,
+        mag_valid: bool = True,
+    ) -> DipoleCommand: ...
+    @property
+    def h_ref_b_nms(self) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+# models
+def models_igrf_field_ecef(
+    epoch_utc_s: ArrayLike, r_ecef_m: ArrayLike, degree: int = 13
+) -> _FloatArray: ...
+def models_sun_j2000(epoch_utc_s: ArrayLike) -> _FloatArray: ...
+def models_sun_distance_m(epoch_utc_s: ArrayLike) -> Union[float, _FloatArray]: ...

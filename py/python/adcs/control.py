@@ -2,16 +2,42 @@
 ``step(...)`` that calls the flight code once, so a notebook can drive it sample by sample.
 
 * :class:`Bdot`: B-dot detumbling (filtered finite difference, dipole ``−k·Ḃ⊥/|B|²``, per-axis limits).
+* :class:`QuaternionFeedback`: quaternion-feedback tracking (PD, optional integral with anti-windup);
+  :func:`pd_gains` designs ``k_p = 2 J ω_n²``, ``k_d = 2 ζ J ω_n``.
+* :class:`Bcross`: B-cross rate damping ``m = k (ω × B)/|B|²``.
+* :class:`SunPointingSeedB`: the magnetorquer sun-pointing laws (9)/(10) of seed B; :func:`sun_perp_b`.
+* :class:`SafeSunSpin`: safe-mode major-axis spin with the momentum at the Sun.
 * :func:`avanzini_giulietti_gain`: the B-dot gain ``2 ω_orb (1 + sin ξ_m) J_min``.
 * :class:`Status`: the status bits every output carries (``Status(cmd.status)`` names them).
 """
 
 from enum import IntFlag
 
-from adcs._adcs import Bdot, DipoleCommand, control_status_bits
+from adcs._adcs import (
+    Bcross,
+    Bdot,
+    DipoleCommand,
+    QuaternionFeedback,
+    SafeSunSpin,
+    SunPointingSeedB,
+    control_status_bits,
+)
+from adcs._adcs import control_pd_gains as pd_gains
+from adcs._adcs import control_sun_perp_b as sun_perp_b
 from adcs._adcs import control_avanzini_giulietti_gain as avanzini_giulietti_gain
 
-__all__ = ["Bdot", "DipoleCommand", "Status", "avanzini_giulietti_gain"]
+__all__ = [
+    "Bcross",
+    "Bdot",
+    "DipoleCommand",
+    "QuaternionFeedback",
+    "SafeSunSpin",
+    "Status",
+    "SunPointingSeedB",
+    "avanzini_giulietti_gain",
+    "pd_gains",
+    "sun_perp_b",
+]
 
 # Built from the Rust constants, so the bits cannot drift from the flight code.
 Status = IntFlag("Status", control_status_bits())  # type: ignore[misc]

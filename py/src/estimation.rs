@@ -1,0 +1,468 @@
+//! Wrappers of `adcs_core::estimation` (branch `python2`): TRIAD and QUEST as functions over vector
+//! observations, and the MEKF as a stateful class (`Mekf`) following the `propagator.rs` template: the
+//! parameters are validated once (→ `adcs.ConfigError` naming the field), the filter state is owned by the
+//! object, `step` never fails on values (NaN goes to the flight code, which counts the observation as
+//! invalid), `precision="f32"` runs the flight scalar type.
+//!
+//! A vector observation is a tuple `(body_b, reference_i, sigma_rad)`: the measured direction in the body
+//! frame, the modelled direction in the inertial frame (any common unit; they are normalised), and its 1σ
+//! angular error (rad).
+
+use crate::arrays::{to_f64_array, vec3_any};
+use crate::errors::{ConfigResultExt, input_error};
+use adcs_core::Real;
+use adcs_core::estimation::mekf::{self, MEKF_MAX_VECTORS, MekfConfig, MekfParams, MekfState};
+use adcs_core::estimation::observation::{AttitudeSolution, VectorObservation};
+use adcs_core::estimation::quest::{self, QuestConfig, QuestStatus};
+use adcs_core::estimation::triad::{self, TriadConfig, TriadStatus};
+use adcs_core::math::quat;
+use nalgebra::{UnitQuaternion, Vector3};
+use numpy::PyArray1;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// One observation in f64 as read from Python.
+type Obs = ([f64; 3], [f64; 3], f64);
+
+fn v3<T: Real>(v: [f64; 3]) -> Vector3<T> {
+    let [x, y, z] = v;
+    Vector3::new(T::lit(x), T::lit(y), T::lit(z))
+}
+
+fn to_f64<T: Real>(v: &Vector3<T>) -> [f64; 3] {
+    [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
+}
+
+fn obs_of<T: Real>(o: &Obs) -> VectorObservation<T> {
+    VectorObservation {
+        body_b: v3(o.0),
+        reference_i: v3(o.1),
+        sigma_rad: T::lit(o.2),
+    }
+}
+
+/// Reads `(body_b, reference_i, sigma_rad)`; NaN passes through (the flight code flags it).
+fn parse_obs(py: Python<'_>, item: &Bound<'_, PyAny>, name: &str) -> PyResult<Obs> {
+    let bad = || {
+        input_error(
+            py,
+            format!("`{name}` must be a tuple (body_b (3,), reference_i (3,), sigma_rad)"),
+        )
+    };
+    if item.len().map_err(|_| bad())? != 3 {
+        return Err(bad());
+    }
+    let b = vec3_any(&item.get_item(0)?, &format!("{name}[0] (body_b)"))?;
+    let r = vec3_any(&item.get_item(1)?, &format!("{name}[1] (reference_i)"))?;
+    let s: f64 = item.get_item(2)?.extract().map_err(|_| bad())?;
+    Ok((b, r, s))
+}
+
+/// Reads a sequence of at most `N` observations.
+fn parse_obs_list<const N: usize>(
+    py: Python<'_>,
+    vectors: &Bound<'_, PyAny>,
+) -> PyResult<[Option<Obs>; N]> {
+    let mut out: [Option<Obs>; N] = [None; N];
+    for (k, item) in vectors.try_iter()?.enumerate() {
+        let item = item?;
+        let slot = out.get_mut(k).ok_or_else(|| {
+            input_error(
+                py,
+                format!("`vectors` holds at most {N} observations; got more"),
+            )
+        })?;
+        if !item.is_none() {
+            *slot = Some(parse_obs(py, &item, &format!("vectors[{k}]"))?);
+        }
+    }
+    Ok(out)
+}
+
+fn parse_q4(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 4]> {
+    let arr = to_f64_array(obj, name)?;
+    let ro = arr.try_readonly()?;
+    let v = ro.as_array();
+    let mut it = v.iter().copied();
+    match (v.shape(), it.next(), it.next(), it.next(), it.next()) {
+        ([4], Some(w), Some(x), Some(y), Some(z)) => Ok([w, x, y, z]),
+        _ => Err(input_error(
+            py,
+            format!("`{name}` must have shape (4,); got {:?}", v.shape()),
+        )),
+    }
+}
+
+fn q_of<T: Real>(q: [f64; 4]) -> Option<UnitQuaternion<T>> {
+    let [w, x, y, z] = q;
+    quat::from_wxyz(T::lit(w), T::lit(x), T::lit(y), T::lit(z))
+}
+
+fn q_wxyz<T: Real>(q: &UnitQuaternion<T>) -> [f64; 4] {
+    quat::to_wxyz(q).map(|c| c.to_f64())
+}
+
+fn mat3<'py, T: Real>(py: Python<'py>, m: &nalgebra::Matrix3<T>) -> Bound<'py, PyAny> {
+    let a = Array2::from_shape_fn((3, 3), |(i, j)| {
+        m.get((i, j)).map_or(f64::NAN, |x| x.to_f64())
+    });
+    a.into_pyarray(py).into_any()
+}
+
+/// `q_ib` (4,) and `cov_att_b` (3, 3) of a solution, or `None` twice.
+fn put_solution<T: Real>(
+    py: Python<'_>,
+    d: &Bound<'_, PyDict>,
+    s: &Option<AttitudeSolution<T>>,
+) -> PyResult<()> {
+    match s {
+        Some(s) => {
+            d.set_item("q_ib", PyArray1::from_slice(py, &q_wxyz(&s.q_ib)))?;
+            d.set_item("cov_att_b", mat3(py, &s.cov_att_b))?;
+        }
+        None => {
+            d.set_item("q_ib", py.None())?;
+            d.set_item("cov_att_b", py.None())?;
+        }
+    }
+    Ok(())
+}
+
+fn precision_error(py: Python<'_>, other: &str) -> PyErr {
+    input_error(
+        py,
+        format!("`precision` must be \"f64\" or \"f32\"; got {other:?}"),
+    )
+}
+
+fn triad_status_name(s: TriadStatus) -> &'static str {
+    match s {
+        TriadStatus::Ok => "ok",
+        TriadStatus::MissingVector => "missing_vector",
+        TriadStatus::InvalidVector => "invalid_vector",
+        TriadStatus::NearParallel => "near_parallel",
+    }
+}
+
+fn triad_run<'py, T: Real>(
+    py: Python<'py>,
+    first: &Obs,
+    second: &Obs,
+    min_separation_rad: f64,
+    min_norm: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg =
+        TriadConfig::new(T::lit(min_separation_rad), T::lit(min_norm)).cfg(py, "TriadConfig")?;
+    let out = triad::step(&cfg, &Some(obs_of::<T>(first)), &Some(obs_of::<T>(second)));
+    let d = PyDict::new(py);
+    put_solution(py, &d, &out.solution)?;
+    d.set_item("status", triad_status_name(out.status))?;
+    d.set_item("first_is_primary", out.first_is_primary)?;
+    Ok(d)
+}
+
+/// TRIAD (`adcs_core::estimation::triad`) from two observations `(body_b, reference_i, sigma_rad)`; the
+/// one with the smaller sigma is the primary. Returns a dict: `q_ib` (4,) body → inertial or `None`,
+/// `cov_att_b` (3, 3) rad² or `None`, `status` (`"ok"`, `"invalid_vector"`, `"near_parallel"`),
+/// `first_is_primary`.
+#[pyfunction]
+#[pyo3(signature = (first, second, min_separation_rad = 0.01, min_norm = 1e-12, *, precision = "f64"))]
+pub fn estimation_triad<'py>(
+    py: Python<'py>,
+    first: &Bound<'py, PyAny>,
+    second: &Bound<'py, PyAny>,
+    min_separation_rad: f64,
+    min_norm: f64,
+    precision: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let a = parse_obs(py, first, "first")?;
+    let b = parse_obs(py, second, "second")?;
+    match precision {
+        "f64" => triad_run::<f64>(py, &a, &b, min_separation_rad, min_norm),
+        "f32" => triad_run::<f32>(py, &a, &b, min_separation_rad, min_norm),
+        other => Err(precision_error(py, other)),
+    }
+}
+
+fn quest_status_name(s: QuestStatus) -> &'static str {
+    match s {
+        QuestStatus::Ok => "ok",
+        QuestStatus::NotConverged => "not_converged",
+        QuestStatus::TooFewVectors => "too_few_vectors",
+        QuestStatus::NearParallel => "near_parallel",
+        QuestStatus::Numerical => "numerical",
+    }
+}
+
+/// Largest number of observations `estimation_quest` takes.
+const QUEST_MAX: usize = 4;
+
+fn quest_run<'py, T: Real>(
+    py: Python<'py>,
+    obs: &[Option<Obs>; QUEST_MAX],
+    max_iterations: u8,
+    min_separation_rad: f64,
+    min_norm: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = QuestConfig::new(max_iterations, T::lit(min_separation_rad), T::lit(min_norm))
+        .cfg(py, "QuestConfig")?;
+    let o: [Option<VectorObservation<T>>; QUEST_MAX] = obs.map(|x| x.as_ref().map(obs_of::<T>));
+    let out = quest::step(&cfg, &o);
+    let d = PyDict::new(py);
+    put_solution(py, &d, &out.solution)?;
+    d.set_item("status", quest_status_name(out.status))?;
+    d.set_item("used", out.used)?;
+    d.set_item("invalid", out.invalid)?;
+    d.set_item("iterations", out.iterations)?;
+    d.set_item("loss", out.loss.to_f64())?;
+    Ok(d)
+}
+
+/// QUEST (`adcs_core::estimation::quest`) over up to 4 observations `(body_b, reference_i, sigma_rad)`
+/// (`None` entries are skipped). Returns a dict: `q_ib` (4,) or `None`, `cov_att_b` (3, 3) or `None`,
+/// `status` (`"ok"`, `"not_converged"`, `"too_few_vectors"`, `"near_parallel"`, `"numerical"`), `used`,
+/// `invalid`, `iterations`, `loss` (normalised Wahba loss `1 − λ`).
+#[pyfunction]
+#[pyo3(signature = (vectors, max_iterations = 5, min_separation_rad = 0.01, min_norm = 1e-12, *, precision = "f64"))]
+pub fn estimation_quest<'py>(
+    py: Python<'py>,
+    vectors: &Bound<'py, PyAny>,
+    max_iterations: u8,
+    min_separation_rad: f64,
+    min_norm: f64,
+    precision: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let obs = parse_obs_list::<QUEST_MAX>(py, vectors)?;
+    match precision {
+        "f64" => quest_run::<f64>(py, &obs, max_iterations, min_separation_rad, min_norm),
+        "f32" => quest_run::<f32>(py, &obs, max_iterations, min_separation_rad, min_norm),
+        other => Err(precision_error(py, other)),
+    }
+}
+
+#[derive(Clone, Copy)]
+struct MekfCore<T: Real> {
+    cfg: MekfConfig<T>,
+    state: MekfState<T>,
+}
+
+// One filter per Python object: the size difference of the variants costs nothing worth a Box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Copy)]
+enum MekfInner {
+    F32(MekfCore<f32>),
+    F64(MekfCore<f64>),
+}
+
+/// The MEKF parameters in f64, in the order of `MekfParams`.
+#[derive(Clone, Copy)]
+struct ParamsF64 {
+    dt_s: f64,
+    arw: f64,
+    rrw: f64,
+    p0_att: f64,
+    p0_bias: f64,
+    gate_nis: f64,
+    max_cov_trace: f64,
+    max_bias: f64,
+    gyro_range: f64,
+    max_rej: u8,
+}
+
+fn mekf_core<T: Real>(py: Python<'_>, p: &ParamsF64) -> PyResult<MekfCore<T>> {
+    let t = T::lit;
+    let cfg = MekfConfig::new(MekfParams {
+        dt_s: t(p.dt_s),
+        arw_rad_sqrt_s: t(p.arw),
+        rrw_rad_s_sqrt_s: t(p.rrw),
+        p0_att_rad: t(p.p0_att),
+        p0_bias_rad_s: t(p.p0_bias),
+        gate_nis: t(p.gate_nis),
+        max_cov_trace: t(p.max_cov_trace),
+        max_bias_rad_s: t(p.max_bias),
+        gyro_range_rad_s: t(p.gyro_range),
+        max_consecutive_rejections: p.max_rej,
+    })
+    .cfg(py, "MekfConfig")?;
+    Ok(MekfCore {
+        cfg,
+        state: MekfState::default(),
+    })
+}
+
+/// One MEKF output in f64.
+struct MekfOut {
+    q_ib: [f64; 4],
+    omega: [f64; 3],
+    bias: [f64; 3],
+    sigma: [f64; 3],
+    status: mekf::MekfStatus,
+}
+
+fn mekf_step<T: Real>(
+    c: &mut MekfCore<T>,
+    gyro: Option<[f64; 3]>,
+    vectors: &[Option<Obs>; MEKF_MAX_VECTORS],
+    fallback: Option<[f64; 4]>,
+) -> MekfOut {
+    let input = mekf::MekfInput {
+        gyro_b: gyro.map(v3::<T>),
+        vectors: vectors.map(|x| x.as_ref().map(obs_of::<T>)),
+        fallback_q_ib: fallback.and_then(q_of::<T>),
+    };
+    let out = mekf::step(&c.cfg, &mut c.state, &input);
+    MekfOut {
+        q_ib: q_wxyz(&out.q_ib),
+        omega: to_f64(&out.omega_ib_b),
+        bias: to_f64(&out.bias_b),
+        sigma: to_f64(&out.sigma_att_rad),
+        status: out.status,
+    }
+}
+
+/// Multiplicative extended Kalman filter (`adcs_core::estimation::mekf`): gyro propagation with bias
+/// estimation and sequential vector updates with an innovation gate. The keyword parameters are the fields
+/// of `MekfParams` (validated once → `ConfigError` naming the field). `step(gyro_b, vectors=(),
+/// fallback_q_ib=None)` runs one cycle every `dt_s`: the filter initialises from the first valid
+/// `fallback_q_ib` (e.g. TRIAD/QUEST of the same vectors) and re-initialises from it after a divergence.
+#[pyclass(module = "adcs", name = "Mekf")]
+pub struct Mekf {
+    inner: MekfInner,
+}
+
+#[pymethods]
+impl Mekf {
+    #[new]
+    #[pyo3(signature = (*, dt_s, arw_rad_sqrt_s, rrw_rad_s_sqrt_s, p0_att_rad, p0_bias_rad_s, gate_nis, max_cov_trace, max_bias_rad_s, gyro_range_rad_s, max_consecutive_rejections, precision = "f64"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        dt_s: f64,
+        arw_rad_sqrt_s: f64,
+        rrw_rad_s_sqrt_s: f64,
+        p0_att_rad: f64,
+        p0_bias_rad_s: f64,
+        gate_nis: f64,
+        max_cov_trace: f64,
+        max_bias_rad_s: f64,
+        gyro_range_rad_s: f64,
+        max_consecutive_rejections: u8,
+        precision: &str,
+    ) -> PyResult<Self> {
+        let p = ParamsF64 {
+            dt_s,
+            arw: arw_rad_sqrt_s,
+            rrw: rrw_rad_s_sqrt_s,
+            p0_att: p0_att_rad,
+            p0_bias: p0_bias_rad_s,
+            gate_nis,
+            max_cov_trace,
+            max_bias: max_bias_rad_s,
+            gyro_range: gyro_range_rad_s,
+            max_rej: max_consecutive_rejections,
+        };
+        let inner = match precision {
+            "f64" => MekfInner::F64(mekf_core(py, &p)?),
+            "f32" => MekfInner::F32(mekf_core(py, &p)?),
+            other => return Err(precision_error(py, other)),
+        };
+        Ok(Self { inner })
+    }
+
+    /// One filter cycle. `gyro_b` (3,) rad/s or `None` (unavailable); `vectors` up to 4 observations
+    /// `(body_b, reference_i, sigma_rad)` (`None` entries skipped); `fallback_q_ib` (4,) for
+    /// (re-)initialisation. Returns a dict: `q_ib` (4,), `omega_ib_b` (3,), `bias_b` (3,), `sigma_att_rad`
+    /// (3,), `status` (dict of the `MekfStatus` fields). Never fails on values.
+    #[pyo3(signature = (gyro_b, vectors = None, fallback_q_ib = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        gyro_b: Option<&Bound<'py, PyAny>>,
+        vectors: Option<&Bound<'py, PyAny>>,
+        fallback_q_ib: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let gyro = match gyro_b {
+            Some(g) if !g.is_none() => Some(vec3_any(g, "gyro_b")?),
+            _ => None,
+        };
+        let obs = match vectors {
+            Some(v) if !v.is_none() => parse_obs_list::<MEKF_MAX_VECTORS>(py, v)?,
+            _ => [None; MEKF_MAX_VECTORS],
+        };
+        let fb = match fallback_q_ib {
+            Some(q) if !q.is_none() => Some(parse_q4(py, q, "fallback_q_ib")?),
+            _ => None,
+        };
+        let out = match &mut self.inner {
+            MekfInner::F32(c) => mekf_step(c, gyro, &obs, fb),
+            MekfInner::F64(c) => mekf_step(c, gyro, &obs, fb),
+        };
+        let d = PyDict::new(py);
+        d.set_item("q_ib", PyArray1::from_slice(py, &out.q_ib))?;
+        d.set_item("omega_ib_b", PyArray1::from_slice(py, &out.omega))?;
+        d.set_item("bias_b", PyArray1::from_slice(py, &out.bias))?;
+        d.set_item("sigma_att_rad", PyArray1::from_slice(py, &out.sigma))?;
+        let s = PyDict::new(py);
+        let st = out.status;
+        s.set_item("initialized", st.initialized)?;
+        s.set_item("initialized_now", st.initialized_now)?;
+        s.set_item("gyro_invalid", st.gyro_invalid)?;
+        s.set_item("used", st.used)?;
+        s.set_item("rejected", st.rejected)?;
+        s.set_item("invalid", st.invalid)?;
+        s.set_item("reset", st.reset)?;
+        s.set_item("reinflated", st.reinflated)?;
+        d.set_item("status", s)?;
+        Ok(d)
+    }
+
+    /// Forgets the estimate (the next step needs a `fallback_q_ib` again).
+    fn reset(&mut self) {
+        match &mut self.inner {
+            MekfInner::F32(c) => c.state = MekfState::default(),
+            MekfInner::F64(c) => c.state = MekfState::default(),
+        }
+    }
+
+    /// `True` once the filter holds an estimate.
+    #[getter]
+    fn initialized(&self) -> bool {
+        match &self.inner {
+            MekfInner::F32(c) => c.state.initialized,
+            MekfInner::F64(c) => c.state.initialized,
+        }
+    }
+
+    /// Error covariance of `(δθ_b, δb)`, shape (6, 6).
+    #[getter]
+    fn covariance<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let a = match &self.inner {
+            MekfInner::F32(c) => Array2::from_shape_fn((6, 6), |ij| {
+                c.state.p.get(ij).map_or(f64::NAN, |x| x.to_f64())
+            }),
+            MekfInner::F64(c) => {
+                Array2::from_shape_fn((6, 6), |ij| c.state.p.get(ij).copied().unwrap_or(f64::NAN))
+            }
+        };
+        a.into_pyarray(py).into_any()
+    }
+
+    /// `"f32"` or `"f64"`.
+    #[getter]
+    fn precision(&self) -> &'static str {
+        match self.inner {
+            MekfInner::F32(_) => "f32",
+            MekfInner::F64(_) => "f64",
+        }
+    }
+}
+
+/// Adds the classes and functions to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Mekf>()?;
+    m.add_function(wrap_pyfunction!(estimation_triad, m)?)?;
+    m.add_function(wrap_pyfunction!(estimation_quest, m)?)?;
+    Ok(())
+}
