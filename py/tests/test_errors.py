@@ -43,6 +43,10 @@ CASES = [
     (_adcs.seed_b_a_matrix, [0.1, 0.2, 0.3], 1, "delta", 0),
     (_adcs.vector_saturate_box, [V, V], 0, "v", 3),
     (_adcs.vector_saturate_norm, [V, 1.0], 0, "v", 3),
+    (_adcs.models_igrf_field_ecef, [7.5e8, [7e6, 0.0, 0.0]], 1, "r_ecef_m", 3),
+    (_adcs.models_igrf_field_ecef, [7.5e8, [7e6, 0.0, 0.0]], 0, "epoch_utc_s", 0),
+    (_adcs.models_sun_j2000, [7.5e8], 0, "epoch_utc_s", 0),
+    (_adcs.models_sun_distance_m, [7.5e8], 0, "epoch_utc_s", 0),
 ]
 IDS = [c[0].__name__ for c in CASES]
 

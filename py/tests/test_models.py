@@ -43,15 +43,16 @@ def test_igrf_matches_ppigrf_reference():
     b = igrf_field_ecef(t, pos)  # (N, 3) tesla, one vectorised call
     assert b.shape == (len(ref), 3)
     # Project on the geocentric unit vectors r̂, θ̂ (south), φ̂ (east) and compare with ppigrf's
-    # (B_r, B_θ, B_φ). Tolerance 0.1 nT per component: the issue-4 tolerance of the Rust validation test
-    # (tests/tests/models_val_igrf.rs) for the same file; the CSV prints 1e-6 nT.
+    # (B_r, B_θ, B_φ). Tolerance 5e-3 nT per component, 20x tighter than the issue-4 tolerance (0.1 nT) of
+    # the Rust validation test for the same file (tests/tests/models_val_igrf.rs): observed 6.6e-4 nT
+    # (source of the residual not investigated); the CSV prints 1e-6 nT.
     r_hat = np.stack([st * cp, st * sp, ct], axis=1)
     t_hat = np.stack([ct * cp, ct * sp, -st], axis=1)
     p_hat = np.stack([-sp, cp, np.zeros_like(sp)], axis=1)
     got = np.stack([(b * u).sum(axis=1) for u in (r_hat, t_hat, p_hat)], axis=1) * 1e9
     want = np.array([[float(r[k]) for k in ("b_r_nt", "b_theta_nt", "b_phi_nt")] for r in ref])
     err = np.abs(got - want).max()
-    assert err < 0.1, f"max IGRF error {err} nT"
+    assert err < 5e-3, f"max IGRF error {err} nT"
 
 
 def test_igrf_broadcasts_and_lower_degree():
@@ -74,8 +75,8 @@ def test_sun_matches_astropy_reference():
     u = sun_j2000(t)
     assert u.shape == (len(ref), 3)
     want = np.array([[float(r[k]) for k in ("gcrs_x", "gcrs_y", "gcrs_z")] for r in ref])
-    # 0.01° per issue 4 (the Rust test models_val_sun.rs for the same file); J2000 and GCRS differ by the
-    # 23 mas frame bias, negligible here.
+    # 0.01° per issue 4 (the Rust test models_val_sun.rs for the same file; observed 0.0094°, the
+    # truncated Meeus series); J2000 and GCRS differ by the 23 mas frame bias, negligible here.
     ang = np.degrees(np.arccos(np.clip((u * want).sum(axis=1), -1, 1)))
     assert ang.max() < 0.01, ang.max()
     assert np.allclose(np.linalg.norm(u, axis=1), 1.0, atol=1e-12)
