@@ -278,3 +278,40 @@ def test_safe_sun_spin_config():
         SafeSunSpin([0.03, 0.04, 0.05], "w", 0.1, 0.02, 0.005, BIG, 1e-7)
     ctl = SafeSunSpin([0.03, 0.04, 0.05], "z", 0.1, 0.02, 0.005, BIG, 1e-7)
     assert Status(ctl.step([np.nan, 0, 0], [0, 0, 1], [1e-5, 0, 0]).status) & Status.RATE_INVALID
+
+
+def test_quaternion_feedback_closed_loop_has_designed_damping():
+    # Closed loop with a rigid body integrated here (RK4 of Euler's equations and q̇ = ½ q ⊗ (0, ω), torque
+    # held over each 0.1 s step). Gains from pd_gains(J, ω_n = 0.1 rad/s, ζ = 0.5): a small step about x
+    # must show the second-order overshoot exp(−πζ/√(1−ζ²)) = 16.3 % at t_p = π/(ω_n √(1−ζ²)) = 36.3 s.
+    # Tolerances 1.5 points and 1 s: the small-angle approximation (0.02 rad) and the zero-order hold
+    # (ω_n dt = 0.01) shift both by well under that.
+    jd = np.array([0.03, 0.04, 0.05])
+    wn, zeta, dt = 0.1, 0.5, 0.1
+    kp, kd = pd_gains(jd, [wn] * 3, [zeta] * 3)
+    law = QuaternionFeedback(np.diag(jd), kp, kd, BIG, dt)
+    q = q_axis_angle([1, 0, 0], 0.02)
+    w = np.zeros(3)
+
+    def f(q, w, tau):
+        wdot = (tau - np.cross(w, jd * w)) / jd
+        qdot = 0.5 * q_mul(q, np.concatenate([[0.0], w]))
+        return qdot, wdot
+
+    angles = []
+    for _ in range(int(100 / dt)):
+        tau = law.step(q, w)["torque_b_nm"]
+        k1 = f(q, w, tau)
+        k2 = f(q + dt / 2 * k1[0], w + dt / 2 * k1[1], tau)
+        k3 = f(q + dt / 2 * k2[0], w + dt / 2 * k2[1], tau)
+        k4 = f(q + dt * k3[0], w + dt * k3[1], tau)
+        q = q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        w = w + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        q /= np.linalg.norm(q)
+        angles.append(2 * math.atan2(q[1], q[0]))  # signed rotation about x
+    a = np.array(angles) / 0.02
+    k = int(np.argmin(a))
+    overshoot = -a[k]
+    want = math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2))
+    assert abs(overshoot - want) < 0.015, (overshoot, want)
+    assert abs((k + 1) * dt - math.pi / (wn * math.sqrt(1 - zeta**2))) < 1.0
