@@ -15,8 +15,10 @@ rustup component list --installed | grep -q '^rustfmt' || rustup component add r
 rustup component list --installed | grep -q '^clippy' || rustup component add clippy
 rustup target list --installed | grep -q '^thumbv7em-none-eabihf$' || rustup target add thumbv7em-none-eabihf
 
-step "cargo fmt --check"
+step "cargo fmt --check (workspace, firmware probe, Python bindings)"
 cargo fmt --all -- --check
+cargo fmt --manifest-path crates/adcs-fw-probe/Cargo.toml -- --check
+cargo fmt --manifest-path py/Cargo.toml -- --check
 
 step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
@@ -39,8 +41,8 @@ if [ -x scripts/embedded-report.sh ]; then
 fi
 
 if [ -x scripts/py-test.sh ]; then
-  step "python package"
-  bash scripts/py-test.sh
+  step "python package (clippy of the bindings, wheel build, pytest)"
+  ADCS_PY_CLIPPY=1 bash scripts/py-test.sh
 fi
 
 step "all checks passed in $(( $(date +%s) - t0 )) s"

@@ -13,15 +13,23 @@ use std::path::PathBuf;
 
 fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario> {
     let src = match kind {
-        "path" => Source::from_path(std::path::Path::new(text)).map_err(|e| scenario_error(py, e.to_string()))?,
+        "path" => Source::from_path(std::path::Path::new(text))
+            .map_err(|e| scenario_error(py, e.to_string()))?,
         "toml" => Source::from_text(text),
         "json" => {
-            let sc: Scenario = serde_json::from_str(text).map_err(|e| scenario_error(py, format!("scenario dict: {e}")))?;
+            let sc: Scenario = serde_json::from_str(text)
+                .map_err(|e| scenario_error(py, format!("scenario dict: {e}")))?;
             let src = Source::from_text("");
-            sc.validate(&src).map_err(|e| scenario_error(py, e.to_string()))?;
+            sc.validate(&src)
+                .map_err(|e| scenario_error(py, e.to_string()))?;
             return Ok(sc);
         }
-        other => return Err(scenario_error(py, format!("unknown scenario kind {other:?}"))),
+        other => {
+            return Err(scenario_error(
+                py,
+                format!("unknown scenario kind {other:?}"),
+            ));
+        }
     };
     Scenario::load(&src).map_err(|e| scenario_error(py, e.to_string()))
 }
@@ -38,14 +46,27 @@ fn sim_run(
     seed: Option<u64>,
 ) -> PyResult<(String, String, Option<String>)> {
     let sc = load(py, kind, text)?;
-    let opts = RunOptions { out, duration_s, seed, keep_series: true, ..RunOptions::default() };
-    let r = py.detach(|| run(&sc, &opts)).map_err(|e| simulation_error(py, e.to_string()))?;
-    let summary = serde_json::to_string(&r.summary).map_err(|e| simulation_error(py, e.to_string()))?;
-    let series = serde_json::to_string(&r.series).map_err(|e| simulation_error(py, e.to_string()))?;
+    let opts = RunOptions {
+        out,
+        duration_s,
+        seed,
+        keep_series: true,
+        ..RunOptions::default()
+    };
+    let r = py
+        .detach(|| run(&sc, &opts))
+        .map_err(|e| simulation_error(py, e.to_string()))?;
+    let summary =
+        serde_json::to_string(&r.summary).map_err(|e| simulation_error(py, e.to_string()))?;
+    let series =
+        serde_json::to_string(&r.series).map_err(|e| simulation_error(py, e.to_string()))?;
     Ok((summary, series, r.mcap.map(|p| p.display().to_string())))
 }
 
-/// Monte Carlo over the scenario's dispersions; returns a dict of statistics.
+/// `(runs, detumbled, median time to 1°/s, p95 of it, median final rate, wall s)`.
+type McTuple = (usize, usize, Option<f64>, Option<f64>, f64, f64);
+
+/// Monte Carlo over the scenario's dispersions; returns the campaign statistics (see [`McTuple`]).
 #[pyfunction]
 #[pyo3(signature = (kind, text, runs, csv, seed=None, duration_s=None))]
 fn sim_monte_carlo(
@@ -56,13 +77,20 @@ fn sim_monte_carlo(
     csv: PathBuf,
     seed: Option<u64>,
     duration_s: Option<f64>,
-) -> PyResult<(usize, usize, Option<f64>, Option<f64>, f64, f64)> {
+) -> PyResult<McTuple> {
     let sc = load(py, kind, text)?;
     let base = seed.unwrap_or(sc.seed);
     let s = py
         .detach(|| adcs_sim::mc::monte_carlo(&sc, runs, base, duration_s, &csv))
         .map_err(|e| simulation_error(py, e.to_string()))?;
-    Ok((s.runs, s.detumbled, s.median_time_to_1deg_s, s.p95_time_to_1deg_s, s.median_final_rate_deg_s, s.wall_s))
+    Ok((
+        s.runs,
+        s.detumbled,
+        s.median_time_to_1deg_s,
+        s.p95_time_to_1deg_s,
+        s.median_final_rate_deg_s,
+        s.wall_s,
+    ))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
