@@ -790,11 +790,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let body = Spacecraft::<0>::new(inertia, v3(sc.spacecraft.internal_momentum_b_nms), [], true)
         .map_err(cfg_err("spacecraft.inertia_kgm2 / internal_momentum_b_nms"))?;
     let (r0, v0) = initial_orbit(sc, &epoch0)?;
-    let a = {
-        let e = v0.norm_squared() / 2.0 - orbit::MU_EARTH_M3_S2 / r0.norm();
-        -orbit::MU_EARTH_M3_S2 / (2.0 * e)
-    };
-    let n_orb = (orbit::MU_EARTH_M3_S2 / a.powi(3)).sqrt();
+    let n_orb = n_orb_of(&r0, &v0);
     let period = 2.0 * std::f64::consts::PI / n_orb;
     let sun0 = truth_sun::sun_unit_gcrf(&epoch0);
     let q_io0 = adcs_core::app::trajectory_frame(&r0, &v0).unwrap_or_else(UnitQuaternion::identity);
@@ -813,7 +809,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
     if sc.initial.attitude == "trajectory" {
         // Relative rate given: add the trajectory frame's own rate (n about its Y axis) in body axes.
-        omega0 += q0.inverse() * (q_io0 * Vector3::new(0.0, n_orb_of(&r0, &v0), 0.0));
+        omega0 += q0.inverse() * (q_io0 * Vector3::new(0.0, n_orb, 0.0));
     }
     let mut x = State::<0>::at_rest(r0, v0)
         .with_attitude(q0)
