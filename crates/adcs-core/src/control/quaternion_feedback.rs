@@ -42,6 +42,7 @@ use crate::Real;
 use crate::actuation::dipole::{clamp_sym, saturate_box_exact};
 use crate::control::{Status, TorqueCommand};
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::quat::{error_quat, is_valid};
 use crate::math::vector::all_finite;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -468,19 +469,26 @@ pub fn step<T: Real>(
     let q_e = error_quat(&input.q_ir, &input.q_ib);
     let e = q_e.imag();
     let omega = input.omega_ib_b;
-    let omega_rb = q_e.inverse_transform_vector(&input.omega_ir_r);
-    let omega_e = omega - omega_rb;
+    // Straight-line kernels (math::lin3): nalgebra's element loops cost ~8 instructions per element on
+    // the M4F at opt-level "s".
+    let omega_rb = lin3::rotate_inv(&q_e, &input.omega_ir_r);
+    let omega_e = lin3::sub(&omega, &omega_rb);
 
+    let integral_on = cfg.ki.x != T::zero() || cfg.ki.y != T::zero() || cfg.ki.z != T::zero();
     let g = &cfg.gains;
-    let mut u = -(g.kp.component_mul(&e) + g.kd.component_mul(&omega_e))
-        - cfg.ki.component_mul(&state.integral_s);
+    let pd = lin3::add(&lin3::cmul(&g.kp, &e), &lin3::cmul(&g.kd, &omega_e));
+    let mut u = Vector3::new(-pd.x, -pd.y, -pd.z);
+    if integral_on {
+        u = lin3::sub(&u, &lin3::cmul(&cfg.ki, &state.integral_s));
+    }
     let j = &cfg.inertia_b_kgm2;
     if cfg.gyroscopic {
-        u += omega.cross(&(j * omega));
+        u = lin3::add(&u, &lin3::cross(&omega, &lin3::mat_vec(j, &omega)));
     }
     if cfg.feedforward {
-        let omega_dot_rb = q_e.inverse_transform_vector(&input.omega_dot_ir_r);
-        u += j * (omega_dot_rb - omega.cross(&omega_rb));
+        let omega_dot_rb = lin3::rotate_inv(&q_e, &input.omega_dot_ir_r);
+        let w = lin3::sub(&omega_dot_rb, &lin3::cross(&omega, &omega_rb));
+        u = lin3::add(&u, &lin3::mat_vec(j, &w));
     }
     if !all_finite(&u) {
         let mut out = TrackingOutput::zero(Status::OVERFLOW);
@@ -498,11 +506,11 @@ pub fn step<T: Real>(
     };
 
     // Conditional integration (anti-windup): advance only while unsaturated; clamp to the limit.
-    if cfg.ki != Vector3::zeros() {
+    if integral_on {
         if saturated {
             status |= Status::INTEGRATOR_HELD;
         } else {
-            let z = state.integral_s + e * cfg.dt_s;
+            let z = lin3::axpy(&state.integral_s, cfg.dt_s, &e);
             let l = &cfg.integral_limit_s;
             let clamped = Vector3::new(
                 clamp_sym(z.x, l.x),
