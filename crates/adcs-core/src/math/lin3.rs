@@ -109,7 +109,7 @@ pub fn norm_sq<T: Real>(a: &Vector3<T>) -> T {
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// assert_eq!(adcs_core::math::lin3::cross(&Vector3::x(), &Vector3::y()), Vector3::z());
+/// assert_eq!(adcs_core::math::lin3::cross(&Vector3::<f64>::x(), &Vector3::y()), Vector3::z());
 /// ```
 #[inline(always)]
 pub fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
