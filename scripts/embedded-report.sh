@@ -7,7 +7,8 @@
 #      `panic-never,deliberate-panic` (must fail on the undefined panic symbol: the self-test);
 #   3. reports flash, static RAM and the largest functions (arm-none-eabi-size / nm);
 #   4. runs the probe under QEMU (mps2-an386, -icount shift=0) and reads instructions per call;
-#   5. optionally (nightly with rust-src available) computes the static worst-case stack;
+#   5. optionally (nightly with rust-src available) computes the static worst-case stack of the flight
+#      image (the f32 flight application alone, `--features flight-image`, which the memory budgets bound);
 #   6. writes docs/embedded-budget.md and exits non-zero if any budget in
 #      crates/adcs-fw-probe/budgets.toml is exceeded or a measured step has no budget.
 #
@@ -80,6 +81,13 @@ echo "\`cargo build --release --features panic-never\` (in crates/adcs-fw-probe)
 # ---- 3. sizes ----------------------------------------------------------------------------------------
 arm-none-eabi-size -A "$ELF" >"$WORK/size.txt"
 arm-none-eabi-nm -S --size-sort -C "$ELF" >"$WORK/nm.txt"
+# The flight image (f32 flight application only) is what the memory budgets bound; it must link with
+# panic-never too.
+say "flight image (f32 application, panic-never) must link"
+(cd "$PROBE" && cargo build -q --release --features panic-never,flight-image --target-dir "$PROBE/target/flight") \
+    || die "the flight image (--features panic-never,flight-image) failed to link"
+arm-none-eabi-size -A "$PROBE/target/flight/$TARGET/release/adcs-fw-probe" >"$WORK/size-flight.txt"
+echo "\`cargo build --release --features panic-never,flight-image\`: the f32 flight image links with no panic path." >>"$CHECKS"
 
 # ---- 4. QEMU run -------------------------------------------------------------------------------------
 say "probe under QEMU (mps2-an386, -icount shift=0)"
@@ -100,7 +108,7 @@ if [[ "${ADCS_SKIP_STACK:-0}" != 1 ]] && rustup run nightly rustc --version >/de
     if rustup component list --toolchain nightly --installed 2>/dev/null | grep -q '^rust-src'; then
         say "static stack (nightly, -Z emit-stack-sizes, -Z build-std=core)"
         if (cd "$PROBE" && RUSTFLAGS="-C link-arg=-Tlink.x -C symbol-mangling-version=v0 -Z emit-stack-sizes" \
-            cargo +nightly build -q --release --features panic-never -Z build-std=core \
+            cargo +nightly build -q --release --features panic-never,flight-image -Z build-std=core \
             --target-dir "$PROBE/target/stack") >"$WORK/stack-build.log" 2>&1; then
             SELF="$PROBE/target/stack/$TARGET/release/adcs-fw-probe"
             arm-none-eabi-objdump -d --no-show-raw-insn "$SELF" >"$WORK/stack-objdump.txt"
@@ -122,7 +130,7 @@ fi
 say "writing ${DOC#"$ROOT"/}"
 status=0
 python3 "$PROBE/report.py" doc --log "$WORK/qemu.log" --size "$WORK/size.txt" --nm "$WORK/nm.txt" \
-    --budgets "$PROBE/budgets.toml" --out "$DOC" --checks "$CHECKS" --root "$ROOT" \
+    --budgets "$PROBE/budgets.toml" --out "$DOC" --checks "$CHECKS" --root "$ROOT" --size-flight "$WORK/size-flight.txt" \
     --command "scripts/embedded-report.sh" "${stack_args[@]}" || status=$?
 if [[ "$status" -ne 0 && "${ADCS_BUDGET_ADVISORY:-0}" == 1 ]]; then
     # The link checks above (no_std build, panic-never link, deliberate-panic self-test) already passed:

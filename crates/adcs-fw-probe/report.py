@@ -287,6 +287,9 @@ def doc(a: argparse.Namespace) -> int:
     steps_b = budgets.get("step", {})
     mem_b = budgets.get("memory", {})
     sizes = parse_size(a.size)
+    # The memory budgets bound the flight image (f32 flight application, `--features flight-image`); the
+    # two-precision probe image is reported for information.
+    fsizes = parse_size(a.size_flight) if a.size_flight else sizes
     stack_res = json.load(open(a.stack)) if a.stack else None
     problems: list[str] = []
 
@@ -317,8 +320,9 @@ def doc(a: argparse.Namespace) -> int:
             ok = "yes"
         rows.append((s, b, ok))
 
-    flash = sum(sizes.get(k, 0) for k in (".vector_table", ".text", ".rodata", ".data"))
-    ram = sum(sizes.get(k, 0) for k in (".data", ".bss", ".uninit"))
+    probe_flash = sum(sizes.get(k, 0) for k in (".vector_table", ".text", ".rodata", ".data"))
+    flash = sum(fsizes.get(k, 0) for k in (".vector_table", ".text", ".rodata", ".data"))
+    ram = sum(fsizes.get(k, 0) for k in (".data", ".bss", ".uninit"))
     flash_b, ram_b, stack_b = (mem_b.get("flash_bytes"), mem_b.get("static_ram_bytes"),
                                mem_b.get("stack_bytes"))
     if flash_b is not None and flash > flash_b:
@@ -377,20 +381,32 @@ def doc(a: argparse.Namespace) -> int:
     md.append("## Memory\n")
     md.append("| quantity | bytes | budget | within? |")
     md.append("|---|--:|--:|---|")
-    md.append(f"| flash (.vector_table + .text + .rodata + .data) | {fmt(flash)} | "
+    img = "flight image: " if a.size_flight else ""
+    md.append(f"| {img}flash (.vector_table + .text + .rodata + .data) | {fmt(flash)} | "
               f"{fmt(flash_b) if flash_b else '—'} | {yn(flash, flash_b)} |")
-    md.append(f"| static RAM (.data + .bss + .uninit) | {fmt(ram)} | {fmt(ram_b) if ram_b else '—'} | "
+    md.append(f"| {img}static RAM (.data + .bss + .uninit) | {fmt(ram)} | {fmt(ram_b) if ram_b else '—'} | "
               f"{yn(ram, ram_b)} |")
     if stack_res is not None:
-        md.append(f"| worst-case stack (static) | {fmt(stack_res['total_bytes'])} | "
+        md.append(f"| {img}worst-case stack (static) | {fmt(stack_res['total_bytes'])} | "
                   f"{fmt(stack_b) if stack_b else '—'} | {yn(stack_res['total_bytes'], stack_b)} |")
     else:
         md.append(f"| worst-case stack (static) | not measured | {fmt(stack_b) if stack_b else '—'} | — |")
+    if a.size_flight:
+        md.append(f"| probe image (every step, f32 and f64; for information) | {fmt(probe_flash)} | — | — |")
     md.append("")
-    md.append("Sections: " + ", ".join(f"`{k}` {fmt(sizes.get(k, 0))}" for k in
-                                        (".vector_table", ".text", ".rodata", ".data", ".bss", ".uninit")) + ". ")
+    secs = (".vector_table", ".text", ".rodata", ".data", ".bss", ".uninit")
+    if a.size_flight:
+        md.append("The **flight image** (`cargo build --release --features panic-never,flight-image` in "
+                  "`crates/adcs-fw-probe`) links what an f32 flight application links: `app::step::<f32>` "
+                  "(MEKF, TRIAD, modes, B-dot, safe spin, sun pointing, quaternion feedback, re-planning "
+                  "guidance, dipole allocation, IGRF-14 with its coefficient table, Sun, frames), the TLE "
+                  "parse, the start-up code and the timing harness; laws the application does not "
+                  "dispatch (bang-bang B-dot, momentum management, rod drive, QUEST, CSS, Fourier "
+                  "programs) are not in it. Its sections: "
+                  + ", ".join(f"`{k}` {fmt(fsizes.get(k, 0))}" for k in secs) + ". ")
+    md.append("Probe image sections: " + ", ".join(f"`{k}` {fmt(sizes.get(k, 0))}" for k in secs) + ". ")
     md.append("The probe image holds every step in both f32 and f64 (with the soft-float f64 library) plus "
-              "the harness, so it overstates what an f32-only flight image needs.\n")
+              "the harness and every input set, so it overstates what a flight image needs.\n")
     if stack_res is not None:
         md.append("Worst-case stack: the deepest call path from `Reset` "
                   f"({fmt(stack_res['main_bytes'])} B), plus the deepest exception handler "
@@ -462,6 +478,7 @@ def main() -> int:
     for arg in ("--log", "--size", "--nm", "--budgets", "--out", "--command", "--checks", "--root"):
         d.add_argument(arg, required=True)
     d.add_argument("--stack")
+    d.add_argument("--size-flight")
     a = p.parse_args()
     if a.cmd == "stack":
         stack(a.elf, a.objdump, a.nm, a.out)

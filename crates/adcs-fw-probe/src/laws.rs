@@ -871,11 +871,78 @@ pub fn cycle<T: Scalar>() -> Stats {
     })
 }
 
-/// Configuration, initialised state, nominal input and the two gyro readings of [`cycle`] (untimed).
+/// The flight image's application (`--features flight-image`): what an f32 flight build runs, without the
+/// timing harness — parse the TLE, configure, then run the 10 Hz cycle (from start-up: the first cycles
+/// initialise the MEKF) on measurements the optimiser cannot see through (`black_box`). Configuration and state live in static RAM, as in a flight build (they
+/// would otherwise dominate the stack figure). Returns the number of cycles run (0 if the setup failed).
+pub fn flight_main() -> u32 {
+    use adcs_core::app;
+    for (l1, l2) in li::TLES.iter() {
+        core::hint::black_box(Tle::parse(
+            core::hint::black_box(l1),
+            core::hint::black_box(l2),
+        ));
+    }
+    let Some((cfg, state, nominal)) = flight_init() else {
+        return 0;
+    };
+    let mut n = 0;
+    for k in 0..100_u32 {
+        let mut input = core::hint::black_box(*nominal);
+        input.epoch = input.epoch.add_ns(i64::from(k) * 100_000_000);
+        core::hint::black_box(app::step(cfg, state, &input));
+        n += 1;
+    }
+    n
+}
+
+/// Statics of the flight image (see [`flight_main`]), initialised once in a frame of their own.
+type FlightStatics = (
+    adcs_core::app::FswConfig<f32>,
+    adcs_core::app::FswState<f32>,
+    adcs_core::app::FswInput<f32>,
+);
+
+/// Builds the flight image's configuration and state into static RAM (once; `None` on a second call or a
+/// setup failure).
+#[inline(never)]
+fn flight_init() -> Option<(
+    &'static adcs_core::app::FswConfig<f32>,
+    &'static mut adcs_core::app::FswState<f32>,
+    &'static adcs_core::app::FswInput<f32>,
+)> {
+    let (cfg, input, _, _) = cycle_inputs::<f32>()?;
+    let st = adcs_core::app::FswState::default();
+    let statics: &'static mut FlightStatics =
+        cortex_m::singleton!(: FlightStatics = (cfg, st, input))?;
+    let (c, s, i) = statics;
+    Some((c, s, i))
+}
+
+/// Configuration, initialised state, nominal input and the two gyro readings of [`cycle`] (untimed): the
+/// MEKF is initialised by 20 cycles on the nominal input.
 #[allow(clippy::type_complexity)]
 fn cycle_setup<T: Scalar>() -> Option<(
     adcs_core::app::FswConfig<T>,
     adcs_core::app::FswState<T>,
+    adcs_core::app::FswInput<T>,
+    Vector3<T>,
+    Vector3<T>,
+)> {
+    let (cfg, input, gyro_pointing, gyro_tumble) = cycle_inputs::<T>()?;
+    let mut st = adcs_core::app::FswState::default();
+    for _ in 0..20 {
+        adcs_core::app::step(&cfg, &mut st, &input);
+    }
+    st.mekf.initialized.then_some(())?;
+    Some((cfg, st, input, gyro_pointing, gyro_tumble))
+}
+
+/// Configuration, nominal input (measurements consistent with the onboard models) and the gyro readings
+/// while pointing and while tumbling, for [`cycle_setup`] and [`flight_init`].
+#[allow(clippy::type_complexity)]
+fn cycle_inputs<T: Scalar>() -> Option<(
+    adcs_core::app::FswConfig<T>,
     adcs_core::app::FswInput<T>,
     Vector3<T>,
     Vector3<T>,
@@ -904,10 +971,5 @@ fn cycle_setup<T: Scalar>() -> Option<(
         target_q_ir: None,
         truth: None,
     };
-    let mut st = app::FswState::default();
-    for _ in 0..20 {
-        app::step(&cfg, &mut st, &input);
-    }
-    st.mekf.initialized.then_some(())?;
-    Some((cfg, st, input, gyro_pointing, lit3(0.1, -0.05, 0.08)))
+    Some((cfg, input, gyro_pointing, lit3(0.1, -0.05, 0.08)))
 }

@@ -46,6 +46,11 @@
 //! calls the step; see the example there), then add one line to [`STEPS`] naming it and its key in
 //! `budgets.toml`.
 #![no_std]
+// The flight image drops the per-step table, so its input sets and helpers go unused.
+#![cfg_attr(
+    feature = "flight-image",
+    allow(dead_code, unused_macros, unused_imports)
+)]
 #![no_main]
 
 mod inputs;
@@ -73,20 +78,42 @@ struct Step {
 /// Builds the [`Step`] table, one line per step: `"name" => "budget key", function, [scalars];` (the function
 /// lives in `steps`).
 macro_rules! steps {
-    ($($name:literal => $budget:literal, $run:ident, [$($t:ty),+];)*) => {
+    ($($name:literal => $budget:literal, $run:ident, [$($t:ident),+];)*) => {
         [$($(
             Step {
                 name: $name,
                 budget: $budget,
                 scalar: <$t as steps::Scalar>::NAME,
-                run: steps::$run::<$t> as fn() -> Stats,
+                run: run_fn!($run, $t),
                 per_call: 1,
             },
         )+)*]
     };
 }
 
+/// The function of one [`STEPS`] entry. With the `f32-only` feature (the flight image: what an f32 flight
+/// build links) the f64 entries point at [`steps::skipped`], so no f64 instantiation is linked; the table is
+/// const-evaluated, so the unused branch is never instantiated.
+macro_rules! run_fn {
+    ($run:ident, f32) => {
+        steps::$run::<f32> as fn() -> Stats
+    };
+    ($run:ident, f64) => {
+        if cfg!(feature = "f32-only") {
+            steps::skipped as fn() -> Stats
+        } else {
+            steps::$run::<f64> as fn() -> Stats
+        }
+    };
+}
+
+/// Every step the probe times, in report order. The `flight-image` build keeps none of them: it links only
+/// [`EXTRA`] (the whole flight cycle `app::step::<f32>` and the TLE parse), as a flight application would.
+#[cfg(feature = "flight-image")]
+static STEPS: &[Step] = &[];
+
 /// Every step the probe times, in report order.
+#[cfg(not(feature = "flight-image"))]
 static STEPS: &[Step] = &steps! {
     "math.quat_mul" => "math.quat_mul", quat_mul, [f32, f64];
     "math.propagate" => "math.propagate", propagate, [f32, f64];
@@ -158,6 +185,16 @@ static EXTRA: &[Step] = &[
 /// Loop length of the start-up calibration (2 instructions per iteration).
 const CALIB_ITERATIONS: u32 = 100_000;
 
+/// The flight image: the application alone (see [`laws::flight_main`]), no timing harness.
+#[cfg(feature = "flight-image")]
+#[entry]
+fn main() -> ! {
+    let cycles = laws::flight_main();
+    Line::new("FLIGHT cycles").num(u64::from(cycles)).emit();
+    exit(cycles > 0)
+}
+
+#[cfg(not(feature = "flight-image"))]
 #[entry]
 fn main() -> ! {
     #[cfg(feature = "deliberate-panic")]
@@ -180,7 +217,11 @@ fn main() -> ! {
     Line::new("BASE")
         .num(u64::from(timing::empty_call_cost()))
         .emit();
-    for step in STEPS.iter().chain(EXTRA) {
+    // The f32-only image keeps the one f64 routine flight code runs (the TLE parse of `EXTRA`).
+    let steps = STEPS
+        .iter()
+        .filter(|s| !(cfg!(feature = "f32-only") && s.scalar == "f64"));
+    for step in steps.chain(EXTRA) {
         let s = (step.run)().divided(step.per_call);
         Line::new("STEP")
             .word(step.name)

@@ -129,3 +129,8 @@ pub fn sqrt_hw<T: Scalar>() -> Stats {
 pub fn libm_sqrtf() -> Stats {
     time(f32::pick(&inputs::SQRT), |&[x]: &[f32; 1]| libm::sqrtf(x))
 }
+
+/// Stand-in for the f64 entries of the `f32-only` (flight image) build: measures nothing.
+pub fn skipped() -> Stats {
+    Stats::default()
+}

@@ -89,25 +89,26 @@ const SINCOS_F32_MAX_ARG: f32 = 8192.0;
 /// `(sin x, cos x)` in single precision: Cody–Waite reduction by π/2 with a three-part constant (the
 /// split of π/2 whose leading parts multiply a small integer exactly), then Taylor polynomials on
 /// |r| ≤ π/4: sin to r⁹ (truncation < 2e-9) and cos to r¹⁰ (< 2e-10). Error about 1 ulp of the
-/// result for |x| ≤ 8192; NaN for non-finite input.
+/// result for |x| ≤ 8192, then the `f64` reduction of `reduce_f64`; NaN for non-finite input.
 #[inline]
 fn sin_cos_f32(x: f32) -> (f32, f32) {
     if !x.is_finite() {
         return (f32::NAN, f32::NAN);
     }
-    if x.abs() > SINCOS_F32_MAX_ARG {
-        return nalgebra::ComplexField::sin_cos(x);
-    }
-    // π/2 = PIO2_1 + PIO2_2 + PIO2_3 (PIO2_1, PIO2_2 with few significant bits).
-    const PIO2_1: f32 = 1.570_312_5;
-    const PIO2_2: f32 = 4.837_512_969_970_703e-4_f64 as f32;
-    const PIO2_3: f32 = 7.549_789_954_891_882e-8_f64 as f32;
-    const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
-    let half = if x >= 0.0 { 0.5 } else { -0.5 };
-    // |x·2/π| ≤ 5216: the conversion is exact and saturation cannot occur.
-    let k = (x * FRAC_2_PI + half) as i32;
-    let kf = k as f32;
-    let r = ((x - kf * PIO2_1) - kf * PIO2_2) - kf * PIO2_3;
+    let (k, r) = if x.abs() > SINCOS_F32_MAX_ARG {
+        reduce_f64(x)
+    } else {
+        // π/2 = PIO2_1 + PIO2_2 + PIO2_3 (PIO2_1, PIO2_2 with few significant bits).
+        const PIO2_1: f32 = 1.570_312_5;
+        const PIO2_2: f32 = 4.837_512_969_970_703e-4_f64 as f32;
+        const PIO2_3: f32 = 7.549_789_954_891_882e-8_f64 as f32;
+        const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
+        let half = if x >= 0.0 { 0.5 } else { -0.5 };
+        // |x·2/π| ≤ 5216: the conversion is exact and saturation cannot occur.
+        let k = (x * FRAC_2_PI + half) as i32;
+        let kf = k as f32;
+        (k, ((x - kf * PIO2_1) - kf * PIO2_2) - kf * PIO2_3)
+    };
     let r2 = r * r;
     let s = r
         * (1.0
@@ -123,6 +124,36 @@ fn sin_cos_f32(x: f32) -> (f32, f32) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// Range reduction of a large `f32` argument (|x| > 8192) in `f64`: returns the quadrant `k mod 4` and
+/// `r = x − k·π/2` with |r| ≤ π/4 (plus rounding), the same contract as the single-precision path.
+///
+/// NOTE: replaces libm's `sinf`/`cosf` fallback, whose Payne–Hanek reduction costs 5 KiB of flash and
+/// 800 bytes of stack on the flight image for arguments flight code never produces from valid data.
+/// `π/2` is split in three `f64` parts (33 + 33 + 53 bits), so `k·PIO2_1` is exact for |k| < 2²⁰ and the
+/// reduction error grows as |x|·2⁻⁵³ beyond (1.1e-7 rad at |x| = 1e9 rad). From 2⁴⁸ rad (2.8e14) on, the
+/// argument is meaningless as an angle (an f32 there is a multiple of 2²⁴ rad) and the reduction error
+/// would exceed π/4: the result is then (sin, cos) of 0, i.e. (0, 1) — finite and in [−1, 1], which is
+/// all a law can use of it.
+#[inline(never)]
+fn reduce_f64(x: f32) -> (i32, f32) {
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11; // next 33 bits
+    const PIO2_3: f64 = 2.022_266_248_795_950_631_5e-21; // the remainder
+    const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
+    const MEANINGLESS: f64 = 281_474_976_710_656.0; // 2^48
+    let xd = f64::from(x);
+    if xd.abs() >= MEANINGLESS {
+        return (0, 0.0);
+    }
+    let v = xd * FRAC_2_PI;
+    // |v| < 2^48: `as i64` is exact and cannot saturate.
+    let k = (v + if v >= 0.0 { 0.5 } else { -0.5 }) as i64;
+    let kd = k as f64;
+    let r = ((xd - kd * PIO2_1) - kd * PIO2_2) - kd * PIO2_3;
+    // k & 3 is the quadrant for negative k too (two's complement).
+    ((k & 3) as i32, r as f32)
 }
 
 /// `vsqrt.f32` on ARM targets with a hardware FPU (the `eabihf` ABI guarantees one).
@@ -193,13 +224,36 @@ mod tests {
             x += 0.0123;
         }
         assert!(worst < 2.5e-7, "worst {worst}");
-        for x in [0.0_f32, 1e-20, -1e-20, 1e-3, 8000.0, -8191.0, 1e6, -3.0e7] {
+        for x in [
+            0.0_f32, 1e-20, -1e-20, 1e-3, 8000.0, -8191.0, 8193.0, -8193.5, 1e6, -3.0e7, 1.0e9,
+            -2.0e9,
+        ] {
             let (s, c) = x.sin_cos_fast();
             let (s64, c64) = (x as f64).sin_cos();
             assert!(
                 (s as f64 - s64).abs() < 1e-6 && (c as f64 - c64).abs() < 1e-6,
                 "{x}"
             );
+        }
+        // The f64 reduction beyond 8192 rad: a sweep across the switch and up to 1e7 rad, where its
+        // error (|x|·2⁻⁵³ ≈ 1e-9) is far below f32 rounding: the same 2.5e-7 bound as the sweep above.
+        let mut worst = 0.0_f64;
+        let mut x = 8000.0_f32;
+        while x < 1.0e7 {
+            for y in [x, -x] {
+                let (s, c) = y.sin_cos_fast();
+                let (s64, c64) = (y as f64).sin_cos();
+                worst = worst
+                    .max((s as f64 - s64).abs())
+                    .max((c as f64 - c64).abs());
+            }
+            x *= 1.000_37;
+        }
+        assert!(worst < 2.5e-7, "worst beyond 8192 rad {worst}");
+        // Meaningless angles still give finite values in [-1, 1].
+        for x in [1e13_f32, -1e14, 1e18_f32, -3e20, f32::MAX, f32::MIN] {
+            let (s, c) = x.sin_cos_fast();
+            assert!(s.abs() <= 1.0 && c.abs() <= 1.0, "{x}");
         }
         let (s, c) = f32::NAN.sin_cos_fast();
         assert!(s.is_nan() && c.is_nan());
