@@ -875,10 +875,11 @@ pub fn cycle<T: Scalar>() -> Stats {
 /// timing harness — parse the TLE, configure, then run the 10 Hz cycle (from start-up: the first cycles
 /// initialise the MEKF) on measurements the optimiser cannot see through (`black_box`). Configuration and state live in static RAM, as in a flight build (they
 /// would otherwise dominate the stack figure). Returns the number of cycles run (0 if the setup failed).
+#[cfg(feature = "flight-image")]
 pub fn flight_main() -> u32 {
     use adcs_core::app;
     for (l1, l2) in li::TLES.iter() {
-        core::hint::black_box(Tle::parse(
+        let _ = core::hint::black_box(Tle::parse(
             core::hint::black_box(l1),
             core::hint::black_box(l2),
         ));
@@ -897,6 +898,7 @@ pub fn flight_main() -> u32 {
 }
 
 /// Statics of the flight image (see [`flight_main`]), initialised once in a frame of their own.
+#[cfg(feature = "flight-image")]
 type FlightStatics = (
     adcs_core::app::FswConfig<f32>,
     adcs_core::app::FswState<f32>,
@@ -905,6 +907,7 @@ type FlightStatics = (
 
 /// Builds the flight image's configuration and state into static RAM (once; `None` on a second call or a
 /// setup failure).
+#[cfg(feature = "flight-image")]
 #[inline(never)]
 fn flight_init() -> Option<(
     &'static adcs_core::app::FswConfig<f32>,
