@@ -69,3 +69,50 @@ fn seed_b_like_tle_has_the_stated_orbit() {
         "{lo} {hi}"
     );
 }
+
+#[test]
+fn flight_sgp4_matches_python_sgp4_within_1_m() {
+    // The flight propagator (core `sgp4_near_earth`, panic-free, no feature needed) against the same
+    // python-sgp4 reference. Tolerance as above: 1 m, 1 mm/s (issue 4). The same Vallado formulas in
+    // f64, so agreement should be far better than the tolerance; the worst case is printed.
+    use adcs_core::models::sgp4_near_earth::{Sgp4, Sgp4Status};
+    let tles: Vec<String> = data("sgp4_tles.txt").lines().map(str::to_owned).collect();
+    let flight: Vec<Sgp4> = tles
+        .chunks(2)
+        .map(|l| Sgp4::new(&Tle::parse(l[0].as_bytes(), l[1].as_bytes()).unwrap()).unwrap())
+        .collect();
+    let crate_src: Vec<Sgp4Source> = tles
+        .chunks(2)
+        .map(|l| Sgp4Source::new(&Tle::parse(l[0].as_bytes(), l[1].as_bytes()).unwrap()).unwrap())
+        .collect();
+    let mut worst_r = [0.0_f64; 3];
+    let mut worst_v = [0.0_f64; 3];
+    let mut worst_vs_crate = 0.0_f64;
+    let mut n = 0;
+    for line in data("sgp4_python.csv")
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+    {
+        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let k = f[0] as usize;
+        let (s, status) = flight[k].propagate_minutes(f[1]);
+        assert_eq!(status, Sgp4Status::Ok);
+        assert!(s.valid);
+        let r_ref = Vector3::new(f[2], f[3], f[4]) * 1e3;
+        let v_ref = Vector3::new(f[5], f[6], f[7]) * 1e3;
+        worst_r[k] = worst_r[k].max((s.r_m - r_ref).norm());
+        worst_v[k] = worst_v[k].max((s.v_mps - v_ref).norm());
+        worst_vs_crate =
+            worst_vs_crate.max((s.r_m - crate_src[k].state_teme_minutes(f[1]).r_m).norm());
+        n += 1;
+    }
+    assert_eq!(n, 3 * 145);
+    println!(
+        "flight SGP4 vs python-sgp4, max |dr| m per TLE: {worst_r:?}, max |dv| m/s: {worst_v:?}; \
+         vs the sgp4 crate: {worst_vs_crate:.3e} m"
+    );
+    for (r, v) in worst_r.iter().zip(worst_v) {
+        assert!(*r < 1.0 && v < 1e-3, "{worst_r:?} {worst_v:?}");
+    }
+}

@@ -1171,3 +1171,7 @@ pub static TLES: [(&[u8], &[u8]); 4] = [
         b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607",
     ),
 ];
+
+/// Minutes since the TLE epoch for `Sgp4::propagate_minutes`: epoch, a quarter orbit, a day, ten days
+/// before the epoch, and NaN (rejected early).
+pub static SGP4_MINUTES: [f64; 5] = [0.0, 23.2, 1440.0, -14_400.0, f64::NAN];

@@ -807,6 +807,33 @@ pub fn tle_parse() -> Stats {
     time(&li::TLES, |&(l1, l2): &(&[u8], &[u8])| Tle::parse(l1, l2))
 }
 
+/// `models::sgp4_near_earth::Sgp4::propagate_minutes`, the flight SGP4 (f64 only: a double-precision
+/// theory), for the ISS TLE of [`li::TLES`].
+pub fn sgp4_propagate() -> Stats {
+    use adcs_core::models::sgp4_near_earth::Sgp4;
+    let Some(sgp4) = li::TLES
+        .first()
+        .and_then(|(l1, l2)| Tle::parse(l1, l2).ok())
+        .and_then(|t| Sgp4::new(&t).ok())
+    else {
+        return Stats::default();
+    };
+    time(&li::SGP4_MINUTES, |&m: &f64| sgp4.propagate_minutes(m))
+}
+
+/// `Sgp4::new` (coefficients from the TLE; once per uplinked TLE).
+pub fn sgp4_init() -> Stats {
+    use adcs_core::models::sgp4_near_earth::Sgp4;
+    let tles: [Tle; 1] = match li::TLES
+        .first()
+        .and_then(|(l1, l2)| Tle::parse(l1, l2).ok())
+    {
+        Some(t) => [t],
+        None => return Stats::default(),
+    };
+    time(&tles, |t: &Tle| Sgp4::new(t))
+}
+
 // ---- the whole flight cycle -------------------------------------------------------------------------
 
 /// Cycles per timed call of [`cycle`]: one IGRF period of `app::example_params` (IGRF at 1 Hz, 10 Hz
@@ -872,29 +899,38 @@ pub fn cycle<T: Scalar>() -> Stats {
 }
 
 /// The flight image's application (`--features flight-image`): what an f32 flight build runs, without the
-/// timing harness — parse the TLE, configure, then run the 10 Hz cycle (from start-up: the first cycles
+/// timing harness — parse the TLE and initialise SGP4, configure, then run the 10 Hz cycle (from start-up: the first cycles
 /// initialise the MEKF) on measurements the optimiser cannot see through (`black_box`). Configuration and state live in static RAM, as in a flight build (they
 /// would otherwise dominate the stack figure). Returns the number of cycles run (0 if the setup failed).
 #[cfg(feature = "flight-image")]
 pub fn flight_main() -> u32 {
     use adcs_core::app;
-    for (l1, l2) in li::TLES.iter() {
-        let _ = core::hint::black_box(Tle::parse(
-            core::hint::black_box(l1),
-            core::hint::black_box(l2),
-        ));
-    }
-    let Some((cfg, state, nominal)) = flight_init() else {
+    let Some((cfg, state, nominal, orbit)) = flight_init() else {
         return 0;
     };
     let mut n = 0;
     for k in 0..100_u32 {
         let mut input = core::hint::black_box(*nominal);
         input.epoch = input.epoch.add_ns(i64::from(k) * 100_000_000);
+        // The orbit source: SGP4 in TEME, rotated to J2000, as the application's position input.
+        if let Some((r, v)) = flight_orbit(&orbit, input.epoch) {
+            input.r_i_m = Some(r);
+            input.v_i_m_s = Some(v);
+        }
         core::hint::black_box(app::step(cfg, state, &input));
         n += 1;
     }
     n
+}
+
+/// The flight image's orbit source (its own frame, not stacked on `app::step`'s).
+#[cfg(feature = "flight-image")]
+#[inline(never)]
+fn flight_orbit(
+    orbit: &adcs_core::models::sgp4_near_earth::Sgp4,
+    epoch: Epoch,
+) -> Option<(Vector3<f32>, Vector3<f32>)> {
+    orbit.position_velocity_i::<f32>(epoch)
 }
 
 /// Statics of the flight image (see [`flight_main`]), initialised once in a frame of their own.
@@ -903,6 +939,7 @@ type FlightStatics = (
     adcs_core::app::FswConfig<f32>,
     adcs_core::app::FswState<f32>,
     adcs_core::app::FswInput<f32>,
+    adcs_core::models::sgp4_near_earth::Sgp4,
 );
 
 /// Builds the flight image's configuration and state into static RAM (once; `None` on a second call or a
@@ -913,13 +950,18 @@ fn flight_init() -> Option<(
     &'static adcs_core::app::FswConfig<f32>,
     &'static mut adcs_core::app::FswState<f32>,
     &'static adcs_core::app::FswInput<f32>,
+    &'static adcs_core::models::sgp4_near_earth::Sgp4,
 )> {
+    use adcs_core::models::sgp4_near_earth::Sgp4;
+    let (l1, l2) = li::TLES.first()?;
+    let tle = Tle::parse(core::hint::black_box(l1), core::hint::black_box(l2)).ok()?;
+    let orbit = Sgp4::new(&tle).ok()?;
     let (cfg, input, _, _) = cycle_inputs::<f32>()?;
     let st = adcs_core::app::FswState::default();
     let statics: &'static mut FlightStatics =
-        cortex_m::singleton!(: FlightStatics = (cfg, st, input))?;
-    let (c, s, i) = statics;
-    Some((c, s, i))
+        cortex_m::singleton!(: FlightStatics = (cfg, st, input, orbit))?;
+    let (c, s, i, o) = statics;
+    Some((c, s, i, o))
 }
 
 /// Configuration, initialised state, nominal input and the two gyro readings of [`cycle`] (untimed): the

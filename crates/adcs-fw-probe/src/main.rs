@@ -174,6 +174,20 @@ static EXTRA: &[Step] = &[
         per_call: 1,
     },
     Step {
+        name: "models.sgp4_init",
+        budget: "models.sgp4_init",
+        scalar: "f64",
+        run: steps::sgp4_init,
+        per_call: 1,
+    },
+    Step {
+        name: "models.sgp4_propagate",
+        budget: "models.sgp4_propagate",
+        scalar: "f64",
+        run: steps::sgp4_propagate,
+        per_call: 1,
+    },
+    Step {
         name: "cycle.app_step",
         budget: "cycle.10hz",
         scalar: "f32",

@@ -138,9 +138,9 @@ fn sin_cos_f32(x: f32) -> (f32, f32) {
 /// all a law can use of it.
 #[inline(never)]
 fn reduce_f64(x: f32) -> (i32, f32) {
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11; // next 33 bits
-    const PIO2_3: f64 = 2.022_266_248_795_950_631_5e-21; // the remainder
+    const PIO2_1: f64 = 1.570_796_326_734_125_6; // first 33 bits of π/2
+    const PIO2_2: f64 = 6.077_100_506_303_966e-11; // next 33 bits
+    const PIO2_3: f64 = 2.022_266_248_795_950_6e-21; // the remainder
     const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
     const MEANINGLESS: f64 = 281_474_976_710_656.0; // 2^48
     let xd = f64::from(x);

@@ -4,7 +4,8 @@
 //! * [`frames`]: GMST/GAST, precession, nutation; ECEF, TEME, true/mean of date and J2000 rotations.
 //! * [`igrf`] (+ generated [`igrf_coeffs`]): IGRF-14 with secular variation, degree ≤ 13 at run time.
 //! * [`sun`]: low-precision apparent Sun direction (of date and J2000); [`eclipse`]: shadow tests.
-//! * [`orbit_source`]: TLE parsing (always) and SGP4 propagation (feature `sgp4`, host builds).
+//! * [`orbit_source`]: TLE parsing and the TEME rotations (always), SGP4 through the `sgp4` crate
+//!   (feature `sgp4`, host builds); [`sgp4_near_earth`]: the flight SGP4 (near-Earth, panic-free).
 
 pub mod eclipse;
 pub mod frames;
@@ -12,5 +13,6 @@ pub mod igrf;
 #[rustfmt::skip]
 pub mod igrf_coeffs;
 pub mod orbit_source;
+pub mod sgp4_near_earth;
 pub mod sun;
 pub mod time;
