@@ -5,10 +5,10 @@
 //!
 //! Run: `cargo bench -p adcs-core --bench flight` (criterion prints the median time per call).
 
-use adcs_core::Real;
 // A benchmark fails loudly on a broken setup, like a test.
 #![allow(clippy::unwrap_used)]
 
+use adcs_core::Real;
 use adcs_core::app::{self, FswConfig, FswInput, FswState};
 use adcs_core::control::quaternion_feedback::{
     self as qf, PdGains, TrackingConfig, TrackingInput, TrackingState,
