@@ -13,32 +13,44 @@ fn data(name: &str) -> String {
     std::fs::read_to_string(format!("{}/data/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
 
+/// The three reference TLEs, parsed.
+fn tles() -> Vec<Tle> {
+    let lines: Vec<String> = data("sgp4_tles.txt").lines().map(str::to_owned).collect();
+    lines
+        .chunks(2)
+        .map(|l| Tle::parse(l[0].as_bytes(), l[1].as_bytes()).unwrap())
+        .collect()
+}
+
+/// Reference rows: (TLE index, minutes since epoch, r m, v m/s) in TEME.
+fn reference() -> Vec<(usize, f64, Vector3<f64>, Vector3<f64>)> {
+    data("sgp4_python.csv")
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|line| {
+            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let r = Vector3::new(f[2], f[3], f[4]) * 1e3;
+            let v = Vector3::new(f[5], f[6], f[7]) * 1e3;
+            (f[0] as usize, f[1], r, v)
+        })
+        .collect()
+}
+
 #[test]
 fn sgp4_matches_python_sgp4_within_1_m() {
-    let tles: Vec<String> = data("sgp4_tles.txt").lines().map(str::to_owned).collect();
-    let sources: Vec<Sgp4Source> = tles
-        .chunks(2)
-        .map(|l| Sgp4Source::new(&Tle::parse(l[0].as_bytes(), l[1].as_bytes()).unwrap()).unwrap())
-        .collect();
+    let sources: Vec<Sgp4Source> = tles().iter().map(|t| Sgp4Source::new(t).unwrap()).collect();
     assert_eq!(sources.len(), 3);
     let mut worst_r = [0.0_f64; 3];
     let mut worst_v = [0.0_f64; 3];
     let mut n = 0;
-    for line in data("sgp4_python.csv")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .skip(1)
-    {
-        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        let k = f[0] as usize;
-        let s = sources[k].state_teme_minutes(f[1]);
+    for (k, minutes, r_ref, v_ref) in reference() {
+        let s = sources[k].state_teme_minutes(minutes);
         assert!(s.valid);
-        let r_ref = Vector3::new(f[2], f[3], f[4]) * 1e3;
-        let v_ref = Vector3::new(f[5], f[6], f[7]) * 1e3;
         worst_r[k] = worst_r[k].max((s.r_m - r_ref).norm());
         worst_v[k] = worst_v[k].max((s.v_mps - v_ref).norm());
         // Through the Epoch API as well: same instant, same state to 1 µm (time rounding only).
-        let e = sources[k].epoch().add_seconds(f[1] * 60.0);
+        let e = sources[k].epoch().add_seconds(minutes * 60.0);
         assert!((sources[k].state_teme(e).r_m - s.r_m).norm() < 1e-6);
         n += 1;
     }
@@ -53,8 +65,7 @@ fn sgp4_matches_python_sgp4_within_1_m() {
 fn seed_b_like_tle_has_the_stated_orbit() {
     // The constructed TLE: perigee/apogee heights within 5 km of 546.8 / 575.2 km over a day (SGP4's
     // mean elements differ from osculating ones by J2 short-period terms of a few km).
-    let tles: Vec<String> = data("sgp4_tles.txt").lines().map(str::to_owned).collect();
-    let tle = Tle::parse(tles[2].as_bytes(), tles[3].as_bytes()).unwrap();
+    let tle = tles()[1];
     assert!((tle.inclination_rad.to_degrees() - 64.87).abs() < 1e-9);
     let src = Sgp4Source::new(&tle).unwrap();
     let (mut lo, mut hi) = (f64::MAX, f64::MIN);
@@ -76,35 +87,20 @@ fn flight_sgp4_matches_python_sgp4_within_1_m() {
     // python-sgp4 reference. Tolerance as above: 1 m, 1 mm/s (issue 4). The same Vallado formulas in
     // f64, so agreement should be far better than the tolerance; the worst case is printed.
     use adcs_core::models::sgp4_near_earth::{Sgp4, Sgp4Status};
-    let tles: Vec<String> = data("sgp4_tles.txt").lines().map(str::to_owned).collect();
-    let flight: Vec<Sgp4> = tles
-        .chunks(2)
-        .map(|l| Sgp4::new(&Tle::parse(l[0].as_bytes(), l[1].as_bytes()).unwrap()).unwrap())
-        .collect();
-    let crate_src: Vec<Sgp4Source> = tles
-        .chunks(2)
-        .map(|l| Sgp4Source::new(&Tle::parse(l[0].as_bytes(), l[1].as_bytes()).unwrap()).unwrap())
-        .collect();
+    let flight: Vec<Sgp4> = tles().iter().map(|t| Sgp4::new(t).unwrap()).collect();
+    let crate_src: Vec<Sgp4Source> = tles().iter().map(|t| Sgp4Source::new(t).unwrap()).collect();
     let mut worst_r = [0.0_f64; 3];
     let mut worst_v = [0.0_f64; 3];
     let mut worst_vs_crate = 0.0_f64;
     let mut n = 0;
-    for line in data("sgp4_python.csv")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .skip(1)
-    {
-        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        let k = f[0] as usize;
-        let (s, status) = flight[k].propagate_minutes(f[1]);
+    for (k, minutes, r_ref, v_ref) in reference() {
+        let (s, status) = flight[k].propagate_minutes(minutes);
         assert_eq!(status, Sgp4Status::Ok);
         assert!(s.valid);
-        let r_ref = Vector3::new(f[2], f[3], f[4]) * 1e3;
-        let v_ref = Vector3::new(f[5], f[6], f[7]) * 1e3;
         worst_r[k] = worst_r[k].max((s.r_m - r_ref).norm());
         worst_v[k] = worst_v[k].max((s.v_mps - v_ref).norm());
-        worst_vs_crate =
-            worst_vs_crate.max((s.r_m - crate_src[k].state_teme_minutes(f[1]).r_m).norm());
+        let crate_r = crate_src[k].state_teme_minutes(minutes).r_m;
+        worst_vs_crate = worst_vs_crate.max((s.r_m - crate_r).norm());
         n += 1;
     }
     assert_eq!(n, 3 * 145);
