@@ -1,5 +1,6 @@
-//! SGP4 (core `orbit_source`, feature `sgp4`) against python-sgp4 (tests/data/sgp4_python.csv, written
-//! by scripts/gen_sgp4_reference.py): three TLEs (ISS-like, seed-B-like 546.8 × 575.2 km at 64.87°,
+//! SGP4 against python-sgp4 (tests/data/sgp4_python.csv, written by scripts/gen_sgp4_reference.py):
+//! the flight propagator (core `sgp4_near_earth`) and the host one (core `orbit_source`, feature `sgp4`)
+//! on three TLEs (ISS-like, seed-B-like 546.8 × 575.2 km at 64.87°,
 //! 700 km sun-synchronous), TEME states every 10 min over one day.
 //!
 //! Tolerance: position within 1 m, velocity within 1 mm/s of the reference in TEME (issue 4 asks ≤ 1 m).
