@@ -35,6 +35,23 @@ def test_path_toml_and_dict_give_the_same_run() -> None:
     assert a.mcap is None
 
 
+def test_series_are_numpy_and_can_be_skipped() -> None:
+    a = adcs.simulate(SCENARIO, duration_s=30.0, seed=3)
+    b = adcs.simulate(SCENARIO, duration_s=30.0, seed=3, series=False)
+    # Recording the series does not change the run.
+    assert _core(a.summary) == _core(b.summary)
+    assert b.t_s.shape == (0,) and b.q_ib.shape == (0, 4) and b.sun_g.shape == (0, 3)
+    # Arrays handed over from Rust: float64 (mode uint8), C-contiguous, one per channel, owning distinct
+    # memory (a shared buffer would alias channels).
+    assert a.q_ib.dtype == np.float64 and a.q_ib.flags["C_CONTIGUOUS"] and a.mode.dtype == np.uint8
+    assert not np.shares_memory(a.q_ib, a.q_est_ib)
+    # The log-rate clock: 1 Hz samples at t = 1, 2, ... s (the sample at the end of each second).
+    np.testing.assert_array_equal(np.diff(a.t_s), 1.0)
+    # |ω| at the first sample is the initial rate (30, 28, 28) deg/s to within the B-dot's action in 1 s
+    # (a 0.2 A·m² dipole in ~50 µT gives ≤ 1e-5 N·m on J ≥ 0.005: ≤ 0.12 deg/s in 1 s).
+    assert abs(np.degrees(np.linalg.norm(a.omega_ib_b[0])) - INITIAL_RATE) < 0.2
+
+
 def test_matches_the_cli(tmp_path: pathlib.Path) -> None:
     out = tmp_path / "run.mcap"
     r = adcs.simulate(str(SCENARIO), duration_s=20.0, seed=5, out=out)

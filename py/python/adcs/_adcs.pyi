@@ -194,7 +194,8 @@ def sim_run(
     out: Optional[str] = None,
     duration_s: Optional[float] = None,
     seed: Optional[int] = None,
-) -> Tuple[str, str, Optional[str]]: ...
+    keep_series: bool = True,
+) -> Tuple[str, Dict[str, NDArray[Any]], Optional[str]]: ...
 def sim_monte_carlo(
     kind: str,
     text: str,

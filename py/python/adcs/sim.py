@@ -57,7 +57,9 @@ class SimulationResult:
     sun_g: NDArray[np.float64]
     omega_b: NDArray[np.float64]
 
-    def __init__(self, summary: Dict[str, Any], series: Dict[str, Any], mcap: Optional[str]) -> None:
+    def __init__(self, summary: Dict[str, Any], series: Mapping[str, Any], mcap: Optional[str]) -> None:
+        # `series` holds numpy arrays built in Rust over the simulator's own buffers (``np.asarray`` and
+        # ``reshape`` below are then views, no copy); lists (an older or hand-made series) work too.
         self.summary = summary
         self.mcap = pathlib.Path(mcap) if mcap else None
         self.t_s = np.asarray(series["t_s"], dtype=np.float64)
@@ -95,14 +97,20 @@ def simulate(
     out: Optional[Union[str, "os.PathLike[str]"]] = None,
     duration_s: Optional[float] = None,
     seed: Optional[int] = None,
+    series: bool = True,
 ) -> SimulationResult:
     """Runs ``scenario`` end to end (see the module doc); raises :class:`adcs.ScenarioError` for a bad scenario
-    (the message names the field and the allowed range) and :class:`adcs.SimulationError` if the run fails."""
+    (the message names the field and the allowed range) and :class:`adcs.SimulationError` if the run fails.
+
+    ``series=False`` skips recording the per-sample channels (the arrays are then empty; the summary and the
+    MCAP are unchanged): the run then costs what the CLI's does. Recording them costs about 10 % of an 8 h
+    detumbling run (28 800 samples), spent in the simulator deriving ``q_zb``, ``q_gb`` and ``sun_g``, not in
+    the hand-over to numpy, which takes over the simulator's buffers without copying."""
     kind, text = _kind(scenario)
-    summary, series, mcap = _adcs.sim_run(
-        kind, text, os.fspath(out) if out is not None else None, duration_s, seed
+    summary, arrays, mcap = _adcs.sim_run(
+        kind, text, os.fspath(out) if out is not None else None, duration_s, seed, series
     )
-    return SimulationResult(json.loads(summary), json.loads(series), mcap)
+    return SimulationResult(json.loads(summary), arrays, mcap)
 
 
 def monte_carlo(
