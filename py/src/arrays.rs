@@ -424,3 +424,73 @@ pub fn scalar(row: &[f64]) -> Result<f64, String> {
         .copied()
         .ok_or_else(|| "internal error: empty scalar row".to_owned())
 }
+
+/// How a column group of a [`split`] output is returned.
+#[derive(Clone, Copy)]
+pub enum Col {
+    /// float64 values; `Col::F(0)` is one scalar per row (the axis is dropped), `Col::F(k)` a (..., k) array.
+    F(usize),
+    /// One bool per row (stored as 0.0 / 1.0 in the row).
+    B,
+    /// One unsigned integer (status bits) per row.
+    U,
+}
+
+impl Col {
+    fn width(self) -> usize {
+        match self {
+            Col::F(0) | Col::B | Col::U => 1,
+            Col::F(k) => k,
+        }
+    }
+}
+
+/// Splits the flat rows of a vectorised call (`out_inner = [sum of widths]`) into named numpy arrays of the
+/// batch shape (+ the group width), or Python scalars / (k,) arrays for an unbatched call.
+pub fn split<'py>(
+    py: Python<'py>,
+    m: Mapped<f64>,
+    cols: &[(&str, Col)],
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let width: usize = cols.iter().map(|(_, c)| c.width()).sum();
+    if m.out_inner.as_slice() != [width] {
+        return Err(input_error(py, "internal shape error: column widths"));
+    }
+    let rows: usize = m.lead.iter().product();
+    let d = pyo3::types::PyDict::new(py);
+    let mut start = 0;
+    for (name, c) in cols {
+        let w = c.width();
+        let mut vals: Vec<f64> = Vec::with_capacity(rows * w);
+        for row in m.data.chunks_exact(width.max(1)) {
+            vals.extend_from_slice(row.get(start..start + w).unwrap_or(&[]));
+        }
+        start += w;
+        let mut shape = m.lead.clone();
+        if let Col::F(k) = c {
+            if *k > 0 {
+                shape.push(*k);
+            }
+        }
+        let bad =
+            |e: numpy::ndarray::ShapeError| input_error(py, format!("internal shape error: {e}"));
+        let obj: Bound<'py, PyAny> = match c {
+            Col::F(_) => {
+                let a = ArrayD::from_shape_vec(IxDyn(&shape), vals).map_err(bad)?;
+                scalar_or_array(py, a)?
+            }
+            Col::B => {
+                let v: Vec<bool> = vals.iter().map(|x| *x != 0.0).collect();
+                let a = ArrayD::from_shape_vec(IxDyn(&shape), v).map_err(bad)?;
+                scalar_or_array(py, a)?
+            }
+            Col::U => {
+                let v: Vec<u32> = vals.iter().map(|x| *x as u32).collect();
+                let a = ArrayD::from_shape_vec(IxDyn(&shape), v).map_err(bad)?;
+                scalar_or_array(py, a)?
+            }
+        };
+        d.set_item(*name, obj)?;
+    }
+    Ok(d)
+}

@@ -71,10 +71,31 @@ impl DipoleCommand {
             status: c.status.bits(),
         }
     }
+
+    /// Dipole (A·m²), body frame.
+    pub(crate) fn dipole(&self) -> [f64; 3] {
+        self.dipole
+    }
+
+    /// Status bits.
+    pub(crate) fn status_bits(&self) -> u32 {
+        self.status
+    }
 }
 
 #[pymethods]
 impl DipoleCommand {
+    /// A command built by hand (e.g. to feed `adcs.control.time_sharing_gate`): `dipole_b_am2` (3,) and
+    /// the status bits.
+    #[new]
+    #[pyo3(signature = (dipole_b_am2, status = 0))]
+    fn new(dipole_b_am2: &Bound<'_, PyAny>, status: u32) -> PyResult<Self> {
+        Ok(Self {
+            dipole: vec3_any(dipole_b_am2, "dipole_b_am2")?,
+            status,
+        })
+    }
+
     /// Dipole (A·m²), body frame.
     #[getter]
     fn dipole_b_am2<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -46,7 +46,7 @@ fn precision_error(py: Python<'_>, other: &str) -> PyErr {
 }
 
 /// A (3, 3) matrix (rows), or `InputError`.
-fn mat3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 9]> {
+pub(crate) fn mat3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 9]> {
     let arr = to_f64_array(obj, name)?;
     let ro = arr.try_readonly()?;
     let v = ro.as_array();
@@ -64,7 +64,7 @@ fn mat3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64
 }
 
 /// A (4,) quaternion; NaN passes through (the law flags it).
-fn q4_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 4]> {
+pub(crate) fn q4_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 4]> {
     let arr = to_f64_array(obj, name)?;
     let ro = arr.try_readonly()?;
     let v = ro.as_array();
@@ -80,7 +80,7 @@ fn q4_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 
 
 /// Normalised when possible; otherwise the raw (NaN or zero) components, which the law's validity check
 /// rejects, so bad values reach the flight code instead of raising.
-fn q_of<T: Real>(q: [f64; 4]) -> UnitQuaternion<T> {
+pub(crate) fn q_of<T: Real>(q: [f64; 4]) -> UnitQuaternion<T> {
     let [w, x, y, z] = q;
     let (w, x, y, z) = (T::lit(w), T::lit(x), T::lit(y), T::lit(z));
     quat::from_wxyz(w, x, y, z)

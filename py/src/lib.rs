@@ -12,7 +12,11 @@
 //! * `estimation`: TRIAD and QUEST (functions over observation tuples), `Mekf` (stateful class).
 //! * `laws`: `QuaternionFeedback`, `Bcross`, `SunPointingSeedB`, `SafeSunSpin`, PD gain design, seed B `s⊥`.
 //! * `models`: IGRF-14 field (ECEF) and Sun direction (J2000), vectorised over epochs and points.
-//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo (GIL released while running).
+//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo (GIL released while running; series as numpy).
+//! * `magnetic_laws`: `BdotBangBang`, `TimeSharing` (+ `Phase`, gate), `MomentumManagement`, `RodDrive`.
+//! * `guidance`: `Quintic`, `GgAeroModel`, `InverseDynamics`, `Replan`, `FourierProgram`, `orbit_rate_b`.
+//! * `env_models`: atmosphere densities (exponential, US-1976, NRLMSISE-00), `Sgp4`, environment torques
+//!   (gravity gradient, `BoxAero`, magnetic).
 //!
 //! To add a wrapper: write it in a new file here with a `register`, call it from `_adcs` below, declare it
 //! in `python/adcs/_adcs.pyi`, re-export it in the Python facade, and test it in `py/tests/` (the stub
@@ -21,9 +25,12 @@
 
 mod arrays;
 mod control;
+mod env_models;
 mod errors;
 mod estimation;
+mod guidance;
 mod laws;
+mod magnetic_laws;
 mod math;
 mod models;
 mod propagator;
@@ -43,5 +50,8 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     laws::register(m)?;
     models::register(m)?;
     sim::register(m)?;
+    magnetic_laws::register(m)?;
+    guidance::register(m)?;
+    env_models::register(m)?;
     Ok(())
 }

@@ -47,6 +47,14 @@ CASES = [
     (_adcs.models_igrf_field_ecef, [7.5e8, [7e6, 0.0, 0.0]], 0, "epoch_utc_s", 0),
     (_adcs.models_sun_j2000, [7.5e8], 0, "epoch_utc_s", 0),
     (_adcs.models_sun_distance_m, [7.5e8], 0, "epoch_utc_s", 0),
+    (_adcs.models_exponential_density, [4e5], 0, "alt_m", 0),
+    (_adcs.models_us1976_density, [4e5], 0, "alt_m", 0),
+    (_adcs.models_nrlmsise00_density, [100, 0.0, 0.1, 0.2, 4e5], 4, "alt_m", 0),
+    (_adcs.models_atmosphere_density_ecef, ["us1976", 7.5e8, [7e6, 0.0, 0.0]], 2, "r_ecef_m", 3),
+    (_adcs.models_gravity_gradient_torque_b, [[7e6, 0.0, 0.0], M], 0, "r_b_m", 3),
+    (_adcs.models_gravity_gradient_torque_b, [[7e6, 0.0, 0.0], M], 1, "inertia_b_kgm2", 9),
+    (_adcs.models_magnetic_torque_b, [V, V], 1, "b_field_b_t", 3),
+    (_adcs.guidance_orbit_rate_b, [Q, 1e-3], 0, "q_ob", 4),
 ]
 IDS = [c[0].__name__ for c in CASES]
 

@@ -10,6 +10,7 @@ The functions and classes here call the Rust code that flies (``adcs-core``) thr
   validated config + state + ``step``).
 * :mod:`adcs.control` (:class:`Bdot`, ``Status``), :mod:`adcs.actuation` (dipole allocation): the flight
   laws, each a class with ``step``.
+* :mod:`adcs.guidance`: seed A's quintic programs, inverse dynamics, re-planning, Fourier programmes.
 * :mod:`adcs.estimation` (:func:`~adcs.estimation.triad`, :func:`~adcs.estimation.quest`,
   :class:`Mekf`): the attitude estimators; :mod:`adcs.models`: IGRF field and Sun, vectorised.
 * :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``).
@@ -27,7 +28,7 @@ from adcs._adcs import (
     SimulationError,
     __version__,
 )
-from adcs import actuation, control, estimation, models
+from adcs import actuation, control, estimation, guidance, models
 from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 from adcs.sim import SimulationResult, monte_carlo, simulate
@@ -52,6 +53,7 @@ __all__ = [
     "control",
     "dcm",
     "estimation",
+    "guidance",
     "models",
     "plot",
     "propagate",

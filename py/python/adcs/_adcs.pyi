@@ -70,6 +70,26 @@ __all__ = [
     "models_igrf_field_ecef",
     "models_sun_j2000",
     "models_sun_distance_m",
+    "BdotBangBang",
+    "Phase",
+    "TimeSharing",
+    "control_time_sharing_gate",
+    "MomentumManagement",
+    "RodDrive",
+    "Quintic",
+    "GgAeroModel",
+    "InverseDynamics",
+    "Replan",
+    "FourierProgram",
+    "guidance_orbit_rate_b",
+    "models_exponential_density",
+    "models_us1976_density",
+    "models_nrlmsise00_density",
+    "models_atmosphere_density_ecef",
+    "models_gravity_gradient_torque_b",
+    "models_magnetic_torque_b",
+    "Sgp4",
+    "BoxAero",
 ]
 
 __version__: str
@@ -161,6 +181,7 @@ def actuation_allocate(
 ) -> DipoleCommand: ...
 @final
 class DipoleCommand:
+    def __new__(cls, dipole_b_am2: ArrayLike, status: int = 0) -> DipoleCommand: ...
     @property
     def dipole_b_am2(self) -> _FloatArray: ...
     @property
@@ -381,3 +402,296 @@ def models_igrf_field_ecef(
 ) -> _FloatArray: ...
 def models_sun_j2000(epoch_utc_s: ArrayLike) -> _FloatArray: ...
 def models_sun_distance_m(epoch_utc_s: ArrayLike) -> Union[float, _FloatArray]: ...
+
+# magnetorquer laws (py/src/magnetic_laws.rs)
+@final
+class BdotBangBang:
+    def __new__(
+        cls,
+        max_dipole_b_am2: ArrayLike,
+        min_field_t: float,
+        on_threshold_t_s: float,
+        off_threshold_t_s: float,
+        dt_s: float,
+        filter_tau_s: float = 0.0,
+        max_gap_samples: int = 0,
+        *,
+        precision: str = "f64",
+    ) -> BdotBangBang: ...
+    def step(self, b_field_b_t: ArrayLike, valid: bool = True) -> DipoleCommand: ...
+    def reset(self) -> None: ...
+    @property
+    def switch(self) -> Tuple[int, int, int]: ...
+    @property
+    def bdot_b_t_s(self) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class Phase:
+    def __new__(cls, torquers_enabled: bool, sample_clean: bool) -> Phase: ...
+    @property
+    def torquers_enabled(self) -> bool: ...
+    @property
+    def sample_clean(self) -> bool: ...
+
+@final
+class TimeSharing:
+    def __new__(
+        cls, period_steps: int, off_steps: int, fsw_dt_s: float, *, precision: str = "f64"
+    ) -> TimeSharing: ...
+    def step(self) -> Phase: ...
+    def steps(self, n: int) -> Tuple[NDArray[np.bool_], NDArray[np.bool_]]: ...
+    def reset(self) -> None: ...
+    @property
+    def step_in_cycle(self) -> int: ...
+    @property
+    def sample_interval_s(self) -> float: ...
+    @property
+    def precision(self) -> str: ...
+
+def control_time_sharing_gate(phase: Phase, command: DipoleCommand) -> DipoleCommand: ...
+
+@final
+class MomentumManagement:
+    def __new__(
+        cls,
+        gain_per_s: float,
+        h_ref_b_nms: ArrayLike,
+        max_dipole_b_am2: ArrayLike,
+        min_field_t: float,
+        *,
+        precision: str = "f64",
+    ) -> MomentumManagement: ...
+    def step(
+        self,
+        h_wheels_b_nms: ArrayLike,
+        b_field_b_t: ArrayLike,
+        momentum_valid: bool = True,
+        mag_valid: bool = True,
+    ) -> Tuple[DipoleCommand, _FloatArray]: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class RodDrive:
+    def __new__(
+        cls, gain_am2_per_a: ArrayLike, max_current_a: ArrayLike, *, precision: str = "f64"
+    ) -> RodDrive: ...
+    def step(
+        self, dipole_b_am2: ArrayLike, failed: Tuple[bool, bool, bool] = ...
+    ) -> Dict[str, Any]: ...
+    @property
+    def max_dipole_b_am2(self) -> _FloatArray: ...
+    @property
+    def max_current_a(self) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+# guidance (py/src/guidance.rs)
+@final
+class Quintic:
+    @staticmethod
+    def plan(
+        q_start_ob: ArrayLike,
+        q_end_ob: ArrayLike,
+        t_start_s: float,
+        duration_s: float,
+        omega_rel_start_b: Optional[ArrayLike] = None,
+        omega_dot_rel_start_b: Optional[ArrayLike] = None,
+        omega_rel_end_b: Optional[ArrayLike] = None,
+        omega_dot_rel_end_b: Optional[ArrayLike] = None,
+        *,
+        precision: str = "f64",
+    ) -> Optional[Quintic]: ...
+    @staticmethod
+    def plan_from_derivatives(
+        start: ArrayLike, end: ArrayLike, t_start_s: float, duration_s: float, *, precision: str = "f64"
+    ) -> Optional[Quintic]: ...
+    def evaluate(self, t_s: ArrayLike) -> Dict[str, Any]: ...
+    def evaluate_raw(self, t_s: ArrayLike) -> _FloatArray: ...
+    def to_absolute_time(self) -> Quintic: ...
+    @property
+    def coeff(self) -> _FloatArray: ...
+    @property
+    def t_origin_s(self) -> float: ...
+    @property
+    def t_start_s(self) -> float: ...
+    @property
+    def t_end_s(self) -> float: ...
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class GgAeroModel:
+    def __new__(
+        cls,
+        inertia_kgm2: ArrayLike,
+        orbit_rate_rad_s: float,
+        drag_force_n: float,
+        lx_over_ly: float,
+        lx_over_lz: float,
+        cop_offset_b_m: ArrayLike,
+        *,
+        precision: str = "f64",
+    ) -> GgAeroModel: ...
+    def gravity_gradient_b(self, q_ob: ArrayLike) -> _FloatArray: ...
+    def aero_b(self, q_ob: ArrayLike) -> _FloatArray: ...
+    def torque_b(self, q_ob: ArrayLike) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class InverseDynamics:
+    def __new__(
+        cls,
+        inertia_kgm2: ArrayLike,
+        orbit_rate_rad_s: float,
+        model: Optional[GgAeroModel] = None,
+        *,
+        precision: str = "f64",
+    ) -> InverseDynamics: ...
+    def torque(
+        self,
+        q_ob: ArrayLike,
+        omega_rel_b: ArrayLike,
+        omega_dot_rel_b: ArrayLike,
+        t_s: Optional[ArrayLike] = None,
+    ) -> Dict[str, Any]: ...
+    def torque_along(self, program: Quintic, t_s: ArrayLike) -> Dict[str, Any]: ...
+    @property
+    def precision(self) -> str: ...
+
+def guidance_orbit_rate_b(q_ob: ArrayLike, orbit_rate_rad_s: ArrayLike) -> _FloatArray: ...
+
+@final
+class Replan:
+    def __new__(
+        cls,
+        variant: int,
+        n_skv: int,
+        duration_s: float,
+        dt_s: float,
+        q_target_ob: ArrayLike,
+        inertia_kgm2: ArrayLike,
+        orbit_rate_rad_s: float,
+        hold_kp: ArrayLike,
+        hold_kd: ArrayLike,
+        max_torque_b_nm: ArrayLike,
+        *,
+        start_acceleration: str = "previous",
+        omega_rel_target_b: Optional[ArrayLike] = None,
+        omega_dot_rel_target_b: Optional[ArrayLike] = None,
+        handover_remaining_s: float = 0.0,
+        hold_ki: Optional[ArrayLike] = None,
+        hold_integral_limit_s: Optional[ArrayLike] = None,
+        model: Optional[GgAeroModel] = None,
+        precision: str = "f64",
+    ) -> Replan: ...
+    def step(
+        self, q_ob: ArrayLike, omega_ib_b: ArrayLike, attitude_valid: bool = True, rate_valid: bool = True
+    ) -> Dict[str, Any]: ...
+    def reset(self) -> None: ...
+    @property
+    def program(self) -> Optional[Quintic]: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def segment(self) -> int: ...
+    @property
+    def segment_s(self) -> float: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class FourierProgram:
+    def __new__(
+        cls,
+        a0_b_nm: ArrayLike,
+        amplitude_b_nm: ArrayLike,
+        phase_b_rad: ArrayLike,
+        duration_s: float,
+        dt_s: float,
+        max_torque_b_nm: Optional[ArrayLike] = None,
+        *,
+        precision: str = "f64",
+    ) -> FourierProgram: ...
+    def step(self) -> Dict[str, Any]: ...
+    def run(self) -> Dict[str, Any]: ...
+    def series(self, t_s: ArrayLike) -> _FloatArray: ...
+    def reset(self) -> None: ...
+    @property
+    def energy_nms(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def dt_s(self) -> float: ...
+    @property
+    def harmonics(self) -> int: ...
+    @property
+    def precision(self) -> str: ...
+
+# environment models (py/src/env_models.rs)
+def models_exponential_density(alt_m: ArrayLike) -> Union[float, _FloatArray]: ...
+def models_us1976_density(alt_m: ArrayLike) -> Union[float, _FloatArray]: ...
+def models_nrlmsise00_density(
+    day_of_year: ArrayLike,
+    ut_s: ArrayLike,
+    lat_rad: ArrayLike,
+    lon_rad: ArrayLike,
+    alt_m: ArrayLike,
+    f107_sfu: float = 150.0,
+    f107a_sfu: float = 150.0,
+    ap: float = 4.0,
+) -> Union[float, _FloatArray]: ...
+def models_atmosphere_density_ecef(
+    model: str,
+    epoch_utc_s: ArrayLike,
+    r_ecef_m: ArrayLike,
+    f107_sfu: float = 150.0,
+    f107a_sfu: float = 150.0,
+    ap: float = 4.0,
+) -> Union[float, _FloatArray]: ...
+def models_gravity_gradient_torque_b(
+    r_b_m: ArrayLike, inertia_b_kgm2: ArrayLike, mu_m3_s2: float = ...
+) -> _FloatArray: ...
+def models_magnetic_torque_b(dipole_b_am2: ArrayLike, b_field_b_t: ArrayLike) -> _FloatArray: ...
+
+@final
+class Sgp4:
+    def __new__(cls, line1: str, line2: str) -> Sgp4: ...
+    def state_teme_minutes(self, minutes: ArrayLike) -> Dict[str, Any]: ...
+    def state_teme(self, epoch_utc_s: ArrayLike) -> Dict[str, Any]: ...
+    def state_j2000(self, epoch_utc_s: ArrayLike) -> Dict[str, Any]: ...
+    def state_ecef(self, epoch_utc_s: ArrayLike) -> Dict[str, Any]: ...
+    @property
+    def epoch_utc_s(self) -> float: ...
+    @property
+    def elements(self) -> Dict[str, Any]: ...
+
+@final
+class BoxAero:
+    def __new__(
+        cls, lx_m: float, ly_m: float, lz_m: float, c0: float = ..., r_cp_b_m: Optional[ArrayLike] = None
+    ) -> BoxAero: ...
+    @staticmethod
+    def square(
+        s_x_m2: float, k_s: float, c0: float = ..., r_cp_b_m: Optional[ArrayLike] = None
+    ) -> BoxAero: ...
+    def area_ratio(self, v_hat_b: ArrayLike) -> Union[float, _FloatArray]: ...
+    def force_b(self, rho_kg_m3: ArrayLike, v_rel_b_m_s: ArrayLike) -> _FloatArray: ...
+    def torque_b(self, rho_kg_m3: ArrayLike, v_rel_b_m_s: ArrayLike) -> _FloatArray: ...
+    @property
+    def c0(self) -> float: ...
+    @property
+    def s_x_m2(self) -> float: ...
+    @property
+    def lx_over_ly(self) -> float: ...
+    @property
+    def lx_over_lz(self) -> float: ...
+    @property
+    def r_cp_b_m(self) -> _FloatArray: ...

@@ -7,6 +7,10 @@
 * :class:`Bcross`: B-cross rate damping ``m = k (ω × B)/|B|²``.
 * :class:`SunPointingSeedB`: the magnetorquer sun-pointing laws (9)/(10) of seed B; :func:`sun_perp_b`.
 * :class:`SafeSunSpin`: safe-mode major-axis spin with the momentum at the Sun.
+* :class:`BdotBangBang`: bang-bang B-dot (``±m_max`` against ``sign(Ḃ)``) with a Schmitt trigger.
+* :class:`TimeSharing`: the magnetometer/torquer duty cycle (:class:`Phase` per step);
+  :func:`time_sharing_gate` zeroes a command outside the actuation window.
+* :class:`MomentumManagement`: reaction-wheel momentum unloading with magnetorquers.
 * :func:`avanzini_giulietti_gain`: the B-dot gain ``2 ω_orb (1 + sin ξ_m) J_min``.
 * :class:`Status`: the status bits every output carries (``Status(cmd.status)`` names them).
 """
@@ -16,7 +20,11 @@ from enum import IntFlag
 from adcs._adcs import (
     Bcross,
     Bdot,
+    BdotBangBang,
     DipoleCommand,
+    MomentumManagement,
+    Phase,
+    TimeSharing,
     QuaternionFeedback,
     SafeSunSpin,
     SunPointingSeedB,
@@ -25,11 +33,16 @@ from adcs._adcs import (
 from adcs._adcs import control_pd_gains as pd_gains
 from adcs._adcs import control_sun_perp_b as sun_perp_b
 from adcs._adcs import control_avanzini_giulietti_gain as avanzini_giulietti_gain
+from adcs._adcs import control_time_sharing_gate as time_sharing_gate
 
 __all__ = [
     "Bcross",
     "Bdot",
+    "BdotBangBang",
     "DipoleCommand",
+    "MomentumManagement",
+    "Phase",
+    "TimeSharing",
     "QuaternionFeedback",
     "SafeSunSpin",
     "Status",
@@ -37,6 +50,7 @@ __all__ = [
     "avanzini_giulietti_gain",
     "pd_gains",
     "sun_perp_b",
+    "time_sharing_gate",
 ]
 
 # Built from the Rust constants, so the bits cannot drift from the flight code.
