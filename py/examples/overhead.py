@@ -40,9 +40,15 @@ def main():
     bdot = adcs.Bdot(1e-4, [0.2, 0.2, 0.2], 1e-7, 1.0)
     bdot32 = adcs.Bdot(1e-4, [0.2, 0.2, 0.2], 1e-7, 1.0, precision="f32")
     b = np.array([2e-5, -1e-5, 3e-5])
+    bang = adcs.control.BdotBangBang([0.2, 0.2, 0.2], 1e-7, 2e-8, 1e-8, 1.0)
+    mom = adcs.control.MomentumManagement(1e-2, [0.0, 0.0, 0.0], [0.2, 0.2, 0.2], 1e-7)
+    kp, kd = adcs.control.pd_gains([0.005, 0.025, 0.025], [0.1] * 3, [0.9] * 3)
+    replan = adcs.guidance.Replan(2, 40, 1e6, 0.1, adcs.quat.elementary_y(1.0), [0.005, 0.025, 0.025],
+                                  1.13e-3, kp, kd, [2e-4] * 3)
+    h = np.array([1e-3, -2e-3, 5e-4])
     env = dict(
         adcs=adcs, q=q, p=p, w=w, wl=wl, prop=prop, prop32=prop32, noop=noop, np=np,
-        bdot=bdot, bdot32=bdot32, b=b,
+        bdot=bdot, bdot32=bdot32, b=b, bang=bang, mom=mom, replan=replan, h=h,
     )
     single = [
         ("python no-op call noop(q, p)", "noop(q, p)"),
@@ -56,18 +62,36 @@ def main():
         ("AttitudePropagator.step(ndarray) f32", "prop32.step(w)"),
         ("Bdot.step(ndarray) f64 -> DipoleCommand", "bdot.step(b)"),
         ("Bdot.step(ndarray) f32 -> DipoleCommand", "bdot32.step(b)"),
+        ("BdotBangBang.step(ndarray) f64", "bang.step(b)"),
+        ("MomentumManagement.step(h, b) f64 -> tuple", "mom.step(h, b)"),
+        ("Replan.step(q, w) f64 -> dict", "replan.step(q, w)"),
     ]
     print(f"{'case':48s} {'ns/call':>10s}")
     for label, stmt in single:
         print(f"{label:48s} {median_ns(stmt, 20_000, **env):10.0f}")
 
-    envb = dict(adcs=adcs, qs=qs, ps=ps, vs=vs, omegas=omegas, q=q)
+    prog = adcs.guidance.Quintic.plan(q, p, 0.0, 1e3)
+    ts = np.linspace(0.0, 1e3, n)
+    alts = np.linspace(1e5, 9e5, n)
+    rs = vs * 7e6 / np.linalg.norm(vs, axis=1, keepdims=True)
+    tle = (
+        "1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999",
+        "2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607",
+    )
+    sgp4 = adcs.models.Sgp4(*tle)
+    minutes = np.linspace(0.0, 1440.0, n)
+    envb = dict(adcs=adcs, qs=qs, ps=ps, vs=vs, omegas=omegas, q=q, prog=prog, ts=ts, alts=alts, rs=rs,
+                sgp4=sgp4, minutes=minutes, j=np.diag([0.03, 0.04, 0.05]))
     batch = [
         ("quat.multiply (N,4)x(N,4)", "adcs.quat.multiply(qs, ps)"),
         ("quat.rotate (N,4),(N,3)", "adcs.quat.rotate(qs, vs)"),
         ("quat.phi (N,4),(N,4)", "adcs.quat.phi(qs, ps)"),
         ("dcm.from_quat (N,4)", "adcs.dcm.from_quat(qs)"),
         ("propagate.integrate q0,(N,3)", "adcs.propagate.integrate(q, omegas, 0.1)"),
+        ("guidance.Quintic.evaluate (N,) -> dict", "prog.evaluate(ts)"),
+        ("models.us1976_density (N,)", "adcs.models.us1976_density(alts)"),
+        ("models.Sgp4.state_teme_minutes (N,)", "sgp4.state_teme_minutes(minutes)"),
+        ("models.gravity_gradient_torque_b (N,3),(3,3)", "adcs.models.gravity_gradient_torque_b(rs, j)"),
     ]
     print(f"\nN = {n}")
     print(f"{'case':48s} {'ns/element':>10s}")

@@ -981,6 +981,9 @@ impl Replan {
 /// `M = 16` and pads with zero amplitudes, which add exactly zero to the series.
 pub const MAX_HARMONICS: usize = 16;
 
+/// Most steps `FourierProgram.run` records (44 bytes each).
+const MAX_RUN_STEPS: f64 = 1e7;
+
 #[derive(Clone, Copy)]
 struct FpCore<T: Real> {
     cfg: FourierConfig<T, MAX_HARMONICS>,
@@ -1139,11 +1142,21 @@ impl FourierProgram {
     }
 
     /// Steps until the programme is finished; returns `t_s` (n,), `torque_b_nm` (n, 3), `energy_nms` (n,)
-    /// and `status` (n,) of the steps taken (at most `duration_s / dt_s + 1`).
+    /// and `status` (n,) of the steps taken (at most `duration_s / dt_s + 1`, which must be ≤ 1e7; longer
+    /// programmes: call `step()` in a loop).
     fn run<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let (mut t, mut m, mut e, mut s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let dt = self.dt_s();
-        let limit = (self.duration_s() / dt).ceil() as usize + 2;
+        let total = (self.duration_s() / dt).ceil();
+        if total.is_nan() || total > MAX_RUN_STEPS {
+            return Err(input_error(
+                py,
+                format!(
+                    "run() takes at most {MAX_RUN_STEPS:e} steps; this programme has {total:e}: call step() in a loop"
+                ),
+            ));
+        }
+        let limit = total as usize + 2;
         for _ in 0..limit {
             let k = self.steps();
             let o = match &mut self.inner {

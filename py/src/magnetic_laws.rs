@@ -226,6 +226,12 @@ impl Phase {
     }
 }
 
+/// `(torquers_enabled, sample_clean)` of `TimeSharing.steps`.
+type BoolPair<'py> = (Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>);
+
+/// Most steps `TimeSharing.steps` takes in one call (two bytes each).
+const MAX_BATCH_STEPS: usize = 100_000_000;
+
 #[derive(Clone, Copy)]
 enum TsInner {
     F32(TimeSharingConfig<f32>),
@@ -281,12 +287,14 @@ impl TimeSharing {
         }
     }
 
-    /// `n` steps at once: `(torquers_enabled, sample_clean)`, two bool arrays of shape (n,).
-    fn steps<'py>(
-        &mut self,
-        py: Python<'py>,
-        n: usize,
-    ) -> (Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>) {
+    /// `n` steps at once (n ≤ 1e8): `(torquers_enabled, sample_clean)`, two bool arrays of shape (n,).
+    fn steps<'py>(&mut self, py: Python<'py>, n: usize) -> PyResult<BoolPair<'py>> {
+        if n > MAX_BATCH_STEPS {
+            return Err(input_error(
+                py,
+                format!("`n` must be at most {MAX_BATCH_STEPS}; got {n}"),
+            ));
+        }
         let mut on = Vec::with_capacity(n);
         let mut clean = Vec::with_capacity(n);
         for _ in 0..n {
@@ -294,7 +302,7 @@ impl TimeSharing {
             on.push(p.torquers_enabled);
             clean.push(p.sample_clean);
         }
-        (PyArray1::from_vec(py, on), PyArray1::from_vec(py, clean))
+        Ok((PyArray1::from_vec(py, on), PyArray1::from_vec(py, clean)))
     }
 
     /// Restarts the cycle.

@@ -404,6 +404,8 @@ def test_fourier_saturation_nan_and_config_errors():
         FourierProgram(A0, AMP, PH[:2], 100.0, 1.0)
     with pytest.raises(adcs.InputError, match="amplitude_b_nm"):
         FourierProgram(A0, AMP.T[:2], PH, 100.0, 1.0)
+    with pytest.raises(adcs.InputError, match="step"):
+        FourierProgram(A0, AMP, PH, 1e9, 1.0).run()  # 1e9 steps: bounded, use step() in a loop
     # No harmonics at all: a constant a₀/2.
     c = FourierProgram(A0, np.zeros((0, 3)), np.zeros((0, 3)), 10.0, 0.5)
     np.testing.assert_allclose(c.run()["energy_nms"][-1], np.linalg.norm(A0 / 2) * 10.0, rtol=1e-12)

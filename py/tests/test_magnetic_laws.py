@@ -145,6 +145,8 @@ def test_time_sharing_config_errors():
     assert e.value.field == "fsw_dt_s" and e.value.kind == "non_finite"
     with pytest.raises(OverflowError):
         TimeSharing(-1, 2, 0.1)
+    with pytest.raises(adcs.InputError, match="`n`"):
+        TimeSharing(10, 2, 0.1).steps(10**9)  # bounded batch, not an allocation failure
 
 
 # --- momentum management ----------------------------------------------------------------------------
