@@ -16,6 +16,7 @@
 use crate::Real;
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::vector::{all_finite, norm};
 use nalgebra::Vector3;
 
@@ -129,7 +130,8 @@ impl<T: Real, const M: usize> FourierConfig<T, M> {
         // cos(nθ), sin(nθ) by angle addition from (cos θ, sin θ).
         let (mut cn, mut sn) = (c1, s1);
         for (a, b) in self.cos_coeff.iter().zip(self.sin_coeff.iter()) {
-            m += a * cn - b * sn;
+            // m += Aₙ cos nθ − Bₙ sin nθ, straight-line (lin3) instead of nalgebra's element loops.
+            m = lin3::add(&m, &lin3::sub(&lin3::scale(a, cn), &lin3::scale(b, sn)));
             let c_next = cn * c1 - sn * s1;
             sn = sn * c1 + cn * s1;
             cn = c_next;

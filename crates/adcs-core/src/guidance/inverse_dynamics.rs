@@ -22,6 +22,7 @@ use crate::Real;
 use crate::error::{ConfigError, check};
 use crate::guidance::quintic::ProgramPoint;
 use crate::math::dcm;
+use crate::math::lin3::{add, cmul, cross, scale, sub};
 use crate::math::vector::all_finite;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -127,7 +128,7 @@ impl<T: Real> GgAeroModel<T> {
     pub fn gravity_gradient_b(&self, q_ob: &UnitQuaternion<T>) -> Vector3<T> {
         let r = dcm::from_quat(q_ob);
         let e_r = Vector3::new(r.m31, r.m32, r.m33);
-        e_r.cross(&self.inertia_kgm2.component_mul(&e_r)) * self.gg_coeff
+        scale(&cross(&e_r, &cmul(&self.inertia_kgm2, &e_r)), self.gg_coeff)
     }
 
     /// Aerodynamic torque (A-u3) with the projected area of eq. (1), body axes (N·m).
@@ -144,19 +145,28 @@ impl<T: Real> GgAeroModel<T> {
         let r = dcm::from_quat(q_ob);
         let v = Vector3::new(r.m11, r.m12, r.m13);
         let s_tilde = v.x.abs() + self.lx_over_ly * v.y.abs() + self.lx_over_lz * v.z.abs();
-        self.cop_offset_b_m.cross(&v) * (-self.drag_force_n * s_tilde)
+        scale(
+            &cross(&self.cop_offset_b_m, &v),
+            -self.drag_force_n * s_tilde,
+        )
     }
 }
 
 impl<T: Real> DisturbanceModel<T> for GgAeroModel<T> {
     fn torque_b(&self, q_ob: &UnitQuaternion<T>, _omega_rel_b: &Vector3<T>, _t_s: T) -> Vector3<T> {
-        // One DCM for both torques.
+        // One DCM for both torques (straight-line lin3 kernels, the same expressions as nalgebra's).
         let r = dcm::from_quat(q_ob);
         let e_r = Vector3::new(r.m31, r.m32, r.m33);
         let v = Vector3::new(r.m11, r.m12, r.m13);
-        let gg = e_r.cross(&self.inertia_kgm2.component_mul(&e_r)) * self.gg_coeff;
+        let gg = scale(&cross(&e_r, &cmul(&self.inertia_kgm2, &e_r)), self.gg_coeff);
         let s_tilde = v.x.abs() + self.lx_over_ly * v.y.abs() + self.lx_over_lz * v.z.abs();
-        gg + self.cop_offset_b_m.cross(&v) * (-self.drag_force_n * s_tilde)
+        add(
+            &gg,
+            &scale(
+                &cross(&self.cop_offset_b_m, &v),
+                -self.drag_force_n * s_tilde,
+            ),
+        )
     }
 }
 
@@ -231,11 +241,14 @@ impl<T: Real> InverseDynamicsConfig<T> {
 pub fn orbit_rate_b<T: Real>(q_ob: &UnitQuaternion<T>, orbit_rate_rad_s: T) -> Vector3<T> {
     let (q0, q1, q2, q3) = (q_ob.w, q_ob.i, q_ob.j, q_ob.k);
     let two = T::lit(2.0);
-    Vector3::new(
-        two * (q1 * q2 + q0 * q3),
-        q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
-        two * (q2 * q3 - q0 * q1),
-    ) * orbit_rate_rad_s
+    scale(
+        &Vector3::new(
+            two * (q1 * q2 + q0 * q3),
+            q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
+            two * (q2 * q3 - q0 * q1),
+        ),
+        orbit_rate_rad_s,
+    )
 }
 
 /// Result of the inverse dynamics.
@@ -277,10 +290,11 @@ pub fn torque<T: Real, D: DisturbanceModel<T>>(
     let j = cfg.inertia_kgm2;
     let w_rel = p.omega_rel_b;
     let w_orb = orbit_rate_b(&p.q_ob, cfg.orbit_rate_rad_s);
-    let w = w_rel + w_orb;
-    let w_dot = p.omega_dot_rel_b + w_orb.cross(&w_rel);
+    let w = add(&w_rel, &w_orb);
+    let w_dot = add(&p.omega_dot_rel_b, &cross(&w_orb, &w_rel));
     let dist = model.torque_b(&p.q_ob, &w_rel, t_s);
-    let m = j.component_mul(&w_dot) + w.cross(&j.component_mul(&w)) - dist;
+    // Straight-line lin3 kernels: the same expressions as nalgebra's operators, element loops avoided.
+    let m = sub(&add(&cmul(&j, &w_dot), &cross(&w, &cmul(&j, &w))), &dist);
     let valid = all_finite(&m) && all_finite(&dist) && all_finite(&w) && all_finite(&w_dot);
     if valid {
         InverseDynamicsOutput {

@@ -28,8 +28,8 @@
 //! root, one division and about 200 multiply-adds. No trigonometry.
 
 use crate::Real;
-use crate::math::quat::{qdot, rate_from_qdot};
-use crate::math::vector::all_finite;
+use crate::math::quat4::{self, add, axpy, conj_mul_vec, dot, mul_imag, scale, sub};
+use crate::math::{lin3, vector::all_finite};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// Smallest `|μ(t)|` for which the program is evaluated (derivatives of the normalisation scale as
@@ -83,14 +83,19 @@ impl<T: Real> BoundaryState<T> {
     /// assert!((qd.i - 0.1).abs() < 1e-15 && (qdd.w + 0.01).abs() < 1e-15);
     /// ```
     pub fn derivatives(&self, negate: bool) -> [Quaternion<T>; 3] {
+        // Component-wise (math::quat4), the same expressions as `quat::qdot` and nalgebra's operators.
         let q = self.q_ob.into_inner();
-        let qd = qdot(&self.q_ob, &self.omega_rel_b);
         let half = T::lit(0.5);
-        let qdd = (qd * Quaternion::from_imag(self.omega_rel_b)
-            + q * Quaternion::from_imag(self.omega_dot_rel_b))
-            * half;
+        let qd = scale(&mul_imag(&q, &self.omega_rel_b), half);
+        let qdd = scale(
+            &add(
+                &mul_imag(&qd, &self.omega_rel_b),
+                &mul_imag(&q, &self.omega_dot_rel_b),
+            ),
+            half,
+        );
         if negate {
-            [-q, -qd, -qdd]
+            [quat4::neg(&q), quat4::neg(&qd), quat4::neg(&qdd)]
         } else {
             [q, qd, qdd]
         }
@@ -140,7 +145,33 @@ pub struct Quintic<T: Real> {
 
 #[inline]
 fn quat_finite<T: Real>(q: &Quaternion<T>) -> bool {
-    q.w.is_finite() && q.i.is_finite() && q.j.is_finite() && q.k.is_finite()
+    quat4::all_finite(q)
+}
+
+#[inline(always)]
+fn coeff_finite<T: Real>(c: &[Quaternion<T>; 6]) -> bool {
+    let [c0, c1, c2, c3, c4, c5] = c;
+    quat_finite(c0)
+        && quat_finite(c1)
+        && quat_finite(c2)
+        && quat_finite(c3)
+        && quat_finite(c4)
+        && quat_finite(c5)
+}
+
+/// `((d0·k0 + d1·k1) + d2·k2)·s` per component: one closed-form coefficient (`x − y·k` is written
+/// `x + y·(−k)`, which is the same floating-point number).
+#[inline(always)]
+fn comb3<T: Real>(d: [&Quaternion<T>; 3], k: [T; 3], s: T) -> Quaternion<T> {
+    let [d0, d1, d2] = d;
+    let [k0, k1, k2] = k;
+    let f = |a: T, b: T, c: T| ((a * k0 + b * k1) + c * k2) * s;
+    Quaternion::new(
+        f(d0.w, d1.w, d2.w),
+        f(d0.i, d1.i, d2.i),
+        f(d0.j, d1.j, d2.j),
+        f(d0.k, d1.k, d2.k),
+    )
 }
 
 impl<T: Real> Quintic<T> {
@@ -167,7 +198,7 @@ impl<T: Real> Quintic<T> {
             return None;
         }
         let [p0, v0, a0] = start.derivatives(false);
-        let negate = p0.dot(end.q_ob.as_ref()) < T::zero();
+        let negate = dot(&p0, end.q_ob.as_ref()) < T::zero();
         let [pk, vk, ak] = end.derivatives(negate);
         Self::plan_from_derivatives([p0, v0, a0], [pk, vk, ak], t_start_s, duration_s)
     }
@@ -201,15 +232,18 @@ impl<T: Real> Quintic<T> {
         let inv = T::one() / tau;
         let inv2 = inv * inv;
         let inv3 = inv2 * inv;
-        let d0 = pk - (p0 + v0 * tau + a0 * (half * tau2));
-        let d1 = (vk - (v0 + a0 * tau)) * tau;
-        let d2 = (ak - a0) * tau2;
-        let c3 = (d0 * T::lit(10.0) - d1 * T::lit(4.0) + d2 * half) * inv3;
-        let c4 = (d0 * T::lit(-15.0) + d1 * T::lit(7.0) - d2) * (inv3 * inv);
-        let c5 = (d0 * T::lit(6.0) - d1 * T::lit(3.0) + d2 * half) * (inv3 * inv2);
-        let coeff = [p0, v0, a0 * half, c3, c4, c5];
+        // D₀ = q_k − (q⁰ + q̇⁰τ + ½q̈⁰τ²), D₁τ, D₂τ² (module doc), component-wise.
+        let d0 = sub(&pk, &axpy(&axpy(&p0, &v0, tau), &a0, half * tau2));
+        let d1 = scale(&sub(&vk, &axpy(&v0, &a0, tau)), tau);
+        let d2 = scale(&sub(&ak, &a0), tau2);
+        let l = T::lit;
+        let d = [&d0, &d1, &d2];
+        let c3 = comb3(d, [l(10.0), l(-4.0), half], inv3);
+        let c4 = comb3(d, [l(-15.0), l(7.0), l(-1.0)], inv3 * inv);
+        let c5 = comb3(d, [l(6.0), l(-3.0), half], inv3 * inv2);
+        let coeff = [p0, v0, scale(&a0, half), c3, c4, c5];
         let t_end_s = t_start_s + duration_s;
-        if !coeff.iter().all(quat_finite) || !t_end_s.is_finite() {
+        if !coeff_finite(&coeff) || !t_end_s.is_finite() {
             return None;
         }
         Some(Self {
@@ -238,21 +272,38 @@ impl<T: Real> Quintic<T> {
     /// ```
     pub fn to_absolute_time(&self) -> Self {
         let a = -self.t_origin_s;
-        let [d0, d1, d2, d3, d4, d5] = self.coeff;
+        let [d0, d1, d2, d3, d4, d5] = &self.coeff;
         let a2 = a * a;
         let a3 = a2 * a;
         let a4 = a3 * a;
         let a5 = a4 * a;
         let l = T::lit;
+        // Left-to-right sums of `d_k · (C(k, j) aᵏ⁻ʲ)`, component-wise (math::quat4).
         let coeff = [
-            d0 + d1 * a + d2 * a2 + d3 * a3 + d4 * a4 + d5 * a5,
-            d1 + d2 * (l(2.0) * a) + d3 * (l(3.0) * a2) + d4 * (l(4.0) * a3) + d5 * (l(5.0) * a4),
-            d2 + d3 * (l(3.0) * a) + d4 * (l(6.0) * a2) + d5 * (l(10.0) * a3),
-            d3 + d4 * (l(4.0) * a) + d5 * (l(10.0) * a2),
-            d4 + d5 * (l(5.0) * a),
-            d5,
+            axpy(
+                &axpy(&axpy(&axpy(&axpy(d0, d1, a), d2, a2), d3, a3), d4, a4),
+                d5,
+                a5,
+            ),
+            axpy(
+                &axpy(
+                    &axpy(&axpy(d1, d2, l(2.0) * a), d3, l(3.0) * a2),
+                    d4,
+                    l(4.0) * a3,
+                ),
+                d5,
+                l(5.0) * a4,
+            ),
+            axpy(
+                &axpy(&axpy(d2, d3, l(3.0) * a), d4, l(6.0) * a2),
+                d5,
+                l(10.0) * a3,
+            ),
+            axpy(&axpy(d3, d4, l(4.0) * a), d5, l(10.0) * a2),
+            axpy(d4, d5, l(5.0) * a),
+            *d5,
         ];
-        if !coeff.iter().all(quat_finite) {
+        if !coeff_finite(&coeff) {
             return *self;
         }
         Self {
@@ -285,12 +336,37 @@ impl<T: Real> Quintic<T> {
     /// ```
     pub fn evaluate_raw(&self, t_s: T) -> [Quaternion<T>; 3] {
         let x = t_s - self.t_origin_s;
-        let [c0, c1, c2, c3, c4, c5] = self.coeff;
+        let [c0, c1, c2, c3, c4, c5] = &self.coeff;
         let l = T::lit;
-        let mu = c0 + (c1 + (c2 + (c3 + (c4 + c5 * x) * x) * x) * x) * x;
-        let mud =
-            c1 + (c2 * l(2.0) + (c3 * l(3.0) + (c4 * l(4.0) + c5 * (l(5.0) * x)) * x) * x) * x;
-        let mudd = c2 * l(2.0) + (c3 * l(6.0) + (c4 * l(12.0) + c5 * (l(20.0) * x)) * x) * x;
+        // Horner, component-wise (math::quat4): μ = c₀ + (c₁ + (c₂ + (c₃ + (c₄ + c₅x)x)x)x)x and its
+        // two derivatives, the same expressions as nalgebra's operators would evaluate.
+        let mu = axpy(
+            c0,
+            &axpy(c1, &axpy(c2, &axpy(c3, &axpy(c4, c5, x), x), x), x),
+            x,
+        );
+        let mud = axpy(
+            c1,
+            &axpy(
+                &scale(c2, l(2.0)),
+                &axpy(
+                    &scale(c3, l(3.0)),
+                    &axpy(&scale(c4, l(4.0)), c5, l(5.0) * x),
+                    x,
+                ),
+                x,
+            ),
+            x,
+        );
+        let mudd = axpy(
+            &scale(c2, l(2.0)),
+            &axpy(
+                &scale(c3, l(6.0)),
+                &axpy(&scale(c4, l(12.0)), c5, l(20.0) * x),
+                x,
+            ),
+            x,
+        );
         [mu, mud, mudd]
     }
 
@@ -309,9 +385,16 @@ impl<T: Real> Quintic<T> {
     pub fn evaluate(&self, t_s: T) -> Option<ProgramPoint<T>> {
         // ±inf clamps to an end below; only NaN (unordered) is rejected.
         t_s.partial_cmp(&t_s)?;
-        let t = t_s.max(self.t_start_s).min(self.t_end_s);
+        // Plain comparisons (t_s is not NaN here): `max`/`min` are libm calls on the Cortex-M4F.
+        let t = if t_s < self.t_start_s {
+            self.t_start_s
+        } else if t_s > self.t_end_s {
+            self.t_end_s
+        } else {
+            t_s
+        };
         let [mu, mud, mudd] = self.evaluate_raw(t);
-        let n2 = mu.dot(&mu);
+        let n2 = dot(&mu, &mu);
         if !n2.is_finite() || n2 < T::lit(MIN_PROGRAM_NORM * MIN_PROGRAM_NORM) {
             return None;
         }
@@ -319,15 +402,20 @@ impl<T: Real> Quintic<T> {
         let inv_n = T::one() / n;
         let inv_n2 = inv_n * inv_n;
         let inv_n3 = inv_n2 * inv_n;
-        let s = mu.dot(&mud);
-        let q = mu * inv_n;
-        let qd = mud * inv_n - mu * (s * inv_n3);
+        let s = dot(&mu, &mud);
+        let q = scale(&mu, inv_n);
+        let qd = sub(&scale(&mud, inv_n), &scale(&mu, s * inv_n3));
         let bracket =
-            (mud.dot(&mud) + mu.dot(&mudd)) * inv_n3 - T::lit(3.0) * s * s * (inv_n3 * inv_n2);
-        let qdd = mudd * inv_n - mud * (T::lit(2.0) * s * inv_n3) - mu * bracket;
+            (dot(&mud, &mud) + dot(&mu, &mudd)) * inv_n3 - T::lit(3.0) * s * s * (inv_n3 * inv_n2);
+        let qdd = sub(
+            &sub(&scale(&mudd, inv_n), &scale(&mud, T::lit(2.0) * s * inv_n3)),
+            &scale(&mu, bracket),
+        );
+        // ω = 2 vec(q̃ ⊗ q̇), ω̇ = 2 vec(q̃ ⊗ q̈) (quat::rate_from_qdot, component-wise).
+        let two = T::lit(2.0);
+        let omega_rel_b = lin3::scale(&conj_mul_vec(&q, &qd), two);
+        let omega_dot_rel_b = lin3::scale(&conj_mul_vec(&q, &qdd), two);
         let q_ob = UnitQuaternion::new_unchecked(q);
-        let omega_rel_b = rate_from_qdot(&q_ob, &qd);
-        let omega_dot_rel_b = rate_from_qdot(&q_ob, &qdd);
         if !quat_finite(&qd)
             || !quat_finite(&qdd)
             || !all_finite(&omega_rel_b)
@@ -348,8 +436,87 @@ impl<T: Real> Quintic<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::quat::{self, from_wxyz};
+    use crate::math::quat::{self, from_wxyz, qdot, rate_from_qdot};
     use proptest::prelude::*;
+
+    /// The nalgebra-operator form of `plan` + `evaluate` (the code before the component-wise kernels),
+    /// kept as the reference of `component_wise_equals_nalgebra_operators`.
+    fn reference_plan(
+        a: &BoundaryState<f64>,
+        b: &BoundaryState<f64>,
+        tau: f64,
+    ) -> [Quaternion<f64>; 6] {
+        let der = |s: &BoundaryState<f64>, neg: bool| {
+            let q = s.q_ob.into_inner();
+            let qd = qdot(&s.q_ob, &s.omega_rel_b);
+            let qdd = (qd * Quaternion::from_imag(s.omega_rel_b)
+                + q * Quaternion::from_imag(s.omega_dot_rel_b))
+                * 0.5;
+            if neg { [-q, -qd, -qdd] } else { [q, qd, qdd] }
+        };
+        let [p0, v0, a0] = der(a, false);
+        let [pk, vk, ak] = der(b, p0.dot(b.q_ob.as_ref()) < 0.0);
+        let (tau2, inv) = (tau * tau, 1.0 / tau);
+        let (inv2, inv3) = (inv * inv, inv * inv * inv);
+        let d0 = pk - (p0 + v0 * tau + a0 * (0.5 * tau2));
+        let d1 = (vk - (v0 + a0 * tau)) * tau;
+        let d2 = (ak - a0) * tau2;
+        [
+            p0,
+            v0,
+            a0 * 0.5,
+            (d0 * 10.0 - d1 * 4.0 + d2 * 0.5) * inv3,
+            (d0 * -15.0 + d1 * 7.0 - d2) * (inv3 * inv),
+            (d0 * 6.0 - d1 * 3.0 + d2 * 0.5) * (inv3 * inv2),
+        ]
+    }
+
+    fn reference_evaluate(
+        c: &[Quaternion<f64>; 6],
+        x: f64,
+    ) -> (UnitQuaternion<f64>, Vector3<f64>, Vector3<f64>) {
+        let [c0, c1, c2, c3, c4, c5] = *c;
+        let mu = c0 + (c1 + (c2 + (c3 + (c4 + c5 * x) * x) * x) * x) * x;
+        let mud = c1 + (c2 * 2.0 + (c3 * 3.0 + (c4 * 4.0 + c5 * (5.0 * x)) * x) * x) * x;
+        let mudd = c2 * 2.0 + (c3 * 6.0 + (c4 * 12.0 + c5 * (20.0 * x)) * x) * x;
+        let n = mu.dot(&mu).sqrt();
+        let inv_n = 1.0 / n;
+        let (inv_n2, inv_n3) = (inv_n * inv_n, inv_n * inv_n * inv_n);
+        let s = mu.dot(&mud);
+        let qd = mud * inv_n - mu * (s * inv_n3);
+        let br = (mud.dot(&mud) + mu.dot(&mudd)) * inv_n3 - 3.0 * s * s * (inv_n3 * inv_n2);
+        let qdd = mudd * inv_n - mud * (2.0 * s * inv_n3) - mu * br;
+        let q = UnitQuaternion::new_unchecked(mu * inv_n);
+        (q, rate_from_qdot(&q, &qd), rate_from_qdot(&q, &qdd))
+    }
+
+    #[test]
+    fn component_wise_equals_nalgebra_operators() {
+        // The quat4 kernels evaluate nalgebra's expressions in nalgebra's order: coefficients and program
+        // values are equal as floating-point numbers (tolerance 0), at general boundary conditions.
+        let a = BoundaryState {
+            q_ob: q64(0.557, 0.663, 0.470, -0.171),
+            omega_rel_b: Vector3::new(0.01, -0.02, 0.005),
+            omega_dot_rel_b: Vector3::new(1e-4, 2e-4, -3e-4),
+        };
+        let b = BoundaryState {
+            q_ob: q64(-0.008, -0.003, -0.927, 0.375), // opposite sign: exercises the negation
+            omega_rel_b: Vector3::new(-0.004, 0.0, 0.012),
+            omega_dot_rel_b: Vector3::new(0.0, -1e-4, 5e-5),
+        };
+        let p = Quintic::plan(&a, &b, 0.0, 37.0).unwrap();
+        let want = reference_plan(&a, &b, 37.0);
+        assert_eq!(p.coeff, want);
+        for t in [0.0, 3.3, 18.5, 29.0, 37.0] {
+            let pt = p.evaluate(t).unwrap();
+            let (q, w, wd) = reference_evaluate(&want, t);
+            assert_eq!(
+                (pt.q_ob, pt.omega_rel_b, pt.omega_dot_rel_b),
+                (q, w, wd),
+                "t {t}"
+            );
+        }
+    }
 
     fn q64(w: f64, x: f64, y: f64, z: f64) -> UnitQuaternion<f64> {
         from_wxyz(w, x, y, z).unwrap()

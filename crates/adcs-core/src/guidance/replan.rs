@@ -47,6 +47,7 @@ use crate::guidance::inverse_dynamics::{
     DisturbanceModel, InverseDynamicsConfig, orbit_rate_b, torque,
 };
 use crate::guidance::quintic::{BoundaryState, Quintic};
+use crate::math::lin3;
 use crate::math::quat::{is_valid, normalize};
 use crate::math::vector::all_finite;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -346,7 +347,7 @@ pub fn step<T: Real, D: DisturbanceModel<T>>(
     }
     let estimate = match q_hat {
         Some(q) if rate_ok => {
-            let w_rel = input.omega_ib_b - orbit_rate_b(&q, w0);
+            let w_rel = lin3::sub(&input.omega_ib_b, &orbit_rate_b(&q, w0));
             if all_finite(&w_rel) {
                 Some((q, w_rel))
             } else {
@@ -384,8 +385,9 @@ pub fn step<T: Real, D: DisturbanceModel<T>>(
                         ReplanVariant::AbsoluteTime => prog.to_absolute_time(),
                     });
                     replanned = true;
-                    // Skip boundaries already passed (after a retry); bounded by n_skv.
-                    let passed = ((t + p.dt_s * half) / cfg.segment_s).floor();
+                    // Skip boundaries already passed (after a retry); bounded by n_skv. The ratio is
+                    // finite and ≥ 0 (t ≥ 0), so the truncating cast is the floor (no libm floorf).
+                    let passed = (t + p.dt_s * half) / cfg.segment_s;
                     let next = passed.to_f64() as u32;
                     state.segment = next.saturating_add(1).max(state.segment.saturating_add(1));
                 }
@@ -492,10 +494,10 @@ fn hold<T: Real, D: DisturbanceModel<T>>(
     if !out.status.contains(Status::ZEROED)
         && let Some(q) = normalize(input.q_ob.into_inner())
     {
-        let w_rel = input.omega_ib_b - orbit_rate_b(&q, w0);
+        let w_rel = lin3::sub(&input.omega_ib_b, &orbit_rate_b(&q, w0));
         let d = model.torque_b(&q, &w_rel, t);
         if all_finite(&d) {
-            m -= d;
+            m = lin3::sub(&m, &d);
         }
     }
     let (m, sat) = saturate(&m, &p.max_torque_b_nm);

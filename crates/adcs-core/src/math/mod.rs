@@ -8,5 +8,6 @@ pub mod dcm;
 pub mod lin3;
 pub mod propagate;
 pub mod quat;
+pub mod quat4;
 pub mod scalar;
 pub mod vector;
