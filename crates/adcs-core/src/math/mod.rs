@@ -5,6 +5,7 @@
 pub mod angles_seed_a;
 pub mod angles_seed_b;
 pub mod dcm;
+pub mod fast_trig;
 pub mod lin3;
 pub mod propagate;
 pub mod quat;
