@@ -282,6 +282,46 @@ mod tests {
     }
 
     #[test]
+    fn f32_recurrence_m6_against_direct_f64() {
+        // The flight configuration's size: M = 6 unit-amplitude harmonics, f32 recurrence vs the direct
+        // f64 sum of cos(πnt/t_k + ãₙ). Bound 4e-6 per axis: harmonic n carries about (n + 2) ε from
+        // the recurrence (sin_cos_fast of θ, n − 1 rotations, the Aₙ, Bₙ products) and n·π ε from the f32
+        // rounding of θ = πt/t_k itself, about 100 ε ≈ 6e-6 over n = 1..6 if every error aligned;
+        // measured 1.8e-6 (the f32 rounding of t and of the phases is in the reference too).
+        let amp: [Vector3<f64>; 6] = [Vector3::repeat(1.0); 6];
+        let ph: [Vector3<f64>; 6] =
+            core::array::from_fn(|n| Vector3::new(0.1 * n as f64, -1.0, 2.5 - 0.3 * n as f64));
+        let tk = 60.0;
+        let cfg = FourierConfig::new(
+            Vector3::zeros(),
+            amp.map(|v| v.cast::<f32>()),
+            ph.map(|v| v.cast::<f32>()),
+            60.0_f32,
+            0.1,
+            None,
+        )
+        .unwrap();
+        let mut worst = 0.0_f64;
+        for k in 0..600 {
+            let t32 = k as f32 * 0.1;
+            let t = f64::from(t32);
+            let mut want = Vector3::<f64>::zeros();
+            for (n, p) in ph.iter().enumerate() {
+                let arg = PI * (n + 1) as f64 * t / tk;
+                let p32 = p.cast::<f32>().cast::<f64>();
+                want += Vector3::new(
+                    (arg + p32.x).cos(),
+                    (arg + p32.y).cos(),
+                    (arg + p32.z).cos(),
+                );
+            }
+            let got = cfg.series(t32).cast::<f64>();
+            worst = worst.max((got - want).amax());
+        }
+        assert!(worst < 4e-6, "worst {worst}");
+    }
+
+    #[test]
     fn energy_of_a_single_harmonic() {
         // M = (cos(πt/t_k), 0, 0): E = ∫|cos| = 2 t_k/π. Rectangle rule with 1000 steps: error O(1e-6)
         // relative (the kink of |cos| at t_k/2 costs one step's worth, ~dt/t_k² ). Tolerance 1e-5 relative.
