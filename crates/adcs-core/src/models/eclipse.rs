@@ -196,7 +196,7 @@ pub fn conical_with<T: Real>(
     let a = || atan2_fast(sin_a, cos_a);
     let b = || atan2_fast(sin_b, cos_b);
     let zero = T::zero();
-    // sin(c − s) ≥ 0, sin(c − d) ≤ 0, sin(c + d) ≤ 0 (module-level NOTE above).
+    // sin(c − s) ≥ 0, sin(c − d) ≤ 0, sin(c + d) ≤ 0 (NOTE in the doc of `conical`).
     let (shadow, fraction) = if sin_c * cos_s - cos_c * sin_s >= zero {
         (Shadow::Sunlit, one)
     } else if sin_c * cos_d - cos_c * sin_d <= zero {
