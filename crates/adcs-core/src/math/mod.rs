@@ -5,8 +5,10 @@
 pub mod angles_seed_a;
 pub mod angles_seed_b;
 pub mod dcm;
+pub mod fast_trig;
 pub mod lin3;
 pub mod propagate;
 pub mod quat;
+pub mod quat4;
 pub mod scalar;
 pub mod vector;
