@@ -24,7 +24,8 @@
 
 use crate::Real;
 use crate::error::{ConfigError, check};
-use crate::estimation::observation::inverse_sym3;
+use crate::estimation::observation::{inverse_sym3, sym3_invertible};
+use crate::math::lin3::{axpy, dot, mat_vec, norm_sq};
 use crate::math::vector::{all_finite, normalize};
 use nalgebra::{Matrix3, Vector3};
 
@@ -276,7 +277,7 @@ pub fn step<T: Real>(cfg: &CssConfig<T>, currents_a: &CssCurrents<T>) -> CssOutp
     }
     status.lit = fit.lit;
     status.underdetermined = fit.underdetermined;
-    let intensity = fit.x.norm_squared().sqrt_hw();
+    let intensity = norm_sq(&fit.x).sqrt_hw();
     status.norm_mismatch = (intensity - T::one()).abs() > th.max_norm_error;
     CssOutput {
         sun_b: normalize(&fit.x, T::lit(1e-6)),
@@ -302,40 +303,38 @@ fn fit<T: Real>(
     let mut gram = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     let mut lit = 0u8;
-    let items = || {
-        cfg.normals_b
-            .iter()
-            .zip(y.iter())
-            .zip(use_k.iter())
-            .take(cfg.count)
-            .filter(|(_, u)| **u)
-            .map(|(ny, _)| ny)
-    };
-    for (n, yk) in items() {
-        gram += n * n.transpose();
-        rhs += n * *yk;
+    // `use_k` is false beyond `cfg.count` (only `step`'s loop over the configured sensors sets it), so the
+    // loops below run over the whole fixed-size arrays without `take`.
+    let sensors = || cfg.normals_b.iter().zip(y.iter()).zip(use_k.iter());
+    for ((n, yk), _) in sensors().filter(|(_, u)| **u) {
+        // G is symmetric: the upper triangle is accumulated and mirrored below.
+        gram.m11 += n.x * n.x;
+        gram.m12 += n.x * n.y;
+        gram.m13 += n.x * n.z;
+        gram.m22 += n.y * n.y;
+        gram.m23 += n.y * n.z;
+        gram.m33 += n.z * n.z;
+        rhs = axpy(&rhs, *yk, n);
         lit += 1;
     }
     if lit == 0 {
         return None;
     }
-    let eps = gram.trace() * T::lit(1e-6);
-    let underdetermined = inverse_sym3(&gram, T::lit(1e-3)).is_none();
-    let x = inverse_sym3(&(gram + Matrix3::identity() * eps), T::lit(1e-15))? * rhs;
+    (gram.m21, gram.m31, gram.m32) = (gram.m12, gram.m13, gram.m23);
+    let eps = (gram.m11 + gram.m22 + gram.m33) * T::lit(1e-6);
+    let underdetermined = !sym3_invertible(&gram, T::lit(1e-3));
+    let mut ridged = gram;
+    ridged.m11 += eps;
+    ridged.m22 += eps;
+    ridged.m33 += eps;
+    let x = mat_vec(&inverse_sym3(&ridged, T::lit(1e-15))?, &rhs);
     let mut sum2 = T::zero();
     let (mut worst, mut worst_r) = (0usize, -T::one());
-    for (k, ((n, yk), u)) in cfg
-        .normals_b
-        .iter()
-        .zip(y.iter())
-        .zip(use_k.iter())
-        .take(cfg.count)
-        .enumerate()
-    {
+    for (k, ((n, yk), u)) in sensors().enumerate() {
         if !*u {
             continue;
         }
-        let r = (*yk - n.dot(&x)).abs();
+        let r = (*yk - dot(n, &x)).abs();
         sum2 += r * r;
         if r > worst_r {
             worst = k;

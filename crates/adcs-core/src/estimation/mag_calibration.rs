@@ -18,7 +18,8 @@
 
 use crate::Real;
 use crate::error::{ConfigError, check};
-use crate::math::vector::{all_finite, norm};
+use crate::math::lin3::{mat_vec, norm_sq, sub};
+use crate::math::vector::all_finite;
 use nalgebra::{Matrix3, Vector3};
 
 /// Validated calibration.
@@ -145,8 +146,8 @@ pub fn apply<T: Real>(cfg: &MagCalConfig<T>, b_raw: &Vector3<T>) -> MagCalOutput
             status: MagCalStatus::Invalid,
         };
     }
-    let b = cfg.m * (b_raw - cfg.bias);
-    let n = norm(&b);
+    let b = mat_vec(&cfg.m, &sub(b_raw, &cfg.bias));
+    let n = norm_sq(&b).sqrt_hw();
     if !n.is_finite() {
         return MagCalOutput {
             b_b: Vector3::zeros(),

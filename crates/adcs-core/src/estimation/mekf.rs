@@ -19,7 +19,9 @@
 //! * `Q₁₁ = (σ_v² dt + σ_u² dt³/3) I`, `Q₁₂ = −(σ_u² dt²/2) I`, `Q₂₂ = σ_u² dt I`
 //!
 //! (the series of the three coefficients is used below `x = 0.1`). The product is formed from 3×3 blocks
-//! (`Φ₂₁ = 0`, `Φ₂₂ = I`), about 160 multiply–adds instead of two 6×6 products.
+//! (`Φ₂₁ = 0`, `Φ₂₂ = I`): with `P = [[A, B], [Bᵀ, C]]`, `X = Φ₁₁A + Φ₁₂Bᵀ`, `Y = Φ₁₁B + Φ₁₂C`,
+//! `P' = [[XΦ₁₁ᵀ + YΦ₁₂ᵀ + Q₁₁, Y + Q₁₂], [·, C + Q₂₂]]`, about 160 multiply–adds instead of two 6×6
+//! products, in straight-line per-element code.
 //!
 //! **Vector update** (one per observation, sequentially). With the predicted `b̂ = q̂⁻¹ r_i` and an
 //! orthonormal pair `e₁, e₂ ⊥ b̂` (`e₂ = b̂ × e₁`), the measured unit vector `b_m` gives the 2-D innovation
@@ -28,8 +30,8 @@
 //! `b_m ≈ b̂ + b̂ × δθ`, the two rows of `H` are `[−e₂ᵀ, 0]` and `[e₁ᵀ, 0]`; the QUEST noise model gives
 //! `R = σ² I₂`, so the two components are independent scalar updates (no matrix inverse). Each uses the
 //! Joseph form `P ← (I − K h) P (I − K h)ᵀ + σ² K Kᵀ`, evaluated for the rank-one structure as
-//! `M = P − K cᵀ`, `P ← M − (M hᵀ) Kᵀ + σ² K Kᵀ` with `c = P hᵀ` (exactly the Joseph product, valid for any
-//! gain). The error state is then folded in, `q̂ ← q̂ ⊗ exp(δθ)`, `b̂ ← b̂ + δb`.
+//! `P ← P − K eᵀ − c Kᵀ` with `c = P hᵀ`, `s = h c + σ²`, `e = c − s K` (the Joseph product expanded
+//! term by term, valid for any gain; symmetric, so only the 21 upper-triangle entries are formed). The error state is then folded in, `q̂ ← q̂ ⊗ exp(δθ)`, `b̂ ← b̂ + δb`.
 //!
 //! **Gating.** Before the update the normalized innovation squared `NIS = zᵀ S⁻¹ z`, `S = H P Hᵀ + σ² I₂`, is
 //! compared with `gate_nis`; under the model it is χ² with 2 degrees of freedom, whose quantile for
@@ -48,12 +50,19 @@
 //! attitude error quadratically (30° → ~5° → ~0.2°). A sensor that keeps failing therefore costs periodic
 //! re-inflations, visible in `reinflations_total`; isolating it is the caller's FDIR decision.
 //!
-//! **Keeping P symmetric and positive in f32.** After every update and propagation: `P ← ½(P + Pᵀ)`; the
+//! **Keeping P symmetric and positive in f32.** Every step forms only the upper triangle of its result and
+//! stores it mirrored, so `P` is exactly symmetric (the former explicit `P ← ½(P + Pᵀ)` is then the
+//! identity) and each step reads the upper triangle; after every update and propagation the
 //! diagonal is clamped below at `VAR_FLOOR_ATT_RAD2` / `VAR_FLOOR_BIAS` (a negative or zero variance
 //! from f32 cancellation would make the next `S` or gain meaningless); each off-diagonal is clamped to
 //! `|P_ij| ≤ ρ_max √(P_ii P_jj)`, `ρ_max = 0.99999`, so every 2×2 principal minor stays positive. With the
 //! Joseph form (a sum of positive semi-definite terms) these keep the f32 filter consistent; the
 //! Monte Carlo in `tests/tests/estimation_mekf.rs` runs it in f32 and f64.
+//!
+//! NOTE: a caller that writes an asymmetric `MekfState::p` itself gets its upper triangle used (earlier
+//! versions used `½(P + Pᵀ)`); the filter's own states are symmetric, for which the two are the same.
+//! Reading one triangle saves a pass of 15 additions per step (and about 700 bytes of the soft-float `f64`
+//! code in the firmware probe).
 //!
 //! **Divergence and reset.** [`check_divergence`] (run by [`step`]) declares divergence when the attitude,
 //! bias or covariance is non-finite or `trace P > max_cov_trace`, and re-initializes from a supplied
@@ -71,6 +80,10 @@
 use crate::Real;
 use crate::error::{ConfigError, check};
 use crate::estimation::observation::VectorObservation;
+use crate::math::lin3::{
+    add, axpy, cross, dot, mat_add, mat_mul, mat_tr_vec, mat_vec, norm_sq, rotate_inv, scale, sub,
+    transpose,
+};
 use crate::math::propagate::{exp_rotation, propagate as propagate_q};
 use crate::math::quat::is_valid;
 use crate::math::vector::{all_finite, saturate_box};
@@ -347,7 +360,7 @@ pub fn propagate<T: Real>(
     }
     let status = match omega_meas_b {
         Some(g) if gyro_ok(cfg, g) => {
-            state.omega_ib_b = g - state.bias_b;
+            state.omega_ib_b = sub(g, &state.bias_b);
             PropagateStatus::Ok
         }
         _ => PropagateStatus::GyroInvalid,
@@ -356,20 +369,67 @@ pub fn propagate<T: Real>(
     let dt = cfg.p.dt_s;
     propagate_q(&mut state.q_ib, &w, dt);
     let (phi11, phi12) = transition(&w, dt);
-    let (a, b, c) = blocks(&state.p);
-    let x = phi11 * a + phi12 * b.transpose();
-    let y = phi11 * b + phi12 * c;
-    let a_new = x * phi11.transpose() + y * phi12.transpose() + Matrix3::identity() * cfg.q11;
-    let b_new = y + Matrix3::identity() * cfg.q12;
-    let c_new = c + Matrix3::identity() * cfg.q22;
-    state.p = assemble(&a_new, &b_new, &c_new);
-    condition(&mut state.p);
+    let p = Cov::load(&state.p);
+    let x = mat_mul2(&phi11, &p.a, &phi12, &transpose(&p.b));
+    let y = mat_mul2(&phi11, &p.b, &phi12, &p.c);
+    // A' = X Φ₁₁ᵀ + Y Φ₁₂ᵀ + Q₁₁ is symmetric: its upper triangle is kept (Cov::condition mirrors it).
+    let mut next = Cov {
+        a: add_diag(
+            &mat_mul2(&x, &transpose(&phi11), &y, &transpose(&phi12)),
+            cfg.q11,
+        ),
+        b: add_diag(&y, cfg.q12),
+        c: add_diag(&p.c, cfg.q22),
+    };
+    next.condition();
+    next.store(&mut state.p);
     status
+}
+
+/// `A₁ B₁ + A₂ B₂` (one out-of-line copy per scalar type: the products dominate the soft-float `f64`
+/// image's size).
+#[inline(never)]
+fn mat_mul2<T: Real>(
+    a1: &Matrix3<T>,
+    b1: &Matrix3<T>,
+    a2: &Matrix3<T>,
+    b2: &Matrix3<T>,
+) -> Matrix3<T> {
+    mat_add(&mat_mul(a1, b1), &mat_mul(a2, b2))
+}
+
+/// `m + s I`.
+#[inline(always)]
+fn add_diag<T: Real>(m: &Matrix3<T>, s: T) -> Matrix3<T> {
+    let mut r = *m;
+    r.m11 += s;
+    r.m22 += s;
+    r.m33 += s;
+    r
+}
+
+/// `d I + s ω ωᵀ + k [ω×]`, the form of both blocks of `Φ`.
+#[inline(never)]
+fn sym_skew<T: Real>(w: &Vector3<T>, d: T, s: T, k: T) -> Matrix3<T> {
+    let sw = scale(w, s);
+    let kw = scale(w, k);
+    let (xy, xz, yz) = (sw.x * w.y, sw.x * w.z, sw.y * w.z);
+    Matrix3::new(
+        d + sw.x * w.x,
+        xy - kw.z,
+        xz + kw.y,
+        xy + kw.z,
+        d + sw.y * w.y,
+        yz - kw.x,
+        xz - kw.y,
+        yz + kw.x,
+        d + sw.z * w.z,
+    )
 }
 
 /// `Φ₁₁`, `Φ₁₂` of the module doc for the rate `w` held over `dt`.
 fn transition<T: Real>(w: &Vector3<T>, dt: T) -> (Matrix3<T>, Matrix3<T>) {
-    let w2 = w.norm_squared();
+    let w2 = norm_sq(w);
     let x2 = w2 * dt * dt;
     let one = T::one();
     let (ca, cb, cc) = if x2 < T::lit(0.01) {
@@ -386,64 +446,183 @@ fn transition<T: Real>(w: &Vector3<T>, dt: T) -> (Matrix3<T>, Matrix3<T>) {
         let (s, c) = x.sin_cos_fast();
         (s / wn, (one - c) / w2, (x - s) / (w2 * wn))
     };
-    let wx = w.cross_matrix();
-    let wx2 = w * w.transpose() - Matrix3::identity() * w2;
-    let phi11 = Matrix3::identity() - wx * ca + wx2 * cb;
-    let phi12 = wx * cb - Matrix3::identity() * dt - wx2 * cc;
+    // [ω×]² = ω ωᵀ − |ω|² I, so Φ₁₁ = (1 − b|ω|²) I + b ω ωᵀ − a [ω×] and
+    // Φ₁₂ = (c|ω|² − dt) I − c ω ωᵀ + b [ω×] (a, b, c the three coefficients above).
+    let phi11 = sym_skew(w, one - cb * w2, cb, -ca);
+    let phi12 = sym_skew(w, cc * w2 - dt, -cc, cb);
     (phi11, phi12)
 }
 
-fn blocks<T: Real>(p: &Matrix6<T>) -> (Matrix3<T>, Matrix3<T>, Matrix3<T>) {
-    (
-        p.fixed_view::<3, 3>(0, 0).into_owned(),
-        p.fixed_view::<3, 3>(0, 3).into_owned(),
-        p.fixed_view::<3, 3>(3, 3).into_owned(),
+/// The covariance as its 3×3 blocks `[[a, b], [bᵀ, c]]`, `a` and `c` stored whole and kept symmetric.
+///
+/// NOTE: the filter's arithmetic runs on these blocks with straight-line per-element code (the firmware
+/// probe measured nalgebra's 6×6 operators at about 8 instructions per element on the Cortex-M4F); the
+/// state keeps the `Matrix6` of the public API, read once and written once per step.
+#[derive(Clone, Copy)]
+struct Cov<T> {
+    a: Matrix3<T>,
+    b: Matrix3<T>,
+    c: Matrix3<T>,
+}
+
+impl<T: Real> Cov<T> {
+    /// The blocks of the upper triangle of `P` (the filter stores `P` exactly symmetric: see the module
+    /// doc).
+    #[inline(never)]
+    fn load(p: &Matrix6<T>) -> Self {
+        Self {
+            a: Matrix3::new(
+                p.m11, p.m12, p.m13, p.m12, p.m22, p.m23, p.m13, p.m23, p.m33,
+            ),
+            b: Matrix3::new(
+                p.m14, p.m15, p.m16, p.m24, p.m25, p.m26, p.m34, p.m35, p.m36,
+            ),
+            c: Matrix3::new(
+                p.m44, p.m45, p.m46, p.m45, p.m55, p.m56, p.m46, p.m56, p.m66,
+            ),
+        }
+    }
+
+    /// Writes the blocks back into the 6×6 matrix (symmetric).
+    #[inline(never)]
+    fn store(&self, p: &mut Matrix6<T>) {
+        let (a, b, c) = (&self.a, &self.b, &self.c);
+        *p = Matrix6::new(
+            a.m11, a.m12, a.m13, b.m11, b.m12, b.m13, //
+            a.m12, a.m22, a.m23, b.m21, b.m22, b.m23, //
+            a.m13, a.m23, a.m33, b.m31, b.m32, b.m33, //
+            b.m11, b.m21, b.m31, c.m11, c.m12, c.m13, //
+            b.m12, b.m22, b.m32, c.m12, c.m22, c.m23, //
+            b.m13, b.m23, b.m33, c.m13, c.m23, c.m33,
+        );
+    }
+
+    /// Floors the diagonal and clamps correlations (module doc); the blocks are already symmetric.
+    #[inline(never)]
+    fn condition(&mut self) {
+        let (fa, fb) = (T::lit(VAR_FLOOR_ATT_RAD2), T::lit(VAR_FLOOR_BIAS));
+        // A NaN stays NaN so that `check_divergence` sees it.
+        let floor = |d: &mut T, f: T| {
+            if *d < f {
+                *d = f;
+            }
+        };
+        floor(&mut self.a.m11, fa);
+        floor(&mut self.a.m22, fa);
+        floor(&mut self.a.m33, fa);
+        floor(&mut self.c.m11, fb);
+        floor(&mut self.c.m22, fb);
+        floor(&mut self.c.m33, fb);
+        let rho2 = T::lit(RHO_MAX * RHO_MAX);
+        // The limit of P_ij is ρ² P_ii P_jj, evaluated as (ρ² P_ii) P_jj.
+        let (d1, d2, d3) = (self.a.m11, self.a.m22, self.a.m33);
+        let (d4, d5, d6) = (self.c.m11, self.c.m22, self.c.m33);
+        let (r1, r2, r3, r4, r5) = (rho2 * d1, rho2 * d2, rho2 * d3, rho2 * d4, rho2 * d5);
+        let a = &mut self.a;
+        a.m12 = clamp_corr(a.m12, r1, d2);
+        a.m13 = clamp_corr(a.m13, r1, d3);
+        a.m23 = clamp_corr(a.m23, r2, d3);
+        (a.m21, a.m31, a.m32) = (a.m12, a.m13, a.m23);
+        let c = &mut self.c;
+        c.m12 = clamp_corr(c.m12, r4, d5);
+        c.m13 = clamp_corr(c.m13, r4, d6);
+        c.m23 = clamp_corr(c.m23, r5, d6);
+        (c.m21, c.m31, c.m32) = (c.m12, c.m13, c.m23);
+        let b = &mut self.b;
+        b.m11 = clamp_corr(b.m11, r1, d4);
+        b.m12 = clamp_corr(b.m12, r1, d5);
+        b.m13 = clamp_corr(b.m13, r1, d6);
+        b.m21 = clamp_corr(b.m21, r2, d4);
+        b.m22 = clamp_corr(b.m22, r2, d5);
+        b.m23 = clamp_corr(b.m23, r2, d6);
+        b.m31 = clamp_corr(b.m31, r3, d4);
+        b.m32 = clamp_corr(b.m32, r3, d5);
+        b.m33 = clamp_corr(b.m33, r3, d6);
+    }
+
+    /// One scalar Joseph update with the measurement row `[hᵀ, 0]`, variance `r` and innovation `z`
+    /// (module doc), accumulating the error state in `(dth, dbi)`.
+    #[inline(never)]
+    fn scalar_update(
+        &mut self,
+        h: &Vector3<T>,
+        r: T,
+        z: T,
+        dth: &mut Vector3<T>,
+        dbi: &mut Vector3<T>,
+    ) {
+        // c = P [h; 0] = (a h, bᵀ h).
+        let ca = mat_vec(&self.a, h);
+        let cb = mat_tr_vec(&self.b, h);
+        let g = dot(h, &ca);
+        let s = g + r;
+        let inv_s = T::one() / s;
+        let (ka, kb) = (scale(&ca, inv_s), scale(&cb, inv_s));
+        let innov = z - dot(h, dth);
+        *dth = axpy(dth, innov, &ka);
+        *dbi = axpy(dbi, innov, &kb);
+        // Joseph form for the rank-one gain, expanded: (I − K h) P (I − K h)ᵀ + r K Kᵀ
+        // = P − K cᵀ − c Kᵀ + (h c + r) K Kᵀ = P − K eᵀ − c Kᵀ with e = c − (h c + r) K (zero for the
+        // optimal gain up to rounding, kept so that the update stays the Joseph product).
+        let (ea, eb) = (axpy(&ca, -s, &ka), axpy(&cb, -s, &kb));
+        // A and C are symmetric: their upper triangles are kept.
+        self.a = upper_mirrored(&rank2_block(&self.a, &ka, &ca, &ka, &ea));
+        self.b = rank2_block(&self.b, &ka, &ca, &kb, &eb);
+        self.c = upper_mirrored(&rank2_block(&self.c, &kb, &cb, &kb, &eb));
+    }
+}
+
+/// `P − kᵢ eⱼᵀ − cᵢ kⱼᵀ` for one 3×3 block of the Joseph update (out of line: one copy serves the three
+/// blocks).
+#[inline(never)]
+fn rank2_block<T: Real>(
+    p: &Matrix3<T>,
+    ki: &Vector3<T>,
+    ci: &Vector3<T>,
+    kj: &Vector3<T>,
+    ej: &Vector3<T>,
+) -> Matrix3<T> {
+    let f = |pij: T, kii: T, cii: T, kjj: T, ejj: T| pij - kii * ejj - cii * kjj;
+    Matrix3::new(
+        f(p.m11, ki.x, ci.x, kj.x, ej.x),
+        f(p.m12, ki.x, ci.x, kj.y, ej.y),
+        f(p.m13, ki.x, ci.x, kj.z, ej.z),
+        f(p.m21, ki.y, ci.y, kj.x, ej.x),
+        f(p.m22, ki.y, ci.y, kj.y, ej.y),
+        f(p.m23, ki.y, ci.y, kj.z, ej.z),
+        f(p.m31, ki.z, ci.z, kj.x, ej.x),
+        f(p.m32, ki.z, ci.z, kj.y, ej.y),
+        f(p.m33, ki.z, ci.z, kj.z, ej.z),
     )
 }
 
-fn assemble<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>, c: &Matrix3<T>) -> Matrix6<T> {
-    let mut p = Matrix6::zeros();
-    p.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
-    p.fixed_view_mut::<3, 3>(0, 3).copy_from(b);
-    p.fixed_view_mut::<3, 3>(3, 0).copy_from(&b.transpose());
-    p.fixed_view_mut::<3, 3>(3, 3).copy_from(c);
-    p
+/// The symmetric matrix with the upper triangle of `m`.
+#[inline(always)]
+fn upper_mirrored<T: Real>(m: &Matrix3<T>) -> Matrix3<T> {
+    Matrix3::new(
+        m.m11, m.m12, m.m13, m.m12, m.m22, m.m23, m.m13, m.m23, m.m33,
+    )
 }
 
-/// Symmetrizes, floors the diagonal and clamps correlations (module doc).
+/// `v` clamped to `±√lim2`, `lim2 = ρ²P_ii · P_jj` (kept when `v² ≤ lim2` or NaN). Out of line: 15 copies
+/// per conditioning would cost the soft-float `f64` image about 1 KiB.
+#[inline(never)]
+fn clamp_corr<T: Real>(v: T, rho2_pii: T, pjj: T) -> T {
+    let lim2 = rho2_pii * pjj;
+    if v * v > lim2 {
+        let lim = lim2.sqrt_hw();
+        if v >= T::zero() { lim } else { -lim }
+    } else {
+        v
+    }
+}
+
+/// Floors the diagonal and clamps correlations of the upper triangle, then mirrors it (module doc).
+#[cfg(test)]
 fn condition<T: Real>(p: &mut Matrix6<T>) {
-    let half = T::lit(0.5);
-    let sym = (*p + p.transpose()) * half;
-    *p = sym;
-    let (fa, fb) = (T::lit(VAR_FLOOR_ATT_RAD2), T::lit(VAR_FLOOR_BIAS));
-    let mut diag = p.diagonal();
-    for (k, d) in diag.iter_mut().enumerate() {
-        let floor = if k < 3 { fa } else { fb };
-        // A NaN stays NaN so that `check_divergence` sees it.
-        if *d < floor {
-            *d = floor;
-        }
-    }
-    p.set_diagonal(&diag);
-    let rho2 = T::lit(RHO_MAX * RHO_MAX);
-    for (j, dj) in diag.iter().enumerate() {
-        for (i, di) in diag.iter().enumerate().take(j) {
-            let lim2 = rho2 * *di * *dj;
-            let (pij, pji) = (p.get((i, j)).copied(), p.get((j, i)).copied());
-            if let (Some(v), Some(_)) = (pij, pji)
-                && v * v > lim2
-            {
-                let lim = lim2.sqrt_hw();
-                let c = if v >= T::zero() { lim } else { -lim };
-                if let Some(e) = p.get_mut((i, j)) {
-                    *e = c;
-                }
-                if let Some(e) = p.get_mut((j, i)) {
-                    *e = c;
-                }
-            }
-        }
-    }
+    let mut c = Cov::load(p);
+    c.condition();
+    c.store(p);
 }
 
 /// Outcome of [`update_vector`].
@@ -487,15 +666,16 @@ pub fn update_vector<T: Real>(
     let Ok(u) = obs.to_unit(T::lit(MIN_VECTOR_NORM)) else {
         return UpdateOutcome::Invalid;
     };
-    let b_pred = state.q_ib.inverse() * u.r;
+    let b_pred = rotate_inv(&state.q_ib, &u.r);
     let (e1, e2) = tangent_basis(&b_pred);
     // Tangent-plane rotation vector from b_pred to the measurement.
-    let perp = u.b - b_pred * b_pred.dot(&u.b);
-    let sin_a = perp.norm_squared().sqrt_hw();
-    let ang = sin_a.atan2(b_pred.dot(&u.b));
+    let cos_a = dot(&b_pred, &u.b);
+    let perp = axpy(&u.b, -cos_a, &b_pred);
+    let sin_a = norm_sq(&perp).sqrt_hw();
+    let ang = sin_a.atan2(cos_a);
     let (z1, z2) = if sin_a > T::lit(1e-12) {
         let k = ang / sin_a;
-        (e1.dot(&perp) * k, e2.dot(&perp) * k)
+        (dot(&e1, &perp) * k, dot(&e2, &perp) * k)
     } else {
         // Parallel (z = 0) or exactly anti-parallel (angle π, direction undefined: take e₁).
         (ang, T::zero())
@@ -503,9 +683,9 @@ pub fn update_vector<T: Real>(
     let (h1, h2) = (-e2, e1);
     let r = u.sigma_rad * u.sigma_rad;
 
-    let a = state.p.fixed_view::<3, 3>(0, 0).into_owned();
-    let (u1, u2) = (a * h1, a * h2);
-    let (s11, s12, s22) = (h1.dot(&u1) + r, h1.dot(&u2), h2.dot(&u2) + r);
+    let mut p = Cov::load(&state.p);
+    let (u1, u2) = (mat_vec(&p.a, &h1), mat_vec(&p.a, &h2));
+    let (s11, s12, s22) = (dot(&h1, &u1) + r, dot(&h1, &u2), dot(&h2, &u2) + r);
     let det = s11 * s22 - s12 * s12;
     let nis = (s22 * z1 * z1 - T::lit(2.0) * s12 * z1 * z2 + s11 * z2 * z2) / det;
     if !det.is_finite() || det <= T::zero() || !nis.is_finite() || nis > cfg.p.gate_nis {
@@ -518,28 +698,16 @@ pub fn update_vector<T: Real>(
         return UpdateOutcome::Rejected(shown);
     }
 
-    let mut dx = Vector6::zeros();
-    for (h, z) in [(h1, z1), (h2, z2)] {
-        let c: Vector6<T> = state.p.fixed_columns::<3>(0) * h;
-        let s = h.dot(&c.fixed_rows::<3>(0)) + r;
-        let k = c / s;
-        let innov = z - h.dot(&dx.fixed_rows::<3>(0));
-        dx += k * innov;
-        // Joseph form for the rank-one gain: M = (I − K h) P, P = M (I − K h)ᵀ + r K Kᵀ.
-        let mut m = state.p;
-        m.ger(-T::one(), &k, &c, T::one());
-        let d: Vector6<T> = m.fixed_columns::<3>(0) * h;
-        m.ger(-T::one(), &d, &k, T::one());
-        m.ger(r, &k, &k, T::one());
-        state.p = m;
-        condition(&mut state.p);
-    }
-    let dtheta = Vector3::new(dx.x, dx.y, dx.z);
-    let dbias = Vector3::new(dx.w, dx.a, dx.b);
+    let (mut dtheta, mut dbias) = (Vector3::zeros(), Vector3::zeros());
+    p.scalar_update(&h1, r, z1, &mut dtheta, &mut dbias);
+    p.condition();
+    p.scalar_update(&h2, r, z2, &mut dtheta, &mut dbias);
+    p.condition();
+    p.store(&mut state.p);
     state.q_ib *= exp_rotation(&dtheta);
     state.q_ib.renormalize_fast();
     let lim = Vector3::repeat(cfg.p.max_bias_rad_s);
-    state.bias_b = clamp_box(&(state.bias_b + dbias), &lim);
+    state.bias_b = clamp_box(&add(&state.bias_b, &dbias), &lim);
     UpdateOutcome::Applied(nis)
 }
 
@@ -565,10 +733,10 @@ fn tangent_basis<T: Real>(v: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
     } else {
         Vector3::z()
     };
-    let c = v.cross(&axis);
+    let c = cross(v, &axis);
     // |c| ≥ sqrt(2/3) for a unit v: no small division.
-    let e1 = c / c.norm_squared().sqrt_hw();
-    (e1, v.cross(&e1))
+    let e1 = scale(&c, T::one() / norm_sq(&c).sqrt_hw());
+    (e1, cross(v, &e1))
 }
 
 /// Checks for divergence (non-finite state or covariance, `trace P > max_cov_trace`) and, if found,

@@ -10,8 +10,9 @@
 //! `A_est = R(δθ_b) A_true`; every covariance the estimators return is `E[δθ_b δθ_bᵀ]` (rad²).
 
 use crate::Real;
+use crate::math::lin3::{mat_scale, norm_sq, scale};
 use crate::math::quat::error_quat;
-use crate::math::vector::{all_finite, normalize};
+use crate::math::vector::all_finite;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// One vector observation: a body-frame measurement, the matching reference direction and its accuracy.
@@ -77,8 +78,8 @@ impl<T: Real> VectorObservation<T> {
             return Err(ObservationFault::BadSigma);
         }
         match (
-            normalize(&self.body_b, min_norm),
-            normalize(&self.reference_i, min_norm),
+            normalize3(&self.body_b, min_norm),
+            normalize3(&self.reference_i, min_norm),
         ) {
             (Some(b), Some(r)) => Ok(UnitObservation {
                 b,
@@ -87,6 +88,22 @@ impl<T: Real> VectorObservation<T> {
             }),
             _ => Err(ObservationFault::ZeroVector),
         }
+    }
+}
+
+/// [`normalize`](crate::math::vector::normalize) with the same tests and the same per-component
+/// division, written out.
+///
+/// NOTE: `math::vector::normalize` divides through nalgebra's `v / n`, which the firmware probe measured as
+/// a loop through the stack (about 20 instructions more per call at opt-level "s"); every estimator
+/// normalizes two vectors per observation.
+#[inline(always)]
+fn normalize3<T: Real>(v: &Vector3<T>, min_norm: T) -> Option<Vector3<T>> {
+    let n = norm_sq(v).sqrt_hw();
+    if n.is_finite() && n > min_norm && n > T::zero() {
+        Some(Vector3::new(v.x / n, v.y / n, v.z / n))
+    } else {
+        None
     }
 }
 
@@ -114,12 +131,12 @@ pub fn error_vector_b<T: Real>(
 ) -> Vector3<T> {
     let e = error_quat(q_est, q_true);
     let v = Vector3::new(e.i, e.j, e.k);
-    let s = v.norm_squared().sqrt_hw();
+    let s = norm_sq(&v).sqrt_hw();
     if s < T::lit(1e-9) {
-        return v * T::lit(2.0);
+        return scale(&v, T::lit(2.0));
     }
     let angle = T::lit(2.0) * s.atan2(e.w);
-    v * (angle / s)
+    scale(&v, angle / s)
 }
 
 /// Inverse of a symmetric 3×3 matrix by its adjugate; `None` when `det ≤ tiny · (trace/3)³` (singular or
@@ -132,20 +149,35 @@ pub fn error_vector_b<T: Real>(
 /// assert!((inverse_sym3(&m, 1e-12).unwrap() * m - Matrix3::identity()).norm() < 1e-14);
 /// ```
 pub fn inverse_sym3<T: Real>(m: &Matrix3<T>, tiny: T) -> Option<Matrix3<T>> {
-    let c11 = m.m22 * m.m33 - m.m23 * m.m32;
-    let c12 = m.m23 * m.m31 - m.m21 * m.m33;
-    let c13 = m.m21 * m.m32 - m.m22 * m.m31;
-    let det = m.m11 * c11 + m.m12 * c12 + m.m13 * c13;
-    let t = m.trace() / T::lit(3.0);
-    if !det.is_finite() || !t.is_finite() || t <= T::zero() || det <= tiny * t * t * t {
-        return None;
-    }
+    let (det, c11, c12, c13) = sym3_det(m, tiny)?;
     let c22 = m.m11 * m.m33 - m.m13 * m.m31;
     let c23 = m.m12 * m.m31 - m.m11 * m.m32;
     let c33 = m.m11 * m.m22 - m.m12 * m.m21;
     let inv = T::one() / det;
     // Symmetric input: the adjugate is symmetric, so c21 = c12 etc.
-    Some(Matrix3::new(c11, c12, c13, c12, c22, c23, c13, c23, c33) * inv)
+    Some(mat_scale(
+        &Matrix3::new(c11, c12, c13, c12, c22, c23, c13, c23, c33),
+        inv,
+    ))
+}
+
+/// `true` when [`inverse_sym3`] with the same `tiny` would return `Some` (the determinant test alone).
+pub(crate) fn sym3_invertible<T: Real>(m: &Matrix3<T>, tiny: T) -> bool {
+    sym3_det(m, tiny).is_some()
+}
+
+/// The determinant test of [`inverse_sym3`]: `(det, c11, c12, c13)` (the first row of the adjugate) or `None`.
+#[inline(always)]
+fn sym3_det<T: Real>(m: &Matrix3<T>, tiny: T) -> Option<(T, T, T, T)> {
+    let c11 = m.m22 * m.m33 - m.m23 * m.m32;
+    let c12 = m.m23 * m.m31 - m.m21 * m.m33;
+    let c13 = m.m21 * m.m32 - m.m22 * m.m31;
+    let det = m.m11 * c11 + m.m12 * c12 + m.m13 * c13;
+    let t = (m.m11 + m.m22 + m.m33) / T::lit(3.0);
+    if !det.is_finite() || !t.is_finite() || t <= T::zero() || det <= tiny * t * t * t {
+        return None;
+    }
+    Some((det, c11, c12, c13))
 }
 
 #[cfg(test)]

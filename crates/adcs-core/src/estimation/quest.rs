@@ -28,6 +28,7 @@ use crate::error::{ConfigError, check};
 use crate::estimation::observation::{
     AttitudeSolution, UnitObservation, VectorObservation, inverse_sym3,
 };
+use crate::math::lin3::{cross, dot, mat_add, mat_scale, mat_vec, norm_sq, outer, transpose};
 use crate::math::quat::{normalize, shortest};
 use nalgebra::{Matrix3, Matrix4, Quaternion, Vector3, Vector4};
 
@@ -161,17 +162,17 @@ pub fn step<T: Real, const N: usize>(
         let rel = sigma_min / u.sigma_rad;
         let w = rel * rel;
         sum_w += w;
-        b_mat += u.b * u.r.transpose() * w;
-        fisher += (Matrix3::identity() - u.b * u.b.transpose()) * w;
+        b_mat = mat_add(&b_mat, &mat_scale(&outer(&u.b, &u.r), w));
+        fisher = mat_add(&fisher, &mat_scale(&one_minus_outer(&u.b), w));
     }
-    let b_mat = b_mat / sum_w;
+    let b_mat = mat_div(&b_mat, sum_w);
     let Some(fisher_inv) = inverse_sym3(&fisher, T::lit(1e-9)) else {
         return fail(QuestStatus::NearParallel);
     };
-    let cov = fisher_inv * (sigma_min * sigma_min);
+    let cov = mat_scale(&fisher_inv, sigma_min * sigma_min);
 
-    let s = b_mat + b_mat.transpose();
-    let sigma = b_mat.trace();
+    let s = mat_add(&b_mat, &transpose(&b_mat));
+    let sigma = b_mat.m11 + b_mat.m22 + b_mat.m33;
     let z = Vector3::new(
         b_mat.m23 - b_mat.m32,
         b_mat.m31 - b_mat.m13,
@@ -180,11 +181,11 @@ pub fn step<T: Real, const N: usize>(
     let kappa = s.m22 * s.m33 - s.m23 * s.m32 + s.m11 * s.m33 - s.m13 * s.m31 + s.m11 * s.m22
         - s.m12 * s.m21;
     let delta = s.determinant();
-    let sz = s * z;
+    let sz = mat_vec(&s, &z);
     let a = sigma * sigma - kappa;
-    let b = sigma * sigma + z.norm_squared();
-    let c = delta + z.dot(&sz);
-    let d = sz.norm_squared();
+    let b = sigma * sigma + norm_sq(&z);
+    let c = delta + dot(&z, &sz);
+    let d = norm_sq(&sz);
     let (lambda, iterations, converged) = newton(a, b, c, d, sigma, cfg.max_iterations);
 
     let k = Matrix4::new(
@@ -236,12 +237,46 @@ fn has_separated_pair<T: Real, const N: usize>(
     for (i, ui) in units.iter().enumerate() {
         let Some(ui) = ui else { continue };
         for uj in units.iter().skip(i + 1).flatten() {
-            if ui.b.cross(&uj.b).norm_squared() >= s2 && ui.r.cross(&uj.r).norm_squared() >= s2 {
+            if norm_sq(&cross(&ui.b, &uj.b)) >= s2 && norm_sq(&cross(&ui.r, &uj.r)) >= s2 {
                 return true;
             }
         }
     }
     false
+}
+
+/// `I − b bᵀ` (symmetric: the upper triangle, mirrored).
+#[inline(always)]
+fn one_minus_outer<T: Real>(b: &Vector3<T>) -> Matrix3<T> {
+    let one = T::one();
+    let (xy, xz, yz) = (-(b.x * b.y), -(b.x * b.z), -(b.y * b.z));
+    Matrix3::new(
+        one - b.x * b.x,
+        xy,
+        xz,
+        xy,
+        one - b.y * b.y,
+        yz,
+        xz,
+        yz,
+        one - b.z * b.z,
+    )
+}
+
+/// Element-wise `M / d`.
+#[inline(always)]
+fn mat_div<T: Real>(m: &Matrix3<T>, d: T) -> Matrix3<T> {
+    Matrix3::new(
+        m.m11 / d,
+        m.m12 / d,
+        m.m13 / d,
+        m.m21 / d,
+        m.m22 / d,
+        m.m23 / d,
+        m.m31 / d,
+        m.m32 / d,
+        m.m33 / d,
+    )
 }
 
 /// Newton's method on the characteristic polynomial from λ = 1; returns (λ, iterations, converged).

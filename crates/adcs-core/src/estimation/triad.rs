@@ -20,6 +20,7 @@ use crate::Real;
 use crate::error::{ConfigError, check};
 use crate::estimation::observation::{AttitudeSolution, UnitObservation, VectorObservation};
 use crate::math::dcm;
+use crate::math::lin3::{cross, dot, mat_add, norm_sq, outer};
 use nalgebra::{Matrix3, Vector3};
 
 /// Validated TRIAD configuration.
@@ -133,19 +134,20 @@ pub fn step<T: Real>(
     }
 }
 
-/// Orthonormal triad `(t₁, t₂, t₃)` of a primary and secondary unit vector; `None` if near-parallel.
-fn triad_frame<T: Real>(
-    v1: &Vector3<T>,
-    v2: &Vector3<T>,
-    sin_min: T,
-) -> Option<(Vector3<T>, Vector3<T>, Vector3<T>)> {
-    let cross = v1.cross(v2);
-    let s = cross.norm_squared().sqrt_hw();
+/// Three orthonormal vectors `(t₁, t₂, t₃)`.
+type Triad<T> = (Vector3<T>, Vector3<T>, Vector3<T>);
+
+/// Orthonormal triad `(t₁, t₂, t₃)` of a primary and secondary unit vector and `|v₁ × v₂|²`; `None` if
+/// near-parallel.
+fn triad_frame<T: Real>(v1: &Vector3<T>, v2: &Vector3<T>, sin_min: T) -> Option<(Triad<T>, T)> {
+    let c = cross(v1, v2);
+    let s2 = norm_sq(&c);
+    let s = s2.sqrt_hw();
     if !s.is_finite() || s < sin_min || s <= T::zero() {
         return None;
     }
-    let t2 = cross / s;
-    Some((*v1, t2, v1.cross(&t2)))
+    let t2 = Vector3::new(c.x / s, c.y / s, c.z / s);
+    Some(((*v1, t2, cross(v1, &t2)), s2))
 }
 
 fn solve<T: Real>(
@@ -153,17 +155,36 @@ fn solve<T: Real>(
     p: &UnitObservation<T>,
     s: &UnitObservation<T>,
 ) -> Option<AttitudeSolution<T>> {
-    let (b1, b2, b3) = triad_frame(&p.b, &s.b, cfg.sin_min_separation)?;
-    let (r1, r2, r3) = triad_frame(&p.r, &s.r, cfg.sin_min_separation)?;
-    let rot = r1 * b1.transpose() + r2 * b2.transpose() + r3 * b3.transpose();
+    let ((b1, b2, b3), sin2) = triad_frame(&p.b, &s.b, cfg.sin_min_separation)?;
+    let ((r1, r2, r3), _) = triad_frame(&p.r, &s.r, cfg.sin_min_separation)?;
+    let rot = mat_add(
+        &mat_add(&outer(&r1, &b1), &outer(&r2, &b2)),
+        &outer(&r3, &b3),
+    );
     let q_ib = dcm::to_quat(&rot)?;
-    let c = p.b.dot(&s.b);
-    let sin2 = p.b.cross(&s.b).norm_squared();
+    let c = dot(&p.b, &s.b);
     let (v1, v2) = (p.sigma_rad * p.sigma_rad, s.sigma_rad * s.sigma_rad);
     let k = T::one() / sin2;
-    let bb = p.b * p.b.transpose();
-    let sym = p.b * s.b.transpose() + s.b * p.b.transpose();
-    let cov = Matrix3::identity() * v1 + (bb * (v2 - v1) + sym * (v1 * c)) * k;
+    // P = σ₁² I + k [(σ₂² − σ₁²) b₁b₁ᵀ + σ₁² c (b₁b₂ᵀ + b₂b₁ᵀ)], symmetric: the upper triangle, mirrored.
+    let (d, e) = (v2 - v1, v1 * c);
+    let (x, y) = (&p.b, &s.b);
+    let f = |i1: T, j1: T, i2: T, j2: T| (i1 * j1 * d + (i1 * j2 + i2 * j1) * e) * k;
+    let (m12, m13, m23) = (
+        f(x.x, x.y, y.x, y.y),
+        f(x.x, x.z, y.x, y.z),
+        f(x.y, x.z, y.y, y.z),
+    );
+    let cov = Matrix3::new(
+        v1 + f(x.x, x.x, y.x, y.x),
+        m12,
+        m13,
+        m12,
+        v1 + f(x.y, x.y, y.y, y.y),
+        m23,
+        m13,
+        m23,
+        v1 + f(x.z, x.z, y.z, y.z),
+    );
     Some(AttitudeSolution {
         q_ib,
         cov_att_b: cov,
