@@ -370,14 +370,12 @@ pub fn propagate<T: Real>(
     propagate_q(&mut state.q_ib, &w, dt);
     let (phi11, phi12) = transition(&w, dt);
     let p = Cov::load(&state.p);
-    let x = mat_mul2(&phi11, &p.a, &phi12, &transpose(&p.b));
-    let y = mat_mul2(&phi11, &p.b, &phi12, &p.c);
+    // All three products as `M₁N₁ᵀ + M₂N₂ᵀ` (A and C are symmetric, so A = Aᵀ and C = Cᵀ).
+    let x = mat_mul2_tr(&phi11, &p.a, &phi12, &p.b);
+    let y = mat_mul2_tr(&phi11, &transpose(&p.b), &phi12, &p.c);
     // A' = X Φ₁₁ᵀ + Y Φ₁₂ᵀ + Q₁₁ is symmetric: its upper triangle is kept (Cov::condition mirrors it).
     let mut next = Cov {
-        a: add_diag(
-            &mat_mul2(&x, &transpose(&phi11), &y, &transpose(&phi12)),
-            cfg.q11,
-        ),
+        a: add_diag(&mat_mul2_tr(&x, &phi11, &y, &phi12), cfg.q11),
         b: add_diag(&y, cfg.q12),
         c: add_diag(&p.c, cfg.q22),
     };
@@ -386,16 +384,16 @@ pub fn propagate<T: Real>(
     status
 }
 
-/// `A₁ B₁ + A₂ B₂` (one out-of-line copy per scalar type: the products dominate the soft-float `f64`
-/// image's size).
+/// `M₁ N₁ᵀ + M₂ N₂ᵀ` (one out-of-line copy per scalar type: the products dominate the soft-float `f64`
+/// image's size; the transposes are free inside it, not copies at each call).
 #[inline(never)]
-fn mat_mul2<T: Real>(
-    a1: &Matrix3<T>,
-    b1: &Matrix3<T>,
-    a2: &Matrix3<T>,
-    b2: &Matrix3<T>,
+fn mat_mul2_tr<T: Real>(
+    m1: &Matrix3<T>,
+    n1: &Matrix3<T>,
+    m2: &Matrix3<T>,
+    n2: &Matrix3<T>,
 ) -> Matrix3<T> {
-    mat_add(&mat_mul(a1, b1), &mat_mul(a2, b2))
+    mat_add(&mat_mul(m1, &transpose(n1)), &mat_mul(m2, &transpose(n2)))
 }
 
 /// `m + s I`.
