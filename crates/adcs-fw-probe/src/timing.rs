@@ -128,7 +128,11 @@ impl Stats {
 pub fn time<I, O>(inputs: &[I], f: impl Fn(&I) -> O) -> Stats {
     let step = |i: usize| {
         if let Some(x) = inputs.get(i) {
-            black_box(f(black_box(x)));
+            // The result stays where the step wrote it: `black_box(&r)` makes it observable without the
+            // extra copy `black_box(r)` would add (for the MEKF's 6×6 covariance ~1 200 instructions,
+            // byte by byte, the copy being unaligned).
+            let r = f(black_box(x));
+            black_box(&r);
         }
     };
     let empty = |i: usize| {
