@@ -13,6 +13,7 @@ use crate::Real;
 use crate::actuation::{DipoleCommand, MagSample};
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::vector::{all_finite, saturate_box};
 use nalgebra::Vector3;
 
@@ -101,7 +102,7 @@ pub fn field_norm2<T: Real>(cfg: &DipoleConfig<T>, mag: &MagSample<T>) -> Result
     if !mag.valid || !all_finite(&mag.b_field_b_t) {
         return Err(Status::FIELD_INVALID);
     }
-    let b2 = mag.b_field_b_t.norm_squared();
+    let b2 = lin3::norm_sq(&mag.b_field_b_t);
     if !b2.is_finite() {
         return Err(Status::FIELD_INVALID | Status::OVERFLOW);
     }
@@ -128,22 +129,65 @@ pub fn limit<T: Real>(
     dipole_b_am2: &Vector3<T>,
     status: Status,
 ) -> DipoleCommand<T> {
-    if !all_finite(dipole_b_am2) {
-        return DipoleCommand::zero(status | Status::OVERFLOW);
-    }
-    let lim = &cfg.max_dipole_b_am2;
-    let m = dipole_b_am2;
-    if m.x.abs() > lim.x || m.y.abs() > lim.y || m.z.abs() > lim.z {
-        DipoleCommand {
-            dipole_b_am2: saturate_box_exact(m, lim),
-            status: status | Status::SATURATED,
-        }
-    } else {
-        DipoleCommand {
-            dipole_b_am2: *m,
+    match fit_box(dipole_b_am2, &cfg.max_dipole_b_am2) {
+        Boxed::Inside(m) => DipoleCommand {
+            dipole_b_am2: m,
             status,
-        }
+        },
+        Boxed::Scaled(m) => DipoleCommand {
+            dipole_b_am2: m,
+            status: status | Status::SATURATED,
+        },
+        Boxed::NonFinite => DipoleCommand::zero(status | Status::OVERFLOW),
     }
+}
+
+/// Result of [`fit_box`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Boxed<T: nalgebra::Scalar> {
+    /// Every component within its limit: the input, unchanged.
+    Inside(Vector3<T>),
+    /// Scaled down into the box ([`saturate_box_exact`]'s result, bit for bit).
+    Scaled(Vector3<T>),
+    /// A component is NaN or infinite.
+    NonFinite,
+}
+
+/// The test "within the box?", the finiteness check and [`saturate_box_exact`] in one pass, for a
+/// **validated** limit (every component finite and `> 0`, as the configs' `positive3` guarantees).
+///
+/// The inside test `|v_k| <= l_k` is false for NaN and for ±∞, so a vector that passes it is finite and
+/// the nominal path needs no separate finiteness check. The scaled path computes the same sequence as
+/// [`saturate_box`] (`s = 1`, then `s = l_k/|v_k|` whenever `|v_k|·s > l_k`, axis x, y, z) and the same
+/// clamp as [`saturate_box_exact`], so the result is bit-for-bit theirs.
+///
+/// NOTE: written out because the probe measured the separate test, `all_finite`, the out-of-line
+/// `saturate_box_exact` and its own finiteness test at about 110 instructions on the saturated path.
+#[inline(always)]
+pub(crate) fn fit_box<T: Real>(v: &Vector3<T>, lim: &Vector3<T>) -> Boxed<T> {
+    let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
+    if ax <= lim.x && ay <= lim.y && az <= lim.z {
+        return Boxed::Inside(*v);
+    }
+    if !all_finite(v) {
+        return Boxed::NonFinite;
+    }
+    let mut s = T::one();
+    if ax > lim.x {
+        // ax > l > 0: the division is safe and the ratio lies in (0, 1).
+        s = lim.x / ax;
+    }
+    if ay * s > lim.y {
+        s = lim.y / ay;
+    }
+    if az * s > lim.z {
+        s = lim.z / az;
+    }
+    Boxed::Scaled(Vector3::new(
+        clamp_sym(v.x * s, lim.x),
+        clamp_sym(v.y * s, lim.y),
+        clamp_sym(v.z * s, lim.z),
+    ))
 }
 
 /// [`saturate_box`] followed by a clamp to `±limit`, so that the rounding of `v·(l/v)` (up to one ulp
@@ -209,7 +253,7 @@ pub fn allocate<T: Real>(
     if !all_finite(torque_b_nm) {
         return DipoleCommand::zero(Status::DEMAND_INVALID);
     }
-    let l = mag.b_field_b_t.cross(torque_b_nm) * (T::one() / b2);
+    let l = lin3::scale(&lin3::cross(&mag.b_field_b_t, torque_b_nm), T::one() / b2);
     limit(cfg, &l, Status::OK)
 }
 
@@ -223,7 +267,7 @@ pub fn allocate<T: Real>(
 /// ```
 #[inline]
 pub fn realized_torque<T: Real>(dipole_b_am2: &Vector3<T>, b_field_b_t: &Vector3<T>) -> Vector3<T> {
-    dipole_b_am2.cross(b_field_b_t)
+    lin3::cross(dipole_b_am2, b_field_b_t)
 }
 
 /// Seed B eq. (6): the part of `u` a magnetorquer can make, `u − (u·B)B/|B|²`; `None` for a zero or
@@ -238,11 +282,15 @@ pub fn realized_torque<T: Real>(dipole_b_am2: &Vector3<T>, b_field_b_t: &Vector3
 /// ```
 #[inline]
 pub fn projected_torque<T: Real>(u: &Vector3<T>, b_field_b_t: &Vector3<T>) -> Option<Vector3<T>> {
-    let b2 = b_field_b_t.norm_squared();
+    let b2 = lin3::norm_sq(b_field_b_t);
     if !(b2.is_finite() && b2 > T::zero() && all_finite(u)) {
         return None;
     }
-    Some(u - b_field_b_t * (u.dot(b_field_b_t) / b2))
+    Some(lin3::axpy(
+        u,
+        -(lin3::dot(u, b_field_b_t) / b2),
+        b_field_b_t,
+    ))
 }
 
 #[cfg(test)]
@@ -371,6 +419,34 @@ pub(crate) mod tests {
             prop_assert!(within(&cmd.dipole_b_am2, &lim));
             if !valid || !all_finite(&b) || !all_finite(&u) {
                 prop_assert!(cmd.dipole_b_am2 == Vector3::zeros() && cmd.status.contains(Status::ZEROED));
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(100_000))]
+        #[test]
+        fn fit_box_equals_test_then_saturate_box_exact(v in v3(), l in v3(), w in prop::array::uniform3(-1.0f32..1.0)) {
+            // fit_box against the sequence it replaces (all_finite, the inside test, saturate_box_exact),
+            // for arbitrary-bit vectors and ordinary ones, with any valid limit (finite, > 0). Tolerance:
+            // none, the same operations in the same order.
+            let lim = l.map(|x| if x.is_finite() && x.abs() > 0.0 { x.abs() } else { 0.5 });
+            for x in [v, Vector3::from(w), Vector3::from(w) * 1e30] {
+                let expected = if !all_finite(&x) {
+                    Boxed::NonFinite
+                } else if x.x.abs() > lim.x || x.y.abs() > lim.y || x.z.abs() > lim.z {
+                    Boxed::Scaled(saturate_box_exact(&x, &lim))
+                } else {
+                    Boxed::Inside(x)
+                };
+                let got = fit_box(&x, &lim);
+                match (got, expected) {
+                    (Boxed::Inside(a), Boxed::Inside(b)) | (Boxed::Scaled(a), Boxed::Scaled(b)) => {
+                        prop_assert!(a.iter().zip(b.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+                    }
+                    (Boxed::NonFinite, Boxed::NonFinite) => {}
+                    _ => prop_assert!(false, "{:?} vs {:?}", got, expected),
+                }
             }
         }
     }

@@ -13,9 +13,10 @@
 //! Cost: 3 multiplications, the saturation test, 3 multiplications for the duty (reciprocals precomputed).
 
 use crate::Real;
-use crate::actuation::dipole::saturate_box_exact;
+use crate::actuation::dipole::{Boxed, clamp_sym, fit_box};
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::vector::all_finite;
 use nalgebra::Vector3;
 
@@ -146,7 +147,7 @@ pub fn drive<T: Real>(
         return RodCommand::zero(Status::DEMAND_INVALID);
     }
     let mut status = Status::OK;
-    let mut i = dipole_b_am2.component_mul(&cfg.inv_gain_a_per_am2);
+    let mut i = lin3::cmul(dipole_b_am2, &cfg.inv_gain_a_per_am2);
     let [fx, fy, fz] = failed;
     if fx || fy || fz {
         status |= Status::ROD_FAILED;
@@ -160,18 +161,23 @@ pub fn drive<T: Real>(
             i.z = T::zero();
         }
     }
-    let lim = &cfg.max_current_a;
-    if !all_finite(&i) {
-        return RodCommand::zero(status | Status::OVERFLOW);
-    }
-    if i.x.abs() > lim.x || i.y.abs() > lim.y || i.z.abs() > lim.z {
-        status |= Status::SATURATED;
-        i = saturate_box_exact(&i, lim);
+    // One pass: inside test, finiteness, scaling (bit-for-bit `saturate_box_exact`).
+    match fit_box(&i, &cfg.max_current_a) {
+        Boxed::Inside(v) => i = v,
+        Boxed::Scaled(v) => {
+            status |= Status::SATURATED;
+            i = v;
+        }
+        Boxed::NonFinite => return RodCommand::zero(status | Status::OVERFLOW),
     }
     // The duty of a saturated channel is exactly ±1 up to rounding; clamp so rounding cannot exceed it.
     let one = T::one();
-    let d = i.component_mul(&cfg.inv_max_current_per_a);
-    let duty = d.map(|x| x.max(-one).min(one));
+    let d = lin3::cmul(&i, &cfg.inv_max_current_per_a);
+    let duty = Vector3::new(
+        clamp_sym(d.x, one),
+        clamp_sym(d.y, one),
+        clamp_sym(d.z, one),
+    );
     RodCommand {
         current_a: i,
         duty,

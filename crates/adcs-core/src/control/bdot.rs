@@ -25,6 +25,7 @@ use crate::actuation::dipole::{DipoleConfig, field_norm2, limit};
 use crate::actuation::{DipoleCommand, MagSample};
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::vector::all_finite;
 use nalgebra::Vector3;
 
@@ -179,7 +180,7 @@ impl<T: Real> Default for DifferentiatorState<T> {
 /// // First difference initialises the filter: exactly (2e-5 − 1e-5)/1 s, not α times it.
 /// assert_eq!(differentiate(&cfg, &mut st, &s(2e-5)), Ok(Vector3::new(1e-5, 0.0, 0.0)));
 /// ```
-#[inline]
+#[inline(always)]
 pub fn differentiate<T: Real>(
     cfg: &DifferentiatorConfig<T>,
     st: &mut DifferentiatorState<T>,
@@ -202,28 +203,55 @@ pub fn differentiate<T: Real>(
         st.missed = 0;
         return Err(Status::NOT_READY);
     }
-    let mut raw = (b - st.b_prev_b_t) * cfg.inv_dt_per_s;
+    let mut raw = lin3::scale(&lin3::sub(&b, &st.b_prev_b_t), cfg.inv_dt_per_s);
     if st.missed > 0 {
         // Bridge the gap: the difference spans (missed + 1) intervals. One division, only on this branch.
-        let n = T::lit(f64::from(st.missed) + 1.0);
-        raw /= n;
+        let n = if st.missed < 31 {
+            small_count(st.missed + 1)
+        } else {
+            T::lit(f64::from(st.missed) + 1.0)
+        };
+        raw = Vector3::new(raw.x / n, raw.y / n, raw.z / n);
     }
     st.b_prev_b_t = b;
     st.missed = 0;
+    if st.have_rate {
+        let prev = &st.bdot_b_t_s;
+        let filtered = lin3::add(prev, &lin3::scale(&lin3::sub(&raw, prev), cfg.alpha));
+        // A finite update implies a finite difference: with α > 0 a non-finite `raw` (or history) makes
+        // every later term non-finite. So the nominal path needs one finiteness test, not two.
+        if all_finite(&filtered) {
+            st.bdot_b_t_s = filtered;
+            return Ok(filtered);
+        }
+    }
     if !all_finite(&raw) {
         // Finite samples whose difference overflows: restart from this sample.
         st.have_rate = false;
         return Err(Status::OVERFLOW | Status::NOT_READY);
     }
-    let filtered = st.bdot_b_t_s + (raw - st.bdot_b_t_s) * cfg.alpha;
-    // An overflowing filter update (finite but absurd history) restarts the filter from this difference.
-    st.bdot_b_t_s = if st.have_rate && all_finite(&filtered) {
-        filtered
-    } else {
-        raw
-    };
+    // First difference, or an overflowing filter update (finite but absurd history): (re)start the filter
+    // from this difference.
+    st.bdot_b_t_s = raw;
     st.have_rate = true;
-    Ok(st.bdot_b_t_s)
+    Ok(raw)
+}
+
+/// `k < 32` as `T`, exactly: its binary digits summed in `T` (integers below 2⁵, exact in any binary
+/// float; the constants are compile-time literals).
+///
+/// NOTE: `T::lit(f64::from(k))` is three software double-precision calls on the Cortex-M4F (`__aeabi_ui2d`,
+/// `__aeabi_dadd`, `__aeabi_d2f`, about 150 instructions by the firmware probe); this is about 20.
+#[inline(always)]
+fn small_count<T: Real>(k: u32) -> T {
+    let digit = |mask: u32, value: f64| {
+        if k & mask != 0 {
+            T::lit(value)
+        } else {
+            T::zero()
+        }
+    };
+    ((digit(16, 16.0) + digit(8, 8.0)) + (digit(4, 4.0) + digit(2, 2.0))) + digit(1, 1.0)
 }
 
 /// Validated B-dot configuration.
@@ -335,8 +363,8 @@ pub fn step<T: Real>(
     };
     let b = &mag.b_field_b_t;
     let inv_b2 = T::one() / b2;
-    let bdot_perp = bdot - b * (b.dot(&bdot) * inv_b2);
-    let m = bdot_perp * (-cfg.gain_nms * inv_b2);
+    let bdot_perp = lin3::axpy(&bdot, -(lin3::dot(b, &bdot) * inv_b2), b);
+    let m = lin3::scale(&bdot_perp, -cfg.gain_nms * inv_b2);
     limit(&cfg.alloc, &m, Status::OK)
 }
 
@@ -517,6 +545,129 @@ mod tests {
             step(&cfg, &mut st, &MagSample { b_field_b_t: b0, valid: true });
             let c = step(&cfg, &mut st, &MagSample { b_field_b_t: b0 + Vector3::from(d), valid: true });
             prop_assert!(within(&c.dipole_b_am2, &lim));
+        }
+    }
+
+    /// The differentiator and B-dot step as they were written before the straight-line rewrite (nalgebra
+    /// operators, two finiteness tests, `T::lit` for the gap count): the reference the rewrite must equal
+    /// bit for bit.
+    fn reference_step(
+        cfg: &BdotConfig<f32>,
+        st: &mut DifferentiatorState<f32>,
+        mag: &MagSample<f32>,
+    ) -> DipoleCommand<f32> {
+        let dcfg = &cfg.diff;
+        let b = mag.b_field_b_t;
+        let bdot = 'd: {
+            if !mag.valid || !all_finite(&b) {
+                if st.have_prev {
+                    st.missed = st.missed.saturating_add(1);
+                    if st.missed > dcfg.max_gap_samples {
+                        *st = DifferentiatorState::default();
+                        return DipoleCommand::zero(
+                            Status::FIELD_INVALID | Status::STALE | Status::NOT_READY,
+                        );
+                    }
+                }
+                return DipoleCommand::zero(Status::FIELD_INVALID | Status::STALE);
+            }
+            if !st.have_prev {
+                st.b_prev_b_t = b;
+                st.have_prev = true;
+                st.missed = 0;
+                return DipoleCommand::zero(Status::NOT_READY);
+            }
+            let mut raw = (b - st.b_prev_b_t) * dcfg.inv_dt_per_s;
+            if st.missed > 0 {
+                raw /= (f64::from(st.missed) + 1.0) as f32;
+            }
+            st.b_prev_b_t = b;
+            st.missed = 0;
+            if !all_finite(&raw) {
+                st.have_rate = false;
+                return DipoleCommand::zero(Status::OVERFLOW | Status::NOT_READY);
+            }
+            let filtered = st.bdot_b_t_s + (raw - st.bdot_b_t_s) * dcfg.alpha;
+            st.bdot_b_t_s = if st.have_rate && all_finite(&filtered) {
+                filtered
+            } else {
+                raw
+            };
+            st.have_rate = true;
+            break 'd st.bdot_b_t_s;
+        };
+        let b2 = match field_norm2(&cfg.alloc, mag) {
+            Ok(b2) => b2,
+            Err(s) => return DipoleCommand::zero(s),
+        };
+        let inv_b2 = 1.0 / b2;
+        let m = (bdot - b * (b.dot(&bdot) * inv_b2)) * (-cfg.gain_nms * inv_b2);
+        let lim = cfg.alloc.max_dipole_b_am2();
+        if !all_finite(&m) {
+            return DipoleCommand::zero(Status::OVERFLOW);
+        }
+        if m.x.abs() > lim.x || m.y.abs() > lim.y || m.z.abs() > lim.z {
+            DipoleCommand {
+                dipole_b_am2: crate::actuation::dipole::saturate_box_exact(&m, &lim),
+                status: Status::SATURATED,
+            }
+        } else {
+            DipoleCommand {
+                dipole_b_am2: m,
+                status: Status::OK,
+            }
+        }
+    }
+
+    fn same_bits(a: &Vector3<f32>, b: &Vector3<f32>) -> bool {
+        a.iter()
+            .zip(b.iter())
+            .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+    }
+
+    #[test]
+    fn small_count_is_exact() {
+        // Every count the gap bridge can see (max_gap_samples ≤ 16 gives k ≤ 17; the routine covers < 32),
+        // against the integer itself: exact equality, no tolerance (integers below 2^24 are exact floats).
+        for k in 0..32_u32 {
+            assert_eq!(small_count::<f32>(k), k as f32);
+            assert_eq!(small_count::<f64>(k), f64::from(k));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(100_000))]
+        #[test]
+        fn rewrite_equals_reference_bit_for_bit(
+            seq in prop::collection::vec((v3(), any::<bool>(), 0u8..4), 1..6),
+            start in (v3(), v3(), any::<bool>(), any::<bool>(), 0u32..40),
+            near in prop::array::uniform3(-6e-5f32..6e-5),
+        ) {
+            // Arbitrary-bit fields and state (including corrupted states: non-finite history, any gap
+            // count), and realistic fields near `near` (where the arithmetic, not the reject paths, runs).
+            // Tolerance: none. The rewrite only reorders tests and replaces operators by the same
+            // per-component arithmetic, so the output and the state must match the reference exactly.
+            let lim = Vector3::new(0.2_f32, 0.1, 0.3);
+            let cfg = BdotConfig::new(1e-4_f32, DipoleConfig::new(lim, 1e-7).unwrap(),
+                DifferentiatorConfig::new(0.5, 1.0, 16).unwrap()).unwrap();
+            let (bp, bd, hp, hr, missed) = start;
+            let init = DifferentiatorState { b_prev_b_t: bp, bdot_b_t_s: bd, have_prev: hp, have_rate: hr, missed };
+            let mut a = BdotState { diff: init };
+            let mut r = init;
+            for (b, valid, kind) in seq {
+                let b = match kind {
+                    0 => b,
+                    _ => Vector3::from(near) + b.map(|x| if x.is_finite() { x * 1e-40 } else { 0.0 }),
+                };
+                let mag = MagSample { b_field_b_t: b, valid };
+                let ca = step(&cfg, &mut a, &mag);
+                let cr = reference_step(&cfg, &mut r, &mag);
+                prop_assert_eq!(ca.status, cr.status);
+                prop_assert!(same_bits(&ca.dipole_b_am2, &cr.dipole_b_am2), "{:?} {:?}", ca, cr);
+                prop_assert!(same_bits(&a.diff.bdot_b_t_s, &r.bdot_b_t_s));
+                prop_assert!(same_bits(&a.diff.b_prev_b_t, &r.b_prev_b_t));
+                prop_assert_eq!((a.diff.have_prev, a.diff.have_rate, a.diff.missed), (r.have_prev, r.have_rate, r.missed));
+            }
         }
     }
 }

@@ -15,6 +15,7 @@ use crate::actuation::dipole::{DipoleConfig, allocate, realized_torque};
 use crate::actuation::{DipoleCommand, MagSample};
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::vector::all_finite;
 use nalgebra::Vector3;
 
@@ -118,7 +119,10 @@ pub fn step<T: Real>(cfg: &MomentumConfig<T>, input: &MomentumInput<T>) -> Momen
             realized_torque_b_nm: Vector3::zeros(),
         };
     }
-    let tau = (input.h_wheels_b_nms - cfg.h_ref_b_nms) * (-cfg.gain_per_s);
+    let tau = lin3::scale(
+        &lin3::sub(&input.h_wheels_b_nms, &cfg.h_ref_b_nms),
+        -cfg.gain_per_s,
+    );
     let command = allocate(&cfg.alloc, &tau, &input.mag);
     let t = realized_torque(&command.dipole_b_am2, &input.mag.b_field_b_t);
     MomentumOutput {

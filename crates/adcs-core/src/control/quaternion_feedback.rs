@@ -14,7 +14,7 @@
 //! * reference rate and acceleration in body axes `ω_rb = C(q_e)ᵀ ω_r`, `ω̇_rb = C(q_e)ᵀ ω̇_r`;
 //!   rate error `ω_e = ω − ω_rb`;
 //! * `u = −K_p e − K_d ω_e − K_i z + ω×Jω + J(ω̇_rb − ω×ω_rb)`, `z = ∫ e dt` (PID only);
-//! * `τ = saturate_box(u, τ_max)` ([`saturate_box_exact`]): scaled down as a whole, so the torque direction is kept.
+//! * `τ = saturate_box(u, τ_max)` ([`crate::actuation::dipole::saturate_box_exact`]): scaled down as a whole, so the torque direction is kept.
 //!
 //! The last two terms make the rate-error dynamics exactly `J ω̇_e = −K_p e − K_d ω_e − K_i z` (using
 //! `Ċ ω_r = ω × ω_rb` for the body-from-reference matrix), so the loop is the same for regulation and for
@@ -39,13 +39,12 @@
 //! finite rates) gives zero torque and `OVERFLOW`.
 
 use crate::Real;
-use crate::actuation::dipole::{clamp_sym, saturate_box_exact};
+use crate::actuation::dipole::{Boxed, clamp_sym, fit_box};
 use crate::control::{Status, TorqueCommand};
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
-use crate::math::quat::{error_quat, is_valid};
 use crate::math::vector::all_finite;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Proportional and derivative gains per body axis: `k_p` in N·m (per unit of error-quaternion vector
 /// part), `k_d` in N·m·s/rad.
@@ -284,6 +283,36 @@ impl<T: Real> TrackingConfig<T> {
     }
 }
 
+/// [`crate::math::quat::is_valid`] spelled out per component (nalgebra's 4-vector `norm_squared` and
+/// `imag()` are element loops at opt-level "s"). Same formula and summation order as nalgebra's
+/// `norm_squared` of a 4-vector (`(x² + z²) + (y² + w²)`), so the decision is bit-for-bit the same.
+#[inline(always)]
+fn unit_valid<T: Real>(q: &UnitQuaternion<T>) -> bool {
+    let c = &q.as_ref().coords; // [x, y, z, w]
+    let finite = c.w.is_finite() && c.x.is_finite() && c.y.is_finite() && c.z.is_finite();
+    let n2 = (c.x * c.x + c.z * c.z) + (c.y * c.y + c.w * c.w);
+    finite && (n2 - T::one()).abs() < T::lit(2e-3)
+}
+
+/// [`crate::math::quat::error_quat`] (`shortest(q_ref* ⊗ q)`) spelled out per component: nalgebra's
+/// Hamilton product with the conjugate's signs folded in (`x − (−a)·b = x + a·b` exactly in IEEE-754), the
+/// same terms in the same order, so the result is bit-for-bit nalgebra's.
+#[inline(always)]
+fn error_quat_sl<T: Real>(q_ref: &UnitQuaternion<T>, q: &UnitQuaternion<T>) -> UnitQuaternion<T> {
+    let a = &q_ref.as_ref().coords; // [x, y, z, w]
+    let b = &q.as_ref().coords;
+    let w = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
+    let x = a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y;
+    let y = a.w * b.y + a.x * b.z - a.y * b.w - a.z * b.x;
+    let z = a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w;
+    let q_e = if w < T::zero() {
+        Quaternion::new(-w, -x, -y, -z)
+    } else {
+        Quaternion::new(w, x, y, z)
+    };
+    UnitQuaternion::new_unchecked(q_e)
+}
+
 /// Inertia check shared by laws that take a full inertia matrix: finite, symmetric to `1e-6` of its largest
 /// diagonal entry, positive definite (Cholesky).
 pub(crate) fn check_inertia<T: Real>(j: &Matrix3<T>) -> Result<(), ConfigError> {
@@ -449,14 +478,14 @@ pub fn step<T: Real>(
     input: &TrackingInput<T>,
 ) -> TrackingOutput<T> {
     let mut status = Status::OK;
-    if !input.attitude_valid || !is_valid(&input.q_ib) {
+    if !input.attitude_valid || !unit_valid(&input.q_ib) {
         status |= Status::ATTITUDE_INVALID;
     }
     if !input.rate_valid || !all_finite(&input.omega_ib_b) {
         status |= Status::RATE_INVALID;
     }
     if !input.reference_valid
-        || !is_valid(&input.q_ir)
+        || !unit_valid(&input.q_ir)
         || !all_finite(&input.omega_ir_r)
         || !all_finite(&input.omega_dot_ir_r)
     {
@@ -466,8 +495,11 @@ pub fn step<T: Real>(
         return TrackingOutput::zero(status);
     }
 
-    let q_e = error_quat(&input.q_ir, &input.q_ib);
-    let e = q_e.imag();
+    let q_e = error_quat_sl(&input.q_ir, &input.q_ib);
+    let e = {
+        let c = &q_e.as_ref().coords;
+        Vector3::new(c.x, c.y, c.z)
+    };
     let omega = input.omega_ib_b;
     // Straight-line kernels (math::lin3): nalgebra's element loops cost ~8 instructions per element on
     // the M4F at opt-level "s".
@@ -490,19 +522,18 @@ pub fn step<T: Real>(
         let w = lin3::sub(&omega_dot_rb, &lin3::cross(&omega, &omega_rb));
         u = lin3::add(&u, &lin3::mat_vec(j, &w));
     }
-    if !all_finite(&u) {
-        let mut out = TrackingOutput::zero(Status::OVERFLOW);
-        out.error_vec_b = e;
-        return out;
-    }
-
-    let lim = &cfg.max_torque_b_nm;
-    let saturated = u.x.abs() > lim.x || u.y.abs() > lim.y || u.z.abs() > lim.z;
-    let torque = if saturated {
-        status |= Status::SATURATED;
-        saturate_box_exact(&u, lim)
-    } else {
-        u
+    // One pass: inside test, finiteness, scaling (bit-for-bit `saturate_box_exact`).
+    let (torque, saturated) = match fit_box(&u, &cfg.max_torque_b_nm) {
+        Boxed::Inside(t) => (t, false),
+        Boxed::Scaled(t) => {
+            status |= Status::SATURATED;
+            (t, true)
+        }
+        Boxed::NonFinite => {
+            let mut out = TrackingOutput::zero(Status::OVERFLOW);
+            out.error_vec_b = e;
+            return out;
+        }
     };
 
     // Conditional integration (anti-windup): advance only while unsaturated; clamp to the limit.
@@ -517,7 +548,7 @@ pub fn step<T: Real>(
                 clamp_sym(z.y, l.y),
                 clamp_sym(z.z, l.z),
             );
-            if clamped != z {
+            if clamped.x != z.x || clamped.y != z.y || clamped.z != z.z {
                 status |= Status::INTEGRATOR_HELD;
             }
             state.integral_s = clamped;
@@ -853,6 +884,30 @@ mod tests {
             prop_assert!(all_finite(&st.integral_s) && st.integral_s.amax() <= 5.0);
             if !(flags.0 && flags.1 && flags.2) {
                 prop_assert!(t == Vector3::zeros() && out.status.contains(Status::ZEROED));
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(100_000))]
+        #[test]
+        fn straight_line_quaternion_helpers_equal_math_quat(a in prop::array::uniform4(any_f32()),
+                                                            b in prop::array::uniform4(any_f32()),
+                                                            u in prop::array::uniform4(-1.0f32..1.0),
+                                                            v in prop::array::uniform4(-1.0f32..1.0)) {
+            // Arbitrary bits (NaN, ∞, denormals) and ordinary components: unit_valid must take the same
+            // decision as math::quat::is_valid, and error_quat_sl must return math::quat::error_quat's bits.
+            // Tolerance: none (same terms in the same order; NaN compared as NaN).
+            use crate::math::quat::{error_quat, is_valid};
+            let same = |x: f32, y: f32| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan());
+            for (p, q) in [(a, b), (u, v), (a, v), (u, b)] {
+                let qp = UnitQuaternion::new_unchecked(Quaternion::new(p[0], p[1], p[2], p[3]));
+                let qq = UnitQuaternion::new_unchecked(Quaternion::new(q[0], q[1], q[2], q[3]));
+                prop_assert_eq!(unit_valid(&qp), is_valid(&qp));
+                let x = error_quat_sl(&qp, &qq);
+                let y = error_quat(&qp, &qq);
+                prop_assert!(same(x.w, y.w) && same(x.i, y.i) && same(x.j, y.j) && same(x.k, y.k),
+                    "{:?} {:?}", x, y);
             }
         }
     }

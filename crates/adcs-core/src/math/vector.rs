@@ -2,6 +2,7 @@
 //! guarded normalization and direction-preserving saturation.
 
 use crate::Real;
+use crate::math::lin3;
 use nalgebra::Vector3;
 
 /// True when all three components are finite.
@@ -23,7 +24,7 @@ pub fn all_finite<T: Real>(v: &Vector3<T>) -> bool {
 /// ```
 #[inline]
 pub fn norm<T: Real>(v: &Vector3<T>) -> T {
-    v.norm_squared().sqrt_hw()
+    lin3::norm_sq(v).sqrt_hw()
 }
 
 /// Unit vector along `v`, or `None` when `v` is non-finite or shorter than `min_norm`.
@@ -38,7 +39,7 @@ pub fn norm<T: Real>(v: &Vector3<T>) -> T {
 pub fn normalize<T: Real>(v: &Vector3<T>, min_norm: T) -> Option<Vector3<T>> {
     let n = norm(v);
     if n.is_finite() && n > min_norm && n > T::zero() {
-        Some(v / n)
+        Some(Vector3::new(v.x / n, v.y / n, v.z / n))
     } else {
         None
     }
@@ -64,7 +65,8 @@ pub fn saturate_box<T: Real>(v: &Vector3<T>, limit: &Vector3<T>) -> Vector3<T> {
     shrink(&mut scale, v.x, limit.x);
     shrink(&mut scale, v.y, limit.y);
     shrink(&mut scale, v.z, limit.z);
-    v * scale
+    // Per component: nalgebra's `v * scale` is an element loop at opt-level "s".
+    lin3::scale(v, scale)
 }
 
 /// Lowers `scale` so that `|x|·scale <= limit`; a NaN or negative limit counts as 0.
@@ -92,8 +94,13 @@ pub fn saturate_norm<T: Real>(v: &Vector3<T>, limit: T) -> Vector3<T> {
         return Vector3::zeros();
     }
     let n = norm(v);
-    let limit = limit.max(T::zero());
-    if n > limit { v * (limit / n) } else { *v }
+    // Plain compare instead of `max` (libm fmaxf on the M4F); a NaN limit counts as 0, as with `max`.
+    let limit = if limit > T::zero() { limit } else { T::zero() };
+    if n > limit {
+        lin3::scale(v, limit / n)
+    } else {
+        *v
+    }
 }
 
 #[cfg(test)]
