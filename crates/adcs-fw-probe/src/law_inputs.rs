@@ -297,6 +297,33 @@ pub static DIPOLE: Inputs<6, 6> = Inputs::new([
     [1e-6, -2e-6, 5e-7, NAN, 0.0, 0.0],           // invalid field
 ]);
 
+/// `[torque_b (3) N·m, B (3) T]` for `dipole::allocate_with_failed` with failed rods; masks in
+/// [`DIPOLE_FAILED_META`].
+pub static DIPOLE_FAILED: Inputs<6, 6> = Inputs::new([
+    [1e-6, -2e-6, 5e-7, 2.0e-5, -1.0e-5, 3.0e-5], // nominal
+    [1e-4, -2e-4, 5e-5, 2.0e-5, -1.0e-5, 3.0e-5], // saturated
+    [1e-6, -2e-6, 5e-7, 2.0e-5, -1.0e-5, 0.0],    // B in the x-y plane (z failed: degenerate)
+    [1e-7, 2e-7, 2e-6, 2.0e-5, -1.0e-5, 1e-7],    // B near the x-y plane (z failed: zeroing wins)
+    [1e-6, -2e-6, 5e-7, 3.0e-5, 0.0, 0.0],        // B along x (only x healthy: degenerate)
+    [1e-6, -2e-6, 5e-7, NAN, 0.0, 0.0],           // invalid field
+]);
+
+/// `(row of DIPOLE_FAILED, failed mask)`: one failed rod (unsaturated optimum; saturated, both
+/// candidates compared; `B` in the healthy plane; `B` near it), two failed rods (nominal, saturated, `B`
+/// along the healthy rod), three failed, invalid field.
+pub static DIPOLE_FAILED_META: [(usize, [bool; 3]); 10] = [
+    (0, [false, false, true]),
+    (1, [false, false, true]),
+    (2, [false, false, true]),
+    (3, [false, false, true]),
+    (1, [true, false, false]),
+    (0, [false, true, true]),
+    (1, [false, true, true]),
+    (4, [false, true, true]),
+    (0, [true; 3]),
+    (5, [true, false, false]),
+];
+
 /// `[dipole (3) A·m²]` for `rod_drive::drive`; failed-rod masks in [`ROD_DRIVE_META`].
 pub static ROD_DRIVE: Inputs<3, 4> = Inputs::new([
     [0.1, -0.05, 0.15], // nominal

@@ -311,6 +311,23 @@ pub fn dipole_allocate<T: Scalar>() -> Stats {
     )
 }
 
+/// `actuation::dipole::allocate_with_failed` with one, two or three rods failed (re-allocation).
+pub fn dipole_allocate_failed<T: Scalar>() -> Stats {
+    let Some(cfg) = rods::<T>() else {
+        return Stats::default();
+    };
+    let rows = T::pick(&li::DIPOLE_FAILED);
+    time(&li::DIPOLE_FAILED_META, |&(i, failed): &(usize, [bool; 3])| {
+        let &[tx, ty, tz, bx, by, bz] = rows.get(i)?;
+        Some(dipole::allocate_with_failed(
+            &cfg,
+            &v3(tx, ty, tz),
+            &mag(bx, by, bz),
+            failed,
+        ))
+    })
+}
+
 /// `actuation::rod_drive::drive` (2 A·m²/A, 0.1 A).
 pub fn rod_drive<T: Scalar>() -> Stats {
     let Ok(cfg) =

@@ -105,6 +105,7 @@ static STEPS: &[Step] = &steps! {
     "control.safe_sun_spin" => "control.safe_sun_spin", safe_sun_spin, [f32, f64];
     "control.momentum_management" => "control.momentum_management", momentum, [f32, f64];
     "actuation.dipole_allocate" => "actuation.dipole_allocation", dipole_allocate, [f32, f64];
+    "actuation.dipole_allocate_failed" => "actuation.dipole_allocation_failed", dipole_allocate_failed, [f32];
     "actuation.rod_drive" => "actuation.rod_drive", rod_drive, [f32, f64];
     "modes.step" => "modes.step", modes, [f32, f64];
     "guidance.quintic_plan" => "guidance.quintic_replan", quintic_plan, [f32, f64];

@@ -163,7 +163,7 @@ pub(crate) enum Boxed<T: nalgebra::Scalar> {
 ///
 /// NOTE: written out because the probe measured the separate test, `all_finite`, the out-of-line
 /// `saturate_box_exact` and its own finiteness test at about 110 instructions on the saturated path.
-#[inline(always)]
+#[inline]
 pub(crate) fn fit_box<T: Real>(v: &Vector3<T>, lim: &Vector3<T>) -> Boxed<T> {
     let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
     if ax <= lim.x && ay <= lim.y && az <= lim.z {
@@ -255,6 +255,248 @@ pub fn allocate<T: Real>(
     }
     let l = lin3::scale(&lin3::cross(&mag.b_field_b_t, torque_b_nm), T::one() / b2);
     limit(cfg, &l, Status::OK)
+}
+
+/// The dipole allocation of [`allocate`] with rods marked failed (`failed[k]`: the rod along body axis
+/// `k` = x, y, z cannot be driven): the least-squares re-allocation over the healthy rods, then the per-axis
+/// limits with direction-preserving scaling. Status always contains `DEGRADED` when a rod is failed; with
+/// no rod failed this is exactly [`allocate`].
+///
+/// * **One rod failed** (axis `k`): realizable dipoles lie in the plane of the two healthy rods. The `m`
+///   in that plane minimizing `|m×B − u|` solves the 2-unknown normal equations, Gram matrix
+///   `|B|²I − b bᵀ` (`b` = the two healthy components of `B`) with determinant `|B|²B_k²`; the solution
+///   is `m* = L − (L_k/B_k)·B` with `L = B×u/|B|²` (eq. (5)): the failed component is removed by adding a
+///   multiple of `B`, which makes no torque, so the realized torque is still eq. (6)'s `u − (u·B)B/|B|²`,
+///   the optimum of three rods. See `one_failed_solution_solves_the_normal_equations`.
+/// * **Limits**: unsaturated, `m*` is returned (it is the optimum). Saturated, scaling `m*` shrinks the
+///   whole torque, which is poor when `B` lies near the healthy plane: `m*` then spends `|L_k/B_k|·|b|` of
+///   dipole along `b` (the healthy-plane part of `B`) for a torque that shrinks with `B_k`. NOTE: so the
+///   zeroing allocation `m₀` (eq. (5) with `L_k` dropped, the former behaviour) is also limited, and the
+///   candidate with the smaller realized torque error `|m×B − u|` is returned (compared in closed form).
+///   The result is never worse than zeroing the failed rod (property test
+///   `reallocation_never_worse_than_zeroing`), and strictly better whenever `m*` fits. It is not the
+///   exact box-constrained optimum (a small quadratic program; e.g. the farthest point inside the box on
+///   the segment from `m₀` to `m*`, along which the error falls, can do better): the probe's budget for
+///   the allocation (200 instructions) does not leave room for it.
+/// * **Degenerate geometry**: `B_k = 0` (`B` in the healthy plane; only torque along `e_k` is possible):
+///   `m₀` is then the exact optimum, the minimum-norm `u_k (B×e_k)/|B|²`. `B` along the failed rod: the
+///   healthy plane is ⟂ `B` and `m* = L`, nothing is lost.
+/// * **Two rods failed** (healthy axis `i`): `m = μ e_i` with `μ = (B×u)_i/(|B|² − B_i²)`, clamped to the
+///   limit; the error is a convex parabola in `μ`, so the clamp is the constrained optimum. `B` along the
+///   healthy rod: no torque is possible, zero with `GEOMETRY_DEGENERATE`.
+/// * **Three rods failed**: zero, `DEGRADED | ZEROED`.
+///
+/// ```
+/// use adcs_core::actuation::{dipole::{allocate_with_failed, realized_torque, DipoleConfig}, MagSample};
+/// use adcs_core::control::Status;
+/// use nalgebra::Vector3;
+/// let cfg = DipoleConfig::new(Vector3::repeat(10.0_f64), 1e-7).unwrap();
+/// let mag = MagSample { b_field_b_t: Vector3::new(1e-5, -2e-5, 3e-5), valid: true };
+/// let u = Vector3::new(2e-6, 1e-6, 0.0);                       // u ⟂ B: all of it can be made
+/// let cmd = allocate_with_failed(&cfg, &u, &mag, [false, false, true]);
+/// assert_eq!(cmd.dipole_b_am2.z, 0.0);                         // the z rod is not used
+/// assert!((realized_torque(&cmd.dipole_b_am2, &mag.b_field_b_t) - u).norm() < 1e-18);
+/// assert!(cmd.status.contains(Status::DEGRADED));
+/// ```
+#[inline]
+pub fn allocate_with_failed<T: Real>(
+    cfg: &DipoleConfig<T>,
+    torque_b_nm: &Vector3<T>,
+    mag: &MagSample<T>,
+    failed: [bool; 3],
+) -> DipoleCommand<T> {
+    let [fx, fy, fz] = failed;
+    if !(fx || fy || fz) {
+        return allocate(cfg, torque_b_nm, mag);
+    }
+    reallocate(cfg, torque_b_nm, mag, failed)
+}
+
+/// `v` with component `k` (0, 1, 2 = x, y, z) set to zero.
+#[inline(always)]
+fn drop_axis<T: Real>(v: &Vector3<T>, k: u8) -> Vector3<T> {
+    let z = T::zero();
+    match k {
+        0 => Vector3::new(z, v.y, v.z),
+        1 => Vector3::new(v.x, z, v.z),
+        _ => Vector3::new(v.x, v.y, z),
+    }
+}
+
+/// Component `k` of `v`.
+#[inline(always)]
+fn axis<T: Real>(v: &Vector3<T>, k: u8) -> T {
+    match k {
+        0 => v.x,
+        1 => v.y,
+        _ => v.z,
+    }
+}
+
+/// The failed-rod part of [`allocate_with_failed`], out of line (the healthy path stays [`allocate`]).
+#[inline]
+fn reallocate<T: Real>(
+    cfg: &DipoleConfig<T>,
+    torque_b_nm: &Vector3<T>,
+    mag: &MagSample<T>,
+    failed: [bool; 3],
+) -> DipoleCommand<T> {
+    let st = Status::DEGRADED;
+    let b2 = match field_norm2(cfg, mag) {
+        Ok(b2) => b2,
+        Err(s) => return DipoleCommand::zero(st | s),
+    };
+    if !all_finite(torque_b_nm) {
+        return DipoleCommand::zero(st | Status::DEMAND_INVALID);
+    }
+    let b = &mag.b_field_b_t;
+    let lim = &cfg.max_dipole_b_am2;
+    let c = lin3::cross(b, torque_b_nm); // B×u
+    // (one failed rod?, the failed axis or the healthy one)
+    let (plane, k) = match failed {
+        [true, true, true] => return DipoleCommand::zero(st),
+        [true, false, false] => (true, 0),
+        [false, true, false] => (true, 1),
+        [false, false, true] => (true, 2),
+        [false, true, true] => (false, 0),
+        [true, false, true] => (false, 1),
+        _ => (false, 2),
+    };
+    let boxed = if plane {
+        fit_plane(b, &c, lim, b2, k)
+    } else {
+        fit_axis(b, &c, lim, k)
+    };
+    match boxed {
+        Some(Boxed::Inside(m)) => DipoleCommand {
+            dipole_b_am2: m,
+            status: st,
+        },
+        Some(Boxed::Scaled(m)) => DipoleCommand {
+            dipole_b_am2: m,
+            status: st | Status::SATURATED,
+        },
+        Some(Boxed::NonFinite) => DipoleCommand::zero(st | Status::OVERFLOW),
+        // B along the only healthy rod: no torque possible.
+        None => DipoleCommand::zero(st | Status::GEOMETRY_DEGENERATE),
+    }
+}
+
+/// Direction-preserving scale `s ∈ (0, 1]` into the box (the sequence of [`saturate_box`]); `None` for a
+/// non-finite input. Limits validated `> 0`.
+#[inline]
+fn box_scale<T: Real>(v: &Vector3<T>, lim: &Vector3<T>) -> Option<T> {
+    let (ax, ay, az) = (v.x.abs(), v.y.abs(), v.z.abs());
+    let one = T::one();
+    if ax <= lim.x && ay <= lim.y && az <= lim.z {
+        return Some(one);
+    }
+    if !all_finite(v) {
+        return None;
+    }
+    let mut s = one;
+    if ax > lim.x {
+        s = lim.x / ax;
+    }
+    if ay * s > lim.y {
+        s = lim.y / ay;
+    }
+    if az * s > lim.z {
+        s = lim.z / az;
+    }
+    Some(s)
+}
+
+/// `v·s` clamped to the limits: with `s` from [`box_scale`], [`saturate_box_exact`]'s result.
+#[inline]
+fn scaled<T: Real>(v: &Vector3<T>, s: T, lim: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        clamp_sym(v.x * s, lim.x),
+        clamp_sym(v.y * s, lim.y),
+        clamp_sym(v.z * s, lim.z),
+    )
+}
+
+/// One failed rod, axis `k` (`c = B×u`): see [`allocate_with_failed`].
+///
+/// The two candidates' torque errors are compared in closed form (common term `|u_∥|²` dropped; with
+/// `u_⊥ = L×B`: `|u_⊥|² = |L|²|B|²`, `u_⊥·(e_k×B) = L_k|B|²`, `|e_k×B|² = |b|²`): `m*` scaled by `σ`:
+/// `(1−σ)²|L|²|B|²`; `m₀` scaled by `σ₀`: `(1−σ₀)²|L|²|B|² + 2(1−σ₀)σ₀ L_k²|B|² + σ₀² L_k²|b|²`.
+#[inline(never)]
+fn fit_plane<T: Real>(
+    b: &Vector3<T>,
+    c: &Vector3<T>,
+    lim: &Vector3<T>,
+    b2: T,
+    k: u8,
+) -> Option<Boxed<T>> {
+    let one = T::one();
+    // L = B×u/|B|² (eq. (5)); the zeroing candidate m₀ = L without its failed component.
+    let l = lin3::scale(c, one / b2);
+    let m0 = drop_axis(&l, k);
+    let (lk, bk) = (axis(&l, k), axis(b, k));
+    // The least-squares optimum m* = L − (L_k/B_k)·B, its failed component exactly 0.
+    let full = drop_axis(&lin3::axpy(&l, -(lk / bk), b), k);
+    let s0 = box_scale(&m0, lim);
+    // (chosen dipole, its scale into the box)
+    let (m, s) = match (box_scale(&full, lim), s0) {
+        // Unsaturated: the optimum itself, no comparison needed.
+        (Some(sf), _) if sf == one => return Some(Boxed::Inside(full)),
+        (Some(sf), Some(s0)) => {
+            let lk2b2 = lk * lk * b2;
+            let perp2 = lin3::norm_sq(&l) * b2; // |u_⊥|²
+            let bp2 = b2 - bk * bk; // |b|², B in the healthy plane
+            let (qf, q0) = (one - sf, one - s0);
+            let e_full = qf * qf * perp2;
+            let e_zero = q0 * q0 * perp2 + (q0 + q0) * s0 * lk2b2 + s0 * s0 * lk * lk * bp2;
+            // The smaller torque error wins: never worse than zeroing the failed rod.
+            if e_zero < e_full {
+                (m0, s0)
+            } else {
+                (full, sf)
+            }
+        }
+        (Some(sf), None) => (full, sf),
+        // B_k = 0 (L_k/B_k infinite or 0/0) or so small that m* overflows: only m₀ is available, the
+        // exact optimum for B_k = 0.
+        (None, Some(s0)) => (m0, s0),
+        (None, None) => return Some(Boxed::NonFinite),
+    };
+    Some(if s == one {
+        Boxed::Inside(m)
+    } else {
+        Boxed::Scaled(scaled(&m, s, lim))
+    })
+}
+
+/// Two failed rods, healthy axis `i` (`c = B×u`): see [`allocate_with_failed`]. `None`: `B` along the
+/// healthy rod.
+#[inline(never)]
+fn fit_axis<T: Real>(b: &Vector3<T>, c: &Vector3<T>, lim: &Vector3<T>, i: u8) -> Option<Boxed<T>> {
+    // |e_i × B|² = the two other components squared (not |B|² − B_i²: no cancellation);
+    // c_i = (B×u)_i = (e_i×B)·u.
+    let a2 = lin3::norm_sq(&drop_axis(b, i));
+    if a2 <= T::zero() {
+        return None;
+    }
+    let mu = axis(c, i) / a2;
+    let l = axis(lim, i);
+    let on_axis = |x: T| {
+        let z = T::zero();
+        match i {
+            0 => Vector3::new(x, z, z),
+            1 => Vector3::new(z, x, z),
+            _ => Vector3::new(z, z, x),
+        }
+    };
+    // One axis: the clamp is the direction-preserving scaling, and the constrained optimum.
+    Some(if mu.abs() <= l {
+        Boxed::Inside(on_axis(mu))
+    } else if mu.is_finite() {
+        Boxed::Scaled(on_axis(clamp_sym(mu, l)))
+    } else {
+        Boxed::NonFinite
+    })
 }
 
 /// Seed B eq. (1): torque `L×B` (N·m) of dipole `L` (A·m²) in field `B` (T), both in body axes.
@@ -448,6 +690,287 @@ pub(crate) mod tests {
                     _ => prop_assert!(false, "{:?} vs {:?}", got, expected),
                 }
             }
+        }
+    }
+
+    // ---- re-allocation with failed rods (issue 3) ----------------------------------------------------
+
+    /// The old behaviour, for comparison: allocate with three rods, zero the failed components, then limit.
+    fn zeroing(
+        cfg: &DipoleConfig<f64>,
+        u: &Vector3<f64>,
+        b: &Vector3<f64>,
+        failed: [bool; 3],
+    ) -> Vector3<f64> {
+        let mut l = allocate(
+            &DipoleConfig::new(Vector3::repeat(1e30), 1e-7).unwrap(),
+            u,
+            &mag(*b),
+        )
+        .dipole_b_am2;
+        for (k, f) in failed.iter().enumerate() {
+            if *f {
+                l[k] = 0.0;
+            }
+        }
+        limit(cfg, &l, Status::OK).dipole_b_am2
+    }
+
+    fn err(m: &Vector3<f64>, b: &Vector3<f64>, u: &Vector3<f64>) -> f64 {
+        (m.cross(b) - u).norm()
+    }
+
+    #[test]
+    fn one_failed_solution_solves_the_normal_equations() {
+        // Independent check: the 2×2 normal equations AᵀA m = Aᵀu with the columns e_i×B, e_j×B (nalgebra
+        // cross products, Matrix2 inverse), for each failed axis, against allocate_with_failed. Tolerance
+        // 1e-12 relative on the dipole (a 2×2 solve of condition |B|²/B_k² ≈ 10 in f64), 1e-18 N·m on the
+        // torque (rounding of 1e-6-size values), which must also be eq. (6)'s projection u − (u·B)B/|B|².
+        let cfg = DipoleConfig::new(Vector3::repeat(100.0), 1e-7).unwrap();
+        let b = Vector3::new(2.1e-5, -1.3e-5, 3.7e-5);
+        let u = Vector3::new(3e-6, 7e-6, -2e-6);
+        let proj = projected_torque(&u, &b).unwrap();
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let ai = Vector3::ith(i, 1.0).cross(&b);
+            let aj = Vector3::ith(j, 1.0).cross(&b);
+            let g = nalgebra::Matrix2::new(ai.dot(&ai), ai.dot(&aj), aj.dot(&ai), aj.dot(&aj));
+            let x = g.try_inverse().unwrap() * nalgebra::Vector2::new(ai.dot(&u), aj.dot(&u));
+            let mut failed = [false; 3];
+            failed[k] = true;
+            let c = allocate_with_failed(&cfg, &u, &mag(b), failed);
+            let m = c.dipole_b_am2;
+            assert_eq!(m[k], 0.0);
+            assert!(
+                (m[i] - x[0]).abs() < 1e-12 * x.norm() && (m[j] - x[1]).abs() < 1e-12 * x.norm()
+            );
+            assert!((realized_torque(&m, &b) - proj).norm() < 1e-18);
+            assert_eq!(c.status, Status::DEGRADED);
+        }
+    }
+
+    #[test]
+    fn zeroing_is_strictly_worse_than_reallocation() {
+        // z rod failed, B = (1, −2, 3)e-5 T, u = (2, 1, 0)e-6 N·m (⟂ B: three rods make all of it).
+        // L = B×u/|B|² = (−3, 6, 5)e-11/1.4e-9 = (−0.02143, 0.04286, 0.03571) A·m². Zeroing L_z leaves the
+        // torque error |L_z|·|e_z×B| = 0.03571 × 2.236e-5 = 7.99e-7 N·m (36% of |u| = 2.236e-6).
+        // Re-allocation m* = L − (L_z/B_z)B = (−1/30, 1/15, 0) A·m² makes u exactly (error < 1e-18, the
+        // rounding of 1e-6-size values). Limits 10 A·m²: nothing saturates.
+        let cfg = DipoleConfig::new(Vector3::repeat(10.0), 1e-7).unwrap();
+        let b = Vector3::new(1e-5, -2e-5, 3e-5);
+        let u = Vector3::new(2e-6, 1e-6, 0.0);
+        let failed = [false, false, true];
+        let old = zeroing(&cfg, &u, &b, failed);
+        let e_old = err(&old, &b, &u);
+        assert!((e_old - 7.986e-7).abs() < 1e-10, "{e_old}");
+        let c = allocate_with_failed(&cfg, &u, &mag(b), failed);
+        assert!((c.dipole_b_am2 - Vector3::new(-1.0 / 30.0, 1.0 / 15.0, 0.0)).norm() < 1e-12);
+        let e_new = err(&c.dipole_b_am2, &b, &u);
+        assert!(e_new < 1e-18 && e_new < e_old, "{e_new}");
+        assert_eq!(c.status, Status::DEGRADED);
+        // f32 within 2e-6 relative of f64 (a cross product, two divisions and a multiply-add in f32).
+        let c32 = DipoleConfig::new(Vector3::repeat(10.0_f32), 1e-7).unwrap();
+        let m32 = MagSample {
+            b_field_b_t: b.cast::<f32>(),
+            valid: true,
+        };
+        let f = allocate_with_failed(&c32, &u.cast::<f32>(), &m32, failed).dipole_b_am2;
+        assert!((f.cast::<f64>() - c.dipole_b_am2).norm() < 2e-6 * c.dipole_b_am2.norm());
+    }
+
+    #[test]
+    fn field_in_the_healthy_plane_gives_the_normal_torque() {
+        // Degenerate case B_k = 0 (z failed, B in the x–y plane): every in-plane dipole makes torque along
+        // e_z only, so the optimum is (0, 0, u_z) = (0, 0, 5e-7) N·m, with the minimum-norm dipole
+        // u_z (B×e_z)/|B|² (⟂ B). Tolerance 1e-18 N·m / 1e-12 A·m² (rounding).
+        let cfg = DipoleConfig::new(Vector3::repeat(10.0), 1e-7).unwrap();
+        let b = Vector3::new(2e-5, -1e-5, 0.0);
+        let u = Vector3::new(1e-6, 2e-6, 5e-7);
+        let c = allocate_with_failed(&cfg, &u, &mag(b), [false, false, true]);
+        let m = c.dipole_b_am2;
+        assert!((realized_torque(&m, &b) - Vector3::new(0.0, 0.0, 5e-7)).norm() < 1e-18);
+        let min_norm = b.cross(&Vector3::z()) * (5e-7 / b.norm_squared());
+        assert!((m - min_norm).norm() < 1e-12, "{m} {min_norm}");
+        assert_eq!(c.status, Status::DEGRADED);
+    }
+
+    #[test]
+    fn field_along_the_failed_rod_loses_nothing() {
+        // Degenerate case b = 0 (B along the failed z rod): the healthy plane is ⟂ B, so eq. (5)'s L is
+        // already in it and the torque is the full projection (1, −2, 0)e-6 N·m. Tolerance 1e-18 N·m.
+        let cfg = DipoleConfig::new(Vector3::repeat(10.0), 1e-7).unwrap();
+        let b = Vector3::new(0.0, 0.0, 3e-5);
+        let u = Vector3::new(1e-6, -2e-6, 4e-6);
+        let c = allocate_with_failed(&cfg, &u, &mag(b), [false, false, true]);
+        assert!(
+            (realized_torque(&c.dipole_b_am2, &b) - Vector3::new(1e-6, -2e-6, 0.0)).norm() < 1e-18
+        );
+        assert_eq!(c.dipole_b_am2.z, 0.0);
+    }
+
+    #[test]
+    fn two_failed_single_axis_best_fit() {
+        // Only the x rod: m = μ e_x, torque μ (e_x×B). Best fit: the projection of u on a = e_x×B,
+        // μ = (B×u)_x/(B_y² + B_z²). B = (1, −2, 3)e-5, u = (3, 7, −2)e-6: (B×u)_x = B_y u_z − B_z u_y =
+        // 4e-11 − 2.1e-10 = −1.7e-10, B_y² + B_z² = 1.3e-9, μ = −0.130769 A·m². Tolerance 1e-12 A·m², and
+        // a 1-D scan of μ (±50% in 1% steps) never beats it (the error is a parabola in μ).
+        let cfg = DipoleConfig::new(Vector3::repeat(10.0), 1e-7).unwrap();
+        let b = Vector3::new(1e-5, -2e-5, 3e-5);
+        let u = Vector3::new(3e-6, 7e-6, -2e-6);
+        let c = allocate_with_failed(&cfg, &u, &mag(b), [false, true, true]);
+        assert!((c.dipole_b_am2 - Vector3::new(-1.7 / 13.0, 0.0, 0.0)).norm() < 1e-12);
+        assert_eq!(c.status, Status::DEGRADED);
+        let e = err(&c.dipole_b_am2, &b, &u);
+        for s in -50..=50 {
+            let m = c.dipole_b_am2 * (1.0 + f64::from(s) * 0.01);
+            assert!(err(&m, &b, &u) >= e - 1e-21);
+        }
+        // Saturated (limit 0.05 A·m²): μ clamps to −0.05, the constrained optimum; within the limit no μ
+        // does better (scan of [−0.05, 0.05]).
+        let small = DipoleConfig::new(Vector3::repeat(0.05), 1e-7).unwrap();
+        let c = allocate_with_failed(&small, &u, &mag(b), [false, true, true]);
+        assert_eq!(c.dipole_b_am2, Vector3::new(-0.05, 0.0, 0.0));
+        assert_eq!(c.status, Status::DEGRADED | Status::SATURATED);
+        let e = err(&c.dipole_b_am2, &b, &u);
+        for s in -100..=100 {
+            let m = Vector3::new(0.05 * f64::from(s) / 100.0, 0.0, 0.0);
+            assert!(err(&m, &b, &u) >= e - 1e-21);
+        }
+        // Only the y rod, then only the z rod: the same formula in permuted axes (a y-rod or z-rod error
+        // in the permutation would fail the torque check).
+        for (failed, axis) in [([true, false, true], 1), ([true, true, false], 2)] {
+            let c = allocate_with_failed(&cfg, &u, &mag(b), failed);
+            let a = Vector3::ith(axis, 1.0).cross(&b);
+            let best = a * (a.dot(&u) / a.norm_squared());
+            assert!((realized_torque(&c.dipole_b_am2, &b) - best).norm() < 1e-18);
+            assert!(
+                (0..3)
+                    .filter(|k| *k != axis)
+                    .all(|k| c.dipole_b_am2[k] == 0.0)
+            );
+        }
+    }
+
+    #[test]
+    fn two_failed_field_along_the_healthy_rod_and_three_failed() {
+        // B along the only healthy rod: e_x×B = 0, no torque possible: zero with GEOMETRY_DEGENERATE.
+        let cfg = DipoleConfig::new(Vector3::repeat(10.0), 1e-7).unwrap();
+        let u = Vector3::new(3e-6, 7e-6, -2e-6);
+        let c = allocate_with_failed(
+            &cfg,
+            &u,
+            &mag(Vector3::new(3e-5, 0.0, 0.0)),
+            [false, true, true],
+        );
+        assert_eq!(c.dipole_b_am2, Vector3::zeros());
+        assert_eq!(
+            c.status,
+            Status::DEGRADED | Status::GEOMETRY_DEGENERATE | Status::ZEROED
+        );
+        // All three failed: zero, DEGRADED | ZEROED.
+        let c = allocate_with_failed(&cfg, &u, &mag(Vector3::new(1e-5, -2e-5, 3e-5)), [true; 3]);
+        assert_eq!(c.dipole_b_am2, Vector3::zeros());
+        assert_eq!(c.status, Status::DEGRADED | Status::ZEROED);
+        // Invalid field with a failed rod: the field's reason and DEGRADED.
+        let c = allocate_with_failed(
+            &cfg,
+            &u,
+            &mag(Vector3::new(f64::NAN, 0.0, 0.0)),
+            [true, false, false],
+        );
+        assert_eq!(
+            c.status,
+            Status::DEGRADED | Status::FIELD_INVALID | Status::ZEROED
+        );
+    }
+
+    #[test]
+    fn saturated_one_failed_picks_the_better_candidate() {
+        // z failed, limits 0.2 A·m², B = (1, −2, 3)e-5 T. Each case: within limits, z exactly 0, SATURATED,
+        // and the expected candidate (numbers from a numpy evaluation of both candidates, each limited by
+        // direction-preserving scaling). Tolerances 1e-12 A·m² / 1e-18 N·m (rounding).
+        let cfg = DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap();
+        let b = Vector3::new(1e-5, -2e-5, 3e-5);
+        let f = [false, false, true];
+        let check = |u: Vector3<f64>, dipole: Vector3<f64>, e_expected: f64| {
+            let c = allocate_with_failed(&cfg, &u, &mag(b), f);
+            assert_eq!(c.status, Status::DEGRADED | Status::SATURATED);
+            assert!(
+                (c.dipole_b_am2 - dipole).norm() < 1e-12,
+                "{} {dipole}",
+                c.dipole_b_am2
+            );
+            let e = err(&c.dipole_b_am2, &b, &u);
+            assert!(
+                (e - e_expected).abs() < 1e-18 + 1e-9 * e_expected,
+                "{e} {e_expected}"
+            );
+            assert!(e <= err(&zeroing(&cfg, &u, &b, f), &b, &u) + 1e-18);
+            e
+        };
+        // u = (−1, 1, 1)e-5 ⟂ B: m* = (−1/3, −1/3, 0) scaled by 0.6 makes 0.6u, error 0.4|u| = 6.928e-6;
+        // zeroing (m₀ = (−0.357, −0.286, 0) scaled) leaves 7.899e-6: strictly worse.
+        let u = Vector3::new(-1e-5, 1e-5, 1e-5);
+        check(u, Vector3::new(-0.2, -0.2, 0.0), 0.4 * u.norm());
+        assert!(err(&zeroing(&cfg, &u, &b, f), &b, &u) > 7.89e-6);
+        // u = (2, −0.5, −1)e-5: here the limited m₀ = (0.25, 0.5, 0)·0.4 = (0.1, 0.2, 0) is the better one
+        // (1.536e-5 against 1.604e-5 for m* = (1/6, 2/3, 0) scaled): the comparison picks it.
+        let u = Vector3::new(2e-5, -5e-6, -1e-5);
+        let e = check(u, Vector3::new(0.1, 0.2, 0.0), 1.536_229_149_573_722e-5);
+        let l = b.cross(&u) / b.norm_squared();
+        let full = limit(&cfg, &(l - b * (l.z / b.z)), Status::OK).dipole_b_am2;
+        assert!(err(&full, &b, &u) > e + 6e-7);
+        // B nearly in the x–y plane (B_z = 1e-7 T): scaled, m* would leave 1.82e-6 of |u| = 2.01e-6 N·m
+        // undone; the zeroing candidate (error 2.24e-7 N·m) is returned.
+        let b = Vector3::new(2e-5, -1e-5, 1e-7);
+        let u = Vector3::new(1e-7, 2e-7, 2e-6);
+        let c = allocate_with_failed(&cfg, &u, &mag(b), f);
+        let e = err(&c.dipole_b_am2, &b, &u);
+        let l = b.cross(&u) / b.norm_squared();
+        let full = limit(&cfg, &(l - b * (l.z / b.z)), Status::OK).dipole_b_am2;
+        assert!(
+            e < 0.13 * u.norm() && err(&full, &b, &u) > 0.9 * u.norm(),
+            "{e}"
+        );
+        assert!((e - err(&zeroing(&cfg, &u, &b, f), &b, &u)).abs() < 1e-18);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(100_000))]
+        #[test]
+        fn any_bits_with_failed_rods_finite_limited_and_masked(u in v3(), b in v3(), valid in any::<bool>(),
+                                                             failed in any::<[bool; 3]>()) {
+            let lim = Vector3::new(0.2_f32, 0.1, 0.3);
+            let cfg = DipoleConfig::new(lim, 1e-7).unwrap();
+            let mag = MagSample { b_field_b_t: b, valid };
+            let cmd = allocate_with_failed(&cfg, &u, &mag, failed);
+            prop_assert!(within(&cmd.dipole_b_am2, &lim));
+            for (k, f) in failed.iter().enumerate() {
+                if *f { prop_assert!(cmd.dipole_b_am2[k] == 0.0); }
+            }
+            if failed.iter().any(|f| *f) {
+                prop_assert!(cmd.status.contains(Status::DEGRADED));
+            } else {
+                prop_assert_eq!(cmd, allocate(&cfg, &u, &mag));
+            }
+        }
+
+        #[test]
+        fn reallocation_never_worse_than_zeroing(u in prop::array::uniform3(-1e-5f64..1e-5),
+                                                 b in prop::array::uniform3(-5e-5f64..5e-5),
+                                                 k in 0usize..3, lim in 0.01f64..1.0) {
+            // Realistic magnitudes, saturated or not: the torque error of the re-allocation is at most the
+            // zeroing approach's (both limited to the same box). Tolerance 1e-9 relative to |u| (rounding
+            // of the candidates' comparison).
+            let (u, b) = (Vector3::from(u), Vector3::from(b));
+            prop_assume!(b.norm() > 1e-6);
+            let cfg = DipoleConfig::new(Vector3::repeat(lim), 1e-7).unwrap();
+            let mut failed = [false; 3];
+            failed[k] = true;
+            let c = allocate_with_failed(&cfg, &u, &mag(b), failed);
+            let e_new = err(&c.dipole_b_am2, &b, &u);
+            let e_old = err(&zeroing(&cfg, &u, &b, failed), &b, &u);
+            prop_assert!(e_new <= e_old + 1e-9 * u.norm(), "{} > {}", e_new, e_old);
         }
     }
 }

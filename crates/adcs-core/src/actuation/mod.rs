@@ -1,6 +1,7 @@
 //! Actuator allocation: the magnetorquer dipole law of seed B eqs. (5)–(7), saturation, rod drive.
 //!
-//! * [`dipole`]: torque demand → dipole `L = B×u/|B|²` with per-axis limits and a minimum-|B| guard.
+//! * [`dipole`]: torque demand → dipole `L = B×u/|B|²` with per-axis limits and a minimum-|B| guard;
+//!   with failed rods, the least-squares re-allocation over the healthy ones (`allocate_with_failed`).
 //! * [`rod_drive`]: dipole → per-rod current and PWM duty, with a failed-rod mask.
 
 use crate::control::Status;

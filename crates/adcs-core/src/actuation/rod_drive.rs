@@ -8,7 +8,9 @@
 //! * duty `d_k = i_k / i_max,k ∈ [−1, 1]` (signed: the sign selects the H-bridge direction);
 //! * a failed rod (mask) is driven at zero current and `ROD_FAILED` is reported. NOTE: the remaining rods
 //!   keep their components; the dipole then lacks the failed axis, so the realized torque changes direction.
-//!   Re-allocating over two rods needs the field and belongs to the allocation, not to the drive.
+//!   Re-allocating over the healthy rods needs the field and belongs to the allocation, not to the drive:
+//!   [`super::dipole::allocate_with_failed`] (whose dipole has the failed components exactly zero, so the
+//!   mask here then changes nothing).
 //!
 //! Cost: 3 multiplications, the saturation test, 3 multiplications for the duty (reciprocals precomputed).
 

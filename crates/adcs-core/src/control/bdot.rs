@@ -180,8 +180,34 @@ impl<T: Real> Default for DifferentiatorState<T> {
 /// // First difference initialises the filter: exactly (2e-5 − 1e-5)/1 s, not α times it.
 /// assert_eq!(differentiate(&cfg, &mut st, &s(2e-5)), Ok(Vector3::new(1e-5, 0.0, 0.0)));
 /// ```
-#[inline(always)]
+#[inline]
 pub fn differentiate<T: Real>(
+    cfg: &DifferentiatorConfig<T>,
+    st: &mut DifferentiatorState<T>,
+    mag: &MagSample<T>,
+) -> Result<Vector3<T>, Status> {
+    differentiate_body(cfg, st, mag)
+}
+
+/// [`differentiate`] as the B-dot steps call it: inlined in single precision (out of line, the call and
+/// the `Result` passed through memory cost the f32 step about 40 instructions on the firmware probe),
+/// one shared out-of-line copy otherwise (the `f64` body is soft-float calls on the M4F: inlining it
+/// into both laws costs about a kilobyte of flash for nothing). `size_of` is a compile-time constant.
+#[inline(always)]
+pub(crate) fn differentiate_in_step<T: Real>(
+    cfg: &DifferentiatorConfig<T>,
+    st: &mut DifferentiatorState<T>,
+    mag: &MagSample<T>,
+) -> Result<Vector3<T>, Status> {
+    if core::mem::size_of::<T>() <= 4 {
+        differentiate_body(cfg, st, mag)
+    } else {
+        differentiate(cfg, st, mag)
+    }
+}
+
+#[inline(always)]
+fn differentiate_body<T: Real>(
     cfg: &DifferentiatorConfig<T>,
     st: &mut DifferentiatorState<T>,
     mag: &MagSample<T>,
@@ -353,7 +379,7 @@ pub fn step<T: Real>(
     state: &mut BdotState<T>,
     mag: &MagSample<T>,
 ) -> DipoleCommand<T> {
-    let bdot = match differentiate(&cfg.diff, &mut state.diff, mag) {
+    let bdot = match differentiate_in_step(&cfg.diff, &mut state.diff, mag) {
         Ok(v) => v,
         Err(s) => return DipoleCommand::zero(s),
     };

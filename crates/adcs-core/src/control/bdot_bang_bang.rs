@@ -17,7 +17,7 @@ use crate::Real;
 use crate::actuation::dipole::{DipoleConfig, field_norm2};
 use crate::actuation::{DipoleCommand, MagSample};
 use crate::control::Status;
-use crate::control::bdot::{DifferentiatorConfig, DifferentiatorState, differentiate};
+use crate::control::bdot::{DifferentiatorConfig, DifferentiatorState, differentiate_in_step};
 use crate::error::{ConfigError, check};
 use nalgebra::Vector3;
 
@@ -140,7 +140,7 @@ pub fn step<T: Real>(
     state: &mut BangBangState<T>,
     mag: &MagSample<T>,
 ) -> DipoleCommand<T> {
-    let bdot = match differentiate(&cfg.diff, &mut state.diff, mag) {
+    let bdot = match differentiate_in_step(&cfg.diff, &mut state.diff, mag) {
         Ok(v) => v,
         Err(s) => {
             state.switch = [0; 3];

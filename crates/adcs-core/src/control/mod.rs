@@ -76,6 +76,10 @@ impl Status {
     pub const ZEROED: Self = Self(1 << 15);
     /// An intermediate result overflowed (finite but absurd inputs); the output was zeroed.
     pub const OVERFLOW: Self = Self(1 << 16);
+    /// Allocated over fewer than three magnetorquer rods (one or more marked failed): the dipole is the
+    /// least-squares best fit in the span of the healthy rods
+    /// ([`crate::actuation::dipole::allocate_with_failed`]).
+    pub const DEGRADED: Self = Self(1 << 17);
 
     /// The raw bits, for logs.
     ///
