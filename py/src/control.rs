@@ -34,6 +34,7 @@ const STATUS_BITS: &[(&str, Status)] = &[
     ("ROD_FAILED", Status::ROD_FAILED),
     ("GEOMETRY_DEGENERATE", Status::GEOMETRY_DEGENERATE),
     ("ZEROED", Status::ZEROED),
+    ("DEGRADED", Status::DEGRADED),
     ("OVERFLOW", Status::OVERFLOW),
 ];
 
