@@ -190,6 +190,58 @@ fn detumble_3u_below_1_deg_s_within_two_orbits() {
     std::fs::remove_file(out).ok();
 }
 
+/// Issue 7: after detumbling, the magnetorquer-only Sun spin of `detumble-3u` settles its spin axis (body z)
+/// on the Sun within the scenario's 8 h (5.07 orbits): over the last orbit, in sunlight, the angle between
+/// the spin axis and the Sun stays below 20° (mean below 10°), the spacecraft stays in Sun pointing after its
+/// first entry, and spins at the commanded 2°/s about z.
+#[test]
+#[ignore = "full 8 h scenario: run in release by scripts/test.sh"]
+fn detumble_3u_sun_spin_settles_on_the_sun() {
+    let sc = scenario("detumble-3u");
+    let r = run(
+        &sc,
+        &RunOptions {
+            keep_series: true,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let s = &r.summary;
+    println!("{s}");
+    let modes: Vec<&str> = s.mode_timeline.iter().map(|(_, m)| m.as_str()).collect();
+    // Detumble, then Sun acquisition, then Sun pointing for good (no fall-back to acquisition).
+    assert_eq!(
+        modes,
+        ["detumble", "sun_acquisition", "sun_pointing"],
+        "{s}"
+    );
+    let period = s.orbit_period_s;
+    let t_end = s.simulated_s;
+    let ser = &r.series;
+    let last: Vec<usize> = (0..ser.t_s.len())
+        .filter(|&k| ser.t_s[k] >= t_end - period && ser.sunlit[k] > 0.99)
+        .collect();
+    assert!(
+        last.len() > 1000,
+        "{} lit samples in the last orbit",
+        last.len()
+    );
+    let angles: Vec<f64> = last.iter().map(|&k| ser.sun_angle_deg[k]).collect();
+    let max = angles.iter().copied().fold(0.0, f64::max);
+    let mean = angles.iter().sum::<f64>() / angles.len() as f64;
+    println!("last orbit, sunlit: spin axis to Sun mean {mean:.2} deg, max {max:.2} deg");
+    // Measured (f32 flight code, seed 1): mean 6.3°, max 16.0°. Before the fix of issue 7 (momentum-error
+    // spin term, unweighted allocation) the axis wandered 30–170° and the mode never reached Sun pointing.
+    assert!(max < 20.0, "max {max}");
+    assert!(mean < 10.0, "mean {mean}");
+    // Spin about z at the commanded 2°/s (within 10 %), transverse rates small (< 0.6°/s, measured 0.42).
+    for &k in &last {
+        let w = ser.omega_ib_b[k].map(f64::to_degrees);
+        assert!((w[2] - 2.0).abs() < 0.2, "spin {w:?}");
+        assert!(w[0].hypot(w[1]) < 0.6, "transverse {w:?}");
+    }
+}
+
 /// Seed B, DIGEST Part E item 24: six days, |ω_i| small, φ(Ox2, Sun) below 20°, law (10) at least as good.
 #[test]
 #[ignore = "six simulated days: run in release by scripts/test.sh"]

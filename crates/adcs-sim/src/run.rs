@@ -13,9 +13,19 @@
 //!    hold); the truth state is integrated with RK4 over each segment with gravity gradient, aerodynamic
 //!    torque, `L × B` of rods and residual dipole, internal momentum, and point-mass + J2 orbit.
 //!
-//! The environment field, density and Sun are held over the tick (0.1 s at 10 Hz; the field turns by
-//! 0.013° in that time along LEO, far below the sensor noise). The truth stays f64 whatever the flight
-//! scalar is.
+//! Rates of the truth environment (the slowly varying parts are not evaluated per RK4 stage):
+//!
+//! * IGRF in the inertial frame: evaluated every [`FIELD_PERIOD_S`] (1 s) at the tick start, linearly
+//!   extrapolated in time in between and at every RK4 stage (second-order term over 1 s ≈ 1e-5 |B|; the
+//!   env-sampling test of `sim_dyn` measures 3e-5° of attitude over an orbit);
+//! * Sun position and atmospheric density: every [`FIELD_PERIOD_S`], held (the Sun moves 1°/day; the
+//!   density scale height ≥ 50 km against ≤ 10 m/s of radial speed);
+//! * Earth rotation matrix: only where an Earth-fixed quantity is needed (field and density refresh,
+//!   series);
+//! * per RK4 stage, exactly: the attitude (one rotation matrix from the stage quaternion), and with it the
+//!   body-frame field for `L × B`, the gravity-gradient radius and the aerodynamic flow; the J2 orbit.
+//!
+//! The truth stays f64 whatever the flight scalar is.
 
 use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
 use crate::dynamics::{self, FnEnvironment, Inputs, Loads, Spacecraft, State};
@@ -23,7 +33,7 @@ use crate::environment::atmosphere::{self, Atmosphere};
 use crate::environment::{eclipse, sun as truth_sun};
 use crate::frames::{EarthFrame, EarthRotationModel};
 use crate::log::{
-    Channel, LogError, McapLog, frame_transform, frame_transform_schema, object_schema,
+    Channel, FrameTransform, LogError, McapLog, frame_transform_schema, object_schema,
 };
 use crate::orbit::{self, kepler::KeplerElements};
 use crate::scenario::{Scenario, ScenarioError, parse_epoch};
@@ -145,7 +155,27 @@ pub struct Summary {
     pub wall_s: f64,
     /// Simulated seconds per wall second.
     pub speed: f64,
+    /// CPU time of the run's thread, s (Linux `/proc/thread-self/schedstat`; `None` elsewhere). On a
+    /// shared machine the wall time includes other processes' turns; this does not.
+    pub cpu_s: Option<f64>,
+    /// Simulated seconds per CPU second.
+    pub speed_cpu: Option<f64>,
+    /// Host time of one flight cycle (`adcs_core::app::step` with the coarse-sun-sensor processing), µs:
+    /// the wall-clock share of every [`FLIGHT_TIMING_EVERY`]-th cycle in the run, applied to the CPU time
+    /// (to the wall time without it).
+    pub flight_cycle_us: f64,
 }
+
+/// CPU time of the calling thread, s (Linux only).
+fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// One flight cycle in this many is timed for [`Summary::flight_cycle_us`] (reading the clock costs
+/// ~25 ns, ~1 % of a tick; sampling makes it negligible).
+pub const FLIGHT_TIMING_EVERY: u64 = 16;
 
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -213,8 +243,12 @@ impl std::fmt::Display for Summary {
         )?;
         write!(
             f,
-            "speed               {:.0} simulated s per wall s ({:.2} s wall), {} log messages",
-            self.speed, self.wall_s, self.log_messages
+            "speed               {:.0} simulated s per wall s ({:.2} s wall), {} per CPU s, {} log messages; flight cycle {:.2} µs",
+            self.speed,
+            self.wall_s,
+            self.speed_cpu.map_or("—".to_owned(), |v| format!("{v:.0}")),
+            self.log_messages,
+            self.flight_cycle_us
         )
     }
 }
@@ -265,6 +299,10 @@ fn v3(a: [f64; 3]) -> Vector3<f64> {
 
 fn arr3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
     [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
+}
+
+fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
 }
 
 fn axis_of(s: &str) -> (safe_sun_spin::Axis, Vector3<f64>) {
@@ -439,6 +477,67 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         igrf_period_steps: rate_hz_steps,
     };
     Ok(p)
+}
+
+/// Typed MCAP messages (serialised straight to JSON, no intermediate `serde_json::Value`).
+mod msg {
+    use serde::Serialize;
+
+    #[derive(Serialize)]
+    pub(super) struct Truth {
+        pub t_s: f64,
+        pub q_ib_wxyz: [f64; 4],
+        pub omega_ib_b_rad_s: [f64; 3],
+        pub rate_deg_s: f64,
+        pub r_i_m: [f64; 3],
+        pub sun_angle_deg: f64,
+    }
+
+    #[derive(Serialize)]
+    pub(super) struct Estimate {
+        pub t_s: f64,
+        pub q_ib_wxyz: [f32; 4],
+        pub omega_ib_b_rad_s: [f32; 3],
+        pub bias_b_rad_s: [f32; 3],
+        pub sigma_att_deg: [f32; 3],
+        pub attitude_valid: bool,
+        pub error_deg: f32,
+    }
+
+    #[derive(Serialize)]
+    pub(super) struct Sensors {
+        pub t_s: f64,
+        pub mag_b_t: [f32; 3],
+        pub gyro_b_rad_s: [f32; 3],
+        pub sun_b: [f32; 3],
+        pub sun_valid: bool,
+    }
+
+    #[derive(Serialize)]
+    pub(super) struct Command {
+        pub t_s: f64,
+        pub dipole_b_am2: [f32; 3],
+        pub torque_b_nm: [f32; 3],
+        pub law_status: u32,
+    }
+
+    #[derive(Serialize)]
+    pub(super) struct Environment {
+        pub t_s: f64,
+        pub b_field_i_t: [f32; 3],
+        pub b_field_b_t: [f32; 3],
+        pub sun_i: [f32; 3],
+        pub sunlit_fraction: f32,
+        pub density_kg_m3: f32,
+    }
+
+    #[derive(Serialize)]
+    pub(super) struct ModeMsg {
+        pub t_s: f64,
+        pub mode: u8,
+        pub mode_name: &'static str,
+        pub status_word: u32,
+    }
 }
 
 /// Coarse-sun-sensor processing configuration for the six body faces.
@@ -762,6 +861,7 @@ fn mode_name(m: Mode) -> &'static str {
 /// Runs a scenario end to end.
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let wall0 = std::time::Instant::now();
+    let cpu0 = thread_cpu_s();
     let duration = opts.duration_s.unwrap_or(sc.duration_s);
     let seed = opts.seed.unwrap_or(sc.seed);
     let (y, mo, d, h, mi, s, ns) = parse_epoch(&sc.epoch_utc).ok_or_else(|| ScenarioError {
@@ -921,7 +1021,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut sp_axis_max: Option<f64> = None;
     let (mut ke_sum, mut ke_n) = (0.0, 0u64);
     let mut rod_energy = 0.0;
-    let mut attack_max_late = 0.0f64;
+    let mut attack_cos_min_late = 1.0f64;
+    let (mut fsw_wall, mut fsw_timed) = (0.0f64, 0u64);
     let mut below_since: Option<f64> = None;
     let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
@@ -952,12 +1053,18 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 field_coeffs_epoch = t;
             }
             let q_true = x.attitude();
-            let rot_ei = earth.ecef_from_gcrf(t - earth_t0);
-            let r_e = rot_ei * x.r_i_m;
+            // The Earth-fixed frame is needed at the field refresh and for the series only.
+            let refresh = t >= field_next_t;
+            let rot_ei = if refresh || opts.keep_series {
+                earth.ecef_from_gcrf(t - earth_t0)
+            } else {
+                Matrix3::identity()
+            };
             // Truth field every FIELD_PERIOD_S, linearly extrapolated in between (the field along the
             // orbit is smooth: the second-order term over 1 s is ~1e-5 of |B|; measured by sim_dyn's
             // env-sampling test as 3e-5 deg of attitude over an orbit).
-            if t >= field_next_t {
+            if refresh {
+                let r_e = rot_ei * x.r_i_m;
                 let (b_e, _) = adcs_core::models::igrf::field_ecef_with(
                     &coeffs,
                     &r_e,
@@ -992,6 +1099,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let (r_meas, v_meas) = gnss.measure(&x.r_i_m, &x.v_i_m_s);
 
             // Flight software.
+            let timed = k % FLIGHT_TIMING_EVERY == 0;
+            let t_fsw = timed.then(std::time::Instant::now);
             let fo = flight.step(&FlightIn {
                 epoch: core_epoch,
                 mag_b_t: mag_meas,
@@ -1001,6 +1110,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 v_i: v_meas,
                 truth: perfect.then_some((q_true, x.omega_ib_b)),
             });
+            if let Some(t0) = t_fsw {
+                fsw_wall += t0.elapsed().as_secs_f64();
+                fsw_timed += 1;
+            }
 
             // Statistics and log at the tick start.
             let rate = x.omega_ib_b.norm();
@@ -1016,22 +1129,23 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 timeline.push((t, mode_name(fo.mode).to_owned()));
                 last_mode = Some(fo.mode);
             }
-            let sun_angle = (q_true * pointing_axis_b)
-                .dot(&sun_i)
-                .clamp(-1.0, 1.0)
-                .acos()
-                .to_degrees();
-            // Spatial angle of attack α_n (seed A): body x against the flow (velocity relative to the
-            // co-rotating atmosphere).
-            let v_rel_i =
-                x.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&x.r_i_m);
-            let attack = (q_true * Vector3::x())
-                .dot(&v_rel_i.normalize())
-                .clamp(-1.0, 1.0)
-                .acos()
-                .to_degrees();
+            let logging = k % log_every == 0;
+            let sun_angle = if logging || fo.mode == Mode::SunPointing {
+                (q_true * pointing_axis_b)
+                    .dot(&sun_i)
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees()
+            } else {
+                f64::NAN
+            };
             if t >= 0.5 * duration {
-                attack_max_late = attack_max_late.max(attack);
+                // Spatial angle of attack α_n (seed A): body x against the flow (velocity relative to
+                // the co-rotating atmosphere); the largest angle is the smallest cosine.
+                let v_rel_i =
+                    x.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&x.r_i_m);
+                attack_cos_min_late =
+                    attack_cos_min_late.min((q_true * Vector3::x()).dot(&v_rel_i.normalize()));
             }
             if fo.mode == Mode::SunPointing {
                 let t_sp = *first_sp.get_or_insert(t);
@@ -1054,51 +1168,82 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 f64::NAN
             };
             let torque_log = fo.torque_b_nm;
-            if k % log_every == 0 {
+            if logging {
                 let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
                 if let Some((log, ch)) = log.as_mut() {
                     log.write(
                         ch.truth,
                         t,
-                        &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&q_true),
-                        "omega_ib_b_rad_s": arr3(&x.omega_ib_b), "rate_deg_s": rate.to_degrees(),
-                        "r_i_m": arr3(&x.r_i_m), "sun_angle_deg": sun_angle}),
+                        &msg::Truth {
+                            t_s: t,
+                            q_ib_wxyz: wxyz(&q_true),
+                            omega_ib_b_rad_s: arr3(&x.omega_ib_b),
+                            rate_deg_s: rate.to_degrees(),
+                            r_i_m: arr3(&x.r_i_m),
+                            sun_angle_deg: sun_angle,
+                        },
                     )?;
-                    log.write(ch.est, t, &serde_json::json!({"t_s": t, "q_ib_wxyz": wxyz(&fo.q_est),
-                        "omega_ib_b_rad_s": arr3(&fo.omega_est), "bias_b_rad_s": arr3(&fo.bias_est),
-                        "sigma_att_deg": arr3(&fo.sigma_att.map(f64::to_degrees)),
-                        "attitude_valid": fo.attitude_valid, "error_deg": if err.is_finite() { err } else { -1.0 }}))?;
+                    log.write(
+                        ch.est,
+                        t,
+                        &msg::Estimate {
+                            t_s: t,
+                            q_ib_wxyz: wxyz(&fo.q_est).map(|x| x as f32),
+                            omega_ib_b_rad_s: f32x3(&fo.omega_est),
+                            bias_b_rad_s: f32x3(&fo.bias_est),
+                            sigma_att_deg: f32x3(&fo.sigma_att.map(f64::to_degrees)),
+                            attitude_valid: fo.attitude_valid,
+                            error_deg: if err.is_finite() { err as f32 } else { -1.0 },
+                        },
+                    )?;
                     let sun_meas = fo.sun_b_meas.unwrap_or_else(Vector3::zeros);
                     log.write(
                         ch.sens,
                         t,
-                        &serde_json::json!({"t_s": t, "mag_b_t": arr3(&mag_meas),
-                        "gyro_b_rad_s": arr3(&gyro_meas), "sun_b": arr3(&sun_meas),
-                        "sun_valid": fo.sun_b_meas.is_some()}),
+                        &msg::Sensors {
+                            t_s: t,
+                            mag_b_t: f32x3(&mag_meas),
+                            gyro_b_rad_s: f32x3(&gyro_meas),
+                            sun_b: f32x3(&sun_meas),
+                            sun_valid: fo.sun_b_meas.is_some(),
+                        },
                     )?;
                     log.write(
                         ch.cmd,
                         t,
-                        &serde_json::json!({"t_s": t, "dipole_b_am2": arr3(&fo.dipole_b_am2), "torque_b_nm": arr3(&torque_log),
-                        "law_status": fo.law_status}),
+                        &msg::Command {
+                            t_s: t,
+                            dipole_b_am2: f32x3(&fo.dipole_b_am2),
+                            torque_b_nm: f32x3(&torque_log),
+                            law_status: fo.law_status,
+                        },
                     )?;
                     log.write(
                         ch.env,
                         t,
-                        &serde_json::json!({"t_s": t, "b_field_i_t": arr3(&b_i),
-                        "b_field_b_t": arr3(&b_b), "sun_i": arr3(&sun_i), "sunlit_fraction": lit,
-                        "density_kg_m3": rho}),
+                        &msg::Environment {
+                            t_s: t,
+                            b_field_i_t: f32x3(&b_i),
+                            b_field_b_t: f32x3(&b_b),
+                            sun_i: f32x3(&sun_i),
+                            sunlit_fraction: lit as f32,
+                            density_kg_m3: rho as f32,
+                        },
                     )?;
                     log.write(
                         ch.mode,
                         t,
-                        &serde_json::json!({"t_s": t, "mode": fo.mode as u8,
-                        "mode_name": mode_name(fo.mode), "status_word": fo.mode_word}),
+                        &msg::ModeMsg {
+                            t_s: t,
+                            mode: fo.mode as u8,
+                            mode_name: mode_name(fo.mode),
+                            status_word: fo.mode_word,
+                        },
                     )?;
                     log.write(
                         ch.tf,
                         t,
-                        &frame_transform(unix_ns, t, "eci", "body", [0.0; 3], wxyz(&q_true)),
+                        &FrameTransform::new(unix_ns, t, "eci", "body", [0.0; 3], wxyz(&q_true)),
                     )?;
                 }
                 if opts.keep_series {
@@ -1135,17 +1280,19 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             for seg in schedule.segments() {
                 let i_a = seg.dipole_b_am2 / rod_k;
                 rod_energy += i_a.norm_squared() * rod_r * seg.duration_s;
-                let mut env = FnEnvironment(|_t: f64, s: &State<0>, u: &Inputs<0>| {
-                    let q = s.attitude();
-                    let r_b = q.inverse() * s.r_i_m;
-                    let mut torque = (u.dipole_b_am2 + residual).cross(&b_b) + u.torque_b_nm;
+                let mut env = FnEnvironment(|t_stage: f64, s: &State<0>, u: &Inputs<0>| {
+                    // The stage attitude, once as a matrix for the three vectors below.
+                    let rot_bi = s.body_from_inertial();
+                    let b_stage_b = rot_bi * (field_b + field_rate * (t_stage - field_t));
+                    let mut torque = (u.dipole_b_am2 + residual).cross(&b_stage_b) + u.torque_b_nm;
                     if sc.environment.gravity_gradient {
+                        let r_b = rot_bi * s.r_i_m;
                         torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, &inertia);
                     }
                     if rho > 0.0 {
                         let v_rel_i = s.v_i_m_s
                             - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
-                        let v_rel_b = q.inverse() * v_rel_i;
+                        let v_rel_b = rot_bi * v_rel_i;
                         if let Some(a) = &aero_box {
                             torque += a.torque_b(rho, &v_rel_b);
                         }
@@ -1204,6 +1351,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     result?;
 
     let wall = wall0.elapsed().as_secs_f64();
+    let cpu = cpu0.and_then(|c0| Some(thread_cpu_s()? - c0));
+    let ticks_run = (t / dt).round().max(1.0);
     let time_to_1deg = detumbled_at;
     let summary = Summary {
         scenario: sc.name.clone(),
@@ -1222,7 +1371,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         sun_pointing_max_axis_rate_deg_s: sp_axis_max,
         knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
         rod_energy_j: rod_energy,
-        attack_angle_max_late_deg: attack_max_late,
+        attack_angle_max_late_deg: attack_cos_min_late.clamp(-1.0, 1.0).acos().to_degrees(),
         reorientation_error_deg: sc.fsw.target_q_ob_wxyz.and_then(|q| {
             let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;
             let q_io = adcs_core::app::trajectory_frame(&x.r_i_m, &x.v_i_m_s)?;
@@ -1231,6 +1380,15 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         log_messages,
         wall_s: wall,
         speed: if wall > 0.0 { t / wall } else { 0.0 },
+        cpu_s: cpu,
+        speed_cpu: cpu.filter(|c| *c > 0.0).map(|c| t / c),
+        flight_cycle_us: if fsw_timed > 0 && wall > 0.0 {
+            // Share of the wall time spent in the flight cycle, estimated from the sampled cycles.
+            let share = (fsw_wall / fsw_timed as f64) * ticks_run / wall;
+            1e6 * share.min(1.0) * cpu.unwrap_or(wall) / ticks_run
+        } else {
+            0.0
+        },
     };
     Ok(RunResult {
         summary,

@@ -10,11 +10,27 @@
 //! With `h = J ω` (body axes, principal axes = body axes), `H = J_a ω_s`, `ŝ` the unit Sun vector (body):
 //!
 //! ```text
-//! τ_spin = −k_n (J ω − H a)                    spin-rate control and nutation damping (body-frame momentum error)
+//! τ_spin = −k_n J_a (ω − ω_s a)                spin-rate control and nutation damping (rate error × the major moment)
 //! τ_prec = +k_p H (ŝ − (ŝ·a) a)                precession of h = H a toward the Sun: ȧ = τ_prec/H
 //! τ      = τ_spin + τ_prec   (τ_prec only when the Sun is valid)
-//! L      = B×τ/|B|²,  per-axis limits, direction kept
+//! v      = τ − J²B (τ·B)/(BᵀJ²B)               the realizable torque (⟂ B) closest to τ in |J⁻¹(·)|
+//! L      = B×v/|B|²,  per-axis limits, direction kept
 //! ```
+//!
+//! NOTE: the plain cross-product law (`v = τ − B̂(τ·B̂)`, seed B eq. (6)) leaves an error along `B̂` that is
+//! as large on the minor axis as on the others; divided by a small minor moment it became the largest
+//! angular acceleration of the loop on seed A's 3U (`J = (0.005, 0.025, 0.025)`: the minor-axis rate grew to
+//! 2–3°/s and the spin never settled on the Sun). The `J⁻¹`-weighted projection
+//! ([`inertia_weighted_realizable`]) puts the unavoidable error on the large moments; it equals the plain
+//! law for an isotropic body.
+//!
+//! NOTE: `τ_spin` was first the body-frame momentum error `−k_n (J ω − H a)`, which damps every axis at the
+//! same rate `k_n` and so leaves the minor axis, 5× lighter on seed A's 3U, with a steady rate 5× larger
+//! under the same disturbance (residual dipole, allocation error): `ω_min ≈ d/(k_n J_min)`. When the two
+//! large moments are equal (`J_y = J_z`, the 3U) that rate feeds the transverse rate gyroscopically,
+//! `J_t ω̇_t = (J_a − J_min) ω_s ω_min`, with the gain `0.8 ω_s/k_n ≈ 6`, and the spin axis wandered 30–50°
+//! from the momentum (and the Sun). Scaling the rate error by `J_a` on every axis damps the minor axis
+//! `J_a/J_min` times faster and leaves the two large axes as before.
 //!
 //! At the target (`ω = ω_s a`, `a = ŝ`) both terms vanish. `τ_spin` removes transverse rates, so the body
 //! ends in pure spin about `a`, the major axis (stable with energy dissipation); `τ_prec` is perpendicular to
@@ -85,9 +101,12 @@ pub struct SafeSunSpinConfig<T: nalgebra::Scalar> {
     inertia_diag_kgm2: Vector3<T>,
     axis_b: Vector3<T>,
     h_ref_b_nms: Vector3<T>,
+    omega_ref_b_rad_s: Vector3<T>,
     k_n_per_s: T,
+    k_n_j_nms: T,
     kp_h_nm: T,
     alloc: DipoleConfig<T>,
+    inertia_norm: Vector3<T>,
 }
 
 impl<T: Real> SafeSunSpinConfig<T> {
@@ -125,9 +144,12 @@ impl<T: Real> SafeSunSpinConfig<T> {
             inertia_diag_kgm2,
             axis_b,
             h_ref_b_nms: axis_b * h,
+            omega_ref_b_rad_s: axis_b * spin_rate_rad_s,
             k_n_per_s,
+            k_n_j_nms: check::positive(k_n_per_s * j_a, "k_n_per_s")?,
             kp_h_nm: check::non_negative(k_p_per_s * h, "k_p_per_s")?,
             alloc,
+            inertia_norm: inertia_diag_kgm2 / inertia_diag_kgm2.max(),
         })
     }
 
@@ -188,8 +210,7 @@ pub fn step<T: Real>(cfg: &SafeSunSpinConfig<T>, input: &SafeSunSpinInput<T>) ->
     if !input.rate_valid || !all_finite(&input.omega_ib_b) {
         return DipoleCommand::zero(Status::RATE_INVALID);
     }
-    let h = input.omega_ib_b.component_mul(&cfg.inertia_diag_kgm2);
-    let mut tau = (h - cfg.h_ref_b_nms) * (-cfg.k_n_per_s);
+    let mut tau = (input.omega_ib_b - cfg.omega_ref_b_rad_s) * (-cfg.k_n_j_nms);
     let mut status = Status::OK;
     let s = &input.sun_b;
     let s2 = s.norm_squared();
@@ -199,9 +220,46 @@ pub fn step<T: Real>(cfg: &SafeSunSpinConfig<T>, input: &SafeSunSpinInput<T>) ->
     } else {
         status |= Status::SUN_INVALID;
     }
+    let tau = inertia_weighted_realizable(&cfg.inertia_norm, &tau, &input.mag.b_field_b_t);
     let mut cmd = allocate(&cfg.alloc, &tau, &input.mag);
     cmd.status |= status;
     cmd
+}
+
+/// The torque ⟂ `B` closest to `tau` in the angular-acceleration metric `|J⁻¹(v − τ)|`:
+/// `v = τ − J²B (τ·B)/(BᵀJ²B)` with `J` normalised to its largest moment (`inertia_norm`, each in
+/// `(0, 1]`). Returns `tau` unchanged for a zero or non-finite field (the allocation then reports it).
+///
+/// The cross-product allocation alone realizes `τ − B̂(τ·B̂)`, whose error along `B̂` has a component on the
+/// minor axis of the same size as on the others; on a prolate 3U (`J_x = J_t/5`) that error, divided by the
+/// small `J_x`, is the largest angular acceleration the law produces and pumps the minor-axis rate that
+/// `τ_spin` is trying to remove. Weighting by `J⁻¹` moves the unavoidable error onto the large moments.
+///
+/// ```
+/// use adcs_core::control::safe_sun_spin::inertia_weighted_realizable;
+/// use nalgebra::Vector3;
+/// let j = Vector3::new(0.2_f64, 1.0, 1.0);
+/// let b = Vector3::new(1.0, 1.0, 0.0);
+/// let v = inertia_weighted_realizable(&j, &Vector3::new(0.0, 1.0, 0.0), &b);
+/// assert!(v.dot(&b).abs() < 1e-15);                 // realizable
+/// assert!(v.x.abs() < 0.05 * v.y.abs().max(1.0));   // little error on the minor axis
+/// ```
+#[inline]
+pub fn inertia_weighted_realizable<T: Real>(
+    inertia_norm: &Vector3<T>,
+    tau: &Vector3<T>,
+    b_field_b_t: &Vector3<T>,
+) -> Vector3<T> {
+    let Some(b) = crate::math::vector::normalize(b_field_b_t, T::zero()) else {
+        return *tau;
+    };
+    let j2b = inertia_norm.component_mul(inertia_norm).component_mul(&b);
+    // BᵀJ²B ≥ j_min² > 0 for a unit B.
+    let den = j2b.dot(&b);
+    if !den.is_finite() || den <= T::zero() || !all_finite(tau) {
+        return *tau;
+    }
+    tau - j2b * (tau.dot(&b) / den)
 }
 
 #[cfg(test)]
@@ -215,7 +273,21 @@ mod tests {
 
     /// Returns (angle axis–Sun in deg, spin rate, transverse rate) after `orbits` from a tumble.
     fn run(orbits: f64, eclipse: bool) -> (f64, f64, f64) {
-        let jv = Vector3::new(0.02, 0.03, 0.045);
+        run_with(
+            Vector3::new(0.02, 0.03, 0.045),
+            orbits,
+            eclipse,
+            Vector3::zeros(),
+        )
+    }
+
+    /// As `run`, with inertia `jv` and a body-fixed residual dipole `residual_b_am2` (torque `m × B`).
+    fn run_with(
+        jv: Vector3<f64>,
+        orbits: f64,
+        eclipse: bool,
+        residual_b_am2: Vector3<f64>,
+    ) -> (f64, f64, f64) {
         let j = Matrix3::from_diagonal(&jv);
         let cfg = SafeSunSpinConfig::new(
             jv,
@@ -255,7 +327,7 @@ mod tests {
                 &j,
                 &mut q,
                 &mut w,
-                &realized_torque(&c.dipole_b_am2, &b_b),
+                &realized_torque(&(c.dipole_b_am2 + residual_b_am2), &b_b),
                 dt,
             );
         }
@@ -287,6 +359,71 @@ mod tests {
     }
 
     #[test]
+    fn prolate_3u_with_equal_transverse_moments_settles() {
+        // Seed A's 3U, J = (0.005, 0.025, 0.025): the minor axis is 5× lighter and the spin axis z is only
+        // neutrally distinguished from y. Without disturbance: same bounds as the asymmetric body above
+        // (axis within 1° of the Sun, spin within 1 %, transverse below 1 % of spin) after 8 orbits with
+        // eclipses.
+        let j3u = Vector3::new(0.005, 0.025, 0.025);
+        let (ang, spin, trans) = run_with(j3u, 8.0, true, Vector3::zeros());
+        eprintln!(
+            "3U safe spin: axis-Sun {ang:.3} deg, spin {spin:.5} rad/s, transverse {trans:.2e}"
+        );
+        assert!(ang < 1.0, "axis–Sun angle {ang}°");
+        assert!((spin - 0.05).abs() < 0.01 * 0.05, "spin {spin}");
+        assert!(trans < 5e-4, "transverse {trans}");
+        // With the detumble-3u scenario's residual dipole (1e-3 A·m² per axis) the minor-axis rate it
+        // sustains, ≈ d/(k_n J_a), feeds the transverse rate (module NOTE); the axis must stay within 6°
+        // of the Sun. Measured 2.1°; the earlier momentum-error form `−k_n (Jω − Ha)` gives 21° here (and
+        // 30–50° of wander in the simulator's closed loop).
+        let (ang_d, spin_d, _) = run_with(j3u, 8.0, true, Vector3::repeat(1e-3));
+        eprintln!("3U safe spin, residual dipole: axis-Sun {ang_d:.3} deg, spin {spin_d:.5} rad/s");
+        assert!(ang_d < 6.0, "axis–Sun angle with residual dipole {ang_d}°");
+    }
+
+    #[test]
+    fn weighted_projection_is_realizable_and_optimal() {
+        // Literal case: J = (0.2, 1, 1) (normalised), B̂ = (1, 1, 0)/√2, τ = (0, 1, 0).
+        // v = τ − J²B̂ (τ·B̂)/(B̂ᵀJ²B̂) = (0,1,0) − (0.04, 1, 0)/1.04 = (−0.03846, 0.03846, 0).
+        let j = Vector3::new(0.2_f64, 1.0, 1.0);
+        let b = Vector3::new(1.0, 1.0, 0.0) * 3e-5;
+        let tau = Vector3::new(0.0, 1.0, 0.0);
+        let v = inertia_weighted_realizable(&j, &tau, &b);
+        // Tolerance 1e-12: a handful of f64 operations on O(1) numbers.
+        assert!((v - Vector3::new(-0.04 / 1.04, 0.04 / 1.04, 0.0)).norm() < 1e-12);
+        assert!(v.dot(&b).abs() < 1e-20);
+        // Optimal in |J⁻¹(v − τ)|: every other realizable torque v + ε u (u ⟂ B) is farther.
+        let cost = |x: &Vector3<f64>| (x - tau).component_div(&j).norm();
+        for u in [
+            Vector3::z(),
+            Vector3::new(1.0, -1.0, 0.0),
+            Vector3::new(1.0, -1.0, 3.0),
+        ] {
+            for e in [-1e-3, 1e-3] {
+                assert!(cost(&(v + u * e)) > cost(&v));
+            }
+        }
+        // The plain projection has the larger minor-axis error: |v_x| = 0.5 there, 0.038 here.
+        let plain = tau - b * (tau.dot(&b) / b.norm_squared());
+        assert!(plain.x.abs() > 10.0 * v.x.abs());
+        // Isotropic body: identical to the plain projection.
+        let iso = inertia_weighted_realizable(&Vector3::repeat(1.0), &tau, &b);
+        assert!((iso - plain).norm() < 1e-15);
+        // Degenerate field: τ unchanged (the allocation reports the field).
+        assert_eq!(
+            inertia_weighted_realizable(&j, &tau, &Vector3::zeros()),
+            tau
+        );
+        assert_eq!(
+            inertia_weighted_realizable(&j, &tau, &Vector3::new(f64::NAN, 0.0, 0.0)),
+            tau
+        );
+        // f32 within 1e-6 of f64 (a few operations at ε = 1.2e-7).
+        let v32 = inertia_weighted_realizable(&j.cast::<f32>(), &tau.cast(), &b.cast());
+        assert!((v32.cast::<f64>() - v).norm() < 1e-6);
+    }
+
+    #[test]
     fn precession_torque_direction() {
         // Spinning exactly at ω_s about z, Sun along x: τ must be +k_p H x̂ (moves h toward x̂), and the
         // dipole realizes its part ⟂ B exactly (to 1e-18 N·m).
@@ -315,6 +452,7 @@ mod tests {
             },
         );
         let tau = Vector3::new(5e-4 * 0.04 * 0.05, 0.0, 0.0);
+        // τ has no component along B here, so the weighted projection leaves it unchanged.
         let expect = tau - b * (tau.dot(&b) / b.norm_squared());
         assert!((realized_torque(&c.dipole_b_am2, &b) - expect).norm() < 1e-18);
     }

@@ -1,6 +1,6 @@
 //! Simulation state, zero-order-hold inputs and state derivative.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Truth state of a spacecraft with `N` reaction wheels.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,6 +97,40 @@ impl<const N: usize> State<N> {
         let w = q.w;
         let t = u.cross(v_i) * 2.0;
         (v_i * n2 + t * w + u.cross(&t)) / n2
+    }
+
+    /// The inertial → body rotation matrix of `q/|q|` (valid for non-unit stage quaternions, no square
+    /// root): one matrix for several vectors is cheaper than [`State::to_body`] on each.
+    ///
+    /// ```
+    /// use adcs_sim::dynamics::State;
+    /// use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    /// let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.7);
+    /// let mut x = State::<0>::at_rest(Vector3::zeros(), Vector3::zeros()).with_attitude(q);
+    /// x.q_ib *= 1.3; // not unit
+    /// let v = Vector3::new(0.3, -1.0, 2.0);
+    /// assert!((x.body_from_inertial() * v - x.to_body(&v)).norm() < 1e-15);
+    /// ```
+    #[inline]
+    pub fn body_from_inertial(&self) -> Matrix3<f64> {
+        let q = &self.q_ib;
+        let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+        let n2 = q.norm_squared();
+        let k = 1.0 / n2;
+        let (ww, xx, yy, zz) = (w * w, x * x, y * y, z * z);
+        let (xy, xz, yz, wx, wy, wz) = (x * y, x * z, y * z, w * x, w * y, w * z);
+        // Transpose of the body → inertial matrix of q.
+        Matrix3::new(
+            (ww + xx - yy - zz) * k,
+            2.0 * (xy + wz) * k,
+            2.0 * (xz - wy) * k,
+            2.0 * (xy - wz) * k,
+            (ww - xx + yy - zz) * k,
+            2.0 * (yz + wx) * k,
+            2.0 * (xz + wy) * k,
+            2.0 * (yz - wx) * k,
+            (ww - xx - yy + zz) * k,
+        )
     }
 
     /// Rotates body components into inertial axes with `q/|q|`.

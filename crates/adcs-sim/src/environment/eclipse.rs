@@ -37,9 +37,20 @@ pub fn sunlit_fraction(r_sat: &Vector3<f64>, r_sun: &Vector3<f64>) -> f64 {
             1.0
         };
     }
-    let a = (R_SUN_M / d_sun).asin();
-    let b = (R_EARTH_SHADOW_M / d_earth).asin();
     let cos_c = (-r_sat).dot(&to_sun) / (d_earth * d_sun);
+    // Full light and umbra decided without trigonometry (most of every orbit): c ≥ a + b ⇔
+    // cos c ≤ cos(a + b), c ≤ b − a ⇔ cos c ≥ cos(b − a), with cos and sin of a, b from sin a = R☉/d☉,
+    // sin b = R⊕/r. Only the penumbra needs the angles.
+    let (sa, sb) = (R_SUN_M / d_sun, R_EARTH_SHADOW_M / d_earth);
+    let (ca, cb) = ((1.0 - sa * sa).sqrt(), (1.0 - sb * sb).sqrt());
+    if cos_c <= ca * cb - sa * sb {
+        return 1.0;
+    }
+    if sb > sa && cos_c >= ca * cb + sa * sb {
+        return 0.0;
+    }
+    let a = sa.asin();
+    let b = sb.asin();
     let c = cos_c.clamp(-1.0, 1.0).acos();
     if c >= a + b {
         1.0

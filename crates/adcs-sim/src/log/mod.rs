@@ -14,6 +14,9 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+/// zstd level of the chunks.
+pub const ZSTD_LEVEL: u32 = 1;
+
 /// Errors of the log writer, with the file they concern.
 #[derive(Debug, thiserror::Error)]
 pub enum LogError {
@@ -103,6 +106,9 @@ impl McapLog {
         })?;
         let writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
+            // zstd level 1: 2× faster than the default 3 for ~10 % larger chunks on these JSON messages
+            // (compression was a quarter of a logged detumble run at level 3).
+            .compression_level(ZSTD_LEVEL)
             .chunk_size(Some(1 << 20))
             .profile("")
             .library(concat!("adcs-sim ", env!("CARGO_PKG_VERSION")))
@@ -270,6 +276,94 @@ pub fn frame_transform_schema() -> serde_json::Value {
                 "z": {"type": "number"}, "w": {"type": "number"}}}
         }
     })
+}
+
+/// `foxglove.FrameTransform` time stamp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Timestamp {
+    /// Seconds.
+    pub sec: u64,
+    /// Nanoseconds.
+    pub nsec: u64,
+}
+
+/// `foxglove.FrameTransform` vector.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Xyz {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+/// `foxglove.FrameTransform` quaternion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Xyzw {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w.
+    pub w: f64,
+}
+
+/// A typed `foxglove.FrameTransform` message (serialises like [`frame_transform`] without building a
+/// `serde_json::Value`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrameTransform {
+    /// Time stamp.
+    pub timestamp: Timestamp,
+    /// Parent frame.
+    pub parent_frame_id: &'static str,
+    /// Child frame.
+    pub child_frame_id: &'static str,
+    /// Translation, m.
+    pub translation: Xyz,
+    /// Rotation `q_parent_child`.
+    pub rotation: Xyzw,
+}
+
+impl FrameTransform {
+    /// Same arguments as [`frame_transform`].
+    ///
+    /// ```
+    /// use adcs_sim::log::{frame_transform, FrameTransform};
+    /// let a = serde_json::to_value(FrameTransform::new(5, 1.5, "eci", "body", [0.0; 3], [1.0, 0.0, 0.0, 0.0])).unwrap();
+    /// assert_eq!(a, frame_transform(5, 1.5, "eci", "body", [0.0; 3], [1.0, 0.0, 0.0, 0.0]));
+    /// ```
+    pub fn new(
+        epoch_unix_ns: u64,
+        t_s: f64,
+        parent: &'static str,
+        child: &'static str,
+        translation_m: [f64; 3],
+        q_wxyz: [f64; 4],
+    ) -> Self {
+        let ns = epoch_unix_ns.saturating_add((t_s.max(0.0) * 1e9) as u64);
+        Self {
+            timestamp: Timestamp {
+                sec: ns / 1_000_000_000,
+                nsec: ns % 1_000_000_000,
+            },
+            parent_frame_id: parent,
+            child_frame_id: child,
+            translation: Xyz {
+                x: translation_m[0],
+                y: translation_m[1],
+                z: translation_m[2],
+            },
+            rotation: Xyzw {
+                x: q_wxyz[1],
+                y: q_wxyz[2],
+                z: q_wxyz[3],
+                w: q_wxyz[0],
+            },
+        }
+    }
 }
 
 /// A `foxglove.FrameTransform` message: `child` (body) relative to `parent` (inertial), translation in
