@@ -161,8 +161,8 @@ pub struct Summary {
     /// Simulated seconds per CPU second.
     pub speed_cpu: Option<f64>,
     /// Host time of one flight cycle (`adcs_core::app::step` with the coarse-sun-sensor processing), µs:
-    /// the wall-clock share of every [`FLIGHT_TIMING_EVERY`]-th cycle in the run, applied to the CPU time
-    /// (to the wall time without it).
+    /// mean wall time of every [`FLIGHT_TIMING_EVERY`]-th cycle, the slowest 1 % of the samples (the
+    /// cycles in which the OS preempted the run) left out.
     pub flight_cycle_us: f64,
 }
 
@@ -174,8 +174,9 @@ fn thread_cpu_s() -> Option<f64> {
 }
 
 /// One flight cycle in this many is timed for [`Summary::flight_cycle_us`] (reading the clock costs
-/// ~25 ns, ~1 % of a tick; sampling makes it negligible).
-pub const FLIGHT_TIMING_EVERY: u64 = 16;
+/// ~25 ns, ~1 % of a tick; sampling makes it negligible). Prime, so that the samples do not lock onto the
+/// flight code's own periods (IGRF and Sun every 10th cycle at 10 Hz).
+pub const FLIGHT_TIMING_EVERY: u64 = 17;
 
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -1022,7 +1023,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let (mut ke_sum, mut ke_n) = (0.0, 0u64);
     let mut rod_energy = 0.0;
     let mut attack_cos_min_late = 1.0f64;
-    let (mut fsw_wall, mut fsw_timed) = (0.0f64, 0u64);
+    let mut fsw_samples: Vec<f64> =
+        Vec::with_capacity((n_ticks / FLIGHT_TIMING_EVERY + 1) as usize);
     let mut below_since: Option<f64> = None;
     let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
@@ -1111,8 +1113,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 truth: perfect.then_some((q_true, x.omega_ib_b)),
             });
             if let Some(t0) = t_fsw {
-                fsw_wall += t0.elapsed().as_secs_f64();
-                fsw_timed += 1;
+                fsw_samples.push(t0.elapsed().as_secs_f64());
             }
 
             // Statistics and log at the tick start.
@@ -1352,7 +1353,6 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
 
     let wall = wall0.elapsed().as_secs_f64();
     let cpu = cpu0.and_then(|c0| Some(thread_cpu_s()? - c0));
-    let ticks_run = (t / dt).round().max(1.0);
     let time_to_1deg = detumbled_at;
     let summary = Summary {
         scenario: sc.name.clone(),
@@ -1382,12 +1382,14 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         speed: if wall > 0.0 { t / wall } else { 0.0 },
         cpu_s: cpu,
         speed_cpu: cpu.filter(|c| *c > 0.0).map(|c| t / c),
-        flight_cycle_us: if fsw_timed > 0 && wall > 0.0 {
-            // Share of the wall time spent in the flight cycle, estimated from the sampled cycles.
-            let share = (fsw_wall / fsw_timed as f64) * ticks_run / wall;
-            1e6 * share.min(1.0) * cpu.unwrap_or(wall) / ticks_run
-        } else {
-            0.0
+        flight_cycle_us: {
+            fsw_samples.sort_by(f64::total_cmp);
+            let keep = &fsw_samples[..(fsw_samples.len() * 99).div_ceil(100)];
+            if keep.is_empty() {
+                0.0
+            } else {
+                1e6 * keep.iter().sum::<f64>() / keep.len() as f64
+            }
         },
     };
     Ok(RunResult {
