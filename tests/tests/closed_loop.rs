@@ -262,6 +262,12 @@ fn seed_b_six_days_laws_9_and_10() {
         // The paper: |ω_i| < 0.01°/s. Measured here after the first orbit: 0.013 (law 9) and 0.016°/s
         // (law 10), above the paper's bound with our assumed inputs (NRLMSISE-00, IGRF-14, start at the
         // node); the assertion keeps the measured level with 25% margin, not the paper's figure.
+        // Per day (law 9): the excess is ω_1 alone (the rotor axis), 0.012–0.014°/s on every day, with
+        // ω_2, ω_3 ≤ 0.008°/s from day 1: a forced oscillation at the orbit rate (its amplitude matches
+        // φ ≈ 10–12°), not a transient of the assumed initial rates. With ξ = 5e-4 s⁻¹ (half the paper's)
+        // max |ω_i| ≤ 0.0082°/s from day 1 and mean φ = 14.8° (the paper's "about 15°"), but φ peaks at
+        // 20–25°; with ξ = 2e-3, ω_1 reaches 0.03°/s. A factor-2 difference in the convention of ξ would
+        // explain two of the three figures; not adopted without the paper's definition.
         assert!(r.sun_pointing_max_axis_rate_deg_s.unwrap() < 0.02, "{r}");
     }
     // Measured mean φ: 5.17° (law 9), 4.10° (law 10); max 12.4° and 10.4°.

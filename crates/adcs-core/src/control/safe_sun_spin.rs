@@ -18,11 +18,19 @@
 //! ```
 //!
 //! NOTE: the plain cross-product law (`v = τ − B̂(τ·B̂)`, seed B eq. (6)) leaves an error along `B̂` that is
-//! as large on the minor axis as on the others; divided by a small minor moment it became the largest
-//! angular acceleration of the loop on seed A's 3U (`J = (0.005, 0.025, 0.025)`: the minor-axis rate grew to
-//! 2–3°/s and the spin never settled on the Sun). The `J⁻¹`-weighted projection
-//! ([`inertia_weighted_realizable`]) puts the unavoidable error on the large moments; it equals the plain
-//! law for an isotropic body.
+//! as large on the minor axis as on the others; divided by a small minor moment it is a large angular
+//! acceleration of the minor axis. The `J⁻¹`-weighted projection ([`inertia_weighted_realizable`]) puts the
+//! unavoidable error on the large moments; it equals the plain law for an isotropic body.
+//!
+//! Measured in the simulator's `detumble-3u` closed loop (seed A's 3U, `J = (0.005, 0.025, 0.025)`, 5.07
+//! orbits; angles of the spin axis to the Sun in sunlight over the last orbit):
+//!
+//! | spin term              | projection | result                                                        |
+//! |------------------------|------------|---------------------------------------------------------------|
+//! | `−k_n (Jω − Ha)`       | plain      | minor-axis rate 2–3°/s, never in Sun pointing                 |
+//! | `−k_n (Jω − Ha)`       | `J⁻¹`      | minor axis ≤ 0.16°/s, spin axis wanders 30–50° off the Sun     |
+//! | `−k_n J_a (ω − ω_s a)` | plain      | Sun pointing from 10 696 s; mean 6.9°, max 16.6°               |
+//! | `−k_n J_a (ω − ω_s a)` | `J⁻¹`      | Sun pointing from 9 853 s; mean 6.3°, max 16.0° (this law)     |
 //!
 //! NOTE: `τ_spin` was first the body-frame momentum error `−k_n (J ω − H a)`, which damps every axis at the
 //! same rate `k_n` and so leaves the minor axis, 5× lighter on seed A's 3U, with a steady rate 5× larger
