@@ -190,6 +190,58 @@ fn detumble_3u_below_1_deg_s_within_two_orbits() {
     std::fs::remove_file(out).ok();
 }
 
+/// Issue 7: after detumbling, the magnetorquer-only Sun spin of `detumble-3u` settles its spin axis (body z)
+/// on the Sun within the scenario's 8 h (5.07 orbits): over the last orbit, in sunlight, the angle between
+/// the spin axis and the Sun stays below 20° (mean below 10°), the spacecraft stays in Sun pointing after its
+/// first entry, and spins at the commanded 2°/s about z.
+#[test]
+#[ignore = "full 8 h scenario: run in release by scripts/test.sh"]
+fn detumble_3u_sun_spin_settles_on_the_sun() {
+    let sc = scenario("detumble-3u");
+    let r = run(
+        &sc,
+        &RunOptions {
+            keep_series: true,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let s = &r.summary;
+    println!("{s}");
+    let modes: Vec<&str> = s.mode_timeline.iter().map(|(_, m)| m.as_str()).collect();
+    // Detumble, then Sun acquisition, then Sun pointing for good (no fall-back to acquisition).
+    assert_eq!(
+        modes,
+        ["detumble", "sun_acquisition", "sun_pointing"],
+        "{s}"
+    );
+    let period = s.orbit_period_s;
+    let t_end = s.simulated_s;
+    let ser = &r.series;
+    let last: Vec<usize> = (0..ser.t_s.len())
+        .filter(|&k| ser.t_s[k] >= t_end - period && ser.sunlit[k] > 0.99)
+        .collect();
+    assert!(
+        last.len() > 1000,
+        "{} lit samples in the last orbit",
+        last.len()
+    );
+    let angles: Vec<f64> = last.iter().map(|&k| ser.sun_angle_deg[k]).collect();
+    let max = angles.iter().copied().fold(0.0, f64::max);
+    let mean = angles.iter().sum::<f64>() / angles.len() as f64;
+    println!("last orbit, sunlit: spin axis to Sun mean {mean:.2} deg, max {max:.2} deg");
+    // Measured (f32 flight code, seed 1): mean 6.3°, max 16.0°. Before the fix of issue 7 (momentum-error
+    // spin term, unweighted allocation) the axis wandered 30–170° and the mode never reached Sun pointing.
+    assert!(max < 20.0, "max {max}");
+    assert!(mean < 10.0, "mean {mean}");
+    // Spin about z at the commanded 2°/s (within 10 %), transverse rates small (< 0.6°/s, measured 0.42).
+    for &k in &last {
+        let w = ser.omega_ib_b[k].map(f64::to_degrees);
+        assert!((w[2] - 2.0).abs() < 0.2, "spin {w:?}");
+        assert!(w[0].hypot(w[1]) < 0.6, "transverse {w:?}");
+    }
+}
+
 /// Seed B, DIGEST Part E item 24: six days, |ω_i| small, φ(Ox2, Sun) below 20°, law (10) at least as good.
 #[test]
 #[ignore = "six simulated days: run in release by scripts/test.sh"]
@@ -210,6 +262,12 @@ fn seed_b_six_days_laws_9_and_10() {
         // The paper: |ω_i| < 0.01°/s. Measured here after the first orbit: 0.013 (law 9) and 0.016°/s
         // (law 10), above the paper's bound with our assumed inputs (NRLMSISE-00, IGRF-14, start at the
         // node); the assertion keeps the measured level with 25% margin, not the paper's figure.
+        // Per day (law 9): the excess is ω_1 alone (the rotor axis), 0.012–0.014°/s on every day, with
+        // ω_2, ω_3 ≤ 0.008°/s from day 1: a forced oscillation at the orbit rate (its amplitude matches
+        // φ ≈ 10–12°), not a transient of the assumed initial rates. With ξ = 5e-4 s⁻¹ (half the paper's)
+        // max |ω_i| ≤ 0.0082°/s from day 1 and mean φ = 14.8° (the paper's "about 15°"), but φ peaks at
+        // 20–25°; with ξ = 2e-3, ω_1 reaches 0.03°/s. A factor-2 difference in the convention of ξ would
+        // explain two of the three figures; not adopted without the paper's definition.
         assert!(r.sun_pointing_max_axis_rate_deg_s.unwrap() < 0.02, "{r}");
     }
     // Measured mean φ: 5.17° (law 9), 4.10° (law 10); max 12.4° and 10.4°.
