@@ -257,15 +257,25 @@ def test_safe_sun_spin_matches_momentum_law(precision, rtol):
     w = np.array([0.01, -0.02, 0.08])
     s = np.array([0.6, 0.0, 0.8])
     b = np.array([1e-5, 2e-5, -3e-5])
-    tau = -kn * (jd * w - h * a) + kp * h * (s - (s @ a) * a)
+    # The law (control/safe_sun_spin.rs): spin term -k_n J_a (w - w_s a), precession toward the Sun, then
+    # the torque perpendicular to B closest to the demand in the J^-1 metric, v = tau - J^2 B (tau.B)/(B'J^2 B)
+    # with J normalised to its largest moment, allocated as L = B x v / |B|^2.
+    def dipole(tau):
+        jn = jd / jd.max()
+        bh = b / np.linalg.norm(b)
+        j2b = jn**2 * bh
+        v = tau - j2b * (tau @ bh) / (j2b @ bh)
+        return np.cross(b, v) / (b @ b)
+
+    tau = -kn * jd[2] * (w - rate * a) + kp * h * (s - (s @ a) * a)
     c = ctl.step(w, s, b)
     assert c.status == 0
-    np.testing.assert_allclose(c.dipole_b_am2, np.cross(b, tau) / (b @ b), rtol=rtol)
+    np.testing.assert_allclose(c.dipole_b_am2, dipole(tau), rtol=rtol)
     # Eclipse: spin term only, SUN_INVALID reported.
     c = ctl.step(w, s, b, sun_valid=False)
     assert Status(c.status) & Status.SUN_INVALID
-    tau = -kn * (jd * w - h * a)
-    np.testing.assert_allclose(c.dipole_b_am2, np.cross(b, tau) / (b @ b), rtol=rtol)
+    tau = -kn * jd[2] * (w - rate * a)
+    np.testing.assert_allclose(c.dipole_b_am2, dipole(tau), rtol=rtol)
 
 
 def test_safe_sun_spin_config():

@@ -59,6 +59,7 @@ use crate::actuation::dipole::{DipoleConfig, allocate};
 use crate::actuation::{DipoleCommand, MagSample};
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::math::lin3;
 use crate::math::vector::all_finite;
 use nalgebra::Vector3;
 
@@ -218,13 +219,18 @@ pub fn step<T: Real>(cfg: &SafeSunSpinConfig<T>, input: &SafeSunSpinInput<T>) ->
     if !input.rate_valid || !all_finite(&input.omega_ib_b) {
         return DipoleCommand::zero(Status::RATE_INVALID);
     }
-    let mut tau = (input.omega_ib_b - cfg.omega_ref_b_rad_s) * (-cfg.k_n_j_nms);
+    // Straight-line kernels (math::lin3) for the M4F: nalgebra's element loops cost ~8 instructions each.
+    let mut tau = lin3::scale(
+        &lin3::sub(&input.omega_ib_b, &cfg.omega_ref_b_rad_s),
+        -cfg.k_n_j_nms,
+    );
     let mut status = Status::OK;
     let s = &input.sun_b;
-    let s2 = s.norm_squared();
+    let s2 = lin3::norm_sq(s);
     if input.sun_valid && all_finite(s) && s2 >= T::lit(0.9) && s2 <= T::lit(1.1) {
         let a = &cfg.axis_b;
-        tau += (s - a * s.dot(a)) * cfg.kp_h_nm;
+        let s_perp = lin3::axpy(s, -lin3::dot(s, a), a);
+        tau = lin3::axpy(&tau, cfg.kp_h_nm, &s_perp);
     } else {
         status |= Status::SUN_INVALID;
     }
@@ -261,13 +267,13 @@ pub fn inertia_weighted_realizable<T: Real>(
     let Some(b) = crate::math::vector::normalize(b_field_b_t, T::zero()) else {
         return *tau;
     };
-    let j2b = inertia_norm.component_mul(inertia_norm).component_mul(&b);
+    let j2b = lin3::cmul(&lin3::cmul(inertia_norm, inertia_norm), &b);
     // BᵀJ²B ≥ j_min² > 0 for a unit B.
-    let den = j2b.dot(&b);
+    let den = lin3::dot(&j2b, &b);
     if !den.is_finite() || den <= T::zero() || !all_finite(tau) {
         return *tau;
     }
-    tau - j2b * (tau.dot(&b) / den)
+    lin3::axpy(tau, -(lin3::dot(tau, &b) / den), &j2b)
 }
 
 #[cfg(test)]
