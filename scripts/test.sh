@@ -34,10 +34,10 @@ cargo test --workspace --release -- --ignored
 
 if [ -x scripts/embedded-report.sh ]; then
   step "firmware probe: panic-never link, sizes, QEMU instruction counts vs budgets"
-  # Hard failures: the no_std build, the panic-never link and its deliberate-panic self-test. The
-  # instruction/flash/stack budgets are reported in docs/embedded-budget.md; several laws are still over
-  # DESIGN's first targets (tracked in the open issues), so they are advisory here until they are met.
-  ADCS_BUDGET_ADVISORY=1 bash scripts/embedded-report.sh
+  # Every check fails the run: the no_std build, the panic-never links (timing and flight images) and
+  # the deliberate-panic self-test, and every per-step instruction budget and the flight image's flash,
+  # RAM and stack budgets (crates/adcs-fw-probe/budgets.toml; QEMU -icount counts are deterministic).
+  bash scripts/embedded-report.sh
 fi
 
 if [ -x scripts/py-test.sh ]; then

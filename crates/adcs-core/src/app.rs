@@ -161,6 +161,11 @@ pub struct FswState<T: Real> {
     pub replan: ReplanState<T>,
     /// Cycles until the next IGRF evaluation.
     igrf_countdown: u32,
+    /// IGRF-14 coefficients at the on-board epoch, refreshed every [`IGRF_COEFFS_PERIOD`] field
+    /// evaluations (the secular variation is ≤ 0.4 nT/day: a minute-old set is 3e-4 nT off).
+    igrf_coeffs: IgrfCoeffs<T>,
+    /// Field evaluations until the coefficients are refreshed (0: now).
+    igrf_coeffs_countdown: u32,
     /// Last two IGRF evaluations (inertial, T), for the linear extrapolation.
     b_ref_prev_i: Vector3<T>,
     b_ref_last_i: Vector3<T>,
@@ -185,6 +190,8 @@ impl<T: Real> Default for FswState<T> {
             tracking: TrackingState::default(),
             replan: ReplanState::default(),
             igrf_countdown: 0,
+            igrf_coeffs: IgrfCoeffs::zero(),
+            igrf_coeffs_countdown: 0,
             b_ref_prev_i: Vector3::zeros(),
             b_ref_last_i: Vector3::zeros(),
             b_ref_valid: false,
@@ -263,8 +270,14 @@ fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
     v.filter(all_finite)
 }
 
+/// Field evaluations between two refreshes of the IGRF coefficients (60: once a minute at the 1 Hz of
+/// `example_params`).
+pub const IGRF_COEFFS_PERIOD: u32 = 60;
+
 /// Updates the IGRF reference (every `igrf_period_steps`, extrapolated in between); `None` without a
-/// position.
+/// position. Out of line: its ~1 KiB of locals (the coefficient set) then do not add to the stack frame
+/// of the estimator and laws in [`step`] (measured by the firmware probe's stack analysis).
+#[inline(never)]
 fn field_reference<T: Real>(
     cfg: &FswParams<T>,
     st: &mut FswState<T>,
@@ -273,10 +286,14 @@ fn field_reference<T: Real>(
 ) -> Option<Vector3<T>> {
     let r = r_i_m?;
     if st.igrf_countdown == 0 || !st.b_ref_valid {
-        let (coeffs, _) = IgrfCoeffs::<T>::at(epoch);
+        if st.igrf_coeffs_countdown == 0 {
+            st.igrf_coeffs.update_at(epoch);
+            st.igrf_coeffs_countdown = IGRF_COEFFS_PERIOD;
+        }
+        st.igrf_coeffs_countdown -= 1;
         let rot_ie = frames::rot_i_e::<T>(epoch);
         let r_e = rot_ie.transpose() * r;
-        let (b_e, status) = igrf::field_ecef_with(&coeffs, &r_e, cfg.igrf_degree);
+        let (b_e, status) = igrf::field_ecef_with(&st.igrf_coeffs, &r_e, cfg.igrf_degree);
         if !status.position_valid {
             st.b_ref_valid = false;
             return None;

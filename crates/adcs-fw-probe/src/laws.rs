@@ -317,15 +317,18 @@ pub fn dipole_allocate_failed<T: Scalar>() -> Stats {
         return Stats::default();
     };
     let rows = T::pick(&li::DIPOLE_FAILED);
-    time(&li::DIPOLE_FAILED_META, |&(i, failed): &(usize, [bool; 3])| {
-        let &[tx, ty, tz, bx, by, bz] = rows.get(i)?;
-        Some(dipole::allocate_with_failed(
-            &cfg,
-            &v3(tx, ty, tz),
-            &mag(bx, by, bz),
-            failed,
-        ))
-    })
+    time(
+        &li::DIPOLE_FAILED_META,
+        |&(i, failed): &(usize, [bool; 3])| {
+            let &[tx, ty, tz, bx, by, bz] = rows.get(i)?;
+            Some(dipole::allocate_with_failed(
+                &cfg,
+                &v3(tx, ty, tz),
+                &mag(bx, by, bz),
+                failed,
+            ))
+        },
+    )
 }
 
 /// `actuation::rod_drive::drive` (2 A·m²/A, 0.1 A).
@@ -950,35 +953,56 @@ fn flight_orbit(
     orbit.position_velocity_i::<f32>(epoch)
 }
 
-/// Statics of the flight image (see [`flight_main`]), initialised once in a frame of their own.
+/// Builds the flight image's configuration, state and orbit source into static RAM (once; `None` on a
+/// second call or a setup failure). Each piece is built in a frame of its own, as a boot sequence would.
 #[cfg(feature = "flight-image")]
-type FlightStatics = (
-    adcs_core::app::FswConfig<f32>,
-    adcs_core::app::FswState<f32>,
-    adcs_core::app::FswInput<f32>,
-    adcs_core::models::sgp4_near_earth::Sgp4,
-);
-
-/// Builds the flight image's configuration and state into static RAM (once; `None` on a second call or a
-/// setup failure).
-#[cfg(feature = "flight-image")]
-#[inline(never)]
+#[allow(clippy::type_complexity)]
 fn flight_init() -> Option<(
     &'static adcs_core::app::FswConfig<f32>,
     &'static mut adcs_core::app::FswState<f32>,
     &'static adcs_core::app::FswInput<f32>,
     &'static adcs_core::models::sgp4_near_earth::Sgp4,
 )> {
+    let orbit = flight_init_orbit()?;
+    let (cfg, input) = flight_init_config()?;
+    let state = flight_init_state()?;
+    Some((cfg, state, input, orbit))
+}
+
+/// Parses the TLE and initialises SGP4 into static RAM.
+#[cfg(feature = "flight-image")]
+#[inline(never)]
+fn flight_init_orbit() -> Option<&'static adcs_core::models::sgp4_near_earth::Sgp4> {
     use adcs_core::models::sgp4_near_earth::Sgp4;
     let (l1, l2) = li::TLES.first()?;
     let tle = Tle::parse(core::hint::black_box(l1), core::hint::black_box(l2)).ok()?;
     let orbit = Sgp4::new(&tle).ok()?;
+    let r: &'static mut Sgp4 = cortex_m::singleton!(: Sgp4 = orbit)?;
+    Some(r)
+}
+
+/// Validates the configuration (and builds the nominal sensor input) into static RAM.
+#[cfg(feature = "flight-image")]
+#[inline(never)]
+fn flight_init_config() -> Option<(
+    &'static adcs_core::app::FswConfig<f32>,
+    &'static adcs_core::app::FswInput<f32>,
+)> {
+    type Statics = (
+        adcs_core::app::FswConfig<f32>,
+        adcs_core::app::FswInput<f32>,
+    );
     let (cfg, input, _, _) = cycle_inputs::<f32>()?;
-    let st = adcs_core::app::FswState::default();
-    let statics: &'static mut FlightStatics =
-        cortex_m::singleton!(: FlightStatics = (cfg, st, input, orbit))?;
-    let (c, s, i, o) = statics;
-    Some((c, s, i, o))
+    let r: &'static mut Statics = cortex_m::singleton!(: Statics = (cfg, input))?;
+    let (c, i) = r;
+    Some((c, i))
+}
+
+/// The flight state at start-up, in static RAM.
+#[cfg(feature = "flight-image")]
+#[inline(never)]
+fn flight_init_state() -> Option<&'static mut adcs_core::app::FswState<f32>> {
+    cortex_m::singleton!(: adcs_core::app::FswState<f32> = adcs_core::app::FswState::default())
 }
 
 /// Configuration, initialised state, nominal input and the two gyro readings of [`cycle`] (untimed): the

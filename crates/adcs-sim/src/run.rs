@@ -742,7 +742,7 @@ fn seed_b_sun_attitude(
     };
     let z = x.cross(&y);
     let m = Matrix3::from_columns(&[x, y, z]);
-    UnitQuaternion::from_matrix(&m)
+    adcs_core::math::dcm::to_quat(&m).unwrap_or_else(|| UnitQuaternion::from_matrix(&m))
 }
 
 struct Channels {
@@ -1259,7 +1259,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     let q_zb = crate::frames::q_i_cz(&x.r_i_m, &x.v_i_m_s)
                         .map_or([f64::NAN; 4], |q_iz| wxyz(&(q_iz.inverse() * q_true)));
                     series.q_zb.push(q_zb);
-                    let q_ei = UnitQuaternion::from_matrix(&rot_ei);
+                    // Shepperd (core dcm::to_quat) is exact for a rotation and ~100x cheaper than
+                    // nalgebra's iterative from_matrix, which cost ~10 % of a run with series kept.
+                    let q_ei = adcs_core::math::dcm::to_quat(&rot_ei)
+                        .unwrap_or_else(|| UnitQuaternion::from_matrix(&rot_ei));
                     series.q_gb.push(wxyz(&(q_ei * q_true)));
                     series.sun_g.push(arr3(&(rot_ei * sun_i)));
                 }

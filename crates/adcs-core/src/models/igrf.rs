@@ -123,6 +123,35 @@ impl<T: Real> IgrfCoeffs<T> {
     /// assert_eq!(v, EpochValidity::ClampedAfter);
     /// ```
     pub fn at(epoch: Epoch) -> (Self, EpochValidity) {
+        let mut out = Self::zero();
+        let validity = out.update_at(epoch);
+        (out, validity)
+    }
+
+    /// All coefficients zero (no field): the starting value of a set refreshed with [`Self::update_at`].
+    ///
+    /// ```
+    /// use adcs_core::models::igrf::IgrfCoeffs;
+    /// assert_eq!(IgrfCoeffs::<f32>::zero().g10_nt(), 0.0);
+    /// ```
+    pub fn zero() -> Self {
+        Self {
+            g: [T::zero(); N_PAIR],
+            h: [T::zero(); N_PAIR],
+        }
+    }
+
+    /// [`Self::at`] written in place (a flight cycle keeps the set in its state instead of a ~1 KiB
+    /// temporary on the stack).
+    ///
+    /// ```
+    /// use adcs_core::models::{igrf::{EpochValidity, IgrfCoeffs}, time::Epoch};
+    /// let e = Epoch::from_utc(2025, 1, 1, 0, 0, 0, 0).unwrap();
+    /// let mut c = IgrfCoeffs::<f64>::zero();
+    /// assert_eq!(c.update_at(e), EpochValidity::Valid);
+    /// assert_eq!(c, IgrfCoeffs::at(e).0);
+    /// ```
+    pub fn update_at(&mut self, epoch: Epoch) -> EpochValidity {
         let (day, frac) = epoch.unix_days_split();
         let first = ROW_DAYS.first().copied().unwrap_or(0);
         let last = ROW_DAYS.last().copied().unwrap_or(0);
@@ -150,10 +179,7 @@ impl<T: Real> IgrfCoeffs<T> {
             let f = ((day - d0) as f64 + frac) / ((d1 - d0).max(1)) as f64;
             (k, f, EpochValidity::Valid)
         };
-        let mut out = Self {
-            g: [T::zero(); N_PAIR],
-            h: [T::zero(); N_PAIR],
-        };
+        let out = self;
         if let (Some(r0), Some(r1)) = (ROWS.get(k), ROWS.get(k + 1)) {
             let f = T::lit(f);
             let lerp = |a: f32, b: f32| {
@@ -167,7 +193,7 @@ impl<T: Real> IgrfCoeffs<T> {
                 *o = lerp(*a, *b);
             }
         }
-        (out, validity)
+        validity
     }
 
     /// The dipole coefficient g(1,0) in nT (diagnostic).
