@@ -17,8 +17,12 @@ SCENARIO = ROOT / "scenarios" / "detumble-3u.toml"
 INITIAL_RATE = (30**2 + 28**2 + 28**2) ** 0.5
 
 
+# Timing fields of the summary differ from run to run; everything else must be identical.
+TIMING = ("wall_s", "speed", "cpu_s", "speed_cpu", "flight_cycle_us")
+
+
 def _core(summary: dict) -> dict:
-    return {k: v for k, v in summary.items() if k not in ("wall_s", "speed")}
+    return {k: v for k, v in summary.items() if k not in TIMING}
 
 
 def test_path_toml_and_dict_give_the_same_run() -> None:
