@@ -230,7 +230,8 @@ fn detumble_3u_sun_spin_settles_on_the_sun() {
     let max = angles.iter().copied().fold(0.0, f64::max);
     let mean = angles.iter().sum::<f64>() / angles.len() as f64;
     println!("last orbit, sunlit: spin axis to Sun mean {mean:.2} deg, max {max:.2} deg");
-    // Measured (f32 flight code, seed 1): mean 6.3°, max 16.0°. Before the fix of issue 7 (momentum-error
+    // Measured (f32 flight code, seed 1): mean 4.7°, max 9.8° (6.3° / 16.0° before the CSS dead-zone sigma
+    // below improved the attitude knowledge). Before the fix of issue 7 (momentum-error
     // spin term, unweighted allocation) the axis wandered 30–170° and the mode never reached Sun pointing.
     assert!(max < 20.0, "max {max}");
     assert!(mean < 10.0, "mean {mean}");
@@ -240,6 +241,23 @@ fn detumble_3u_sun_spin_settles_on_the_sun() {
         assert!((w[2] - 2.0).abs() < 0.2, "spin {w:?}");
         assert!(w[0].hypot(w[1]) < 0.6, "transverse {w:?}");
     }
+    // Attitude knowledge (MEKF vs truth) over the last two orbits, lit or not. Measured with the CSS
+    // dead-zone sigma (run.rs `CSS_DEAD_ZONE_SIGMA_RAD`): median 0.49°, max 4.3°. With a fixed 1° Sun
+    // sigma the filter claimed 0.03° while 2° off, and gating plus re-inflation let it converge on
+    // attitudes up to 176° wrong (max 176.5° over the same window): bounds 2° and 10°.
+    let mut err: Vec<f64> = (0..ser.t_s.len())
+        .filter(|&k| ser.t_s[k] >= t_end - 2.0 * period)
+        .map(|k| {
+            let [w, x, y, z] = ser.q_ib[k];
+            let [we, xe, ye, ze] = ser.q_est_ib[k];
+            let d: f64 = (w * we + x * xe + y * ye + z * ze).abs().min(1.0);
+            (2.0 * d.acos()).to_degrees()
+        })
+        .collect();
+    err.sort_by(f64::total_cmp);
+    let (median, max) = (err[err.len() / 2], err[err.len() - 1]);
+    println!("last two orbits: knowledge error median {median:.2} deg, max {max:.2} deg");
+    assert!(median < 2.0 && max < 10.0, "median {median} max {max}");
 }
 
 /// Seed B, DIGEST Part E item 24: six days, |ω_i| small, φ(Ox2, Sun) below 20°, law (10) at least as good.

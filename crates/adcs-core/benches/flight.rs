@@ -58,6 +58,7 @@ fn app_cycle<T: Real>(c: &mut Criterion, name: &str) {
         mag_b_t: Some(mag_b),
         gyro_b_rad_s: Some(lit3(1e-4, -2e-4, 5e-5)),
         sun_b: Some(sun_b),
+        sun_sigma_rad: None,
         r_i_m: Some(r_i),
         v_i_m_s: Some(lit3(0.0, 7.6e3, 0.0)),
         command: ModeCommand::None,

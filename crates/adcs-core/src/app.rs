@@ -216,6 +216,11 @@ pub struct FswInput<T: Real> {
     pub gyro_b_rad_s: Option<Vector3<T>>,
     /// Sun sensor unit vector, body axes (`None` in eclipse or outside the field of view).
     pub sun_b: Option<Vector3<T>>,
+    /// 1σ direction error of this Sun sample (rad) when the sensor processing knows it is worse than the
+    /// configured [`FswParams::sun_sigma_rad`] — e.g. a coarse-sun-sensor fit with fewer than three
+    /// independent faces lit, whose unobserved components are only known to be below the lit threshold.
+    /// `None`, non-finite or smaller than the configured value: the configured value.
+    pub sun_sigma_rad: Option<T>,
     /// Position, inertial (J2000), m (GNSS or the orbit source).
     pub r_i_m: Option<Vector3<T>>,
     /// Velocity, inertial, m/s.
@@ -327,7 +332,7 @@ fn field_reference<T: Real>(
 /// let mut st = FswState::default();
 /// let epoch = Epoch::from_seconds_since_j2000_utc(7.0e8).unwrap();
 /// let input = FswInput { epoch, mag_b_t: Some(Vector3::new(2e-5, -1e-5, 3e-5)),
-///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)), sun_b: None,
+///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)), sun_b: None, sun_sigma_rad: None,
 ///     r_i_m: Some(Vector3::new(6.8e6, 0.0, 0.0)), v_i_m_s: Some(Vector3::new(0.0, 7.6e3, 0.0)),
 ///     command: adcs_core::modes::ModeCommand::None, target_q_ir: None, truth: None };
 /// let out = step(&cfg, &mut st, &input);
@@ -367,10 +372,18 @@ pub fn step<T: Real>(
         }),
         _ => None,
     };
+    // NOTE: a per-sample sigma (e.g. a CSS fit with only one or two faces lit) replaces the configured
+    // one only upwards: with a fixed 1° sigma the MEKF took the CSS dead zone near a face normal (errors up
+    // to ~4°, strongly correlated while Sun pointing) as exact and became overconfident (0.03° claimed,
+    // 2° true) until gating and re-inflation let it converge on a wrong attitude (detumble-3u).
+    let sun_sigma = match input.sun_sigma_rad {
+        Some(s) if s.is_finite() && s > p.sun_sigma_rad => s,
+        _ => p.sun_sigma_rad,
+    };
     let sun_obs = sun_meas_b.map(|s| VectorObservation {
         body_b: s,
         reference_i: sun_i,
-        sigma_rad: p.sun_sigma_rad,
+        sigma_rad: sun_sigma,
     });
     let mut mekf_status = MekfStatus::default();
     let knowledge = if let Some((q, w)) = input.truth {
@@ -676,6 +689,7 @@ mod tests {
             mag_b_t: Some(mag),
             gyro_b_rad_s: Some(gyro),
             sun_b: None,
+            sun_sigma_rad: None,
             r_i_m: Some(Vector3::new(T::lit(6.8e6), T::zero(), T::zero())),
             v_i_m_s: Some(Vector3::new(T::zero(), T::lit(7.6e3), T::zero())),
             command: ModeCommand::None,

@@ -1051,6 +1051,7 @@ fn cycle_inputs<T: Scalar>() -> Option<(
         mag_b_t: Some(mag_b),
         gyro_b_rad_s: Some(gyro_pointing),
         sun_b: Some(sun_b),
+        sun_sigma_rad: None,
         r_i_m: Some(r_i),
         v_i_m_s: Some(lit3(0.0, 7.6e3, 0.0)),
         command: ModeCommand::None,

@@ -541,6 +541,15 @@ mod msg {
     }
 }
 
+/// Lit threshold of the coarse sun sensors (fraction of the full-Sun current): a face below it is unlit.
+const CSS_LIT_THRESHOLD: f64 = 0.05;
+
+/// 1σ direction error of an underdetermined CSS fit (one or two independent faces lit), rad: the
+/// unobserved components are below the lit threshold plus 3σ of the shipped scenarios' 0.005 current
+/// noise, |c| < 0.065, taken as uniform: 0.065/√3 ≈ 0.0375 rad (2.1°) per axis, against the 0.02 rad of a
+/// full fit.
+const CSS_DEAD_ZONE_SIGMA_RAD: f64 = (CSS_LIT_THRESHOLD + 3.0 * 0.005) / 1.732_050_807_568_877_2;
+
 /// Coarse-sun-sensor processing configuration for the six body faces.
 fn css_config<T: Real>() -> Result<CssConfig<T>, RunError> {
     let l = T::lit;
@@ -558,7 +567,7 @@ fn css_config<T: Real>() -> Result<CssConfig<T>, RunError> {
         &imax,
         CssThresholds {
             eclipse_threshold: l(0.02),
-            lit_threshold: l(0.05),
+            lit_threshold: l(CSS_LIT_THRESHOLD),
             glint_max: l(1.3),
             max_residual: l(0.2),
             max_norm_error: l(0.4),
@@ -636,6 +645,12 @@ impl<T: Real> Flight<T> {
             mag_b_t: Some(c(&i.mag_b_t)),
             gyro_b_rad_s: Some(c(&i.gyro_b)),
             sun_b: css_out.sun_b,
+            // A fit with fewer than three independent faces lit only bounds the unobserved components
+            // by the lit threshold: tell the estimator (see `CSS_DEAD_ZONE_SIGMA_RAD`).
+            sun_sigma_rad: css_out
+                .status
+                .underdetermined
+                .then(|| T::lit(CSS_DEAD_ZONE_SIGMA_RAD)),
             r_i_m: Some(c(&i.r_i)),
             v_i_m_s: Some(c(&i.v_i)),
             command: ModeCommand::None,
