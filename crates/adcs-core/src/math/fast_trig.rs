@@ -3,9 +3,8 @@
 //!
 //! NOTE: libm 0.2's `asinf`, `acosf` and `atan2f` cost about 100–300 instructions each on the Cortex-M4F
 //! (firmware probe, `models.eclipse_conical`), `asinf` partly because it takes an `f64` square root in
-//! software. The kernel below is straight-line single-precision FPU code. The choice between kernel and
-//! libm is made on the type (`TypeId`, resolved at compile time), because [`Real`] has no per-type
-//! inverse-trigonometric method; if one is added to `math/scalar.rs`, this file folds into it.
+//! software. The kernel below is straight-line single-precision FPU code; [`Real::atan2_fast`] selects it
+//! for `f32` (and libm for `f64`), as [`Real::sin_cos_fast`] does for the forward functions.
 //!
 //! Kernel (our derivation): octant reduction to `t = min(|x|,|y|)/max(|x|,|y|) ∈ [0, 1]`; for
 //! `t > tan(π/12)` the identity `atan t = π/6 + atan((√3 t − 1)/(t + √3))` brings the argument into
@@ -21,7 +20,6 @@
 //! ```
 
 use crate::Real;
-use core::any::TypeId;
 
 /// `atan2(y, x)` in `(−π, π]`: the f32 kernel of the module doc for `T = f32`, libm otherwise.
 ///
@@ -32,12 +30,7 @@ use core::any::TypeId;
 /// ```
 #[inline]
 pub fn atan2_fast<T: Real>(y: T, x: T) -> T {
-    if TypeId::of::<T>() == TypeId::of::<f32>() {
-        // For T = f32 both conversions are the identity (f32 → f64 → f32 is exact) and compile away.
-        T::lit(f64::from(atan2_f32(y.to_f64() as f32, x.to_f64() as f32)))
-    } else {
-        y.atan2(x)
-    }
+    y.atan2_fast(x)
 }
 
 /// tan(π/12) = 2 − √3: the switch point of the π/6 reduction.
@@ -46,8 +39,9 @@ const TAN_PI_12: f32 = 0.267_949_2;
 const SQRT_3: f32 = 1.732_050_8;
 
 /// The single-precision kernel (module doc).
+/// The single-precision kernel behind `<f32 as Real>::atan2_fast` (see the module doc).
 #[inline]
-fn atan2_f32(y: f32, x: f32) -> f32 {
+pub(crate) fn atan2_f32(y: f32, x: f32) -> f32 {
     use core::f32::consts::{FRAC_PI_2, FRAC_PI_6, PI};
     let (ax, ay) = (x.abs(), y.abs());
     let (num, den, swap) = if ay > ax {

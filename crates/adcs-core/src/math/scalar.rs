@@ -26,6 +26,16 @@ pub trait Real: RealField + Copy {
     /// ```
     fn sin_cos_fast(self) -> (Self, Self);
 
+    /// `atan2(self, x)` (`self` = y). For `f32` the straight-line kernel of [`crate::math::fast_trig`]
+    /// (< 3e-7 rad; libm's `atan2f` costs 100–300 instructions on the M4F); for `f64` libm.
+    ///
+    /// ```
+    /// use adcs_core::Real;
+    /// assert!((1.0_f32.atan2_fast(-1.0) - 0.75 * core::f32::consts::PI).abs() < 3e-7);
+    /// assert_eq!(1.0_f64.atan2_fast(-1.0), 1.0_f64.atan2(-1.0));
+    /// ```
+    fn atan2_fast(self, x: Self) -> Self;
+
     /// Converts an `f64` literal (a constant of a formula) to this type.
     ///
     /// ```
@@ -54,6 +64,10 @@ impl Real for f64 {
         nalgebra::ComplexField::sin_cos(self)
     }
     #[inline(always)]
+    fn atan2_fast(self, x: Self) -> Self {
+        nalgebra::RealField::atan2(self, x)
+    }
+    #[inline(always)]
     fn lit(x: f64) -> Self {
         x
     }
@@ -71,6 +85,10 @@ impl Real for f32 {
     #[inline]
     fn sin_cos_fast(self) -> (Self, Self) {
         sin_cos_f32(self)
+    }
+    #[inline]
+    fn atan2_fast(self, x: Self) -> Self {
+        crate::math::fast_trig::atan2_f32(self, x)
     }
     #[inline(always)]
     fn lit(x: f64) -> Self {
