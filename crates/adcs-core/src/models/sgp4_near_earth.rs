@@ -62,6 +62,9 @@ pub struct Sgp4 {
     ecco: f64,
     argpo: f64,
     inclo: f64,
+    /// sin and cos of the inclination (constant: computed once here, not per propagation).
+    sinio: f64,
+    cosio: f64,
     mo: f64,
     no: f64,
     nodeo: f64,
@@ -314,6 +317,8 @@ impl Sgp4 {
             ecco,
             argpo,
             inclo,
+            sinio,
+            cosio,
             mo,
             no,
             nodeo,
@@ -435,7 +440,7 @@ impl Sgp4 {
         argpm = fmod_2pi(argpm);
         let xlm = fmod_2pi(xlm);
         mm = fmod_2pi(xlm - argpm - nodem);
-        let (sinip, cosip) = ComplexField::sin_cos(self.inclo);
+        let (sinip, cosip) = (self.sinio, self.cosio);
 
         // ---- long-period periodics ----
         let (sinargp, cosargp) = ComplexField::sin_cos(argpm);
