@@ -5,3 +5,19 @@
 pub fn deg(x: f64) -> f64 {
     x.to_radians()
 }
+
+/// A shipped scenario, `scenarios/<name>.toml`, loaded and validated (panics with the error otherwise: a
+/// shipped scenario that does not load is a test failure).
+///
+/// ```
+/// let sc = adcs_validation::shipped_scenario("detumble-3u");
+/// assert_eq!(sc.name, "detumble-3u");
+/// ```
+pub fn shipped_scenario(name: &str) -> adcs_sim::scenario::Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join(format!("{name}.toml"));
+    let src = adcs_sim::scenario::Source::from_path(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    adcs_sim::scenario::Scenario::load(&src).unwrap_or_else(|e| panic!("{e}"))
+}

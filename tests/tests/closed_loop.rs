@@ -5,14 +5,8 @@
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
+use adcs_validation::shipped_scenario as scenario;
 use std::path::{Path, PathBuf};
-
-fn scenario(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios")
-        .join(format!("{name}.toml"));
-    Scenario::load(&Source::from_path(&path).unwrap()).unwrap()
-}
 
 fn tmp(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("adcs-closed-loop-{}-{name}", std::process::id()))

@@ -64,6 +64,7 @@ fn app_cycle<T: Real>(c: &mut Criterion, name: &str) {
         command: ModeCommand::None,
         target_q_ir: None,
         truth: None,
+        rods_failed: [false; 3],
     };
     let mut st = FswState::default();
     for _ in 0..20 {

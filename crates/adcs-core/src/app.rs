@@ -16,7 +16,11 @@
 //!    seed B's law (9) or (10) (or the spin again) for Sun pointing, quaternion feedback for target tracking.
 //! 5. **Allocation** — the dipole law of seed B eq. (5) with per-axis limits (inside each law) or, for
 //!    quaternion feedback, torque to dipole by [`crate::actuation::dipole::allocate`]; the torque demand is
-//!    also returned for a wheel-equipped spacecraft.
+//!    also returned for a wheel-equipped spacecraft. With a rod reported failed
+//!    ([`FswInput::rods_failed`], from the FDIR's coil-current check) the torque of the law's dipole is
+//!    re-allocated to the healthy rods ([`crate::actuation::dipole::allocate_with_failed`]) and the law
+//!    status carries `DEGRADED`; with all three failed the mode manager sees an actuator fault (SAFE, rods
+//!    off).
 //!
 //! Everything is bounded: no loop depends on data, no allocation, and every output is finite and within
 //! the configured limits for any input.
@@ -231,6 +235,10 @@ pub struct FswInput<T: Real> {
     pub target_q_ir: Option<UnitQuaternion<T>>,
     /// Perfect knowledge (analysis only): true `(q_ib, ω_ib_b)` replacing the estimate.
     pub truth: Option<(UnitQuaternion<T>, Vector3<T>)>,
+    /// Rod health from the FDIR (e.g. a coil-current check), per body axis x, y, z: `true` = the rod
+    /// makes no dipole. The cycle then re-allocates the law's torque to the healthy rods and never
+    /// commands a failed one (its dipole component is exactly zero).
+    pub rods_failed: [bool; 3],
 }
 
 /// The attitude knowledge the laws used this cycle.
@@ -334,7 +342,8 @@ fn field_reference<T: Real>(
 /// let input = FswInput { epoch, mag_b_t: Some(Vector3::new(2e-5, -1e-5, 3e-5)),
 ///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)), sun_b: None, sun_sigma_rad: None,
 ///     r_i_m: Some(Vector3::new(6.8e6, 0.0, 0.0)), v_i_m_s: Some(Vector3::new(0.0, 7.6e3, 0.0)),
-///     command: adcs_core::modes::ModeCommand::None, target_q_ir: None, truth: None };
+///     command: adcs_core::modes::ModeCommand::None, target_q_ir: None, truth: None,
+///     rods_failed: [false; 3] };
 /// let out = step(&cfg, &mut st, &input);
 /// assert_eq!(out.mode.mode, adcs_core::modes::Mode::Detumble);
 /// assert!(out.dipole_b_am2.iter().all(|x| x.is_finite()));
@@ -461,7 +470,8 @@ pub fn step<T: Real>(
             attitude_valid: knowledge.attitude_valid,
             mag_valid: mag.valid,
             sensor_fault: false,
-            actuator_fault: false,
+            // One or two failed rods are handled by re-allocation; none left is an actuator fault.
+            actuator_fault: input.rods_failed == [true; 3],
             command: input.command,
         },
     );
@@ -567,6 +577,11 @@ pub fn step<T: Real>(
             )
         }
     };
+    let cmd = if input.rods_failed.contains(&true) {
+        reallocate(&p.dipole, &cmd, &mag, input.rods_failed)
+    } else {
+        cmd
+    };
     let dipole_b_am2 = if all_finite(&cmd.dipole_b_am2) {
         cmd.dipole_b_am2
     } else {
@@ -585,6 +600,29 @@ pub fn step<T: Real>(
         mekf: mekf_status,
         b_ref_i_t: b_ref_i.unwrap_or_else(Vector3::zeros),
         sun_i,
+    }
+}
+
+/// The law's command `cmd` made with the healthy rods only: the torque its dipole would realize with the
+/// measured field, `m × B`, re-allocated by [`dipole::allocate_with_failed`] within the limits of
+/// `FswParams::dipole`. The law's status bits are kept and the allocation's (`DEGRADED`, saturation,
+/// degenerate geometry) added. Out of line: the nominal cycle does not carry its frame.
+///
+/// NOTE: every law here ends in a dipole (B-dot, the Sun spin and seed B's law (5) make one directly), so
+/// re-allocating the realized torque serves them all; a law's own per-axis dipole limits give way to
+/// the allocation's, which are the rods' (the same in `example_params` and in the simulator).
+#[inline(never)]
+fn reallocate<T: Real>(
+    cfg: &DipoleConfig<T>,
+    cmd: &DipoleCommand<T>,
+    mag: &MagSample<T>,
+    failed: [bool; 3],
+) -> DipoleCommand<T> {
+    let u = dipole::realized_torque(&cmd.dipole_b_am2, &mag.b_field_b_t);
+    let c = dipole::allocate_with_failed(cfg, &u, mag, failed);
+    DipoleCommand {
+        dipole_b_am2: c.dipole_b_am2,
+        status: cmd.status | c.status,
     }
 }
 
@@ -695,6 +733,7 @@ mod tests {
             command: ModeCommand::None,
             target_q_ir: None,
             truth: None,
+            rods_failed: [false; 3],
         }
     }
 
@@ -786,5 +825,98 @@ mod tests {
         }
         // Single precision on a filtered finite difference of 1e-5 T fields: 1e-3 relative of the 0.2 A·m² limit.
         assert!((last.0 - last.1).norm() < 2e-4, "{:?} {:?}", last.0, last.1);
+    }
+
+    /// The B-dot sequence of `detumble_dipole_opposes_field_rate` with Ḃ in a general direction, run
+    /// twice: healthy, and with one rod reported failed.
+    fn bdot_with_failed(failed: [bool; 3]) -> (FswOutput<f64>, Vector3<f64>) {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        let b0 = Vector3::new(2e-5, -1e-5, 1.5e-5);
+        let bdot_b = Vector3::new(3e-8, 1e-7, -6e-8);
+        let mut out = None;
+        let mut b = b0;
+        for k in 0..20 {
+            b = b0 + bdot_b * (k as f64 * 0.1);
+            let mut inp = input(b, Vector3::new(0.5, 0.5, 0.5));
+            inp.rods_failed = failed;
+            out = Some(step(&cfg, &mut st, &inp));
+        }
+        (out.unwrap(), b)
+    }
+
+    #[test]
+    fn failed_rod_is_never_commanded_and_its_torque_reallocated() {
+        let (healthy, b) = bdot_with_failed([false; 3]);
+        assert!(!healthy.law_status.contains(Status::DEGRADED));
+        let wanted = dipole::realized_torque(&healthy.dipole_b_am2, &b);
+        for k in 0..3 {
+            let mut failed = [false; 3];
+            failed[k] = true;
+            let (out, _) = bdot_with_failed(failed);
+            assert_eq!(out.mode.mode, crate::modes::Mode::Detumble, "rod {k}");
+            assert!(out.law_status.contains(Status::DEGRADED), "rod {k}");
+            // Exactly zero on the failed axis, within the 0.2 A·m² limits elsewhere.
+            assert_eq!(out.dipole_b_am2[k], 0.0, "rod {k}");
+            assert!(out.dipole_b_am2.iter().all(|d| d.abs() <= 0.2 + 1e-12));
+            // Against the naive answer (the healthy command with the failed component dropped): the
+            // re-allocated torque is at least as close to the wanted one (allocate_with_failed's
+            // guarantee), here strictly (these fields leave the least-squares dipole unsaturated).
+            let mut zeroed = healthy.dipole_b_am2;
+            zeroed[k] = 0.0;
+            let err_naive = (dipole::realized_torque(&zeroed, &b) - wanted).norm();
+            let err = (dipole::realized_torque(&out.dipole_b_am2, &b) - wanted).norm();
+            assert!(err < 0.5 * err_naive, "rod {k}: {err:e} vs {err_naive:e}");
+            // The least-squares dipole makes the whole torque (it is ⟂ B): 1e-9 of it for rounding.
+            assert!(
+                err < 1e-9 * wanted.norm(),
+                "rod {k}: {err:e} of {:e}",
+                wanted.norm()
+            );
+        }
+    }
+
+    #[test]
+    fn all_rods_failed_is_an_actuator_fault_and_rods_stay_off() {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        let mut inp = input(
+            Vector3::new(2e-5, -1e-5, 1.5e-5),
+            Vector3::new(0.5, 0.5, 0.5),
+        );
+        inp.rods_failed = [true; 3];
+        let mut out = step(&cfg, &mut st, &inp);
+        for _ in 0..600 {
+            assert_eq!(out.dipole_b_am2, Vector3::zeros());
+            out = step(&cfg, &mut st, &inp);
+        }
+        // The fault persists for the mode manager's T_fault (well under the 60 s run here): SAFE, law off.
+        assert_eq!(out.mode.mode, crate::modes::Mode::Safe);
+        assert_ne!(
+            out.mode.faults & crate::modes::ModeStatus::FAULT_ACTUATOR,
+            0
+        );
+        assert_eq!(out.dipole_b_am2, Vector3::zeros());
+    }
+
+    #[test]
+    fn garbage_input_with_a_failed_rod_gives_finite_limited_output() {
+        let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        for (i, x) in [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, 1e38, -1e-38]
+            .into_iter()
+            .enumerate()
+        {
+            let mut inp = input(Vector3::new(x, 1e-5, x), Vector3::new(x, x, 0.1));
+            inp.rods_failed = [i % 3 == 0, i % 3 == 1, i % 3 == 2];
+            let out = step(&cfg, &mut st, &inp);
+            assert!(
+                out.dipole_b_am2
+                    .iter()
+                    .all(|d| d.is_finite() && d.abs() <= 0.2 + 1e-6),
+                "{x}"
+            );
+            assert_eq!(out.dipole_b_am2[i % 3], 0.0, "{x}");
+        }
     }
 }

@@ -864,21 +864,37 @@ pub const CYCLES_PER_CALL: u32 = 10;
 pub struct CycleCase {
     mode: Mode,
     sun_seen: bool,
+    /// Rod health reported to the cycle (x, y, z; `true` = failed): the re-allocation path.
+    rods_failed: [bool; 3],
 }
 
-/// Sun pointing (sensor lit), sun pointing in eclipse (model Sun), detumble.
-static CYCLE_CASES: [CycleCase; 3] = [
+/// Sun pointing (sensor lit), sun pointing in eclipse (model Sun), detumble; then Sun pointing and
+/// detumble with the x rod reported failed (the law's torque re-allocated to the y and z rods).
+static CYCLE_CASES: [CycleCase; 5] = [
     CycleCase {
         mode: Mode::SunPointing,
         sun_seen: true,
+        rods_failed: [false; 3],
     },
     CycleCase {
         mode: Mode::SunPointing,
         sun_seen: false,
+        rods_failed: [false; 3],
     },
     CycleCase {
         mode: Mode::Detumble,
         sun_seen: true,
+        rods_failed: [false; 3],
+    },
+    CycleCase {
+        mode: Mode::SunPointing,
+        sun_seen: true,
+        rods_failed: [true, false, false],
+    },
+    CycleCase {
+        mode: Mode::Detumble,
+        sun_seen: true,
+        rods_failed: [true, false, false],
     },
 ];
 
@@ -904,6 +920,7 @@ pub fn cycle<T: Scalar>() -> Stats {
             ..ModeState::default()
         };
         input.sun_b = if c.sun_seen { sun_b } else { None };
+        input.rods_failed = c.rods_failed;
         input.gyro_b_rad_s = Some(if c.mode == Mode::Detumble {
             gyro_tumble
         } else {
@@ -1057,6 +1074,7 @@ fn cycle_inputs<T: Scalar>() -> Option<(
         command: ModeCommand::None,
         target_q_ir: None,
         truth: None,
+        rods_failed: [false; 3],
     };
     Some((cfg, input, gyro_pointing, lit3(0.1, -0.05, 0.08)))
 }

@@ -609,6 +609,7 @@ struct FlightIn<'a> {
     r_i: Vector3<f64>,
     v_i: Vector3<f64>,
     truth: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
+    rods_failed: [bool; 3],
 }
 
 impl<T: Real> Flight<T> {
@@ -656,6 +657,7 @@ impl<T: Real> Flight<T> {
             command: ModeCommand::None,
             target_q_ir: None,
             truth: i.truth.map(|(q, w)| (q.cast::<T>(), c(&w))),
+            rods_failed: i.rods_failed,
         };
         let out = app::step(cfg, st, &input);
         let k = &out.knowledge;
@@ -1044,6 +1046,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
     let mut stopped = false;
+    let failed_mask = sc.actuators.failed_mask();
+    let failed_any = failed_mask.contains(&true);
     let rod_k = sc.actuators.rod_am2_per_a;
     let rod_r = sc.actuators.rod_resistance_ohm;
     let mut t = 0.0;
@@ -1059,6 +1063,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 break;
             }
             t = k as f64 * dt;
+            let rods_dead = failed_any && t >= sc.actuators.rod_failure_time_s;
             let epoch = epoch0.add_seconds(t);
             let core_epoch = core_epoch0.add_seconds(t);
             if t - earth_t0 > orbit::propagator::EARTH_FRAME_REFRESH_S {
@@ -1126,6 +1131,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 r_i: r_meas,
                 v_i: v_meas,
                 truth: perfect.then_some((q_true, x.omega_ib_b)),
+                rods_failed: if rods_dead && sc.actuators.rod_failure_reported {
+                    failed_mask
+                } else {
+                    [false; 3]
+                },
             });
             if let Some(t0) = t_fsw {
                 fsw_samples.push(t0.elapsed().as_secs_f64());
@@ -1284,11 +1294,19 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             }
 
             // Actuators and truth integration over the tick.
-            let command = if sc.actuators.magnetorquers_enabled {
+            let mut command = if sc.actuators.magnetorquers_enabled {
                 fo.dipole_b_am2
             } else {
                 Vector3::zeros()
             };
+            // A failed rod is open: no current, no dipole, whatever the command.
+            if rods_dead {
+                for (m, dead) in command.iter_mut().zip(failed_mask) {
+                    if dead {
+                        *m = 0.0;
+                    }
+                }
+            }
             let schedule = rods.schedule(&command);
             let torque_cmd = match sc.actuators.torque_limit_nm {
                 Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),

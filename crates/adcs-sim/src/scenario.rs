@@ -473,6 +473,24 @@ pub struct ActuatorsSpec {
     /// Ideal torque actuator (a reaction-wheel set, momentum unlimited) per-axis limit, N·m; absent = none.
     #[serde(default)]
     pub torque_limit_nm: Option<[f64; 3]>,
+    /// Rods that fail open (no dipole, no current) at `rod_failure_time_s`: any of `"x"`, `"y"`, `"z"`.
+    #[serde(default)]
+    pub failed_rods: Vec<String>,
+    /// When the rods of `failed_rods` fail, s after the start.
+    #[serde(default)]
+    pub rod_failure_time_s: f64,
+    /// The flight software is told of the failure from then on (its FDIR's coil-current check) and
+    /// re-allocates to the healthy rods; `false`: it keeps commanding the dead rod.
+    #[serde(default = "default_true")]
+    pub rod_failure_reported: bool,
+}
+
+impl ActuatorsSpec {
+    /// The failed rods as a per-axis mask (x, y, z); unknown names are rejected by validation.
+    pub fn failed_mask(&self) -> [bool; 3] {
+        let has = |a: &str| self.failed_rods.iter().any(|r| r == a);
+        [has("x"), has("y"), has("z")]
+    }
 }
 
 fn default_true() -> bool {
@@ -761,6 +779,20 @@ impl Scenario {
         );
         c.positive("actuators.rod_am2_per_a", a.rod_am2_per_a, 1e6);
         c.positive("actuators.rod_resistance_ohm", a.rod_resistance_ohm, 1e6);
+        for (i, r) in a.failed_rods.iter().enumerate() {
+            if !["x", "y", "z"].contains(&r.as_str()) || a.failed_rods[..i].contains(r) {
+                c.fail(
+                    "actuators.failed_rods",
+                    format!("{r:?}; allowed: each of \"x\", \"y\", \"z\" at most once"),
+                );
+            }
+        }
+        c.range(
+            "actuators.rod_failure_time_s",
+            a.rod_failure_time_s,
+            0.0,
+            self.duration_s.max(0.0),
+        );
         for (field, v, allowed) in [
             ("fsw.scalar", f.scalar.as_str(), &["f32", "f64"][..]),
             (
