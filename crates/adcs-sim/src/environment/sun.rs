@@ -5,9 +5,14 @@
 //! With n = JD(TT) − 2451545.0: L = 280.460° + 0.9856474° n (mean longitude, aberration included),
 //! g = 357.528° + 0.9856003° n (mean anomaly), λ = L + 1.915° sin g + 0.020° sin 2g, β = 0,
 //! ε = 23.439° − 0.0000004° n, R = 1.00014 − 0.01671 cos g − 0.00014 cos 2g (au).
-//! The result is the apparent geocentric direction (annual aberration included through L); NOTE: this is
-//! a stand-in until `adcs-core::models` provides the onboard Sun model, which the simulator may then reuse;
-//! it is checked against astropy (tests/data/sim_sun_astropy.csv).
+//! The result is the apparent geocentric direction (annual aberration included through L), checked against
+//! astropy (tests/data/sim_sun_astropy.csv).
+//!
+//! NOTE: the truth deliberately does not reuse the onboard model (`adcs_core::models::sun`, Meeus with
+//! nutation, 0.0094° against astropy): an independent formula keeps an error in either from cancelling in
+//! the closed loop. Both are at the 0.01° level, 100× below the coarse sun sensors' noise (≈ 1°), so the
+//! truth's own error does not show in any closed-loop figure; a scenario that needs arcseconds (a star
+//! tracker) would need a higher-precision ephemeris here.
 
 use crate::frames::precession_iau76;
 use crate::time::Epoch;
