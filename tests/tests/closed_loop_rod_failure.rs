@@ -1,7 +1,9 @@
-//! A failed magnetorquer rod in the closed loop (`detumble-3u`): the flight cycle, told of the failure by
-//! its FDIR (`FswInput::rods_failed`), re-allocates every law's torque to the two healthy rods
-//! (`actuation::dipole::allocate_with_failed`) and never commands the dead one; the simulator's dead rod
-//! makes no dipole whatever it is commanded (`[actuators] failed_rods`).
+//! A failed magnetorquer rod in the closed loop (`detumble-3u`). The simulator's dead rod makes no dipole
+//! and carries no current whatever it is commanded (`[actuators] failed_rods`); the flight cycle learns of
+//! it either from its rod monitor (`actuation::rod_monitor`: the sensed coil current against the previous
+//! cycle's drive, 1 s persistence) or from outside (`FswInput::rods_failed`, e.g. a ground command), and
+//! then re-allocates every law's torque to the two healthy rods (`actuation::dipole::allocate_with_failed`),
+//! never commanding the dead one.
 //!
 //! The long runs are `#[ignore]` in debug; `scripts/test.sh` runs them in release.
 
@@ -9,54 +11,72 @@ use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
 use adcs_validation::shipped_scenario;
 
-/// `detumble-3u` over four orbits with rod `axis` failed from `t_fail_s`, reported or not.
-fn with_failed_rod(axis: &str, t_fail_s: f64, reported: bool) -> Scenario {
+/// How the flight software learns of the failure.
+#[derive(Clone, Copy, Debug)]
+enum Knows {
+    /// Reported from outside at the failure (`rod_failure_reported`), rod monitor on.
+    Reported,
+    /// Not reported: the rod monitor must find it.
+    Detected,
+    /// Not reported and no rod monitor: it keeps commanding the dead rod.
+    Blind,
+}
+
+/// `detumble-3u` over four orbits with rod `axis` failed from `t_fail_s`.
+fn with_failed_rod(axis: &str, t_fail_s: f64, knows: Knows) -> Scenario {
     let mut sc = shipped_scenario("detumble-3u");
     sc.duration_s = 4.0 * 5677.0;
     sc.actuators.failed_rods = vec![axis.to_owned()];
     sc.actuators.rod_failure_time_s = t_fail_s;
-    sc.actuators.rod_failure_reported = reported;
+    sc.actuators.rod_failure_reported = matches!(knows, Knows::Reported);
+    sc.fsw.rod_monitor = !matches!(knows, Knows::Blind);
     sc
 }
 
-/// Detumbling with one rod dead from the start, for each of the three rods: with the failure reported the
-/// re-allocation keeps detumbling within two orbits (nominal, all rods: 1.57); unreported, the flight
-/// software keeps commanding the dead rod and detumbling is slower for every axis.
+/// Detumbling with one rod dead from the start, for each rod: re-allocated (failure reported, or found by
+/// the rod monitor) it stays within two orbits (nominal, all rods: 1.57); blind, detumbling is slower for
+/// every axis.
 #[test]
-#[ignore = "six four-orbit runs: run in release by scripts/test.sh"]
+#[ignore = "nine four-orbit runs: run in release by scripts/test.sh"]
 fn detumble_3u_with_one_rod_failed() {
     for axis in ["x", "y", "z"] {
-        let told = run(&with_failed_rod(axis, 0.0, true), &RunOptions::default())
-            .unwrap()
-            .summary;
-        let blind = run(&with_failed_rod(axis, 0.0, false), &RunOptions::default())
-            .unwrap()
-            .summary;
-        let (o_told, o_blind) = (told.orbits_to_1deg.unwrap(), blind.orbits_to_1deg.unwrap());
-        println!(
-            "rod {axis} failed: re-allocated {o_told:.3} orbits, unreported {o_blind:.3} orbits"
+        let orbits = |k: Knows| {
+            let s = run(&with_failed_rod(axis, 0.0, k), &RunOptions::default())
+                .unwrap()
+                .summary;
+            assert!(
+                s.mode_timeline.iter().any(|(_, m)| m == "sun_acquisition"),
+                "rod {axis} {k:?}: {s}"
+            );
+            s.orbits_to_1deg.unwrap()
+        };
+        let (told, found, blind) = (
+            orbits(Knows::Reported),
+            orbits(Knows::Detected),
+            orbits(Knows::Blind),
         );
-        // Measured (f32 flight code, seed 1): x 1.859 / 3.178, y 1.765 / 2.006, z 1.779 / 2.327 orbits.
-        // Bound: the "within two orbits" claim for the nominal case, kept with a rod missing.
-        assert!(o_told < 2.0, "rod {axis}: {told}");
-        assert!(o_told < o_blind, "rod {axis}: {o_told} vs {o_blind}");
+        println!(
+            "rod {axis} failed: reported {told:.3}, found by the monitor {found:.3}, blind {blind:.3} orbits"
+        );
+        // Measured (f32 flight code, seed 1), orbits to 1°/s reported / found / blind: x 1.859 / 1.858 /
+        // 3.178, y 1.765 / 1.765 / 2.006, z 1.779 / 1.774 / 2.327. Bound: the nominal claim of detumbling
+        // within two orbits, kept with a rod missing once the flight software knows.
+        assert!(told < 2.0 && found < 2.0, "rod {axis}: {told} {found}");
         assert!(
-            told.mode_timeline
-                .iter()
-                .any(|(_, m)| m == "sun_acquisition"),
-            "rod {axis}: {told}"
+            found < blind && told < blind,
+            "rod {axis}: {found} vs {blind}"
         );
     }
 }
 
-/// The x rod (the long axis: the one whose loss costs most, see above) fails at 3 000 s, mid-detumble:
-/// from the next flight cycle on its commanded dipole is exactly zero, before it the law used it, and the
-/// detumbling still ends within two orbits.
+/// The x rod (the long axis: its loss costs most, see above) fails at 3 000 s, mid-detumble, unreported:
+/// the rod monitor declares it within its 1 s persistence (plus the cycle that drove it), after which the
+/// commanded x dipole is exactly zero; before, the law used it; detumbling still ends within two orbits.
 #[test]
 #[ignore = "a four-orbit run: run in release by scripts/test.sh"]
-fn rod_failing_mid_detumble_is_dropped_from_the_next_cycle() {
+fn rod_failing_mid_detumble_is_found_and_dropped() {
     let r = run(
-        &with_failed_rod("x", 3000.0, true),
+        &with_failed_rod("x", 3000.0, Knows::Detected),
         &RunOptions {
             keep_series: true,
             ..RunOptions::default()
@@ -69,7 +89,8 @@ fn rod_failing_mid_detumble_is_dropped_from_the_next_cycle() {
         if *t < 3000.0 && m[0] != 0.0 {
             used_before += 1;
         }
-        if *t >= 3000.0 && m[0] != 0.0 {
+        // 1 s persistence at 10 Hz, one cycle for the currents to come back, one log period (1 s).
+        if *t >= 3002.0 && m[0] != 0.0 {
             used_after += 1;
         }
     }
@@ -77,7 +98,9 @@ fn rod_failing_mid_detumble_is_dropped_from_the_next_cycle() {
     assert!(used_before > 2500, "{used_before}");
     assert_eq!(used_after, 0);
     let orbits = r.summary.orbits_to_1deg.unwrap();
-    println!("x rod failed at 3000 s: below 1 deg/s after {orbits:.3} orbits");
+    println!(
+        "x rod failed at 3000 s, found by the monitor: below 1 deg/s after {orbits:.3} orbits"
+    );
     assert!(orbits < 2.0, "{}", r.summary);
 }
 

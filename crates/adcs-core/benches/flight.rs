@@ -65,6 +65,7 @@ fn app_cycle<T: Real>(c: &mut Criterion, name: &str) {
         target_q_ir: None,
         truth: None,
         rods_failed: [false; 3],
+        rod_current_a: None,
     };
     let mut st = FswState::default();
     for _ in 0..20 {

@@ -16,17 +16,19 @@
 //!    seed B's law (9) or (10) (or the spin again) for Sun pointing, quaternion feedback for target tracking.
 //! 5. **Allocation** — the dipole law of seed B eq. (5) with per-axis limits (inside each law) or, for
 //!    quaternion feedback, torque to dipole by [`crate::actuation::dipole::allocate`]; the torque demand is
-//!    also returned for a wheel-equipped spacecraft. With a rod reported failed
-//!    ([`FswInput::rods_failed`], from the FDIR's coil-current check) the torque of the law's dipole is
-//!    re-allocated to the healthy rods ([`crate::actuation::dipole::allocate_with_failed`]) and the law
-//!    status carries `DEGRADED`; with all three failed the mode manager sees an actuator fault (SAFE, rods
-//!    off).
+//!    also returned for a wheel-equipped spacecraft. With a rod failed — declared by the on-board rod
+//!    monitor ([`crate::actuation::rod_monitor`], coil currents against the previous cycle's drive) or
+//!    reported from outside ([`FswInput::rods_failed`], e.g. a ground command) — the torque of the law's
+//!    dipole is re-allocated to the healthy rods ([`crate::actuation::dipole::allocate_with_failed`]) and
+//!    the law status carries `DEGRADED`; with all three failed the mode manager sees an actuator fault
+//!    (SAFE, rods off).
 //!
 //! Everything is bounded: no loop depends on data, no allocation, and every output is finite and within
 //! the configured limits for any input.
 
 use crate::Real;
 use crate::actuation::dipole::{self, DipoleConfig};
+use crate::actuation::rod_monitor::{self, RodMonitorConfig, RodMonitorInput, RodMonitorState};
 use crate::actuation::{DipoleCommand, MagSample};
 use crate::control::quaternion_feedback::{self, TrackingConfig, TrackingInput, TrackingState};
 use crate::control::safe_sun_spin::{self, SafeSunSpinConfig, SafeSunSpinInput};
@@ -90,6 +92,9 @@ pub struct FswParams<T: Real> {
     pub igrf_degree: usize,
     /// IGRF evaluated every this many cycles, `>= 1`.
     pub igrf_period_steps: u32,
+    /// Rod health monitor on the sensed coil currents ([`FswInput::rod_current_a`]); `None`: no
+    /// on-board detection (failures only through [`FswInput::rods_failed`]).
+    pub rod_monitor: Option<RodMonitorConfig<T>>,
 }
 
 /// Validated configuration of the flight cycle.
@@ -163,6 +168,11 @@ pub struct FswState<T: Real> {
     pub tracking: TrackingState<T>,
     /// Re-planning guidance state.
     pub replan: ReplanState<T>,
+    /// Rod health monitor state (its latched verdicts; `clear()` on a ground command).
+    pub rod_monitor: RodMonitorState,
+    /// Dipole commanded by the previous cycle (what the rods were driven at when the currents of this
+    /// cycle's [`FswInput::rod_current_a`] were sensed).
+    last_dipole_b_am2: Vector3<T>,
     /// Cycles until the next IGRF evaluation.
     igrf_countdown: u32,
     /// IGRF-14 coefficients at the on-board epoch, refreshed every [`IGRF_COEFFS_PERIOD`] field
@@ -193,6 +203,8 @@ impl<T: Real> Default for FswState<T> {
             bdot: bdot::BdotState::default(),
             tracking: TrackingState::default(),
             replan: ReplanState::default(),
+            rod_monitor: RodMonitorState::default(),
+            last_dipole_b_am2: Vector3::zeros(),
             igrf_countdown: 0,
             igrf_coeffs: IgrfCoeffs::zero(),
             igrf_coeffs_countdown: 0,
@@ -235,10 +247,14 @@ pub struct FswInput<T: Real> {
     pub target_q_ir: Option<UnitQuaternion<T>>,
     /// Perfect knowledge (analysis only): true `(q_ib, ω_ib_b)` replacing the estimate.
     pub truth: Option<(UnitQuaternion<T>, Vector3<T>)>,
-    /// Rod health from the FDIR (e.g. a coil-current check), per body axis x, y, z: `true` = the rod
-    /// makes no dipole. The cycle then re-allocates the law's torque to the healthy rods and never
-    /// commands a failed one (its dipole component is exactly zero).
+    /// Rods known failed from outside the cycle (ground command, another FDIR), per body axis x, y, z:
+    /// `true` = the rod makes no dipole. Combined with the rod monitor's verdicts; the cycle then
+    /// re-allocates the law's torque to the healthy rods and never commands a failed one (its dipole
+    /// component is exactly zero).
     pub rods_failed: [bool; 3],
+    /// Coil currents sensed while the rods were driven at the previous cycle's dipole, A (for the rod
+    /// monitor); `None` if not read.
+    pub rod_current_a: Option<Vector3<T>>,
 }
 
 /// The attitude knowledge the laws used this cycle.
@@ -277,6 +293,8 @@ pub struct FswOutput<T: Real> {
     pub b_ref_i_t: Vector3<T>,
     /// Sun model, inertial, unit.
     pub sun_i: Vector3<T>,
+    /// Rods this cycle treated as failed (monitor verdicts or [`FswInput::rods_failed`]).
+    pub rods_failed: [bool; 3],
 }
 
 fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
@@ -343,7 +361,7 @@ fn field_reference<T: Real>(
 ///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)), sun_b: None, sun_sigma_rad: None,
 ///     r_i_m: Some(Vector3::new(6.8e6, 0.0, 0.0)), v_i_m_s: Some(Vector3::new(0.0, 7.6e3, 0.0)),
 ///     command: adcs_core::modes::ModeCommand::None, target_q_ir: None, truth: None,
-///     rods_failed: [false; 3] };
+///     rods_failed: [false; 3], rod_current_a: None };
 /// let out = step(&cfg, &mut st, &input);
 /// assert_eq!(out.mode.mode, adcs_core::modes::Mode::Detumble);
 /// assert!(out.dipole_b_am2.iter().all(|x| x.is_finite()));
@@ -457,6 +475,23 @@ pub fn step<T: Real>(
         valid: mag_b.is_some(),
     };
 
+    // Rod health: the monitor's latched verdicts (on the currents of the previous cycle's drive) and what
+    // the caller reports.
+    let mut rods_failed = input.rods_failed;
+    if let Some(m) = &p.rod_monitor {
+        let out = rod_monitor::step(
+            m,
+            &mut st.rod_monitor,
+            &RodMonitorInput {
+                driven_dipole_b_am2: st.last_dipole_b_am2,
+                sensed_current_a: input.rod_current_a,
+            },
+        );
+        for (f, m) in rods_failed.iter_mut().zip(out.failed) {
+            *f |= m;
+        }
+    }
+
     // 3. Mode.
     let mode = modes::step(
         &p.modes,
@@ -471,7 +506,7 @@ pub fn step<T: Real>(
             mag_valid: mag.valid,
             sensor_fault: false,
             // One or two failed rods are handled by re-allocation; none left is an actuator fault.
-            actuator_fault: input.rods_failed == [true; 3],
+            actuator_fault: rods_failed == [true; 3],
             command: input.command,
         },
     );
@@ -577,8 +612,8 @@ pub fn step<T: Real>(
             )
         }
     };
-    let cmd = if input.rods_failed.contains(&true) {
-        reallocate(&p.dipole, &cmd, &mag, input.rods_failed)
+    let cmd = if rods_failed.contains(&true) {
+        reallocate(&p.dipole, &cmd, &mag, rods_failed)
     } else {
         cmd
     };
@@ -587,6 +622,7 @@ pub fn step<T: Real>(
     } else {
         Vector3::zeros()
     };
+    st.last_dipole_b_am2 = dipole_b_am2;
     FswOutput {
         dipole_b_am2,
         torque_demand_b_nm: if all_finite(&torque) {
@@ -600,6 +636,7 @@ pub fn step<T: Real>(
         mekf: mekf_status,
         b_ref_i_t: b_ref_i.unwrap_or_else(Vector3::zeros),
         sun_i,
+        rods_failed,
     }
 }
 
@@ -709,6 +746,13 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
         replan: None,
         igrf_degree: 10,
         igrf_period_steps: 10,
+        // 2 A·m² per A rods (0.1 A at the 0.2 A·m² limit): a 5 mA floor, 10 % gain tolerance, 1 s.
+        rod_monitor: Some(RodMonitorConfig::new(
+            Vector3::new(l(2.0), l(2.0), l(2.0)),
+            l(5e-3),
+            l(0.1),
+            10,
+        )?),
     })
 }
 
@@ -734,6 +778,7 @@ mod tests {
             target_q_ir: None,
             truth: None,
             rods_failed: [false; 3],
+            rod_current_a: None,
         }
     }
 
@@ -873,6 +918,48 @@ mod tests {
                 "rod {k}: {err:e} of {:e}",
                 wanted.norm()
             );
+        }
+    }
+
+    /// The rod monitor in the cycle: the currents fed back are what the rods carried under the previous
+    /// command (2 A·m² per A), except for a dead x coil that carries nothing.
+    #[test]
+    fn rod_monitor_detects_a_dead_coil_and_the_cycle_reallocates() {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        for dead_x in [false, true] {
+            let mut st = FswState::default();
+            // A tumble-like field rate (1e-5 T/s): the B-dot dipole is at its 0.2 A·m² limit (0.1 A).
+            let b0 = Vector3::new(2e-5, -1e-5, 1.5e-5);
+            let bdot_b = Vector3::new(3e-6, 1e-5, -6e-6);
+            let mut last = Vector3::zeros();
+            let mut failed_at = None;
+            for k in 0..60 {
+                let mut inp = input(b0 + bdot_b * (k as f64 * 0.1), Vector3::new(0.5, 0.5, 0.5));
+                let mut i = last / 2.0;
+                if dead_x {
+                    i.x = 0.0;
+                }
+                inp.rod_current_a = Some(i);
+                let out = step(&cfg, &mut st, &inp);
+                if out.rods_failed[0] && failed_at.is_none() {
+                    failed_at = Some(k);
+                }
+                if failed_at.is_some() {
+                    assert_eq!(out.dipole_b_am2.x, 0.0, "cycle {k}");
+                    assert!(out.law_status.contains(Status::DEGRADED));
+                }
+                assert!(!out.rods_failed[1] && !out.rods_failed[2], "cycle {k}");
+                last = out.dipole_b_am2;
+            }
+            if dead_x {
+                // B-dot commands x from its second cycle (the first has no derivative yet); ten
+                // inconsistent cycles (the example's 1 s persistence) later the rod is declared failed.
+                let k = failed_at.expect("dead x coil not detected");
+                assert!((10..=13).contains(&k), "declared at cycle {k}");
+                assert_eq!(st.rod_monitor.failed(), [true, false, false]);
+            } else {
+                assert_eq!(failed_at, None);
+            }
         }
     }
 

@@ -341,6 +341,25 @@ pub static ROD_DRIVE_META: [(usize, [bool; 3]); 5] = [
     (3, [false; 3]),
 ];
 
+/// `[driven dipole (3) A·m², sensed current (3) A]` for `rod_monitor::step` (2 A·m² per A rods).
+pub static ROD_MONITOR: Inputs<6, 4> = Inputs::new([
+    [0.1, -0.05, 0.15, 0.05, -0.025, 0.075], // every rod consistent
+    [0.1, -0.05, 0.15, 0.0, -0.025, 0.075],  // open x coil
+    [0.2, 0.2, 0.2, 0.0, 0.0, 0.0],          // every coil open
+    [NAN, 0.0, 0.0, 0.0, 0.0, 0.0],          // unusable (stale)
+]);
+
+/// `(row of ROD_MONITOR, primed)`: primed = from a state one inconsistent cycle short of the persistence
+/// on every rod (the step that declares).
+pub static ROD_MONITOR_META: [(usize, bool); 6] = [
+    (0, false),
+    (1, false),
+    (2, false),
+    (0, true),
+    (2, true),
+    (3, true),
+];
+
 // ---- modes ----------------------------------------------------------------------------------------
 
 /// `[ω_ib_b (3) rad/s, s_b (3)]` for `modes::step`; the mode, counters, flags and command are in

@@ -11,7 +11,7 @@ use crate::law_inputs as li;
 use crate::steps::Scalar;
 use crate::timing::{Stats, time};
 use adcs_core::Real;
-use adcs_core::actuation::{MagSample, dipole, rod_drive};
+use adcs_core::actuation::{MagSample, dipole, rod_drive, rod_monitor};
 use adcs_core::control::quaternion_feedback::{
     self as qf, PdGains, TrackingConfig, TrackingInput, TrackingState,
 };
@@ -342,6 +342,41 @@ pub fn rod_drive<T: Scalar>() -> Stats {
     time(&li::ROD_DRIVE_META, |&(i, failed): &(usize, [bool; 3])| {
         let &[x, y, z] = rows.get(i)?;
         Some(rod_drive::drive(&cfg, &v3(x, y, z), failed))
+    })
+}
+
+/// `actuation::rod_monitor::step` (2 A·m²/A rods, 5 mA, 10 %, 10 cycles).
+pub fn rod_monitor<T: Scalar>() -> Stats {
+    let Ok(cfg) = rod_monitor::RodMonitorConfig::new(
+        Vector3::repeat(T::lit(2.0)),
+        T::lit(5e-3),
+        T::lit(0.1),
+        10,
+    ) else {
+        return Stats::default();
+    };
+    let rows = T::pick(&li::ROD_MONITOR);
+    let input = |i: usize| {
+        let &[mx, my, mz, ix, iy, iz] = rows.get(i)?;
+        Some(rod_monitor::RodMonitorInput {
+            driven_dipole_b_am2: v3(mx, my, mz),
+            sensed_current_a: Some(v3(ix, iy, iz)),
+        })
+    };
+    // Nine inconsistent cycles on every rod (untimed): the next inconsistent one declares.
+    let mut primed = rod_monitor::RodMonitorState::default();
+    if let Some(open) = input(2) {
+        for _ in 0..9 {
+            rod_monitor::step(&cfg, &mut primed, &open);
+        }
+    }
+    time(&li::ROD_MONITOR_META, |&(i, p): &(usize, bool)| {
+        let mut st = if p {
+            primed
+        } else {
+            rod_monitor::RodMonitorState::default()
+        };
+        Some(rod_monitor::step(&cfg, &mut st, &input(i)?))
     })
 }
 
@@ -1075,6 +1110,8 @@ fn cycle_inputs<T: Scalar>() -> Option<(
         target_q_ir: None,
         truth: None,
         rods_failed: [false; 3],
+        // Coil currents not read in these cases (the monitor's step is timed on its own).
+        rod_current_a: None,
     };
     Some((cfg, input, gyro_pointing, lit3(0.1, -0.05, 0.08)))
 }

@@ -41,9 +41,11 @@ use crate::sensors::coarse_sun::CoarseSunSensors;
 use crate::sensors::gnss::Gnss;
 use crate::sensors::gyro::{Gyro, GyroConfig};
 use crate::sensors::magnetometer::{Magnetometer, MagnetometerConfig};
+use crate::sensors::rod_current::RodCurrentSense;
 use crate::time::Epoch as SimEpoch;
 use crate::torques::{aero_box::BoxAero, aero_cylinder::CylinderPanels, gravity_gradient};
 use adcs_core::Real;
+use adcs_core::actuation::rod_monitor::RodMonitorConfig;
 use adcs_core::app::{self, FswConfig, FswInput, FswParams, FswState, SunPointingLaw};
 use adcs_core::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
 use adcs_core::estimation::css::{self, CSS_MAX_SENSORS, CssConfig, CssThresholds};
@@ -476,6 +478,19 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         replan,
         igrf_degree: f.igrf_degree,
         igrf_period_steps: rate_hz_steps,
+        rod_monitor: if f.rod_monitor {
+            // τ_abs: 5 % of the smallest rod's full current (0.005 A for detumble-3u's 0.1 A rods, 5σ of
+            // the default 1 mA sense noise); τ_rel 10 %; persistence 1 s.
+            let k = sc.actuators.rod_am2_per_a;
+            let i_full = max_m.iter().fold(f64::INFINITY, |a, m| a.min(m / k));
+            let persistence = f.rate_hz.ceil().clamp(1.0, 10_000.0) as u16;
+            Some(
+                RodMonitorConfig::new(Vector3::repeat(l(k)), l(0.05 * i_full), l(0.1), persistence)
+                    .map_err(cfg_err("fsw.rod_monitor"))?,
+            )
+        } else {
+            None
+        },
     };
     Ok(p)
 }
@@ -610,6 +625,7 @@ struct FlightIn<'a> {
     v_i: Vector3<f64>,
     truth: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
     rods_failed: [bool; 3],
+    rod_current_a: Option<Vector3<f64>>,
 }
 
 impl<T: Real> Flight<T> {
@@ -658,6 +674,7 @@ impl<T: Real> Flight<T> {
             target_q_ir: None,
             truth: i.truth.map(|(q, w)| (q.cast::<T>(), c(&w))),
             rods_failed: i.rods_failed,
+            rod_current_a: i.rod_current_a.map(|c| c.cast::<T>()),
         };
         let out = app::step(cfg, st, &input);
         let k = &out.knowledge;
@@ -1046,6 +1063,9 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
     let mut stopped = false;
+    let mut rod_sense = RodCurrentSense::new(se.rod_current_noise_a, seed, 5)
+        .map_err(cfg_err("sensors.rod_current_noise_a"))?;
+    let mut sensed_current_a: Option<Vector3<f64>> = None;
     let failed_mask = sc.actuators.failed_mask();
     let failed_any = failed_mask.contains(&true);
     let rod_k = sc.actuators.rod_am2_per_a;
@@ -1136,6 +1156,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 } else {
                     [false; 3]
                 },
+                rod_current_a: sensed_current_a,
             });
             if let Some(t0) = t_fsw {
                 fsw_samples.push(t0.elapsed().as_secs_f64());
@@ -1308,6 +1329,16 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 }
             }
             let schedule = rods.schedule(&command);
+            // What the coils carry while driven (the last segment: after the magnetometer window).
+            let driven = schedule
+                .segments()
+                .last()
+                .map_or_else(Vector3::zeros, |s| s.dipole_b_am2);
+            // No rods (a passive spacecraft), no current sense.
+            sensed_current_a = sc
+                .actuators
+                .magnetorquers_enabled
+                .then(|| rod_sense.measure(&(driven / rod_k)));
             let torque_cmd = match sc.actuators.torque_limit_nm {
                 Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),
                 None => Vector3::zeros(),

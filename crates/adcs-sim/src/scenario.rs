@@ -435,6 +435,8 @@ pub struct SensorsSpec {
     pub css_noise: f64,
     /// GNSS position noise per axis, m.
     pub gnss_noise_m: f64,
+    /// Magnetorquer coil current sense white noise per rod, A.
+    pub rod_current_noise_a: f64,
 }
 
 impl Default for SensorsSpec {
@@ -447,6 +449,7 @@ impl Default for SensorsSpec {
             gyro_bias_rad_s: [0.0; 3],
             css_noise: 0.005,
             gnss_noise_m: 10.0,
+            rod_current_noise_a: 1e-3,
         }
     }
 }
@@ -543,6 +546,10 @@ pub struct FswSpec {
     pub replan_variant: u32,
     /// Remaining time below which the terminal quaternion PD hold takes over, s.
     pub handover_s: f64,
+    /// On-board rod monitor on the sensed coil currents (`adcs_core::actuation::rod_monitor`):
+    /// thresholds 5 % of the smallest rod's full current plus 10 % of the commanded current, persistence
+    /// 1 s.
+    pub rod_monitor: bool,
 }
 
 impl Default for FswSpec {
@@ -565,6 +572,7 @@ impl Default for FswSpec {
             n_skv: 40,
             replan_variant: 2,
             handover_s: 15.0,
+            rod_monitor: true,
         }
     }
 }
@@ -767,6 +775,12 @@ impl Scenario {
         c.range_all("sensors.gyro_bias_rad_s", &se.gyro_bias_rad_s, -0.05, 0.05);
         c.range("sensors.css_noise", se.css_noise, 0.0, 0.5);
         c.range("sensors.gnss_noise_m", se.gnss_noise_m, 0.0, 1e5);
+        c.range(
+            "sensors.rod_current_noise_a",
+            se.rod_current_noise_a,
+            0.0,
+            1.0,
+        );
         let a = &self.actuators;
         c.range_all("actuators.max_dipole_am2", &a.max_dipole_am2, 1e-6, 1e5);
         let f = &self.fsw;

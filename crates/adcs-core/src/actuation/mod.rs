@@ -3,12 +3,14 @@
 //! * [`dipole`]: torque demand → dipole `L = B×u/|B|²` with per-axis limits and a minimum-|B| guard;
 //!   with failed rods, the least-squares re-allocation over the healthy ones (`allocate_with_failed`).
 //! * [`rod_drive`]: dipole → per-rod current and PWM duty, with a failed-rod mask.
+//! * [`rod_monitor`]: FDIR, a rod declared failed when its sensed coil current disagrees with its drive.
 
 use crate::control::Status;
 use nalgebra::Vector3;
 
 pub mod dipole;
 pub mod rod_drive;
+pub mod rod_monitor;
 
 /// A magnetic dipole command in body axes (A·m²) with the status of the step that produced it.
 ///

@@ -10,12 +10,14 @@
 //! * [`coarse_sun`]: cosine photodiodes with field of view, eclipse and optional Earth albedo.
 //! * [`fine_sun`]: two-axis sun sensor with field of view and angle noise.
 //! * [`gnss`]: position and velocity with white noise.
+//! * [`rod_current`]: magnetorquer coil current sense (for the flight software's rod monitor).
 
 pub mod coarse_sun;
 pub mod fine_sun;
 pub mod gnss;
 pub mod gyro;
 pub mod magnetometer;
+pub mod rod_current;
 
 use nalgebra::Vector3;
 use rand::Rng;
