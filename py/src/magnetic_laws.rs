@@ -4,6 +4,7 @@
 //! * `TimeSharing`: magnetometer/torquer duty cycle (`control::time_sharing`), `Phase`, and `gate`;
 //! * `MomentumManagement`: reaction-wheel unloading with magnetorquers (`control::momentum_management`);
 //! * `RodDrive`: dipole → per-rod current and PWM duty (`actuation::rod_drive`), vectorised over dipoles.
+//! * `RodMonitor`: rod health from sensed coil currents against the drive (`actuation::rod_monitor`).
 //!
 //! Configs are validated once (→ `adcs.ConfigError` naming the field); `step` never fails on values (NaN
 //! goes to the flight code, which zeroes the command and sets a status bit); `precision="f32"` runs the
@@ -15,6 +16,7 @@ use crate::errors::{ConfigResultExt, input_error};
 use adcs_core::Real;
 use adcs_core::actuation::dipole::DipoleConfig;
 use adcs_core::actuation::rod_drive::{self, RodConfig};
+use adcs_core::actuation::rod_monitor::{self, RodMonitorConfig, RodMonitorInput, RodMonitorState};
 use adcs_core::actuation::{DipoleCommand as CoreDipoleCommand, MagSample};
 use adcs_core::control::Status;
 use adcs_core::control::bdot::DifferentiatorConfig;
@@ -566,12 +568,123 @@ impl RodDrive {
 }
 
 /// Adds the classes and functions to the module.
+// --- rod monitor --------------------------------------------------------------------------------------
+
+#[derive(Clone, Copy)]
+enum MonInner {
+    F32(RodMonitorConfig<f32>),
+    F64(RodMonitorConfig<f64>),
+}
+
+/// Rod health monitor (`adcs_core::actuation::rod_monitor`): rod `k` is declared failed (latched) when
+/// `|i_sensed,k − m_k/g_k| > abs_tol_a + rel_tol·|m_k/g_k|` for `persistence_cycles` consecutive steps.
+/// `step(driven_dipole_b_am2, sensed_current_a)` returns `{"failed", "newly_failed", "status"}`; `clear()`
+/// is the ground command that resets it.
+#[pyclass(module = "adcs", name = "RodMonitor")]
+pub struct RodMonitor {
+    inner: MonInner,
+    state: RodMonitorState,
+}
+
+#[pymethods]
+impl RodMonitor {
+    #[new]
+    #[pyo3(signature = (gain_am2_per_a, abs_tol_a, rel_tol, persistence_cycles, *, precision = "f64"))]
+    fn new(
+        py: Python<'_>,
+        gain_am2_per_a: &Bound<'_, PyAny>,
+        abs_tol_a: f64,
+        rel_tol: f64,
+        persistence_cycles: u16,
+        precision: &str,
+    ) -> PyResult<Self> {
+        let g = vec3_any(gain_am2_per_a, "gain_am2_per_a")?;
+        let inner = match precision {
+            "f64" => MonInner::F64(
+                RodMonitorConfig::new(v3(g), abs_tol_a, rel_tol, persistence_cycles)
+                    .cfg(py, "RodMonitorConfig")?,
+            ),
+            "f32" => MonInner::F32(
+                RodMonitorConfig::new(v3(g), abs_tol_a as f32, rel_tol as f32, persistence_cycles)
+                    .cfg(py, "RodMonitorConfig")?,
+            ),
+            other => return Err(precision_error(py, other)),
+        };
+        Ok(Self {
+            inner,
+            state: RodMonitorState::default(),
+        })
+    }
+
+    /// One monitor step: the dipole the rods were driven at (A·m², body) and the coil currents sensed
+    /// during that drive (A), or `None` if not read (`STALE`, no count changes).
+    #[pyo3(signature = (driven_dipole_b_am2, sensed_current_a = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        driven_dipole_b_am2: &Bound<'py, PyAny>,
+        sensed_current_a: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let m = vec3_any(driven_dipole_b_am2, "driven_dipole_b_am2")?;
+        let i = sensed_current_a
+            .map(|c| vec3_any(c, "sensed_current_a"))
+            .transpose()?;
+        let out = match &self.inner {
+            MonInner::F32(c) => rod_monitor::step(
+                c,
+                &mut self.state,
+                &RodMonitorInput {
+                    driven_dipole_b_am2: v3(m),
+                    sensed_current_a: i.map(v3),
+                },
+            ),
+            MonInner::F64(c) => rod_monitor::step(
+                c,
+                &mut self.state,
+                &RodMonitorInput {
+                    driven_dipole_b_am2: v3(m),
+                    sensed_current_a: i.map(v3),
+                },
+            ),
+        };
+        let d = PyDict::new(py);
+        let [a, b, c] = out.failed;
+        d.set_item("failed", (a, b, c))?;
+        let [a, b, c] = out.newly_failed;
+        d.set_item("newly_failed", (a, b, c))?;
+        d.set_item("status", out.status.bits())?;
+        Ok(d)
+    }
+
+    /// The latched verdicts `(x, y, z)`.
+    #[getter]
+    fn failed(&self) -> (bool, bool, bool) {
+        let [a, b, c] = self.state.failed();
+        (a, b, c)
+    }
+
+    /// Clears every verdict and count (ground command).
+    fn clear(&mut self) {
+        self.state.clear();
+    }
+
+    /// `"f32"` or `"f64"`.
+    #[getter]
+    fn precision(&self) -> &'static str {
+        match self.inner {
+            MonInner::F32(_) => "f32",
+            MonInner::F64(_) => "f64",
+        }
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<BdotBangBang>()?;
     m.add_class::<Phase>()?;
     m.add_class::<TimeSharing>()?;
     m.add_class::<MomentumManagement>()?;
     m.add_class::<RodDrive>()?;
+    m.add_class::<RodMonitor>()?;
     m.add_function(wrap_pyfunction!(control_time_sharing_gate, m)?)?;
     Ok(())
 }

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import adcs
-from adcs.actuation import RodDrive
+from adcs.actuation import RodDrive, RodMonitor
 from adcs.control import (
     Bdot,
     BdotBangBang,
@@ -231,3 +231,38 @@ def test_rod_drive_single_failed_and_nan():
     with pytest.raises(adcs.ConfigError) as e:
         RodDrive([2.0, 2.0, 2.0], [0.1, -0.1, 0.1])
     assert e.value.field == "max_current_a"
+
+
+# --- rod monitor ------------------------------------------------------------------------------------
+@pytest.mark.parametrize("precision", ["f64", "f32"])
+def test_rod_monitor_declares_an_open_coil_after_the_persistence(precision):
+    # The rule of the module doc, evaluated here: residual |i − m/g| against 5 mA + 10 % of m/g.
+    mon = RodMonitor([2.0, 2.0, 2.0], 5e-3, 0.1, 4, precision=precision)
+    m = np.array([0.1, -0.05, 0.15])  # driven dipole → expected 0.05, -0.025, 0.075 A
+    healthy = m / 2.0 * np.array([1.09, 0.91, 1.0]) + np.array([0.0, 0.0, 0.004])  # inside the bounds
+    for _ in range(20):
+        out = mon.step(m, healthy)
+        assert out["failed"] == (False, False, False) and out["status"] == 0
+    dead_y = healthy * np.array([1.0, 0.0, 1.0])  # the y coil carries nothing: residual 0.025 A
+    for k in range(3):
+        assert mon.step(m, dead_y)["failed"] == (False, False, False), k
+    out = mon.step(m, dead_y)
+    assert out["failed"] == (False, True, False) and out["newly_failed"] == (False, True, False)
+    assert Status(out["status"]) & Status.ROD_FAILED
+    # Latched through consistent readings and unread currents; the ground command clears it.
+    assert mon.step(m, healthy)["failed"] == (False, True, False)
+    stale = mon.step(m, None)
+    assert Status(stale["status"]) & Status.STALE and mon.failed == (False, True, False)
+    mon.clear()
+    assert mon.failed == (False, False, False)
+
+
+def test_rod_monitor_rejects_bad_config():
+    with pytest.raises(adcs.ConfigError) as e:
+        RodMonitor([2.0, 2.0, 2.0], 5e-3, 1.0, 10)
+    assert e.value.field == "rel_tol"
+    with pytest.raises(adcs.ConfigError) as e:
+        RodMonitor([2.0, 2.0, 2.0], 5e-3, 0.1, 0)
+    assert e.value.field == "persistence_cycles"
+    with pytest.raises(adcs.InputError, match="sensed_current_a"):
+        RodMonitor([2.0, 2.0, 2.0], 5e-3, 0.1, 10).step([0, 0, 0], [0, 0])

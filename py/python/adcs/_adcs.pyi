@@ -76,6 +76,7 @@ __all__ = [
     "control_time_sharing_gate",
     "MomentumManagement",
     "RodDrive",
+    "RodMonitor",
     "Quintic",
     "GgAeroModel",
     "InverseDynamics",
@@ -485,6 +486,26 @@ class RodDrive:
     def max_dipole_b_am2(self) -> _FloatArray: ...
     @property
     def max_current_a(self) -> _FloatArray: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class RodMonitor:
+    def __new__(
+        cls,
+        gain_am2_per_a: ArrayLike,
+        abs_tol_a: float,
+        rel_tol: float,
+        persistence_cycles: int,
+        *,
+        precision: str = "f64",
+    ) -> RodMonitor: ...
+    def step(
+        self, driven_dipole_b_am2: ArrayLike, sensed_current_a: Optional[ArrayLike] = None
+    ) -> Dict[str, Any]: ...
+    @property
+    def failed(self) -> Tuple[bool, bool, bool]: ...
+    def clear(self) -> None: ...
     @property
     def precision(self) -> str: ...
 

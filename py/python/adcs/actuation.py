@@ -2,9 +2,10 @@
 
 * :func:`allocate`: dipole allocation of seed B eqs. (5)–(7).
 * :class:`RodDrive`: dipole → per-rod current and PWM duty (linear rod model, failed-rod mask), vectorised.
+* :class:`RodMonitor`: rod health from the sensed coil currents against the drive (latched verdicts).
 """
 
-from adcs._adcs import DipoleCommand, RodDrive
+from adcs._adcs import DipoleCommand, RodDrive, RodMonitor
 from adcs._adcs import actuation_allocate as allocate
 
-__all__ = ["DipoleCommand", "RodDrive", "allocate"]
+__all__ = ["DipoleCommand", "RodDrive", "RodMonitor", "allocate"]
