@@ -21,7 +21,6 @@ use adcs_core::models::orbit_source::Tle;
 use adcs_core::models::sgp4_near_earth::Sgp4;
 use adcs_core::models::time::Epoch;
 use adcs_core::models::{frames, igrf, sun};
-use adcs_core::modes::ModeCommand;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::hint::black_box;
@@ -54,18 +53,12 @@ fn app_cycle<T: Real>(c: &mut Criterion, name: &str) {
     let (_, epoch, r_i) = scene::<T>();
     let (mag_b, _, sun_b, _) = observations::<T>();
     let input = FswInput {
-        epoch,
         mag_b_t: Some(mag_b),
         gyro_b_rad_s: Some(lit3(1e-4, -2e-4, 5e-5)),
         sun_b: Some(sun_b),
-        sun_sigma_rad: None,
         r_i_m: Some(r_i),
         v_i_m_s: Some(lit3(0.0, 7.6e3, 0.0)),
-        command: ModeCommand::None,
-        target_q_ir: None,
-        truth: None,
-        rods_failed: [false; 3],
-        rod_current_a: None,
+        ..FswInput::empty(epoch)
     };
     let mut st = FswState::default();
     for _ in 0..20 {

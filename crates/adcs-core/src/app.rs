@@ -257,6 +257,36 @@ pub struct FswInput<T: Real> {
     pub rod_current_a: Option<Vector3<T>>,
 }
 
+impl<T: Real> FswInput<T> {
+    /// The input of a cycle at `epoch` with no sensor sample, no command, no target, every rod healthy:
+    /// set the fields a caller has with struct update syntax.
+    ///
+    /// ```
+    /// use adcs_core::app::FswInput;
+    /// use adcs_core::models::time::Epoch;
+    /// use nalgebra::Vector3;
+    /// let epoch = Epoch::from_seconds_since_j2000_utc(7.0e8).unwrap();
+    /// let input = FswInput { mag_b_t: Some(Vector3::new(2e-5_f32, -1e-5, 3e-5)), ..FswInput::empty(epoch) };
+    /// assert!(input.gyro_b_rad_s.is_none() && input.rods_failed == [false; 3]);
+    /// ```
+    pub fn empty(epoch: Epoch) -> Self {
+        Self {
+            epoch,
+            mag_b_t: None,
+            gyro_b_rad_s: None,
+            sun_b: None,
+            sun_sigma_rad: None,
+            r_i_m: None,
+            v_i_m_s: None,
+            command: ModeCommand::None,
+            target_q_ir: None,
+            truth: None,
+            rods_failed: [false; 3],
+            rod_current_a: None,
+        }
+    }
+}
+
 /// The attitude knowledge the laws used this cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Knowledge<T: Real> {
@@ -357,11 +387,10 @@ fn field_reference<T: Real>(
 /// let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
 /// let mut st = FswState::default();
 /// let epoch = Epoch::from_seconds_since_j2000_utc(7.0e8).unwrap();
-/// let input = FswInput { epoch, mag_b_t: Some(Vector3::new(2e-5, -1e-5, 3e-5)),
-///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)), sun_b: None, sun_sigma_rad: None,
+/// let input = FswInput { mag_b_t: Some(Vector3::new(2e-5, -1e-5, 3e-5)),
+///     gyro_b_rad_s: Some(Vector3::new(0.5, -0.3, 0.4)),
 ///     r_i_m: Some(Vector3::new(6.8e6, 0.0, 0.0)), v_i_m_s: Some(Vector3::new(0.0, 7.6e3, 0.0)),
-///     command: adcs_core::modes::ModeCommand::None, target_q_ir: None, truth: None,
-///     rods_failed: [false; 3], rod_current_a: None };
+///     ..FswInput::empty(epoch) };
 /// let out = step(&cfg, &mut st, &input);
 /// assert_eq!(out.mode.mode, adcs_core::modes::Mode::Detumble);
 /// assert!(out.dipole_b_am2.iter().all(|x| x.is_finite()));
@@ -767,18 +796,11 @@ mod tests {
 
     fn input<T: Real>(mag: Vector3<T>, gyro: Vector3<T>) -> FswInput<T> {
         FswInput {
-            epoch: epoch(),
             mag_b_t: Some(mag),
             gyro_b_rad_s: Some(gyro),
-            sun_b: None,
-            sun_sigma_rad: None,
             r_i_m: Some(Vector3::new(T::lit(6.8e6), T::zero(), T::zero())),
             v_i_m_s: Some(Vector3::new(T::zero(), T::lit(7.6e3), T::zero())),
-            command: ModeCommand::None,
-            target_q_ir: None,
-            truth: None,
-            rods_failed: [false; 3],
-            rod_current_a: None,
+            ..FswInput::empty(epoch())
         }
     }
 

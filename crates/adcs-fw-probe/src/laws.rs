@@ -1098,20 +1098,14 @@ fn cycle_inputs<T: Scalar>() -> Option<(
     let mag_b = q.inverse() * (rot_ie * b_e);
     let sun_b = q.inverse() * sun::sun_j2000::<T>(epoch).u;
     let gyro_pointing = lit3(1e-4, -2e-4, 5e-5);
+    // Coil currents not read in these cases (the rod monitor's step is timed on its own).
     let input = app::FswInput {
-        epoch,
         mag_b_t: Some(mag_b),
         gyro_b_rad_s: Some(gyro_pointing),
         sun_b: Some(sun_b),
-        sun_sigma_rad: None,
         r_i_m: Some(r_i),
         v_i_m_s: Some(lit3(0.0, 7.6e3, 0.0)),
-        command: ModeCommand::None,
-        target_q_ir: None,
-        truth: None,
-        rods_failed: [false; 3],
-        // Coil currents not read in these cases (the monitor's step is timed on its own).
-        rod_current_a: None,
+        ..app::FswInput::empty(epoch)
     };
     Some((cfg, input, gyro_pointing, lit3(0.1, -0.05, 0.08)))
 }
