@@ -87,6 +87,18 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
     }
     s.spacecraft.truth_inertia_kgm2 = Some(jt);
     let _ = rng.random::<u64>();
+    // Drawn last and only when asked for, so that the draws above stay those of a scenario without it.
+    if d.rod_failure_probability > 0.0 {
+        let mut failed = Vec::new();
+        for axis in ["x", "y", "z"] {
+            if rng.random::<f64>() < d.rod_failure_probability {
+                failed.push(axis.to_owned());
+            }
+        }
+        s.actuators.rod_failure_time_s = rng.random::<f64>() * sc.duration_s;
+        s.actuators.rod_failure_reported = false;
+        s.actuators.failed_rods = failed;
+    }
     s
 }
 
@@ -107,22 +119,26 @@ pub fn monte_carlo(
     csv: &Path,
 ) -> Result<McStats, McError> {
     let t0 = std::time::Instant::now();
-    let results: Vec<Result<Summary, McError>> = (0..runs)
+    // The duration override applies before the draws (a dispersed failure time falls inside the run).
+    let mut nominal = sc.clone();
+    if let Some(d) = duration_s {
+        nominal.duration_s = d;
+    }
+    let sc = &nominal;
+    let results: Vec<Result<(Summary, (String, f64)), McError>> = (0..runs)
         .into_par_iter()
         .map(|k| {
             let s = dispersed(sc, base_seed + k as u64);
-            run(
-                &s,
-                &RunOptions {
-                    duration_s,
-                    ..RunOptions::default()
-                },
-            )
-            .map(|r| r.summary)
-            .map_err(|source| McError::Run { run: k, source })
+            let failure = (
+                s.actuators.failed_rods.concat(),
+                s.actuators.rod_failure_time_s,
+            );
+            run(&s, &RunOptions::default())
+                .map(|r| (r.summary, failure))
+                .map_err(|source| McError::Run { run: k, source })
         })
         .collect();
-    let summaries: Vec<Summary> = results.into_iter().collect::<Result<_, _>>()?;
+    let rows: Vec<(Summary, (String, f64))> = results.into_iter().collect::<Result<_, _>>()?;
     let io = |source| McError::Io {
         path: csv.display().to_string(),
         source,
@@ -131,12 +147,12 @@ pub fn monte_carlo(
         std::fs::create_dir_all(dir).map_err(io)?;
     }
     let mut f = std::io::BufWriter::new(std::fs::File::create(csv).map_err(io)?);
-    writeln!(f, "run,seed,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,final_mode,rod_energy_j,knowledge_error_rms_deg")
+    writeln!(f, "run,seed,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,final_mode,rod_energy_j,knowledge_error_rms_deg,failed_rods,rod_failure_time_s")
         .map_err(io)?;
-    for (k, s) in summaries.iter().enumerate() {
+    for (k, (s, (failed, t_fail))) in rows.iter().enumerate() {
         writeln!(
             f,
-            "{k},{},{:.6},{:.6},{},{},{:.6},{}",
+            "{k},{},{:.6},{:.6},{},{},{:.6},{},{failed},{}",
             base_seed + k as u64,
             s.initial_rate_deg_s,
             s.final_rate_deg_s,
@@ -146,9 +162,15 @@ pub fn monte_carlo(
             s.rod_energy_j,
             s.knowledge_error_rms_deg
                 .map_or(String::new(), |e| format!("{e:.4}")),
+            if failed.is_empty() {
+                String::new()
+            } else {
+                format!("{t_fail:.1}")
+            },
         )
         .map_err(io)?;
     }
+    let summaries: Vec<&Summary> = rows.iter().map(|(s, _)| s).collect();
     f.flush().map_err(io)?;
     let mut times: Vec<f64> = summaries.iter().filter_map(|s| s.time_to_1deg_s).collect();
     times.sort_by(f64::total_cmp);
@@ -162,4 +184,42 @@ pub fn monte_carlo(
         median_final_rate_deg_s: percentile(&finals, 0.5).unwrap_or(f64::NAN),
         wall_s: t0.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Source;
+
+    fn detumble_3u() -> Scenario {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios/detumble-3u.toml");
+        Scenario::load(&Source::from_path(&path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn rod_failures_are_drawn_last_at_the_declared_rate_inside_the_run() {
+        let nominal = detumble_3u();
+        let mut with = nominal.clone();
+        with.dispersions.rod_failure_probability = 0.25;
+        let (mut failed, n) = (0usize, 2000u64);
+        for seed in 0..n {
+            let a = dispersed(&nominal, seed);
+            let b = dispersed(&with, seed);
+            // The other dispersions are the same draws with or without rod failures.
+            assert_eq!(a.initial.omega_ib_b_deg_s, b.initial.omega_ib_b_deg_s);
+            assert_eq!(a.initial.q_ib_wxyz, b.initial.q_ib_wxyz);
+            assert_eq!(
+                a.spacecraft.truth_inertia_kgm2,
+                b.spacecraft.truth_inertia_kgm2
+            );
+            assert!(a.actuators.failed_rods.is_empty());
+            assert!(!b.actuators.rod_failure_reported);
+            let t = b.actuators.rod_failure_time_s;
+            assert!((0.0..nominal.duration_s).contains(&t), "{t}");
+            failed += b.actuators.failed_rods.len();
+        }
+        // 6000 Bernoulli(0.25) draws: mean 1500, σ = √(6000·0.25·0.75) = 33.5; bound 4σ.
+        assert!((failed as f64 - 1500.0).abs() < 134.0, "{failed}");
+    }
 }

@@ -604,6 +604,11 @@ pub struct DispersionSpec {
     /// Inertia, 1σ relative per axis.
     #[serde(default)]
     pub inertia_sigma_rel: f64,
+    /// Probability that a rod fails (open coil) during a run, per rod; the failure time is uniform over
+    /// the run (one time per run), and the flight software is not told: its rod monitor must find it
+    /// (`fsw.rod_monitor`). Adds to the scenario's own `actuators.failed_rods`.
+    #[serde(default)]
+    pub rod_failure_probability: f64,
 }
 
 /// The epoch as calendar fields `(y, mo, d, h, mi, s, ns)`.
@@ -868,6 +873,18 @@ impl Scenario {
             0.0,
             0.3,
         );
+        c.range(
+            "dispersions.rod_failure_probability",
+            d.rod_failure_probability,
+            0.0,
+            1.0,
+        );
+        if d.rod_failure_probability > 0.0 && !a.failed_rods.is_empty() {
+            c.fail(
+                "dispersions.rod_failure_probability",
+                "> 0 with actuators.failed_rods set; allowed: one of the two",
+            );
+        }
         c.finish()
     }
 }
