@@ -102,6 +102,9 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
     s
 }
 
+/// One run's summary with its drawn rod failure (the failed axes, e.g. `"xz"`, and the failure time).
+type RunRow = (Summary, (String, f64));
+
 fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     if sorted.is_empty() {
         return None;
@@ -125,7 +128,7 @@ pub fn monte_carlo(
         nominal.duration_s = d;
     }
     let sc = &nominal;
-    let results: Vec<Result<(Summary, (String, f64)), McError>> = (0..runs)
+    let results: Vec<Result<RunRow, McError>> = (0..runs)
         .into_par_iter()
         .map(|k| {
             let s = dispersed(sc, base_seed + k as u64);
@@ -138,7 +141,7 @@ pub fn monte_carlo(
                 .map_err(|source| McError::Run { run: k, source })
         })
         .collect();
-    let rows: Vec<(Summary, (String, f64))> = results.into_iter().collect::<Result<_, _>>()?;
+    let rows: Vec<RunRow> = results.into_iter().collect::<Result<_, _>>()?;
     let io = |source| McError::Io {
         path: csv.display().to_string(),
         source,
