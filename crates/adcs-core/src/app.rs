@@ -860,19 +860,29 @@ mod tests {
     #[test]
     fn garbage_input_gives_finite_limited_output() {
         let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
-        let mut st = FswState::default();
-        for x in [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, 1e38, -1e-38] {
-            let mut inp = input(Vector3::new(x, 1e-5, x), Vector3::new(x, x, 0.1));
-            inp.sun_b = Some(Vector3::new(x, 0.0, 1.0));
-            inp.r_i_m = Some(Vector3::new(x, 0.0, 7e6));
-            let out = step(&cfg, &mut st, &inp);
-            assert!(
-                out.dipole_b_am2
-                    .iter()
-                    .all(|d| d.is_finite() && d.abs() <= 0.2 + 1e-6),
-                "{x}"
-            );
-            assert!(out.torque_demand_b_nm.iter().all(|d| d.is_finite()));
+        // Every rod healthy, then each one reported failed (its component must stay exactly zero).
+        for failed in [None, Some(0), Some(1), Some(2)] {
+            let mut st = FswState::default();
+            for x in [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, 1e38, -1e-38] {
+                let mut inp = input(Vector3::new(x, 1e-5, x), Vector3::new(x, x, 0.1));
+                inp.sun_b = Some(Vector3::new(x, 0.0, 1.0));
+                inp.r_i_m = Some(Vector3::new(x, 0.0, 7e6));
+                inp.rod_current_a = Some(Vector3::new(x, 0.0, x));
+                if let Some(k) = failed {
+                    inp.rods_failed[k] = true;
+                }
+                let out = step(&cfg, &mut st, &inp);
+                assert!(
+                    out.dipole_b_am2
+                        .iter()
+                        .all(|d| d.is_finite() && d.abs() <= 0.2 + 1e-6),
+                    "{x} {failed:?}"
+                );
+                assert!(out.torque_demand_b_nm.iter().all(|d| d.is_finite()));
+                if let Some(k) = failed {
+                    assert_eq!(out.dipole_b_am2[k], 0.0, "{x}");
+                }
+            }
         }
     }
 
@@ -1006,26 +1016,5 @@ mod tests {
             0
         );
         assert_eq!(out.dipole_b_am2, Vector3::zeros());
-    }
-
-    #[test]
-    fn garbage_input_with_a_failed_rod_gives_finite_limited_output() {
-        let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
-        let mut st = FswState::default();
-        for (i, x) in [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, 1e38, -1e-38]
-            .into_iter()
-            .enumerate()
-        {
-            let mut inp = input(Vector3::new(x, 1e-5, x), Vector3::new(x, x, 0.1));
-            inp.rods_failed = [i % 3 == 0, i % 3 == 1, i % 3 == 2];
-            let out = step(&cfg, &mut st, &inp);
-            assert!(
-                out.dipole_b_am2
-                    .iter()
-                    .all(|d| d.is_finite() && d.abs() <= 0.2 + 1e-6),
-                "{x}"
-            );
-            assert_eq!(out.dipole_b_am2[i % 3], 0.0, "{x}");
-        }
     }
 }
