@@ -480,10 +480,10 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         igrf_period_steps: rate_hz_steps,
         rod_monitor: if f.rod_monitor {
             // τ_abs: 5 % of the smallest rod's full current (0.005 A for detumble-3u's 0.1 A rods, 5σ of
-            // the default 1 mA sense noise); τ_rel 10 %; persistence 1 s.
+            // the default 1 mA sense noise); τ_rel 10 %; persistence 1 s, at least 3 cycles.
             let k = sc.actuators.rod_am2_per_a;
             let i_full = max_m.iter().fold(f64::INFINITY, |a, m| a.min(m / k));
-            let persistence = f.rate_hz.ceil().clamp(1.0, 10_000.0) as u16;
+            let persistence = f.rate_hz.ceil().clamp(3.0, 10_000.0) as u16;
             Some(
                 RodMonitorConfig::new(Vector3::repeat(l(k)), l(0.05 * i_full), l(0.1), persistence)
                     .map_err(cfg_err("fsw.rod_monitor"))?,

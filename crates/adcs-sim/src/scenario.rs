@@ -548,7 +548,7 @@ pub struct FswSpec {
     pub handover_s: f64,
     /// On-board rod monitor on the sensed coil currents (`adcs_core::actuation::rod_monitor`):
     /// thresholds 5 % of the smallest rod's full current plus 10 % of the commanded current, persistence
-    /// 1 s.
+    /// 1 s (at least 3 cycles).
     pub rod_monitor: bool,
 }
 
