@@ -285,7 +285,7 @@ def to_body(b, v0, v1, v2):
 class Case:
     def __init__(self, name, law=9, xi=1e-3, torque="6", rate_in_law="abs", x1_sign=1.0, u0_deg=0.0,
                  gg=True, aero=True, orbit="j2", node_frame="tod", zoh=False, h_sign=1.0, w0=(W0_DEG,) * 3,
-                 w0_frame="abs", splus=False, sun="exact", note=""):
+                 w0_frame="abs", splus=False, sun="exact", kd=1.0, kp=1.0, gg_scale=1.0, note=""):
         self.__dict__.update(locals())
         del self.__dict__["self"]
 
@@ -326,10 +326,11 @@ def law_l(case, t, y, env_vals):
     elif case.rate_in_law == "deg":  # omega fed to the law numerically in deg/s
         w1, w2, w3 = w1 / DEG, w2 / DEG, w3 / DEG
     k = (1 + LAM * MU_I) / LAM
-    m1 = -2 * xi * w1 + xi * xi * s3
+    xd, xp = xi * case.kd, xi * xi * case.kp  # 2 xi -> 2 xi kd (damping), xi^2 -> xi^2 kp (stiffness)
+    m1 = -2 * xd * w1 + xp * s3
     if case.law == 9:
-        m2 = -2 * xi * k * w2
-        m3 = -(2 * xi * w3 + xi * xi * s1) / LAM
+        m2 = -2 * xd * k * w2
+        m3 = -(2 * xd * w3 + xp * s1) / LAM
     else:
         n1, n2, n3 = to_body(b, e[12], e[13], e[14])
         c1, c2, c3 = n2 * s3 - n3 * s2, n3 * s1 - n1 * s3, n1 * s2 - n2 * s1  # n x s
@@ -337,8 +338,8 @@ def law_l(case, t, y, env_vals):
         sg = 1.0 if case.splus else -1.0
         sgn = sg * (1.0 if c1 >= 0 else -1.0)  # s_perp = -sign(e1 . c) c (DIGEST B.5)
         sp2, sp3 = sgn * c2 / cn, sgn * c3 / cn
-        m2 = -k * (2 * xi * w2 - xi * xi * sp3)
-        m3 = -(2 * xi * w3 + xi * xi * (s1 + sp2)) / LAM
+        m2 = -k * (2 * xd * w2 - xp * sp3)
+        m3 = -(2 * xd * w3 + xp * (s1 + sp2)) / LAM
     if case.torque == "7":
         return ("ideal", m1, m2, m3)
     bb = B1 * B1 + B2 * B2 + B3 * B3
@@ -354,7 +355,7 @@ def rhs_eq2(case, t, y, e, l):
     v1, v2, v3 = to_body(b, e[3], e[4], e[5])
     B1, B2, B3 = to_body(b, e[6], e[7], e[8])
     r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
-    nu = 3 * MU_E / (r2 * r2 * math.sqrt(r2)) if case.gg else 0.0
+    nu = 3 * MU_E / (r2 * r2 * math.sqrt(r2)) * case.gg_scale if case.gg else 0.0
     if case.aero:
         rho = e[15]
         p = rho * (math.pi * R_CYL ** 2 * Z_C / I1 * abs(v1) + S_B * Z_B / I1 * abs(v2)
@@ -452,6 +453,11 @@ def stats(case, env, tg, y):
     s = s / np.linalg.norm(s, axis=1)[:, None]
     phi = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", e2, s), -1, 1)))
     lit = env.sunlit(tg)
+    # (B-u12): alpha1 positive east, alpha2 positive north, from the Greenwich components S of s
+    sh = np.hypot(s[:, 0], s[:, 1])
+    a1 = np.degrees(np.arcsin(np.clip((e2[:, 1] * s[:, 0] - e2[:, 0] * s[:, 1]) / sh, -1, 1)))
+    a2 = np.degrees(np.arcsin(np.clip(e2[:, 2] * sh - s[:, 2] * (e2[:, 0] * s[:, 0] + e2[:, 1] * s[:, 1]) / sh,
+                                      -1, 1)))
     wins = [("run", tg >= 0), ("after_orbit_1", tg > env.period)]
     for d in range(6):
         wins.append((f"day{d + 1}", (tg >= 86400 * d) & (tg < 86400 * (d + 1) + (1 if d == 5 else 0))))
@@ -460,7 +466,9 @@ def stats(case, env, tg, y):
         ml = m & lit
         rows.append(dict(window=name, w1=w[m, 0].max(), w2=w[m, 1].max(), w3=w[m, 2].max(),
                          wmax=w[m].max(), phi_mean_lit=phi[ml].mean(), phi_max_lit=phi[ml].max(),
-                         phi_mean_all=phi[m].mean(), phi_max_all=phi[m].max()))
+                         phi_mean_all=phi[m].mean(), phi_max_all=phi[m].max(), a1_mean=a1[m].mean(),
+                         a1_std=a1[m].std(), a2_mean=a2[m].mean(), a2_std=a2[m].std(),
+                         loss_mean=100 * (1 - np.cos(np.radians(phi[ml]))).mean()))
     return rows, float(np.abs(qn - 1).max())
 
 
@@ -492,6 +500,18 @@ CASES = [
     Case("xi7e-4_10", law=10, xi=7e-4, note="sensitivity: xi = 7e-4"),
     Case("xi2e-3_9", law=9, xi=2e-3, note="sensitivity: xi = 2e-3"),
     Case("hneg9", law=9, h_sign=-1.0, note="gyrostatic moment along -x1 (h < 0)"),
+    Case("xi6e-4_9", law=9, xi=6e-4, note="sensitivity: xi = 6e-4"),
+    Case("xi6e-4_10", law=10, xi=6e-4, note="sensitivity: xi = 6e-4"),
+    Case("xi5.5e-4_9", law=9, xi=5.5e-4, note="sensitivity: xi = 5.5e-4"),
+    Case("xi5.5e-4_10", law=10, xi=5.5e-4, note="sensitivity: xi = 5.5e-4"),
+    Case("kd05_9", law=9, kd=0.5, note="damping 2 xi -> xi only (stiffness xi^2 kept)"),
+    Case("kp025_9", law=9, kp=0.25, note="stiffness xi^2 -> xi^2/4 only (damping 2 xi kept)"),
+    Case("ideal7_xi5e-4_9", law=9, torque="7", xi=5e-4, note="ideal torque (7), xi = 5e-4"),
+    Case("ideal7_xi5e-4_10", law=10, torque="7", xi=5e-4, note="ideal torque (7), xi = 5e-4"),
+    Case("splus10", law=10, splus=True, note="s_perp with the other sign (s_perp ~ +e1 at the target)"),
+    Case("gg1of3_9", law=9, gg_scale=1.0 / 3.0, note="gravity term nu = mu_E/r^5 (the factor 3 dropped)"),
+    Case("cssxi5e-4_9", law=9, sun="css85", node_frame="gcrf", xi=5e-4,
+         note="as css9 with xi = 5e-4 (adcs-sim's ξ-halved run)"),
     Case("css9", law=9, sun="css85", node_frame="gcrf",
          note="as adcs-sim: law fed adcs-sim's coarse-Sun-sensor vector in sunlight (85 deg FOV), node GCRF"),
     Case("css10", law=10, sun="css85", node_frame="gcrf",
@@ -501,7 +521,8 @@ CASES = [
 ]
 
 COLS = ["case", "law", "xi_per_s", "window", "max_w1_deg_s", "max_w2_deg_s", "max_w3_deg_s",
-        "max_axis_deg_s", "phi_mean_sunlit_deg", "phi_max_sunlit_deg", "phi_mean_all_deg", "phi_max_all_deg"]
+        "max_axis_deg_s", "phi_mean_sunlit_deg", "phi_max_sunlit_deg", "phi_mean_all_deg", "phi_max_all_deg",
+        "alpha1_mean_deg", "alpha1_std_deg", "alpha2_mean_deg", "alpha2_std_deg", "power_loss_mean_sunlit_pct"]
 
 
 def main():
@@ -531,7 +552,8 @@ def main():
             out_rows.append([c.name, c.law, f"{c.xi:g}", r["window"]] +
                             [f"{r[k]:.5f}" for k in ["w1", "w2", "w3", "wmax"]] +
                             [f"{r[k]:.3f}" for k in ["phi_mean_lit", "phi_max_lit", "phi_mean_all",
-                                                     "phi_max_all"]])
+                                                     "phi_max_all", "a1_mean", "a1_std", "a2_mean", "a2_std",
+                                                     "loss_mean"]])
     env0 = next(iter(envs.values()))
     with open(args.out, "w") as f:
         f.write("# Seed B six-day Sun-pointing run: independent integration of the paper's printed eqs. (2)\n")
