@@ -518,6 +518,10 @@ CASES = [
          note="as adcs-sim: law fed adcs-sim's coarse-Sun-sensor vector in sunlight (85 deg FOV), node GCRF"),
     Case("css10", law=10, sun="css85", node_frame="gcrf",
          note="as adcs-sim: law fed adcs-sim's coarse-Sun-sensor vector in sunlight (85 deg FOV), node GCRF"),
+    Case("gcrfzoh9", law=9, node_frame="gcrf", zoh=True,
+         note="as adcs-sim with perfect knowledge: exact Sun, node GCRF, law at 1 Hz with a zero-order hold"),
+    Case("gcrfzoh10", law=10, node_frame="gcrf", zoh=True,
+         note="as adcs-sim with perfect knowledge: exact Sun, node GCRF, law at 1 Hz with a zero-order hold"),
     Case("csszoh9", law=9, sun="css85", node_frame="gcrf", zoh=True, note="as css9 with the 1 Hz hold"),
     Case("csszoh10", law=10, sun="css85", node_frame="gcrf", zoh=True, note="as css10 with the 1 Hz hold"),
 ]

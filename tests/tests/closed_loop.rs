@@ -271,18 +271,16 @@ fn seed_b_six_days_laws_9_and_10() {
             r.mode_timeline
         );
         assert!(r.sun_angle_max_deg.unwrap() < 20.0, "{r}");
-        // The paper: |ω_i| < 0.01°/s. Measured here after the first orbit: 0.013 (law 9) and 0.016°/s
-        // (law 10), above the paper's bound with our assumed inputs (NRLMSISE-00, IGRF-14, start at the
-        // node); the assertion keeps the measured level with 25% margin, not the paper's figure.
-        // Per day (law 9): the excess is ω_1 alone (the rotor axis), 0.012–0.014°/s on every day, with
-        // ω_2, ω_3 ≤ 0.008°/s from day 1: a forced oscillation at the orbit rate (its amplitude matches
-        // φ ≈ 10–12°), not a transient of the assumed initial rates. With ξ = 5e-4 s⁻¹ (half the paper's)
-        // max |ω_i| ≤ 0.0082°/s from day 1 and mean φ = 14.8° (the paper's "about 15°"), but φ peaks at
-        // 20–25°; with ξ = 2e-3, ω_1 reaches 0.03°/s. A factor-2 difference in the convention of ξ would
-        // explain two of the three figures; not adopted without the paper's definition.
+        // The paper: |ω_i| < 0.01°/s. Measured here after the first orbit: 0.0119 (law 9) and 0.0131°/s
+        // (law 10): ω₁ alone, a forced oscillation driven by gravity gradient through the dipole law (6);
+        // ω₂, ω₃ ≤ 0.008°/s. An independent integration of the paper's own printed equations (2) with its
+        // printed parameters gives the same (tests/tests/seed_b_reference.rs, docs/seed-b-six-days.md):
+        // the paper's bound is not reproduced by its equations at ξ = 1e-3; ξ = 5e-4 would meet it (and the
+        // mean φ ≈ 15°) but peaks φ at 21–25°. The assertion keeps the measured level with 50 % margin,
+        // not the paper's figure.
         assert!(r.sun_pointing_max_axis_rate_deg_s.unwrap() < 0.02, "{r}");
     }
-    // Measured mean φ: 5.17° (law 9), 4.10° (law 10); max 12.4° and 10.4°.
+    // Measured mean φ: 4.18° (law 9), 3.44° (law 10); max 9.8° and 9.3° (the paper: below 20°, mean ≈ 15°).
     assert!(r10.sun_angle_mean_deg.unwrap() <= r9.sun_angle_mean_deg.unwrap());
 }
 

@@ -3,13 +3,15 @@
 //! written by scripts/gen_seed_b_reference.py (numpy/scipy DOP853 or RK4, ppigrf IGRF-14, pymsis
 //! NRLMSISE-00, Astronomical Almanac Sun, J2 orbit; see docs/seed-b-six-days.md).
 //!
-//! adcs-sim feeds the law the coarse-Sun-sensor vector in sunlight (a cube of six cosine diodes with 85°
-//! fields of view: a component |s_i| < cos 85° = 0.087 reads 0), not the exact s of the paper. The reference
-//! rows `csszoh9`/`csszoh10` reproduce that input, the node in GCRF and the 1 Hz zero-order hold, so they
-//! check the simulator's dynamics, environment and law closure; `base9`/`base10` (exact s, the paper's
-//! equations) are printed for comparison only.
+//! adcs-sim with perfect knowledge gives its law the exact Sun direction in body axes (the truth attitude
+//! and ephemeris, as the paper's law uses s), the node in GCRF and the law at 1 Hz with a zero-order hold:
+//! the reference rows `gcrfzoh9`/`gcrfzoh10` have the same inputs, so they check the simulator's dynamics,
+//! environment and law closure. Rows `csszoh9`/`csszoh10` feed the reference law the coarse-sun-sensor
+//! vector instead (six cosine diodes with 85° fields of view: |s_i| < cos 85° reads 0, a ±5° dead zone on
+//! s₁ and s₃, the very error signals of laws (9) and (10)), which is what the simulator did before this
+//! reference found it; they are printed, and they lie outside the tolerances, so the comparison can fail.
 //!
-//! Tolerances (sim against `csszoh*`), from the reference's own sensitivity to inputs that legitimately
+//! Tolerances (sim against `gcrfzoh*`), from the reference's own sensitivity to inputs that legitimately
 //! differ between the two implementations (figures from the reference file):
 //! * phi mean (sunlit): 0.05°. Node of date vs GCRF (ψ differs by 0.06°) moves it by ≤ 0.009°; the whole
 //!   aerodynamic torque by 0.19°, so a 10 % density difference by ~0.02°; the 1 Hz hold by ≤ 0.004°;
@@ -19,9 +21,7 @@
 //! * max axis rate after the first orbit: 1 % relative. The hold moves it by 0.1 %, the node frame by
 //!   0.2 %, the whole aerodynamic torque by 1.5 % (10 % density: 0.15 %).
 //!
-//! Measured: law 9 sim 0.01333°/s, 5.164°, 12.328° against 0.01335, 5.159, 12.321; law 10 0.01585, 4.106,
-//! 10.360 against 0.01584, 4.105, 10.346. The exact-s model (the paper's equations) differs by 11–17 % in
-//! rate and 0.7–1.0° in mean φ, so the comparison can fail.
+//! Measured: see the test output (`--nocapture`) and docs/seed-b-six-days.md.
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
@@ -65,6 +65,8 @@ fn reference_table_complete_and_hold_negligible() {
         ("base10", "zoh10"),
         ("css9", "csszoh9"),
         ("css10", "csszoh10"),
+        ("gcrf9", "gcrfzoh9"),
+        ("gcrf10", "gcrfzoh10"),
     ] {
         let (a, b) = (
             row(&r, cont, "after_orbit_1"),
@@ -106,9 +108,9 @@ fn seed_b_six_days_match_independent_reference() {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/sun-pointing-gyrostat.toml");
     let mut sc = Scenario::load(&Source::from_path(&path).unwrap()).unwrap();
-    for (law, case, exact) in [
-        ("seed_b_9", "csszoh9", "base9"),
-        ("seed_b_10", "csszoh10", "base10"),
+    for (law, case, css) in [
+        ("seed_b_9", "gcrfzoh9", "csszoh9"),
+        ("seed_b_10", "gcrfzoh10", "csszoh10"),
     ] {
         sc.fsw.sun_pointing_law = law.into();
         let s = run(&sc, &RunOptions::default()).unwrap().summary;
@@ -118,12 +120,15 @@ fn seed_b_six_days_match_independent_reference() {
             s.sun_angle_max_deg.unwrap(),
         );
         let (ref_rate, ref_run) = (row(&r, case, "after_orbit_1")[3], row(&r, case, "run"));
-        let (ex_rate, ex_run) = (row(&r, exact, "after_orbit_1")[3], row(&r, exact, "run"));
+        let (css_rate, css_run) = (row(&r, css, "after_orbit_1")[3], row(&r, css, "run"));
         println!(
             "{law}: sim rate {rate:.5} deg/s, phi mean {mean:.3}, max {max:.3} deg | reference {case}: \
-             {ref_rate:.5}, {:.3}, {:.3} | paper's equations with exact s ({exact}): {ex_rate:.5}, {:.3}, {:.3}",
-            ref_run[4], ref_run[5], ex_run[4], ex_run[5]
+             {ref_rate:.5}, {:.3}, {:.3} | the same law fed the CSS vector ({css}): {css_rate:.5}, {:.3}, {:.3}",
+            ref_run[4], ref_run[5], css_run[4], css_run[5]
         );
+        // The comparison discriminates: the dead-zoned Sun input moves the reference beyond the tolerances.
+        assert!((css_run[4] - ref_run[4]).abs() > PHI_MEAN_TOL_DEG, "{css}");
+        assert!((css_rate / ref_rate - 1.0).abs() > RATE_REL_TOL, "{css}");
         assert!((rate / ref_rate - 1.0).abs() < RATE_REL_TOL, "{law}: {s}");
         assert!((mean - ref_run[4]).abs() < PHI_MEAN_TOL_DEG, "{law}: {s}");
         assert!((max - ref_run[5]).abs() < PHI_MAX_TOL_DEG, "{law}: {s}");

@@ -626,6 +626,10 @@ struct FlightIn<'a> {
     truth: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
     rods_failed: [bool; 3],
     rod_current_a: Option<Vector3<f64>>,
+    /// Perfect knowledge: the true Sun direction in body axes while lit, given to the laws instead of
+    /// the coarse sun sensors' fit (whose 85° fields of view leave a ±5° dead zone around each face
+    /// normal: seed B's laws (9)/(10) act on exactly those small components).
+    sun_true_b: Option<Vector3<f64>>,
 }
 
 impl<T: Real> Flight<T> {
@@ -657,17 +661,24 @@ impl<T: Real> Flight<T> {
             *slot = T::lit(*x);
         }
         let css_out = css::step(css, &currents);
+        let (sun_b, sun_sigma_rad) = match i.sun_true_b {
+            Some(s) => (Some(c(&s)), None),
+            // A fit with fewer than three independent faces lit only bounds the unobserved components
+            // by the lit threshold: tell the estimator (see `CSS_DEAD_ZONE_SIGMA_RAD`).
+            None => (
+                css_out.sun_b,
+                css_out
+                    .status
+                    .underdetermined
+                    .then(|| T::lit(CSS_DEAD_ZONE_SIGMA_RAD)),
+            ),
+        };
         let input = FswInput {
             epoch: i.epoch,
             mag_b_t: Some(c(&i.mag_b_t)),
             gyro_b_rad_s: Some(c(&i.gyro_b)),
-            sun_b: css_out.sun_b,
-            // A fit with fewer than three independent faces lit only bounds the unobserved components
-            // by the lit threshold: tell the estimator (see `CSS_DEAD_ZONE_SIGMA_RAD`).
-            sun_sigma_rad: css_out
-                .status
-                .underdetermined
-                .then(|| T::lit(CSS_DEAD_ZONE_SIGMA_RAD)),
+            sun_b,
+            sun_sigma_rad,
             r_i_m: Some(c(&i.r_i)),
             v_i_m_s: Some(c(&i.v_i)),
             command: ModeCommand::None,
@@ -694,7 +705,7 @@ impl<T: Real> Flight<T> {
             bias_est: k.bias_b.map(|x| x.to_f64()),
             sigma_att: k.sigma_att_rad.map(|x| x.to_f64()),
             attitude_valid: k.attitude_valid,
-            sun_b_meas: css_out.sun_b.map(|s| s.map(|x| x.to_f64())),
+            sun_b_meas: sun_b.map(|s| s.map(|x| x.to_f64())),
         }
     }
 }
@@ -1157,6 +1168,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     [false; 3]
                 },
                 rod_current_a: sensed_current_a,
+                sun_true_b: (perfect && lit > 0.0).then_some(sun_b_true),
             });
             if let Some(t0) = t_fsw {
                 fsw_samples.push(t0.elapsed().as_secs_f64());
