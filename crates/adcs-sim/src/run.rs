@@ -28,7 +28,7 @@
 //! The truth stays f64 whatever the flight scalar is.
 
 use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
-use crate::dynamics::{self, FnEnvironment, Inputs, Loads, Spacecraft, State};
+use crate::dynamics::{self, Inputs, Loads, Spacecraft, State};
 use crate::environment::atmosphere::{self, Atmosphere};
 use crate::environment::{eclipse, sun as truth_sun};
 use crate::frames::{EarthFrame, EarthRotationModel};
@@ -760,6 +760,83 @@ fn seed_b_sun_attitude(
     adcs_core::math::dcm::to_quat(&m).unwrap_or_else(|| UnitQuaternion::from_matrix(&m))
 }
 
+/// The truth loads at an RK4 stage: `L × B` of rods and residual dipole on the extrapolated field, gravity
+/// gradient, aerodynamic torque, and the point-mass (+ J2) orbit acceleration. The values constant over a
+/// tick are fields, so that the integrator inlines the whole stage (see `docs/sim-speed.md`).
+/// The inertia of the gravity-gradient torque.
+#[derive(Clone, Copy)]
+enum GgInertia {
+    /// No gravity-gradient torque.
+    Off,
+    /// Principal axes (every off-diagonal entry exactly zero): the diagonal.
+    Diagonal(Vector3<f64>),
+    /// A general inertia.
+    Full(Matrix3<f64>),
+}
+
+struct TruthLoads<'a> {
+    /// Inertial field at `field_t`, T, and its rate, T/s (linear extrapolation).
+    field_b: Vector3<f64>,
+    field_rate: Vector3<f64>,
+    field_t: f64,
+    /// Residual dipole, A·m².
+    residual: Vector3<f64>,
+    /// Inertia for the gravity-gradient torque.
+    gg: GgInertia,
+    /// Atmospheric density, kg/m³ (no aerodynamic torque unless > 0).
+    rho: f64,
+    aero_box: Option<&'a BoxAero>,
+    aero_cyl: Option<&'a CylinderPanels>,
+    /// Point mass + J2 (else point mass).
+    j2: bool,
+}
+
+impl dynamics::Environment<0> for TruthLoads<'_> {
+    #[inline(always)]
+    fn loads(&mut self, t_stage: f64, s: &State<0>, u: &Inputs<0>) -> Loads {
+        // The stage attitude, once as a matrix for the three vectors below.
+        let rot_bi = s.body_from_inertial();
+        let b_stage_b = rot_bi * (self.field_b + self.field_rate * (t_stage - self.field_t));
+        let mut torque = (u.dipole_b_am2 + self.residual).cross(&b_stage_b) + u.torque_b_nm;
+        match &self.gg {
+            GgInertia::Off => {}
+            GgInertia::Diagonal(d) => {
+                let r_b = rot_bi * s.r_i_m;
+                torque += gravity_gradient::torque_b_diag(orbit::MU_EARTH_M3_S2, &r_b, d);
+            }
+            GgInertia::Full(inertia) => {
+                let r_b = rot_bi * s.r_i_m;
+                torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, inertia);
+            }
+        }
+        if self.rho > 0.0 {
+            let v_rel_i =
+                s.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
+            let v_rel_b = rot_bi * v_rel_i;
+            if let Some(a) = self.aero_box {
+                torque += a.torque_b(self.rho, &v_rel_b);
+            }
+            if let Some(c) = self.aero_cyl {
+                torque += c.torque_b(self.rho, &v_rel_b);
+            }
+        }
+        let accel = if self.j2 {
+            orbit::gravity::accel_point_mass_j2(
+                &s.r_i_m,
+                orbit::MU_EARTH_M3_S2,
+                orbit::R_EARTH_M,
+                orbit::J2,
+            )
+        } else {
+            dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
+        };
+        Loads {
+            torque_b_nm: torque,
+            accel_i_m_s2: accel,
+        }
+    }
+}
+
 struct Channels {
     truth: Channel,
     est: Channel,
@@ -959,6 +1036,13 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     };
     let residual = v3(sc.spacecraft.residual_dipole_b_am2);
     let j2 = sc.orbit.gravity == "j2";
+    let gg_inertia = if !sc.environment.gravity_gradient {
+        GgInertia::Off
+    } else if inertia == Matrix3::from_diagonal(&inertia.diagonal()) {
+        GgInertia::Diagonal(inertia.diagonal())
+    } else {
+        GgInertia::Full(inertia)
+    };
 
     // Sensors and actuators (each with its own random stream of the seed).
     let se = &sc.sensors;
@@ -1299,41 +1383,17 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             for seg in schedule.segments() {
                 let i_a = seg.dipole_b_am2 / rod_k;
                 rod_energy += i_a.norm_squared() * rod_r * seg.duration_s;
-                let mut env = FnEnvironment(|t_stage: f64, s: &State<0>, u: &Inputs<0>| {
-                    // The stage attitude, once as a matrix for the three vectors below.
-                    let rot_bi = s.body_from_inertial();
-                    let b_stage_b = rot_bi * (field_b + field_rate * (t_stage - field_t));
-                    let mut torque = (u.dipole_b_am2 + residual).cross(&b_stage_b) + u.torque_b_nm;
-                    if sc.environment.gravity_gradient {
-                        let r_b = rot_bi * s.r_i_m;
-                        torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, &inertia);
-                    }
-                    if rho > 0.0 {
-                        let v_rel_i = s.v_i_m_s
-                            - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
-                        let v_rel_b = rot_bi * v_rel_i;
-                        if let Some(a) = &aero_box {
-                            torque += a.torque_b(rho, &v_rel_b);
-                        }
-                        if let Some(c) = &aero_cyl {
-                            torque += c.torque_b(rho, &v_rel_b);
-                        }
-                    }
-                    let accel = if j2 {
-                        orbit::gravity::accel_point_mass_j2(
-                            &s.r_i_m,
-                            orbit::MU_EARTH_M3_S2,
-                            orbit::R_EARTH_M,
-                            orbit::J2,
-                        )
-                    } else {
-                        dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
-                    };
-                    Loads {
-                        torque_b_nm: torque,
-                        accel_i_m_s2: accel,
-                    }
-                });
+                let mut env = TruthLoads {
+                    field_b,
+                    field_rate,
+                    field_t,
+                    residual,
+                    gg: gg_inertia,
+                    rho,
+                    aero_box: aero_box.as_ref(),
+                    aero_cyl: aero_cyl.as_ref(),
+                    j2,
+                };
                 let u = Inputs {
                     dipole_b_am2: seg.dipole_b_am2,
                     torque_b_nm: torque_cmd,

@@ -37,6 +37,31 @@ pub fn torque_b(
     r_b_m.cross(&(inertia_b_kgm2 * r_b_m)) * k
 }
 
+/// [`torque_b`] for a diagonal inertia given by its diagonal `inertia_diag_kgm2` (principal axes): the
+/// same operations without the products with the zero off-diagonal entries, so bit-identical to
+/// [`torque_b`] on `Matrix3::from_diagonal(inertia_diag_kgm2)` whenever the diagonal products are non-zero.
+///
+/// ```
+/// use adcs_sim::torques::gravity_gradient::{torque_b, torque_b_diag};
+/// use nalgebra::{Matrix3, Vector3};
+/// let (d, r) = (Vector3::new(0.01, 0.03, 0.02), Vector3::new(4.0e6, -3.0e6, 4.5e6));
+/// assert_eq!(torque_b_diag(3.986e14, &r, &d), torque_b(3.986e14, &r, &Matrix3::from_diagonal(&d)));
+/// ```
+#[inline]
+pub fn torque_b_diag(
+    mu_m3_s2: f64,
+    r_b_m: &Vector3<f64>,
+    inertia_diag_kgm2: &Vector3<f64>,
+) -> Vector3<f64> {
+    let r2 = r_b_m.norm_squared();
+    if r2 <= 0.0 || !r2.is_finite() {
+        return Vector3::zeros();
+    }
+    let r = r2.sqrt();
+    let k = 3.0 * mu_m3_s2 / (r2 * r2 * r);
+    r_b_m.cross(&inertia_diag_kgm2.component_mul(r_b_m)) * k
+}
+
 /// Seed A [A-u2] as printed: principal moments `(J_x, J_y, J_z)`, seed A's matrix `b` (trajectory →
 /// body, radial direction in column 3) and `3μ/r³`.
 ///
@@ -73,6 +98,23 @@ pub fn seed_a_components(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn diagonal_form_is_bit_identical_to_the_matrix_form() {
+        // Exact equality (no tolerance): the diagonal form only drops the exact-zero products.
+        let d = Vector3::new(0.005, 0.025, 0.0251);
+        let j = Matrix3::from_diagonal(&d);
+        for r in [
+            Vector3::new(6.1e6, -2.3e6, 1.7e6),
+            Vector3::new(-3.3e5, 4.4e6, -5.2e6),
+        ] {
+            assert_eq!(torque_b_diag(3.986e14, &r, &d), torque_b(3.986e14, &r, &j));
+        }
+        assert_eq!(
+            torque_b_diag(3.986e14, &Vector3::zeros(), &d),
+            Vector3::zeros()
+        );
+    }
 
     #[test]
     fn vector_form_matches_component_form_for_literal_attitude() {
