@@ -69,6 +69,23 @@ pub struct Spacecraft<const N: usize> {
     h_internal_b: Vector3<f64>,
     wheels: [WheelParams; N],
     integrate_orbit: bool,
+    /// Diagonals of `inertia_b` and `reduced_inertia_inv_b` when both matrices are diagonal (every
+    /// off-diagonal entry exactly zero): the products then skip the zero terms (see [`Self::mul_inertia`]).
+    diagonal: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
+/// `m v` for a matrix whose off-diagonal entries are exactly zero, given its diagonal: bit-identical to
+/// nalgebra's `m * v` (whose row sum `(m₁₁v₁ + 0·v₂) + 0·v₃` adds exact zeros) whenever the diagonal
+/// products are non-zero; a product that is exactly zero may differ in the sign of that zero only.
+#[inline(always)]
+fn diag_mul(d: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(d.x * v.x, d.y * v.y, d.z * v.z)
+}
+
+/// The diagonal of `m` if every off-diagonal entry is exactly zero.
+fn diagonal_of(m: &Matrix3<f64>) -> Option<Vector3<f64>> {
+    let off = [m.m12, m.m13, m.m21, m.m23, m.m31, m.m32];
+    off.iter().all(|x| *x == 0.0).then(|| m.diagonal())
 }
 
 impl<const N: usize> Spacecraft<N> {
@@ -130,12 +147,15 @@ impl<const N: usize> Spacecraft<N> {
         let chol = reduced.cholesky().ok_or(ConfigError::Inconsistent(
             "inertia_b_kgm2 minus the wheels' spin inertia is not positive definite",
         ))?;
+        let reduced_inv = chol.inverse();
+        let diagonal = diagonal_of(&inertia_b_kgm2).zip(diagonal_of(&reduced_inv));
         Ok(Self {
             inertia_b: inertia_b_kgm2,
-            reduced_inertia_inv_b: chol.inverse(),
+            reduced_inertia_inv_b: reduced_inv,
             h_internal_b: h_internal_b_nms,
             wheels,
             integrate_orbit,
+            diagonal,
         })
     }
 
@@ -159,6 +179,26 @@ impl<const N: usize> Spacecraft<N> {
     /// ```
     pub fn reduced_inertia_inv_b(&self) -> &Matrix3<f64> {
         &self.reduced_inertia_inv_b
+    }
+
+    /// `(I − Σ J a aᵀ)⁻¹ v`, the angular acceleration of a net torque `v` (the zero terms skipped for a
+    /// diagonal inertia, as in [`Self::momentum_b`]).
+    ///
+    /// ```
+    /// use adcs_sim::dynamics::Spacecraft;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let s = Spacecraft::<0>::rigid(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 4.0)), false).unwrap();
+    /// let v = Vector3::new(0.3, -1.0, 2.0);
+    /// // Bit-identical to the full product (non-zero components).
+    /// assert_eq!(s.reduced_inertia_inv_mul(&v), s.reduced_inertia_inv_b() * v);
+    /// assert!((s.reduced_inertia_inv_mul(&v) - Vector3::new(0.3, -0.5, 0.5)).norm() < 1e-15);
+    /// ```
+    #[inline]
+    pub fn reduced_inertia_inv_mul(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        match &self.diagonal {
+            Some((_, d)) => diag_mul(d, v),
+            None => self.reduced_inertia_inv_b * v,
+        }
     }
 
     /// Constant internal momentum (N·m·s, body axes): seed B's `I₁h e₁`.
@@ -207,7 +247,11 @@ impl<const N: usize> Spacecraft<N> {
     /// ```
     #[inline]
     pub fn momentum_b(&self, x: &super::State<N>) -> Vector3<f64> {
-        let mut h = self.inertia_b * x.omega_ib_b + self.h_internal_b;
+        let i_w = match &self.diagonal {
+            Some((d, _)) => diag_mul(d, &x.omega_ib_b),
+            None => self.inertia_b * x.omega_ib_b,
+        };
+        let mut h = i_w + self.h_internal_b;
         for (w, s) in self.wheels.iter().zip(x.wheel_speed_rad_s.iter()) {
             h += w.axis_b * (w.inertia_kgm2 * s);
         }
@@ -266,6 +310,34 @@ mod tests {
         .unwrap();
         let expect = Matrix3::from_diagonal(&Vector3::new(1.0 / 1.5, 1.0 / 3.0, 0.25));
         assert!((s.reduced_inertia_inv_b() - expect).norm() < 1e-15);
+    }
+
+    #[test]
+    fn diagonal_products_are_bit_identical_to_the_full_ones() {
+        // Exact equality (no tolerance): the diagonal path only drops the exact-zero terms.
+        let j = Matrix3::from_diagonal(&Vector3::new(0.005, 0.025, 0.0251));
+        let s = Spacecraft::new(j, Vector3::new(1e-3, 0.0, -2e-3), [], true).unwrap();
+        assert!(s.diagonal.is_some());
+        let x = super::super::State::<0>::at_rest(Vector3::zeros(), Vector3::zeros());
+        for w in [
+            Vector3::new(0.52, -0.49, 0.4887),
+            Vector3::new(-1.3e-5, 7.1e-3, -0.2),
+        ] {
+            let x = x.with_rate(w);
+            assert_eq!(s.momentum_b(&x), j * w + s.h_internal_b());
+            assert_eq!(s.reduced_inertia_inv_mul(&w), s.reduced_inertia_inv_b() * w);
+        }
+        // A product of inertia: the full matrices are used.
+        let mut jc = j;
+        jc.m12 = 1e-4;
+        jc.m21 = 1e-4;
+        let sc = Spacecraft::<0>::rigid(jc, true).unwrap();
+        assert!(sc.diagonal.is_none());
+        let w = Vector3::new(0.1, 0.2, 0.3);
+        assert_eq!(
+            sc.reduced_inertia_inv_mul(&w),
+            sc.reduced_inertia_inv_b() * w
+        );
     }
 
     #[test]

@@ -49,7 +49,7 @@ pub fn derivative<const N: usize, E: Environment<N>>(
         *t = m + wh.friction_nm(*s);
         rhs -= wh.axis_b * *t;
     }
-    let w_dot = sc.reduced_inertia_inv_b() * rhs;
+    let w_dot = sc.reduced_inertia_inv_mul(&rhs);
     let mut wheel_dot = [0.0; N];
     for ((d, wh), t) in wheel_dot.iter_mut().zip(sc.wheels().iter()).zip(tau.iter()) {
         *d = t / wh.inertia_kgm2 - wh.axis_b.dot(&w_dot);
@@ -60,12 +60,26 @@ pub fn derivative<const N: usize, E: Environment<N>>(
         (Vector3::zeros(), Vector3::zeros())
     };
     Derivative {
-        q_ib: x.q_ib * Quaternion::from_imag(w) * 0.5,
+        q_ib: qdot_pure(&x.q_ib, &w),
         omega_ib_b: w_dot,
         wheel_speed_rad_s: wheel_dot,
         r_i_m: r_dot,
         v_i_m_s: v_dot,
     }
+}
+
+/// `½ q ⊗ (0, ω)`: nalgebra's `q * Quaternion::from_imag(ω) * 0.5` without its four products with the
+/// zero scalar part, the remaining terms in nalgebra's order (bit-identical whenever no remaining partial
+/// sum is exactly zero; otherwise only the sign of that zero can differ).
+#[inline(always)]
+fn qdot_pure(q: &Quaternion<f64>, w: &Vector3<f64>) -> Quaternion<f64> {
+    let (qw, qi, qj, qk) = (q.w, q.i, q.j, q.k);
+    Quaternion::new(
+        (-(qi * w.x) - qj * w.y - qk * w.z) * 0.5,
+        (qw * w.x + qj * w.z - qk * w.y) * 0.5,
+        (qw * w.y - qi * w.z + qk * w.x) * 0.5,
+        (qw * w.z + qi * w.y - qj * w.x) * 0.5,
+    )
 }
 
 /// One RK4 step of length `dt_s` from `t_s` with inputs `u` held; renormalises the quaternion at the end
@@ -198,6 +212,18 @@ mod tests {
         // over 1000 steps of a 0.5 N·m·s momentum.
         assert!((sc.momentum_b(&x) - h0).norm() < 1e-12);
         assert!(x.wheel_speed_rad_s[0] < 500.0 && x.omega_ib_b.z > 0.0);
+    }
+
+    #[test]
+    fn pure_quaternion_rate_is_bit_identical_to_nalgebra() {
+        // Exact equality (no tolerance): only the products with the zero scalar part are dropped.
+        let q = Quaternion::new(0.557, 0.663, 0.470, -0.171);
+        for w in [
+            Vector3::new(0.52, -0.49, 0.4887),
+            Vector3::new(-1.3e-5, 7.1e-3, -0.2),
+        ] {
+            assert_eq!(qdot_pure(&q, &w), q * Quaternion::from_imag(w) * 0.5);
+        }
     }
 
     #[test]
