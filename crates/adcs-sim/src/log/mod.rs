@@ -2,7 +2,8 @@
 //!
 //! One channel per stream, JSON-encoded messages with a JSON schema per channel, so Foxglove opens and
 //! plots the file directly (and a `foxglove.FrameTransform` channel drives its 3D view). Chunks are zstd
-//! compressed. The writer flushes a chunk at least every `flush_interval_s` of wall-clock time, so a
+//! compressed. The writer flushes a chunk at least every `flush_interval_s` of wall-clock time (checked every
+//! [`FLUSH_CHECK_EVERY`] messages), so a
 //! killed run loses at most the last that-many seconds of work (flushing by simulated time instead would
 //! make thousands of tiny chunks per second on a fast run); every orderly exit path (end of run, error, Ctrl-C) calls
 //! [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop ignores write
@@ -16,6 +17,9 @@ use std::path::{Path, PathBuf};
 
 /// zstd level of the chunks.
 pub const ZSTD_LEVEL: u32 = 1;
+
+/// The wall-clock flush interval is checked once per this many messages.
+pub const FLUSH_CHECK_EVERY: u64 = 64;
 
 /// Errors of the log writer, with the file they concern.
 #[derive(Debug, thiserror::Error)]
@@ -208,7 +212,11 @@ impl McapLog {
             other => other,
         })?;
         self.messages += 1;
-        if self.last_flush.elapsed() >= self.flush_interval {
+        // The clock is read every FLUSH_CHECK_EVERY messages only (a clock read per message was ~1 % of a
+        // logged run): the flush comes at most that many messages late.
+        if self.messages.is_multiple_of(FLUSH_CHECK_EVERY)
+            && self.last_flush.elapsed() >= self.flush_interval
+        {
             self.last_flush = std::time::Instant::now();
             let res = self.writer()?.flush();
             res.map_err(|e| self.mcap_err(e))?;
