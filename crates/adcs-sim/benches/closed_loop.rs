@@ -6,6 +6,9 @@
 //! Run: `cargo bench -p adcs-sim --bench closed_loop [-- RUNS [DURATION_S]]` (default 5 runs of the
 //! scenario's 8 h). Prints every run and the median; the machine's other load shows up as spread, so
 //! compare medians of the same session.
+//!
+//! Where the time of a tick goes (flight cycle, truth integration, environment, sensors, harness, log),
+//! measured by instruction counts, and the build settings that would speed it up: `docs/sim-speed.md`.
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
