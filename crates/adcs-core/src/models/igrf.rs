@@ -215,6 +215,7 @@ fn clamp_degree(degree: usize) -> usize {
 
 /// Field in geocentric spherical components `(B_r, B_θ, B_φ)` in 0.01 nT, from cos θ, sin θ, cos φ, sin φ
 /// and r (m). The core of the model; no validation (callers check r and finiteness).
+#[inline(never)]
 fn field_rtp_centi<T: Real>(
     c: &IgrfCoeffs<T>,
     r_m: T,
@@ -250,11 +251,17 @@ fn field_rtp_centi<T: Real>(
         let (Some(&s), Some(&e)) = (bounds.first(), bounds.get(1)) else {
             break;
         };
-        let (Some(g), Some(h), Some(fa), Some(fb)) = (
-            c.g.get(s..e),
-            c.h.get(s..e),
-            RECUR_A.get(s..e),
-            RECUR_B.get(s..e),
+        let n0 = m.max(1);
+        let count = degree + 1 - n0;
+        // Equal-length slices of column m (n = n0..=degree) and its radial weights, so that the zipped
+        // iterator below is a counted loop.
+        let (Some(g), Some(h), Some(fa), Some(fb), Some(w_a), Some(w_r)) = (
+            c.g.get(s..e).and_then(|x| x.get(..count)),
+            c.h.get(s..e).and_then(|x| x.get(..count)),
+            RECUR_A.get(s..e).and_then(|x| x.get(..count)),
+            RECUR_B.get(s..e).and_then(|x| x.get(..count)),
+            wa.get(n0 - 1..n0 - 1 + count),
+            wr.get(n0 - 1..n0 - 1 + count),
         ) else {
             break;
         };
@@ -267,8 +274,15 @@ fn field_rtp_centi<T: Real>(
             T::zero(),
             T::zero(),
         );
-        let n0 = m.max(1);
-        let count = degree + 1 - n0;
+        let mut add = |p: T, dp: T, gv: T, hv: T, w_a: T, w_r: T| {
+            let (pg, ph) = (p * gv, p * hv);
+            ar_g += w_r * pg;
+            ar_h += w_r * ph;
+            at_g += w_a * dp * gv;
+            at_h += w_a * dp * hv;
+            ap_g += w_a * pg;
+            ap_h += w_a * ph;
+        };
         // (p1, dp1) = P_{n-1}^m, (p2, dp2) = P_{n-2}^m: column 0 starts from P_0^0 = 1; column m ≥ 1
         // starts at its sectoral term, computed from the previous column's (p_mm, dp_mm).
         let (mut p1, mut dp1) = if m == 0 {
@@ -277,32 +291,35 @@ fn field_rtp_centi<T: Real>(
             (T::zero(), T::zero())
         };
         let (mut p2, mut dp2) = (T::zero(), T::zero());
-        let weights = wa.iter().zip(wr.iter()).skip(n0 - 1);
-        let entries = g.iter().zip(h.iter()).zip(fa.iter().zip(fb.iter()));
-        for (i, (((gv, hv), (a, b)), (w_a, w_r))) in entries.zip(weights).take(count).enumerate() {
+        let mut terms = g
+            .iter()
+            .zip(h.iter())
+            .zip(fa.iter().zip(fb.iter()))
+            .zip(w_a.iter().zip(w_r.iter()));
+        if m > 0
+            && let Some((((gv, hv), (a, _)), (wa_n, wr_n))) = terms.next()
+        {
+            // Sectoral term n = m: P_m^m = a sin θ P_{m-1}^{m-1}.
             let a = T::lit(f64::from(*a));
-            let (p, dp) = if i == 0 && m > 0 {
-                // Sectoral term n = m: P_m^m = a sin θ P_{m-1}^{m-1}.
-                let p = a * st * p_mm;
-                let dp = a * (st * dp_mm + ct * p_mm);
-                p_mm = p;
-                dp_mm = dp;
-                (p, dp)
-            } else {
-                let b = T::lit(f64::from(*b));
-                (a * ct * p1 - b * p2, a * (ct * dp1 - st * p1) - b * dp2)
-            };
+            let p = a * st * p_mm;
+            let dp = a * (st * dp_mm + ct * p_mm);
+            p_mm = p;
+            dp_mm = dp;
             p2 = p1;
             dp2 = dp1;
             p1 = p;
             dp1 = dp;
-            let (pg, ph) = (p * *gv, p * *hv);
-            ar_g += *w_r * pg;
-            ar_h += *w_r * ph;
-            at_g += *w_a * dp * *gv;
-            at_h += *w_a * dp * *hv;
-            ap_g += *w_a * pg;
-            ap_h += *w_a * ph;
+            add(p, dp, *gv, *hv, *wa_n, *wr_n);
+        }
+        for (((gv, hv), (a, b)), (wa_n, wr_n)) in terms {
+            let a = T::lit(f64::from(*a));
+            let b = T::lit(f64::from(*b));
+            let (p, dp) = (a * ct * p1 - b * p2, a * (ct * dp1 - st * p1) - b * dp2);
+            p2 = p1;
+            dp2 = dp1;
+            p1 = p;
+            dp1 = dp;
+            add(p, dp, *gv, *hv, *wa_n, *wr_n);
         }
         b_r += cm * ar_g + sm * ar_h;
         b_t -= cm * at_g + sm * at_h;
