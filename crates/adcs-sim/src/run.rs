@@ -760,9 +760,6 @@ fn seed_b_sun_attitude(
     adcs_core::math::dcm::to_quat(&m).unwrap_or_else(|| UnitQuaternion::from_matrix(&m))
 }
 
-/// The truth loads at an RK4 stage: `L × B` of rods and residual dipole on the extrapolated field, gravity
-/// gradient, aerodynamic torque, and the point-mass (+ J2) orbit acceleration. The values constant over a
-/// tick are fields, so that the integrator inlines the whole stage (see `docs/sim-speed.md`).
 /// The inertia of the gravity-gradient torque.
 #[derive(Clone, Copy)]
 enum GgInertia {
@@ -774,6 +771,9 @@ enum GgInertia {
     Full(Matrix3<f64>),
 }
 
+/// The truth loads at an RK4 stage: `L × B` of rods and residual dipole on the extrapolated field, gravity
+/// gradient, aerodynamic torque, and the point-mass (+ J2) orbit acceleration. The values constant over a
+/// tick are fields, so that the integrator inlines the whole stage (see `docs/sim-speed.md`).
 struct TruthLoads<'a> {
     /// Inertial field at `field_t`, T, and its rate, T/s (linear extrapolation).
     field_b: Vector3<f64>,
