@@ -21,3 +21,18 @@ pub fn shipped_scenario(name: &str) -> adcs_sim::scenario::Scenario {
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     adcs_sim::scenario::Scenario::load(&src).unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// `(topic, log_time ns, JSON payload)` of every message of an MCAP log written by `adcs-sim` (panics on an
+/// unreadable file: a test failure).
+pub fn read_mcap(path: &std::path::Path) -> Vec<(String, u64, serde_json::Value)> {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    mcap::MessageStream::new(&bytes)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .map(|m| {
+            let m = m.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let json = serde_json::from_slice(&m.data)
+                .unwrap_or_else(|e| panic!("{}: {} payload: {e}", path.display(), m.channel.topic));
+            (m.channel.topic.clone(), m.log_time, json)
+        })
+        .collect()
+}

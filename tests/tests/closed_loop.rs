@@ -5,27 +5,12 @@
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
+use adcs_validation::read_mcap;
 use adcs_validation::shipped_scenario as scenario;
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("adcs-closed-loop-{}-{name}", std::process::id()))
-}
-
-/// `(topic, log_time, json)` of every message.
-fn read_mcap(path: &Path) -> Vec<(String, u64, serde_json::Value)> {
-    let bytes = std::fs::read(path).unwrap();
-    mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| {
-            let m = m.unwrap();
-            (
-                m.channel.topic.clone(),
-                m.log_time,
-                serde_json::from_slice(&m.data).unwrap(),
-            )
-        })
-        .collect()
 }
 
 #[test]

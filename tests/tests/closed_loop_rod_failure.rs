@@ -9,7 +9,7 @@
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
-use adcs_validation::shipped_scenario;
+use adcs_validation::{read_mcap, shipped_scenario};
 
 /// How the flight software learns of the failure.
 #[derive(Clone, Copy, Debug)]
@@ -75,14 +75,33 @@ fn detumble_3u_with_one_rod_failed() {
 #[test]
 #[ignore = "a four-orbit run: run in release by scripts/test.sh"]
 fn rod_failing_mid_detumble_is_found_and_dropped() {
+    let out = std::env::temp_dir().join(format!("adcs-rod-failure-{}.mcap", std::process::id()));
     let r = run(
         &with_failed_rod("x", 3000.0, Knows::Detected),
         &RunOptions {
             keep_series: true,
+            out: Some(out.clone()),
             ..RunOptions::default()
         },
     )
     .unwrap();
+    // The log shows it: /fsw/command carries the sensed coil currents and the cycle's failed-rod set.
+    let mut declared_at = None;
+    for (_, _, m) in read_mcap(&out).iter().filter(|m| m.0 == "/fsw/command") {
+        let t = m["t_s"].as_f64().unwrap();
+        let failed_x = m["rods_failed"][0].as_bool().unwrap();
+        if failed_x && declared_at.is_none() {
+            declared_at = Some(t);
+        }
+        if t > 3001.5 {
+            // An open coil reads the 1 mA sense noise only (6σ bound).
+            assert!(m["rod_current_a"][0].as_f64().unwrap().abs() < 6e-3, "{m}");
+        }
+    }
+    std::fs::remove_file(&out).ok();
+    let declared_at = declared_at.expect("x rod never declared failed in the log");
+    // Failure at 3000 s, 10 inconsistent cycles (1 s), logged at 1 Hz: first logged at 3001 or 3002 s.
+    assert!((3001.0..=3002.0).contains(&declared_at), "{declared_at}");
     let ser = &r.series;
     let (mut used_before, mut used_after) = (0, 0);
     for (t, m) in ser.t_s.iter().zip(&ser.dipole_b_am2) {

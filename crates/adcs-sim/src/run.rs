@@ -535,6 +535,10 @@ mod msg {
         pub dipole_b_am2: [f32; 3],
         pub torque_b_nm: [f32; 3],
         pub law_status: u32,
+        /// Coil currents sensed over the previous tick's drive (what the rod monitor read), A.
+        pub rod_current_a: [f32; 3],
+        /// Rods the flight cycle treated as failed (its rod monitor's verdicts or a report).
+        pub rods_failed: [bool; 3],
     }
 
     #[derive(Serialize)]
@@ -608,6 +612,7 @@ struct FlightOut {
     mode: Mode,
     mode_word: u32,
     law_status: u32,
+    rods_failed: [bool; 3],
     q_est: UnitQuaternion<f64>,
     omega_est: Vector3<f64>,
     bias_est: Vector3<f64>,
@@ -695,6 +700,7 @@ impl<T: Real> Flight<T> {
             mode: out.mode.mode,
             mode_word: out.mode.word(),
             law_status: out.law_status.bits(),
+            rods_failed: out.rods_failed,
             q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
                 k.q_ib.w.to_f64(),
                 k.q_ib.i.to_f64(),
@@ -935,6 +941,8 @@ fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Chan
                     ("dipole_b_am2", "array<3>"),
                     ("law_status", "integer"),
                     ("torque_b_nm", "array<3>"),
+                    ("rod_current_a", "array<3>"),
+                    ("rods_failed", "array<3, boolean>"),
                 ],
             ),
         )?,
@@ -1359,6 +1367,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                             dipole_b_am2: f32x3(&fo.dipole_b_am2),
                             torque_b_nm: f32x3(&torque_log),
                             law_status: fo.law_status,
+                            rod_current_a: f32x3(&sensed_current_a.unwrap_or_else(Vector3::zeros)),
+                            rods_failed: fo.rods_failed,
                         },
                     )?;
                     log.write(

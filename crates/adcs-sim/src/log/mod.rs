@@ -246,18 +246,24 @@ impl Drop for McapLog {
     }
 }
 
-/// JSON Schema of an object whose properties are numbers, booleans, strings or number arrays, for Foxglove.
-/// `fields` are `(name, kind)` with kind `"number"`, `"integer"`, `"boolean"`, `"string"`, or
-/// `"array<N>"` for a fixed-length number array.
+/// JSON Schema of an object whose properties are numbers, booleans, strings or fixed-length arrays, for
+/// Foxglove. `fields` are `(name, kind)` with kind `"number"`, `"integer"`, `"boolean"`, `"string"`,
+/// `"array<N>"` for a number array or `"array<N, T>"` for an array of `T` (e.g. `"array<3, boolean>"`).
+///
+/// ```
+/// let s = adcs_sim::log::object_schema("m", &[("v", "array<3>"), ("f", "array<3, boolean>")]);
+/// assert_eq!(s["properties"]["v"]["items"]["type"], "number");
+/// assert_eq!(s["properties"]["f"]["items"]["type"], "boolean");
+/// assert_eq!(s["properties"]["f"]["maxItems"], 3);
+/// ```
 pub fn object_schema(title: &str, fields: &[(&str, &str)]) -> serde_json::Value {
     let mut props = serde_json::Map::new();
     for (name, kind) in fields {
-        let v = if let Some(n) = kind.strip_prefix("array") {
-            let n: usize = n
-                .trim_matches(|c| c == '<' || c == '>')
-                .parse()
-                .unwrap_or(3);
-            serde_json::json!({"type": "array", "items": {"type": "number"}, "minItems": n, "maxItems": n})
+        let v = if let Some(spec) = kind.strip_prefix("array") {
+            let spec = spec.trim_matches(|c| c == '<' || c == '>');
+            let (n, item) = spec.split_once(',').unwrap_or((spec, "number"));
+            let n: usize = n.trim().parse().unwrap_or(3);
+            serde_json::json!({"type": "array", "items": {"type": item.trim()}, "minItems": n, "maxItems": n})
         } else {
             serde_json::json!({ "type": kind })
         };
