@@ -100,6 +100,14 @@ fn rod_failing_mid_detumble_is_found_and_dropped() {
     }
     std::fs::remove_file(&out).ok();
     let declared_at = declared_at.expect("x rod never declared failed in the log");
+    // The summary has the cycle-exact time: the 10th inconsistent cycle after the failure at 3000 s
+    // (the currents of the drive at 3000.0 reach the monitor at 3000.1).
+    let [dx, dy, dz] = r.summary.rods_declared_failed_s;
+    assert_eq!((dy, dz), (None, None));
+    let dx = dx.unwrap();
+    println!("declared at {dx:.1} s");
+    assert!((3000.9..=3001.15).contains(&dx), "{dx}");
+    assert!(r.summary.to_string().contains("rods failed (FSW)   x@"));
     // Failure at 3000 s, 10 inconsistent cycles (1 s), logged at 1 Hz: first logged at 3001 or 3002 s.
     assert!((3001.0..=3002.0).contains(&declared_at), "{declared_at}");
     let ser = &r.series;

@@ -147,6 +147,9 @@ pub struct Summary {
     pub knowledge_error_rms_deg: Option<f64>,
     /// Ohmic energy in the rods, J.
     pub rod_energy_j: f64,
+    /// First time the flight cycle treated each rod (x, y, z) as failed (its rod monitor's verdict or a
+    /// report), s; `None` for a rod it never did.
+    pub rods_declared_failed_s: [Option<f64>; 3],
     /// Seed A eq. (12) Φ between the achieved and the target attitude in the trajectory frame at the end, deg.
     pub reorientation_error_deg: Option<f64>,
     /// Largest spatial angle of attack (body x against the flow) over the second half of the run, deg.
@@ -234,6 +237,14 @@ impl std::fmt::Display for Summary {
             opt(self.knowledge_error_rms_deg, "deg RMS")
         )?;
         writeln!(f, "rod energy          {:.3} J", self.rod_energy_j)?;
+        let declared: Vec<String> = ["x", "y", "z"]
+            .iter()
+            .zip(self.rods_declared_failed_s)
+            .filter_map(|(a, t)| t.map(|t| format!("{a}@{t:.1}s")))
+            .collect();
+        if !declared.is_empty() {
+            writeln!(f, "rods failed (FSW)   {}", declared.join(", "))?;
+        }
         writeln!(
             f,
             "angle of attack     max {:.2} deg over the second half",
@@ -1159,6 +1170,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut sp_axis_max: Option<f64> = None;
     let (mut ke_sum, mut ke_n) = (0.0, 0u64);
     let mut rod_energy = 0.0;
+    let mut rods_declared_failed_s: [Option<f64>; 3] = [None; 3];
     let mut attack_cos_min_late = 1.0f64;
     let mut fsw_samples: Vec<f64> =
         Vec::with_capacity((n_ticks / FLIGHT_TIMING_EVERY + 1) as usize);
@@ -1275,6 +1287,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 }
             } else {
                 below_since = None;
+            }
+            for (d, failed) in rods_declared_failed_s.iter_mut().zip(fo.rods_failed) {
+                if failed && d.is_none() {
+                    *d = Some(t);
+                }
             }
             if last_mode != Some(fo.mode) {
                 timeline.push((t, mode_name(fo.mode).to_owned()));
@@ -1520,6 +1537,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         sun_pointing_max_axis_rate_deg_s: sp_axis_max,
         knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
         rod_energy_j: rod_energy,
+        rods_declared_failed_s,
         attack_angle_max_late_deg: attack_cos_min_late.clamp(-1.0, 1.0).acos().to_degrees(),
         reorientation_error_deg: sc.fsw.target_q_ob_wxyz.and_then(|q| {
             let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;
