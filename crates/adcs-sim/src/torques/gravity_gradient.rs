@@ -27,14 +27,21 @@ pub fn torque_b(
     r_b_m: &Vector3<f64>,
     inertia_b_kgm2: &Matrix3<f64>,
 ) -> Vector3<f64> {
+    // 3μ/r⁵ · r × J r = 3μ/r³ · r̂ × J r̂.
+    three_mu_over_r5(mu_m3_s2, r_b_m).map_or_else(Vector3::zeros, |k| {
+        r_b_m.cross(&(inertia_b_kgm2 * r_b_m)) * k
+    })
+}
+
+/// `3μ/r⁵`, or `None` for `r = 0` or a non-finite `r`.
+#[inline(always)]
+fn three_mu_over_r5(mu_m3_s2: f64, r_b_m: &Vector3<f64>) -> Option<f64> {
     let r2 = r_b_m.norm_squared();
     if r2 <= 0.0 || !r2.is_finite() {
-        return Vector3::zeros();
+        return None;
     }
     let r = r2.sqrt();
-    // 3μ/r⁵ · r × J r = 3μ/r³ · r̂ × J r̂.
-    let k = 3.0 * mu_m3_s2 / (r2 * r2 * r);
-    r_b_m.cross(&(inertia_b_kgm2 * r_b_m)) * k
+    Some(3.0 * mu_m3_s2 / (r2 * r2 * r))
 }
 
 /// [`torque_b`] for a diagonal inertia given by its diagonal `inertia_diag_kgm2` (principal axes): the
@@ -53,13 +60,9 @@ pub fn torque_b_diag(
     r_b_m: &Vector3<f64>,
     inertia_diag_kgm2: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let r2 = r_b_m.norm_squared();
-    if r2 <= 0.0 || !r2.is_finite() {
-        return Vector3::zeros();
-    }
-    let r = r2.sqrt();
-    let k = 3.0 * mu_m3_s2 / (r2 * r2 * r);
-    r_b_m.cross(&inertia_diag_kgm2.component_mul(r_b_m)) * k
+    three_mu_over_r5(mu_m3_s2, r_b_m).map_or_else(Vector3::zeros, |k| {
+        r_b_m.cross(&inertia_diag_kgm2.component_mul(r_b_m)) * k
+    })
 }
 
 /// Seed A [A-u2] as printed: principal moments `(J_x, J_y, J_z)`, seed A's matrix `b` (trajectory →
