@@ -482,8 +482,9 @@ pub struct ActuatorsSpec {
     /// When the rods of `failed_rods` fail, s after the start.
     #[serde(default)]
     pub rod_failure_time_s: f64,
-    /// The flight software is told of the failure from then on (its FDIR's coil-current check) and
-    /// re-allocates to the healthy rods; `false`: it keeps commanding the dead rod.
+    /// The flight software is told of the failure from then on (from outside the cycle, e.g. a ground
+    /// command: `FswInput::rods_failed`) and re-allocates to the healthy rods; `false`: only its rod
+    /// monitor (`fsw.rod_monitor`) can find it, and without one it keeps commanding the dead rod.
     #[serde(default = "default_true")]
     pub rod_failure_reported: bool,
 }
@@ -606,7 +607,7 @@ pub struct DispersionSpec {
     pub inertia_sigma_rel: f64,
     /// Probability that a rod fails (open coil) during a run, per rod; the failure time is uniform over
     /// the run (one time per run), and the flight software is not told: its rod monitor must find it
-    /// (`fsw.rod_monitor`). Adds to the scenario's own `actuators.failed_rods`.
+    /// (`fsw.rod_monitor`). Not combinable with `actuators.failed_rods`.
     #[serde(default)]
     pub rod_failure_probability: f64,
 }
