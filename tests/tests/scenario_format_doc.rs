@@ -33,10 +33,8 @@ fn documented(doc: &str) -> BTreeSet<(String, String)> {
                 .and_then(|h| h.strip_suffix(']'))
                 .unwrap_or("")
                 .to_owned();
-        } else if let Some(rest) = line.strip_prefix("| `") {
-            if let Some((k, _)) = rest.split_once('`') {
-                out.insert((table.clone(), k.to_owned()));
-            }
+        } else if let Some((k, _)) = line.strip_prefix("| `").and_then(|r| r.split_once('`')) {
+            out.insert((table.clone(), k.to_owned()));
         }
     }
     out
