@@ -9,6 +9,21 @@ export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 t0=$(date +%s)
 step() { printf '\n== %s (t+%ss)\n' "$*" "$(( $(date +%s) - t0 ))"; }
 
+step "disk"
+# A clean run writes about 6 GiB (target/, py/target, the venv, the probe's target); a full disk shows up
+# late and obscurely (a venv that cannot install pip), so say it first.
+avail_kib=$(df -Pk . | awk 'NR == 2 { print $4 }')
+echo "free in $(pwd): $(( avail_kib / 1048576 )) GiB (a clean run needs about 6 GiB)"
+if (( avail_kib < 6 * 1048576 )); then
+  echo "WARNING: less than 6 GiB free; the run may fail with 'No space left on device'"
+fi
+if [[ -n "${CI:-}" ]]; then
+  # CI builds once from scratch: no incremental caches (0.55 GiB) and line tables only for the debug
+  # and test builds (backtraces keep file:line); about 2 GiB less on disk, same tests.
+  export CARGO_INCREMENTAL=0
+  export CARGO_PROFILE_DEV_DEBUG=line-tables-only
+fi
+
 step "toolchain"
 command -v rustup >/dev/null || { echo "rustup is required (https://rustup.rs)"; exit 1; }
 rustup component list --installed | grep -q '^rustfmt' || rustup component add rustfmt

@@ -36,6 +36,7 @@ const STATUS_BITS: &[(&str, Status)] = &[
     ("ZEROED", Status::ZEROED),
     ("DEGRADED", Status::DEGRADED),
     ("OVERFLOW", Status::OVERFLOW),
+    ("SENSOR_FAILED", Status::SENSOR_FAILED),
 ];
 
 /// The status bits of `adcs_core::control::Status` as `{name: bit}`.

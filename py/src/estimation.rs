@@ -11,6 +11,9 @@
 use crate::arrays::{to_f64_array, vec3_any};
 use crate::errors::{ConfigResultExt, input_error};
 use adcs_core::Real;
+use adcs_core::estimation::mag_monitor::{
+    self, MagFault, MagMonitorConfig, MagMonitorInput, MagMonitorState,
+};
 use adcs_core::estimation::mekf::{self, MEKF_MAX_VECTORS, MekfConfig, MekfParams, MekfState};
 use adcs_core::estimation::observation::{AttitudeSolution, VectorObservation};
 use adcs_core::estimation::quest::{self, QuestConfig, QuestStatus};
@@ -459,9 +462,139 @@ impl Mekf {
     }
 }
 
+enum MagMonInner {
+    F32(MagMonitorConfig<f32>, MagMonitorState<f32>),
+    F64(MagMonitorConfig<f64>, MagMonitorState<f64>),
+}
+
+fn fault_name(f: MagFault) -> &'static str {
+    match f {
+        MagFault::None => "none",
+        MagFault::Magnitude => "magnitude",
+        MagFault::Frozen => "frozen",
+    }
+}
+
+/// Magnetometer health monitor (`adcs_core::estimation::mag_monitor`): the magnetometer is declared
+/// failed (latched) when `| |B_meas| − |B_ref| | > abs_tol_t + rel_tol·|B_ref|` for `persistence_cycles`
+/// consecutive steps, or after `frozen_cycles` bit-identical samples. `step(mag_b_t, b_ref_norm_t)`
+/// returns `{"failed", "newly_failed", "fault", "status"}` (`fault`: `"none"`, `"magnitude"` or
+/// `"frozen"`); `clear()` is the ground command that resets it.
+#[pyclass(module = "adcs", name = "MagMonitor")]
+pub struct MagMonitor {
+    inner: MagMonInner,
+}
+
+#[pymethods]
+impl MagMonitor {
+    #[new]
+    #[pyo3(signature = (abs_tol_t, rel_tol, persistence_cycles, frozen_cycles, *, precision = "f64"))]
+    fn new(
+        py: Python<'_>,
+        abs_tol_t: f64,
+        rel_tol: f64,
+        persistence_cycles: u16,
+        frozen_cycles: u16,
+        precision: &str,
+    ) -> PyResult<Self> {
+        let inner = match precision {
+            "f64" => MagMonInner::F64(
+                MagMonitorConfig::new(abs_tol_t, rel_tol, persistence_cycles, frozen_cycles)
+                    .cfg(py, "MagMonitorConfig")?,
+                MagMonitorState::default(),
+            ),
+            "f32" => MagMonInner::F32(
+                MagMonitorConfig::new(
+                    abs_tol_t as f32,
+                    rel_tol as f32,
+                    persistence_cycles,
+                    frozen_cycles,
+                )
+                .cfg(py, "MagMonitorConfig")?,
+                MagMonitorState::default(),
+            ),
+            other => return Err(precision_error(py, other)),
+        };
+        Ok(Self { inner })
+    }
+
+    /// One monitor step: the calibrated sample (T, body; `None` if not read: `STALE`, no count changes)
+    /// and `|B|` of the on-board field model at the spacecraft (T; `None` without a position: only the
+    /// frozen test runs).
+    #[pyo3(signature = (mag_b_t = None, b_ref_norm_t = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        mag_b_t: Option<&Bound<'py, PyAny>>,
+        b_ref_norm_t: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let b = mag_b_t.map(|v| vec3_any(v, "mag_b_t")).transpose()?;
+        let out = match &mut self.inner {
+            MagMonInner::F32(c, st) => mag_monitor::step(
+                c,
+                st,
+                &MagMonitorInput {
+                    mag_b_t: b.map(v3),
+                    b_ref_norm_t: b_ref_norm_t.map(|r| r as f32),
+                },
+            ),
+            MagMonInner::F64(c, st) => mag_monitor::step(
+                c,
+                st,
+                &MagMonitorInput {
+                    mag_b_t: b.map(v3),
+                    b_ref_norm_t,
+                },
+            ),
+        };
+        let d = PyDict::new(py);
+        d.set_item("failed", out.failed)?;
+        d.set_item("newly_failed", out.newly_failed)?;
+        d.set_item("fault", fault_name(out.fault))?;
+        d.set_item("status", out.status.bits())?;
+        Ok(d)
+    }
+
+    /// The latched verdict.
+    #[getter]
+    fn failed(&self) -> bool {
+        match &self.inner {
+            MagMonInner::F32(_, st) => st.failed(),
+            MagMonInner::F64(_, st) => st.failed(),
+        }
+    }
+
+    /// Its cause: `"none"`, `"magnitude"` or `"frozen"`.
+    #[getter]
+    fn fault(&self) -> &'static str {
+        fault_name(match &self.inner {
+            MagMonInner::F32(_, st) => st.fault(),
+            MagMonInner::F64(_, st) => st.fault(),
+        })
+    }
+
+    /// Clears the verdict and the counts (ground command).
+    fn clear(&mut self) {
+        match &mut self.inner {
+            MagMonInner::F32(_, st) => st.clear(),
+            MagMonInner::F64(_, st) => st.clear(),
+        }
+    }
+
+    /// `"f32"` or `"f64"`.
+    #[getter]
+    fn precision(&self) -> &'static str {
+        match self.inner {
+            MagMonInner::F32(..) => "f32",
+            MagMonInner::F64(..) => "f64",
+        }
+    }
+}
+
 /// Adds the classes and functions to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Mekf>()?;
+    m.add_class::<MagMonitor>()?;
     m.add_function(wrap_pyfunction!(estimation_triad, m)?)?;
     m.add_function(wrap_pyfunction!(estimation_quest, m)?)?;
     Ok(())

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import adcs
-from adcs.estimation import Mekf, quest, triad
+from adcs.control import Status
+from adcs.estimation import MagMonitor, Mekf, quest, triad
 
 
 # --- numpy quaternion helpers (scalar first, Hamilton), independent of adcs --------------------------
@@ -273,3 +274,46 @@ def test_triad_quest_config_errors(call, field):
     with pytest.raises(adcs.ConfigError) as e:
         call()
     assert e.value.field == field
+
+
+# --- magnetometer monitor ----------------------------------------------------------------------------
+@pytest.mark.parametrize("precision", ["f64", "f32"])
+def test_mag_monitor_magnitude_frozen_latch_and_clear(precision):
+    mon = MagMonitor(2e-6, 0.1, 5, 8, precision=precision)
+    rng = np.random.default_rng(3)
+    b_ref = 4.0e-5
+    # Healthy: a 40 µT field in a random direction each cycle, 0.1 µT noise: never declared.
+    for _ in range(200):
+        d = rng.normal(size=3)
+        out = mon.step(b_ref * d / np.linalg.norm(d) + rng.normal(0.0, 1e-7, 3), b_ref)
+        assert not out["failed"] and out["status"] == 0
+    # A lost scale factor (reads 60 %): residual 16 µT > 2 µT + 4 µT, declared on the 5th step.
+    for k in range(4):
+        d = rng.normal(size=3)
+        assert not mon.step(0.6 * b_ref * d / np.linalg.norm(d), b_ref)["failed"], k
+    d = rng.normal(size=3)
+    out = mon.step(0.6 * b_ref * d / np.linalg.norm(d), b_ref)
+    assert out["failed"] and out["newly_failed"] and out["fault"] == "magnitude"
+    assert Status(out["status"]) & Status.SENSOR_FAILED
+    # Latched through good samples; the ground command clears it.
+    assert mon.step([b_ref, 0.0, 0.0], b_ref)["failed"] and mon.fault == "magnitude"
+    mon.clear()
+    assert not mon.failed and mon.fault == "none"
+    # Frozen: 8 bit-identical samples, no field model (the magnitude test cannot run).
+    for k in range(7):
+        out = mon.step([2e-5, -1e-5, 3e-5], None)
+        assert not out["failed"] and Status(out["status"]) & Status.REFERENCE_INVALID, k
+    out = mon.step([2e-5, -1e-5, 3e-5], None)
+    assert out["failed"] and out["fault"] == "frozen"
+    # An unread sample is STALE and changes nothing.
+    mon.clear()
+    assert Status(mon.step(None, b_ref)["status"]) & Status.STALE and not mon.failed
+
+
+def test_mag_monitor_rejects_bad_config():
+    with pytest.raises(adcs.ConfigError) as e:
+        MagMonitor(2e-6, 1.5, 5, 8)
+    assert "rel_tol" in str(e.value)
+    with pytest.raises(adcs.ConfigError) as e:
+        MagMonitor(2e-6, 0.1, 5, 1)
+    assert "frozen_cycles" in str(e.value)

@@ -7,7 +7,9 @@
 //!    a LEO orbit, so holding it for 1 s would cost up to 0.13° of reference error; the linear
 //!    extrapolation leaves about 1e-3°), and the Sun direction (J2000) at the same rate (it moves about
 //!    1°/day, so holding it for 1 s costs 1e-5°).
-//! 2. **Determination** — the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
+//! 2. **Determination** — the magnetometer health monitor ([`crate::estimation::mag_monitor`]: its
+//!    magnitude against the model's, a frozen output; a failed magnetometer is no longer used and is a
+//!    sensor fault for the mode manager, hence SAFE with the rods off), then the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
 //!    the magnetometer and the Sun sensor against those models; initialised (and re-initialised on
 //!    divergence) from TRIAD ([`crate::estimation::triad`]). In *perfect-knowledge* mode the caller's truth
 //!    replaces the estimate (analysis only, e.g. seed B's study).
@@ -35,6 +37,9 @@ use crate::control::safe_sun_spin::{self, SafeSunSpinConfig, SafeSunSpinInput};
 use crate::control::sun_pointing_seed_b::{self, SunPointingConfig, SunPointingInput};
 use crate::control::{Status, bdot};
 use crate::error::ConfigError;
+use crate::estimation::mag_monitor::{
+    self, MagFault, MagMonitorConfig, MagMonitorInput, MagMonitorState,
+};
 use crate::estimation::mekf::{
     self, MEKF_MAX_VECTORS, MekfConfig, MekfInput, MekfState, MekfStatus,
 };
@@ -95,6 +100,9 @@ pub struct FswParams<T: Real> {
     /// Rod health monitor on the sensed coil currents ([`FswInput::rod_current_a`]); `None`: no
     /// on-board detection (failures only through [`FswInput::rods_failed`]).
     pub rod_monitor: Option<RodMonitorConfig<T>>,
+    /// Magnetometer health monitor (magnitude against the on-board field model, frozen output); `None`:
+    /// no on-board detection.
+    pub mag_monitor: Option<MagMonitorConfig<T>>,
 }
 
 /// Validated configuration of the flight cycle.
@@ -170,6 +178,8 @@ pub struct FswState<T: Real> {
     pub replan: ReplanState<T>,
     /// Rod health monitor state (its latched verdicts; `clear()` on a ground command).
     pub rod_monitor: RodMonitorState,
+    /// Magnetometer monitor state (its latched verdict; `clear()` on a ground command).
+    pub mag_monitor: MagMonitorState<T>,
     /// Dipole commanded by the previous cycle (what the rods were driven at when the currents of this
     /// cycle's [`FswInput::rod_current_a`] were sensed).
     last_dipole_b_am2: Vector3<T>,
@@ -204,6 +214,7 @@ impl<T: Real> Default for FswState<T> {
             tracking: TrackingState::default(),
             replan: ReplanState::default(),
             rod_monitor: RodMonitorState::default(),
+            mag_monitor: MagMonitorState::default(),
             last_dipole_b_am2: Vector3::zeros(),
             igrf_countdown: 0,
             igrf_coeffs: IgrfCoeffs::zero(),
@@ -325,6 +336,9 @@ pub struct FswOutput<T: Real> {
     pub sun_i: Vector3<T>,
     /// Rods this cycle treated as failed (monitor verdicts or [`FswInput::rods_failed`]).
     pub rods_failed: [bool; 3],
+    /// The magnetometer monitor's latched verdict ([`MagFault::None`]: healthy or not monitored). While
+    /// failed, the magnetometer is not used and the mode manager sees a sensor fault.
+    pub mag_fault: MagFault,
 }
 
 fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
@@ -402,7 +416,7 @@ pub fn step<T: Real>(
 ) -> FswOutput<T> {
     let p = &cfg.p;
     st.cycles = st.cycles.saturating_add(1);
-    let mag_b = finite_or_none(input.mag_b_t);
+    let mut mag_b = finite_or_none(input.mag_b_t);
     let gyro_b = finite_or_none(input.gyro_b_rad_s);
     let sun_meas_b = finite_or_none(input.sun_b).and_then(|s| normalize(&s, T::lit(1e-3)));
     let r_i = finite_or_none(input.r_i_m);
@@ -410,6 +424,25 @@ pub fn step<T: Real>(
 
     // 1. Reference models.
     let b_ref_i = field_reference(p, st, input.epoch, r_i);
+    // Magnetometer health (its magnitude against the model's, a frozen output): a failed magnetometer
+    // feeds neither the estimator nor the laws.
+    let mag_fault = match &p.mag_monitor {
+        Some(m) => {
+            let out = mag_monitor::step(
+                m,
+                &mut st.mag_monitor,
+                &MagMonitorInput {
+                    mag_b_t: mag_b,
+                    b_ref_norm_t: b_ref_i.map(|b| crate::math::vector::norm(&b)),
+                },
+            );
+            if out.failed {
+                mag_b = None;
+            }
+            out.fault
+        }
+        None => MagFault::None,
+    };
     // The Sun moves ~1°/day in J2000: evaluated with the IGRF (every `igrf_period_steps`), held between.
     if st.sun_countdown == 0 || !st.sun_valid {
         st.sun_i = sun::sun_j2000::<T>(input.epoch).u;
@@ -533,7 +566,7 @@ pub fn step<T: Real>(
             sun_valid: sun_meas_b.is_some(),
             attitude_valid: knowledge.attitude_valid,
             mag_valid: mag.valid,
-            sensor_fault: false,
+            sensor_fault: mag_fault != MagFault::None,
             // One or two failed rods are handled by re-allocation; none left is an actuator fault.
             actuator_fault: rods_failed == [true; 3],
             command: input.command,
@@ -630,7 +663,9 @@ pub fn step<T: Real>(
                 &mut st.tracking,
                 &TrackingInput::regulate(knowledge.q_ib, knowledge.omega_ib_b, q_ir),
             );
-            let c = dipole::allocate(&p.dipole, &out.torque_b_nm, &mag);
+            // The torque demand itself goes to the healthy rods; `allocate_with_failed` is `allocate`
+            // when all are healthy.
+            let c = dipole::allocate_with_failed(&p.dipole, &out.torque_b_nm, &mag, rods_failed);
             let status = c.status | out.status;
             (
                 DipoleCommand {
@@ -641,7 +676,7 @@ pub fn step<T: Real>(
             )
         }
     };
-    let cmd = if rods_failed.contains(&true) {
+    let cmd = if rods_failed.contains(&true) && mode.law != ActiveLaw::QuaternionFeedback {
         reallocate(&p.dipole, &cmd, &mag, rods_failed)
     } else {
         cmd
@@ -666,6 +701,7 @@ pub fn step<T: Real>(
         b_ref_i_t: b_ref_i.unwrap_or_else(Vector3::zeros),
         sun_i,
         rods_failed,
+        mag_fault,
     }
 }
 
@@ -674,8 +710,9 @@ pub fn step<T: Real>(
 /// `FswParams::dipole`. The law's status bits are kept and the allocation's (`DEGRADED`, saturation,
 /// degenerate geometry) added. Out of line: the nominal cycle does not carry its frame.
 ///
-/// NOTE: every law here ends in a dipole (B-dot, the Sun spin and seed B's law (5) make one directly), so
-/// re-allocating the realized torque serves them all; a law's own per-axis dipole limits give way to
+/// NOTE: B-dot, the Sun spin and seed B's law (5) make a dipole directly, so re-allocating its realized
+/// torque serves them all (quaternion feedback, which makes a torque demand, allocates the demand itself
+/// with [`dipole::allocate_with_failed`] and does not come here); a law's own per-axis dipole limits give way to
 /// the allocation's, which are the rods' (the same in `example_params` and in the simulator).
 #[inline(never)]
 fn reallocate<T: Real>(
@@ -782,6 +819,8 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
             l(0.1),
             10,
         )?),
+        // 2 µT + 10 % of |B| (noise, IGRF degree 10, calibration scale), 3 s; frozen for 5 s.
+        mag_monitor: Some(MagMonitorConfig::new(l(2e-6), l(0.1), 30, 50)?),
     })
 }
 
@@ -993,6 +1032,116 @@ mod tests {
                 assert_eq!(failed_at, None);
             }
         }
+    }
+
+    /// A magnetometer that freezes mid-detumble: its monitor declares it on the 50th identical sample, the
+    /// cycle stops using it (rods off at once) and the mode manager goes SAFE on the sensor fault.
+    #[test]
+    fn frozen_magnetometer_is_declared_and_isolated() {
+        let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        // A field of the model's magnitude at the input position, turning at 0.5 rad/s in the body.
+        let r = input::<f64>(Vector3::zeros(), Vector3::zeros())
+            .r_i_m
+            .unwrap();
+        let b_ref = igrf::field_eci(epoch(), &r, 10).0.norm() as f32;
+        let field = |k: u32| {
+            let a = 0.05 * k as f32;
+            Vector3::new(a.cos(), a.sin(), 0.5).normalize() * b_ref
+        };
+        let gyro = Vector3::new(0.5, 0.5, 0.5);
+        let mut declared = None;
+        for k in 0..200 {
+            // Frozen from cycle 20 on: the sample of cycle 20 repeated.
+            let out = step(&cfg, &mut st, &input(field(k.min(20)), gyro));
+            if k < 20 {
+                assert_eq!(out.mag_fault, MagFault::None, "cycle {k}");
+                assert_eq!(out.mode.mode, crate::modes::Mode::Detumble);
+            }
+            if out.mag_fault != MagFault::None && declared.is_none() {
+                declared = Some(k);
+            }
+            if declared.is_some() {
+                assert_eq!(out.mag_fault, MagFault::Frozen);
+                assert_eq!(out.dipole_b_am2, Vector3::zeros(), "cycle {k}");
+                assert_ne!(out.mode.faults & crate::modes::ModeStatus::FAULT_SENSOR, 0);
+            }
+            if k == 199 {
+                assert_eq!(out.mode.mode, crate::modes::Mode::Safe);
+            }
+        }
+        // Samples 20..=69 are the 50 identical ones.
+        assert_eq!(declared, Some(69));
+        assert!(st.mag_monitor.failed());
+    }
+
+    /// Target tracking with the x rod failed: the quaternion-feedback torque demand itself is allocated
+    /// to the y and z rods (the nominal allocation of it saturates here).
+    #[test]
+    fn target_tracking_allocates_its_demand_to_the_healthy_rods() {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        let mut inp = input(Vector3::zeros(), Vector3::zeros());
+        let b_i = igrf::field_eci(epoch(), &inp.r_i_m.unwrap(), 10).0;
+        let s_i = sun::sun_j2000::<f64>(epoch()).u;
+        // At rest with the pointing axis (+z) on the Sun, so that the Sun is acquired.
+        let q_true = UnitQuaternion::rotation_between(&Vector3::z(), &s_i).unwrap();
+        inp.mag_b_t = Some(q_true.inverse() * b_i);
+        inp.sun_b = Some(q_true.inverse() * s_i);
+        // A target 90 deg away: the feedback demand saturates the 0.2 A·m² rods.
+        inp.target_q_ir = Some(q_true * UnitQuaternion::from_euler_angles(1.5, 0.0, 0.0));
+        let mut out = step(&cfg, &mut st, &inp);
+        // Rates are zero and the Sun is seen: DETUMBLE → SUN_ACQUISITION → SUN_POINTING, then commanded.
+        let b_b = q_true.inverse() * b_i;
+        for k in 0..20_000 {
+            if out.mode.mode == crate::modes::Mode::TargetTracking {
+                break;
+            }
+            // ±1 nT of "noise": bit-identical samples would be a frozen magnetometer to its monitor.
+            inp.mag_b_t = Some(b_b + Vector3::repeat(if k % 2 == 0 { 1e-9 } else { -1e-9 }));
+            inp.command = if out.mode.mode == crate::modes::Mode::SunPointing {
+                ModeCommand::GoTargetTracking
+            } else {
+                ModeCommand::None
+            };
+            out = step(&cfg, &mut st, &inp);
+        }
+        assert_eq!(out.mode.mode, crate::modes::Mode::TargetTracking);
+        inp.command = ModeCommand::None;
+        inp.rods_failed = [true, false, false];
+        let mut st_healthy = st;
+        let out = step(&cfg, &mut st, &inp);
+        let mut inp_healthy = inp;
+        inp_healthy.rods_failed = [false; 3];
+        let healthy = step(&cfg, &mut st_healthy, &inp_healthy);
+        let b = inp.mag_b_t.unwrap();
+        let mag = MagSample {
+            b_field_b_t: b,
+            valid: true,
+        };
+        let demand = out.torque_demand_b_nm;
+        assert_eq!(demand, healthy.torque_demand_b_nm);
+        assert!(
+            healthy.law_status.contains(Status::SATURATED),
+            "{:?}",
+            healthy.law_status
+        );
+        let direct =
+            dipole::allocate_with_failed(&cfg.params().dipole, &demand, &mag, inp.rods_failed);
+        assert_eq!(out.dipole_b_am2, direct.dipole_b_am2);
+        assert_eq!(out.dipole_b_am2.x, 0.0);
+        assert!(out.law_status.contains(Status::DEGRADED));
+        // Re-allocating the torque the nominal (uniformly scaled) allocation realizes gives the same
+        // dipole here: the healthy-plane least-squares dipole is linear in the torque and never has a
+        // smaller largest component than the nominal one (with equal rod limits), so both end scaled
+        // onto the same box face. Allocating the demand is the direct form of it, one allocation less.
+        let via_nominal = dipole::allocate_with_failed(
+            &cfg.params().dipole,
+            &dipole::realized_torque(&healthy.dipole_b_am2, &b),
+            &mag,
+            inp.rods_failed,
+        );
+        assert!((out.dipole_b_am2 - via_nominal.dipole_b_am2).norm() < 1e-12 * 0.2);
     }
 
     #[test]

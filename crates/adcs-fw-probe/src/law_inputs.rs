@@ -349,6 +349,25 @@ pub static ROD_MONITOR: Inputs<6, 4> = Inputs::new([
     [NAN, 0.0, 0.0, 0.0, 0.0, 0.0],          // unusable (stale)
 ]);
 
+/// `[sample (3) T, |B_ref| T]` for `mag_monitor::step` (2 µT, 10 %, 30 cycles, frozen 50).
+pub static MAG_MONITOR: Inputs<4, 4> = Inputs::new([
+    [2e-5, -1e-5, 3e-5, 3.7e-5], // consistent
+    [1e-9, 0.0, 0.0, 3.7e-5],    // dead sensor (magnitude)
+    [2e-5, -1e-5, 3e-5, NAN],    // no field model: the frozen test only
+    [NAN, 0.0, 0.0, 3.7e-5],     // unusable (stale)
+]);
+
+/// `(row of MAG_MONITOR, primed)`: primed = from a state one cycle short of both persistences, with the
+/// row's sample as the previous one (the step that declares).
+pub static MAG_MONITOR_META: [(usize, bool); 6] = [
+    (0, false),
+    (1, false),
+    (2, false),
+    (0, true),
+    (1, true),
+    (3, true),
+];
+
 /// `(row of ROD_MONITOR, primed)`: primed = from a state one inconsistent cycle short of the persistence
 /// on every rod (the step that declares).
 pub static ROD_MONITOR_META: [(usize, bool); 6] = [

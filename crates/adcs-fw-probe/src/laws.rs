@@ -20,7 +20,7 @@ use adcs_core::control::{
     time_sharing,
 };
 use adcs_core::estimation::observation::VectorObservation;
-use adcs_core::estimation::{css, gyroless_rate, mag_calibration, mekf, quest, triad};
+use adcs_core::estimation::{css, gyroless_rate, mag_calibration, mag_monitor, mekf, quest, triad};
 use adcs_core::guidance::inverse_dynamics::{GgAeroModel, InverseDynamicsConfig};
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic};
 use adcs_core::guidance::{fourier, inverse_dynamics, replan};
@@ -377,6 +377,53 @@ pub fn rod_monitor<T: Scalar>() -> Stats {
             rod_monitor::RodMonitorState::default()
         };
         Some(rod_monitor::step(&cfg, &mut st, &input(i)?))
+    })
+}
+
+/// `estimation::mag_monitor::step` (2 µT, 10 %, 30 cycles, frozen after 50 identical samples).
+pub fn mag_monitor<T: Scalar>() -> Stats {
+    let Ok(cfg) = mag_monitor::MagMonitorConfig::new(T::lit(2e-6), T::lit(0.1), 30, 50) else {
+        return Stats::default();
+    };
+    let rows = T::pick(&li::MAG_MONITOR);
+    let input = |i: usize| {
+        let &[x, y, z, r] = rows.get(i)?;
+        Some(mag_monitor::MagMonitorInput {
+            mag_b_t: Some(v3(x, y, z)),
+            b_ref_norm_t: Some(r),
+        })
+    };
+    // Primed (untimed): 29 inconsistent magnitudes of a dead sensor, then 49 repeats of the row's
+    // sample, so the timed step declares by one test or the other.
+    let primed = |i: usize| {
+        let mut st = mag_monitor::MagMonitorState::default();
+        if let (Some(dead), Some(row)) = (input(1), input(i)) {
+            for k in 0..29 {
+                let mut d = dead;
+                d.mag_b_t = d.mag_b_t.map(|b| b * T::lit(f64::from(k + 1)));
+                mag_monitor::step(&cfg, &mut st, &d);
+            }
+            for _ in 0..49 {
+                mag_monitor::step(
+                    &cfg,
+                    &mut st,
+                    &mag_monitor::MagMonitorInput {
+                        b_ref_norm_t: None,
+                        ..row
+                    },
+                );
+            }
+        }
+        st
+    };
+    let primed = [primed(0), primed(1), primed(2), primed(3)];
+    time(&li::MAG_MONITOR_META, |&(i, p): &(usize, bool)| {
+        let mut st = if p {
+            *primed.get(i)?
+        } else {
+            mag_monitor::MagMonitorState::default()
+        };
+        Some(mag_monitor::step(&cfg, &mut st, &input(i)?))
     })
 }
 

@@ -135,6 +135,7 @@ static STEPS: &[Step] = &steps! {
     "actuation.dipole_allocate_failed" => "actuation.dipole_allocation_failed", dipole_allocate_failed, [f32, f64];
     "actuation.rod_drive" => "actuation.rod_drive", rod_drive, [f32, f64];
     "actuation.rod_monitor" => "actuation.rod_monitor", rod_monitor, [f32, f64];
+    "estimation.mag_monitor" => "estimation.mag_monitor", mag_monitor, [f32, f64];
     "modes.step" => "modes.step", modes, [f32, f64];
     "guidance.quintic_plan" => "guidance.quintic_replan", quintic_plan, [f32, f64];
     "guidance.quintic_evaluate" => "guidance.quintic_eval", quintic_eval, [f32, f64];

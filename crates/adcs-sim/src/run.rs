@@ -49,6 +49,7 @@ use adcs_core::actuation::rod_monitor::RodMonitorConfig;
 use adcs_core::app::{self, FswConfig, FswInput, FswParams, FswState, SunPointingLaw};
 use adcs_core::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
 use adcs_core::estimation::css::{self, CSS_MAX_SENSORS, CssConfig, CssThresholds};
+use adcs_core::estimation::mag_monitor::{MagFault, MagMonitorConfig};
 use adcs_core::estimation::{mekf, triad::TriadConfig};
 use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_core::modes::{Mode, ModeCommand, ModeConfig};
@@ -150,6 +151,9 @@ pub struct Summary {
     /// First time the flight cycle treated each rod (x, y, z) as failed (its rod monitor's verdict or a
     /// report), s; `None` for a rod it never did.
     pub rods_declared_failed_s: [Option<f64>; 3],
+    /// First time the flight cycle's magnetometer monitor declared the magnetometer failed, s, and why
+    /// (`"magnitude"` or `"frozen"`); `None` if it never did.
+    pub mag_declared_failed: Option<(f64, String)>,
     /// Seed A eq. (12) Φ between the achieved and the target attitude in the trajectory frame at the end, deg.
     pub reorientation_error_deg: Option<f64>,
     /// Largest spatial angle of attack (body x against the flow) over the second half of the run, deg.
@@ -244,6 +248,9 @@ impl std::fmt::Display for Summary {
             .collect();
         if !declared.is_empty() {
             writeln!(f, "rods failed (FSW)   {}", declared.join(", "))?;
+        }
+        if let Some((t, why)) = &self.mag_declared_failed {
+            writeln!(f, "magnetometer failed {why}@{t:.1}s (FSW)")?;
         }
         writeln!(
             f,
@@ -502,6 +509,19 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         } else {
             None
         },
+        mag_monitor: if f.mag_monitor {
+            // τ_abs: 2 µT (on-board IGRF degree and age), plus the uncalibrated bias and 5σ of the
+            // noise on the norm of three axes; τ_rel 10 %; 3 s (at least 3 cycles); frozen for 5 s.
+            let s = &sc.sensors;
+            let tol = 2e-6 + v3(s.mag_bias_t).norm() + 5.0 * 3f64.sqrt() * s.mag_noise_t;
+            let cycles = |t_s: f64, min: f64| (t_s * f.rate_hz).ceil().clamp(min, 10_000.0) as u16;
+            Some(
+                MagMonitorConfig::new(l(tol.min(1e-3)), l(0.1), cycles(3.0, 3.0), cycles(5.0, 2.0))
+                    .map_err(cfg_err("fsw.mag_monitor"))?,
+            )
+        } else {
+            None
+        },
     };
     Ok(p)
 }
@@ -568,6 +588,9 @@ mod msg {
         pub mode: u8,
         pub mode_name: &'static str,
         pub status_word: u32,
+        /// The magnetometer monitor's verdict (`adcs_core::estimation::mag_monitor::MagFault`: 0 healthy,
+        /// 1 magnitude, 2 frozen).
+        pub mag_fault: u8,
     }
 }
 
@@ -624,6 +647,7 @@ struct FlightOut {
     mode_word: u32,
     law_status: u32,
     rods_failed: [bool; 3],
+    mag_fault: MagFault,
     q_est: UnitQuaternion<f64>,
     omega_est: Vector3<f64>,
     bias_est: Vector3<f64>,
@@ -712,6 +736,7 @@ impl<T: Real> Flight<T> {
             mode_word: out.mode.word(),
             law_status: out.law_status.bits(),
             rods_failed: out.rods_failed,
+            mag_fault: out.mag_fault,
             q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
                 k.q_ib.w.to_f64(),
                 k.q_ib.i.to_f64(),
@@ -982,6 +1007,7 @@ fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Chan
                     ("mode", "integer"),
                     ("mode_name", "string"),
                     ("status_word", "integer"),
+                    ("mag_fault", "integer"),
                 ],
             ),
         )?,
@@ -1171,6 +1197,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let (mut ke_sum, mut ke_n) = (0.0, 0u64);
     let mut rod_energy = 0.0;
     let mut rods_declared_failed_s: [Option<f64>; 3] = [None; 3];
+    let mut mag_declared_failed: Option<(f64, String)> = None;
+    let mut mag_frozen_sample: Option<Vector3<f64>> = None;
     let mut attack_cos_min_late = 1.0f64;
     let mut fsw_samples: Vec<f64> =
         Vec::with_capacity((n_ticks / FLIGHT_TIMING_EVERY + 1) as usize);
@@ -1250,7 +1278,17 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let sun_b_true = q_true.inverse() * sun_i;
 
             // Sensors.
-            let mag_meas = mag.measure(&b_b, &Vector3::zeros());
+            // An injected failure keeps the noise draws (the other sensors' streams are unchanged).
+            let mag_meas = match se.mag_failure.as_str() {
+                "dead" if t >= se.mag_failure_time_s => {
+                    mag.measure(&Vector3::zeros(), &Vector3::zeros())
+                }
+                "frozen" if t >= se.mag_failure_time_s => {
+                    let m = mag.measure(&b_b, &Vector3::zeros());
+                    *mag_frozen_sample.get_or_insert(m)
+                }
+                _ => mag.measure(&b_b, &Vector3::zeros()),
+            };
             let gyro_meas = gyro.measure(&omega_prev_mean);
             css_sensors.measure(&sun_b_true, lit, None, &mut currents);
             let (r_meas, v_meas) = gnss.measure(&x.r_i_m, &x.v_i_m_s);
@@ -1292,6 +1330,14 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 if failed && d.is_none() {
                     *d = Some(t);
                 }
+            }
+            if fo.mag_fault != MagFault::None && mag_declared_failed.is_none() {
+                let why = if fo.mag_fault == MagFault::Frozen {
+                    "frozen"
+                } else {
+                    "magnitude"
+                };
+                mag_declared_failed = Some((t, why.to_owned()));
             }
             if last_mode != Some(fo.mode) {
                 timeline.push((t, mode_name(fo.mode).to_owned()));
@@ -1408,6 +1454,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                             mode: fo.mode as u8,
                             mode_name: mode_name(fo.mode),
                             status_word: fo.mode_word,
+                            mag_fault: fo.mag_fault as u8,
                         },
                     )?;
                     log.write(
@@ -1538,6 +1585,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
         rod_energy_j: rod_energy,
         rods_declared_failed_s,
+        mag_declared_failed,
         attack_angle_max_late_deg: attack_cos_min_late.clamp(-1.0, 1.0).acos().to_degrees(),
         reorientation_error_deg: sc.fsw.target_q_ob_wxyz.and_then(|q| {
             let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;

@@ -437,6 +437,12 @@ pub struct SensorsSpec {
     pub gnss_noise_m: f64,
     /// Magnetorquer coil current sense white noise per rod, A.
     pub rod_current_noise_a: f64,
+    /// Magnetometer failure injected at `mag_failure_time_s`: `"none"`, `"dead"` (the sensing element
+    /// reads no field: only bias and noise remain) or `"frozen"` (the output holds the sample
+    /// taken at the failure time, bit for bit).
+    pub mag_failure: String,
+    /// When the magnetometer fails, s after the start.
+    pub mag_failure_time_s: f64,
 }
 
 impl Default for SensorsSpec {
@@ -450,6 +456,8 @@ impl Default for SensorsSpec {
             css_noise: 0.005,
             gnss_noise_m: 10.0,
             rod_current_noise_a: 1e-3,
+            mag_failure: "none".into(),
+            mag_failure_time_s: 0.0,
         }
     }
 }
@@ -551,6 +559,10 @@ pub struct FswSpec {
     /// thresholds 5 % of the smallest rod's full current plus 10 % of the commanded current, persistence
     /// 1 s (at least 3 cycles).
     pub rod_monitor: bool,
+    /// On-board magnetometer monitor (`adcs_core::estimation::mag_monitor`): `| |B_meas| − |B_IGRF| |`
+    /// above 2 µT + |`sensors.mag_bias_t`| + 5√3 `sensors.mag_noise_t` + 10 % of `|B_IGRF|` for 3 s, or
+    /// 5 s of bit-identical samples, declares the magnetometer failed (not used any more; SAFE).
+    pub mag_monitor: bool,
 }
 
 impl Default for FswSpec {
@@ -574,6 +586,7 @@ impl Default for FswSpec {
             replan_variant: 2,
             handover_s: 15.0,
             rod_monitor: true,
+            mag_monitor: true,
         }
     }
 }
@@ -786,6 +799,21 @@ impl Scenario {
             se.rod_current_noise_a,
             0.0,
             1.0,
+        );
+        if !["none", "dead", "frozen"].contains(&se.mag_failure.as_str()) {
+            c.fail(
+                "sensors.mag_failure",
+                format!(
+                    "{:?}; allowed \"none\", \"dead\", \"frozen\"",
+                    se.mag_failure
+                ),
+            );
+        }
+        c.range(
+            "sensors.mag_failure_time_s",
+            se.mag_failure_time_s,
+            0.0,
+            self.duration_s.max(0.0),
         );
         let a = &self.actuators;
         c.range_all("actuators.max_dipole_am2", &a.max_dipole_am2, 1e-6, 1e5);

@@ -77,6 +77,7 @@ __all__ = [
     "MomentumManagement",
     "RodDrive",
     "RodMonitor",
+    "MagMonitor",
     "Quintic",
     "GgAeroModel",
     "InverseDynamics",
@@ -505,6 +506,28 @@ class RodMonitor:
     ) -> Dict[str, Any]: ...
     @property
     def failed(self) -> Tuple[bool, bool, bool]: ...
+    def clear(self) -> None: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class MagMonitor:
+    def __new__(
+        cls,
+        abs_tol_t: float,
+        rel_tol: float,
+        persistence_cycles: int,
+        frozen_cycles: int,
+        *,
+        precision: str = "f64",
+    ) -> MagMonitor: ...
+    def step(
+        self, mag_b_t: Optional[ArrayLike] = None, b_ref_norm_t: Optional[float] = None
+    ) -> Dict[str, Any]: ...
+    @property
+    def failed(self) -> bool: ...
+    @property
+    def fault(self) -> str: ...
     def clear(self) -> None: ...
     @property
     def precision(self) -> str: ...

@@ -80,6 +80,9 @@ impl Status {
     /// least-squares best fit in the span of the healthy rods
     /// ([`crate::actuation::dipole::allocate_with_failed`]).
     pub const DEGRADED: Self = Self(1 << 17);
+    /// A sensor was declared failed by an on-board monitor (e.g.
+    /// [`crate::estimation::mag_monitor`]); its samples are no longer used.
+    pub const SENSOR_FAILED: Self = Self(1 << 18);
 
     /// The raw bits, for logs.
     ///

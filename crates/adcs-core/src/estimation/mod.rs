@@ -8,6 +8,7 @@
 //! * [`gyroless_rate`]: rate perpendicular to B from successive magnetometer samples (detumbling, no gyro).
 //! * [`css`]: coarse sun sensor processing (least-squares Sun vector, eclipse, glint/albedo rejection).
 //! * [`mag_calibration`]: magnetometer bias, scale and misalignment correction from parameters.
+//! * [`mag_monitor`]: magnetometer FDIR (magnitude against the field model, frozen output).
 //!
 //! Error convention (all estimators): the attitude is `q_ib` (body → inertial) and its error is the
 //! body-frame rotation vector `δθ_b` with `q_true = q_est ⊗ exp(δθ_b)`; every covariance is of `δθ_b`.
@@ -15,6 +16,7 @@
 pub mod css;
 pub mod gyroless_rate;
 pub mod mag_calibration;
+pub mod mag_monitor;
 pub mod mekf;
 pub mod observation;
 pub mod quest;

@@ -1,0 +1,155 @@
+//! A failed magnetometer in the closed loop (`detumble-3u`). The simulator's magnetometer fails at a set
+//! time (`[sensors] mag_failure`): `"frozen"` holds one sample bit for bit, `"dead"` reads only its bias
+//! and noise. The flight cycle's magnetometer monitor (`estimation::mag_monitor`: the magnitude against
+//! the on-board IGRF for 3 s, or 5 s of identical samples) declares it failed; from then on neither the
+//! estimator nor the laws use it, and the mode manager's sensor fault takes the spacecraft to SAFE with
+//! the rods off (every law here needs the body field to make a torque).
+//!
+//! The long runs are `#[ignore]` in debug; `scripts/test.sh` runs them in release.
+
+use adcs_sim::run::{RunOptions, run};
+use adcs_sim::scenario::{Scenario, Source};
+use adcs_validation::{read_mcap, shipped_scenario};
+
+/// `detumble-3u` for `duration_s` with the magnetometer failing (`mode`) at `t_fail_s`.
+fn with_failed_mag(mode: &str, t_fail_s: f64, monitor: bool, duration_s: f64) -> Scenario {
+    let mut sc = shipped_scenario("detumble-3u");
+    sc.duration_s = duration_s;
+    sc.sensors.mag_failure = mode.to_owned();
+    sc.sensors.mag_failure_time_s = t_fail_s;
+    sc.fsw.mag_monitor = monitor;
+    sc
+}
+
+/// Frozen in Sun pointing (the spin about +z on the Sun, entered at 10 239 s): found after 5 s of
+/// identical samples, SAFE, rods off. Without the monitor the Sun spin keeps acting on the stale field.
+#[test]
+#[ignore = "two 20 000 s runs: run in release by scripts/test.sh"]
+fn frozen_magnetometer_in_sun_pointing_is_found_and_isolated() {
+    let t_fail = 15_000.0;
+    let out = std::env::temp_dir().join(format!("adcs-mag-failure-{}.mcap", std::process::id()));
+    let r = run(
+        &with_failed_mag("frozen", t_fail, true, 20_000.0),
+        &RunOptions {
+            keep_series: true,
+            out: Some(out.clone()),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let s = &r.summary;
+    // The sample of 15 000.0 s and 49 more identical ones: declared by the cycle of 15 004.9 s.
+    let (t_decl, why) = s.mag_declared_failed.clone().expect("never declared");
+    println!("declared {why} at {t_decl:.1} s; {s}");
+    assert_eq!(why, "frozen");
+    assert!((15_004.85..=15_004.95).contains(&t_decl), "{t_decl}");
+    assert!(s.to_string().contains("magnetometer failed frozen@"));
+    // SAFE (the mode manager's fault persistence, 5 s), and nothing before the failure.
+    let safe_at = s
+        .mode_timeline
+        .iter()
+        .find(|(_, m)| m == "safe")
+        .map(|(t, _)| *t)
+        .expect("no SAFE");
+    assert!((t_decl..t_decl + 6.0).contains(&safe_at), "{safe_at}");
+    assert_eq!(s.final_mode, "safe");
+    // Rods off from the declaration (logged at 1 Hz); the Sun spin used them before.
+    let ser = &r.series;
+    let (mut used_before, mut used_after) = (0, 0);
+    for (t, m) in ser.t_s.iter().zip(&ser.dipole_b_am2) {
+        if (10_300.0..t_fail).contains(t) && m.iter().any(|x| *x != 0.0) {
+            used_before += 1;
+        }
+        if *t >= t_decl && m.iter().any(|x| *x != 0.0) {
+            used_after += 1;
+        }
+    }
+    assert!(used_before > 4000, "{used_before}");
+    assert_eq!(used_after, 0);
+    // The log carries the verdict on /fsw/mode (0 healthy, 2 frozen) from the declaration on.
+    let mut logged = Vec::new();
+    for (_, _, m) in read_mcap(&out).iter().filter(|m| m.0 == "/fsw/mode") {
+        logged.push((m["t_s"].as_f64().unwrap(), m["mag_fault"].as_u64().unwrap()));
+    }
+    std::fs::remove_file(&out).ok();
+    assert!(
+        logged.iter().all(|&(t, f)| (t < t_decl) == (f == 0)),
+        "{logged:?}"
+    );
+    assert_eq!(logged.last().unwrap().1, 2);
+
+    // Blind (no monitor): the cycle never notices; the Sun spin acts on the stale field.
+    let blind = run(
+        &with_failed_mag("frozen", t_fail, false, 20_000.0),
+        &RunOptions::default(),
+    )
+    .unwrap()
+    .summary;
+    println!("blind: {blind}");
+    assert_eq!(blind.mag_declared_failed, None);
+    assert!(!blind.mode_timeline.iter().any(|(_, m)| m == "safe"));
+    // Measured (f32, seed 1): isolated, the passive spin keeps the Sun angle at its pre-failure maximum
+    // (17.4° over the whole Sun-pointing time); blind, the spin law torques on the stale field and the
+    // Sun drifts to 68° and out of Sun pointing (back to Sun acquisition at 15 795 s). Bounds: the 20°
+    // of the nominal run's margin, and half-way to the blind run's excursion.
+    let (iso, bl) = (
+        s.sun_angle_max_deg.unwrap(),
+        blind.sun_angle_max_deg.unwrap(),
+    );
+    assert!(iso < 20.0 && bl > 40.0, "isolated {iso}, blind {bl}");
+    assert!(
+        blind
+            .mode_timeline
+            .iter()
+            .any(|(t, m)| *t > t_fail && m == "sun_acquisition")
+    );
+}
+
+/// Dead from the start (only the 0.1 µT noise left where IGRF says ~40 µT): the magnitude test declares
+/// it after its 3 s, and the spacecraft waits in SAFE with the rods off.
+#[test]
+fn dead_magnetometer_from_the_start_goes_safe_with_rods_off() {
+    let r = run(
+        &with_failed_mag("dead", 0.0, true, 60.0),
+        &RunOptions {
+            keep_series: true,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let s = &r.summary;
+    let (t_decl, why) = s.mag_declared_failed.clone().expect("never declared");
+    // 30 inconsistent cycles: the 30th at 2.9 s.
+    assert_eq!(why, "magnitude");
+    assert!((2.85..=2.95).contains(&t_decl), "{t_decl}");
+    assert_eq!(s.final_mode, "safe");
+    // Before the declaration B-dot differentiates the noise of a field-free sensor (saturated dipoles
+    // for 3 s, the price of the persistence); from it on the rods are off.
+    let ser = &r.series;
+    for (t, m) in ser.t_s.iter().zip(&ser.dipole_b_am2) {
+        if *t >= t_decl {
+            assert_eq!(*m, [0.0; 3], "{t}");
+        }
+    }
+}
+
+#[test]
+fn mag_failure_fields_are_validated() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/detumble-3u.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let with = |extra: &str| {
+        let t = text.replace("[sensors]", &format!("[sensors]\n{extra}"));
+        Scenario::load(&Source::from_text(&t))
+    };
+    assert!(with("mag_failure = \"frozen\"\nmag_failure_time_s = 100.0").is_ok());
+    for (bad, field) in [
+        ("mag_failure = \"stuck\"", "sensors.mag_failure"),
+        ("mag_failure_time_s = -1.0", "sensors.mag_failure_time_s"),
+        ("mag_failure_time_s = 1e12", "sensors.mag_failure_time_s"),
+    ] {
+        let e = with(bad).unwrap_err();
+        assert_eq!(e.field, field, "{bad}: {e}");
+        assert!(e.message.contains("allowed") && e.line > 0, "{e}");
+    }
+}
