@@ -11,6 +11,9 @@
 use crate::arrays::{to_f64_array, vec3_any};
 use crate::errors::{ConfigResultExt, input_error};
 use adcs_core::Real;
+use adcs_core::estimation::gyro_monitor::{
+    self, GyroFault, GyroMonitorConfig, GyroMonitorInput, GyroMonitorState,
+};
 use adcs_core::estimation::mag_monitor::{
     self, MagFault, MagMonitorConfig, MagMonitorInput, MagMonitorState,
 };
@@ -591,10 +594,171 @@ impl MagMonitor {
     }
 }
 
+enum GyroMonInner {
+    F32(GyroMonitorConfig<f32>, GyroMonitorState<f32>),
+    F64(GyroMonitorConfig<f64>, GyroMonitorState<f64>),
+}
+
+fn gyro_fault_name(f: GyroFault) -> &'static str {
+    match f {
+        GyroFault::None => "none",
+        GyroFault::Inconsistent => "inconsistent",
+        GyroFault::Frozen => "frozen",
+    }
+}
+
+/// Gyro health monitor (`adcs_core::estimation::gyro_monitor`): the gyro's rate perpendicular to the
+/// field against the magnetometer-derived one (residual low-passed with `smoothing`), above
+/// `abs_tol_rad_s + rel_tol·|P ω_gyro|` for `persistence_cycles` steps, or `frozen_cycles` bit-identical
+/// samples, declare it failed (latched). `step(gyro_b_rad_s, mag_b_t)` returns `{"failed",
+/// "newly_failed", "fault", "substitute_rate_b_rad_s", "status"}` (`fault`: `"none"`, `"inconsistent"`
+/// or `"frozen"`; the substitute is `None` while the witness warms up); `clear()` is the ground command.
+#[pyclass(module = "adcs", name = "GyroMonitor")]
+pub struct GyroMonitor {
+    inner: GyroMonInner,
+}
+
+#[pymethods]
+impl GyroMonitor {
+    #[new]
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (dt_s, min_field_t, smoothing, abs_tol_rad_s, rel_tol, persistence_cycles,
+                        frozen_cycles, *, precision = "f64"))]
+    fn new(
+        py: Python<'_>,
+        dt_s: f64,
+        min_field_t: f64,
+        smoothing: f64,
+        abs_tol_rad_s: f64,
+        rel_tol: f64,
+        persistence_cycles: u16,
+        frozen_cycles: u16,
+        precision: &str,
+    ) -> PyResult<Self> {
+        let inner = match precision {
+            "f64" => GyroMonInner::F64(
+                GyroMonitorConfig::new(
+                    dt_s,
+                    min_field_t,
+                    smoothing,
+                    abs_tol_rad_s,
+                    rel_tol,
+                    persistence_cycles,
+                    frozen_cycles,
+                )
+                .cfg(py, "GyroMonitorConfig")?,
+                GyroMonitorState::default(),
+            ),
+            "f32" => GyroMonInner::F32(
+                GyroMonitorConfig::new(
+                    dt_s as f32,
+                    min_field_t as f32,
+                    smoothing as f32,
+                    abs_tol_rad_s as f32,
+                    rel_tol as f32,
+                    persistence_cycles,
+                    frozen_cycles,
+                )
+                .cfg(py, "GyroMonitorConfig")?,
+                GyroMonitorState::default(),
+            ),
+            other => return Err(precision_error(py, other)),
+        };
+        Ok(Self { inner })
+    }
+
+    /// One monitor step: the gyro sample (rad/s, body; `None` if not read) and the magnetometer sample
+    /// of the cycle (T, body; `None` if not read or not trusted).
+    #[pyo3(signature = (gyro_b_rad_s = None, mag_b_t = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        gyro_b_rad_s: Option<&Bound<'py, PyAny>>,
+        mag_b_t: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let g = gyro_b_rad_s
+            .map(|v| vec3_any(v, "gyro_b_rad_s"))
+            .transpose()?;
+        let b = mag_b_t.map(|v| vec3_any(v, "mag_b_t")).transpose()?;
+        let (failed, newly, fault, sub, status) = match &mut self.inner {
+            GyroMonInner::F32(c, st) => {
+                let o = gyro_monitor::step(
+                    c,
+                    st,
+                    &GyroMonitorInput {
+                        gyro_b_rad_s: g.map(v3),
+                        mag_b_t: b.map(v3),
+                    },
+                );
+                let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
+                (o.failed, o.newly_failed, o.fault, sub, o.status)
+            }
+            GyroMonInner::F64(c, st) => {
+                let o = gyro_monitor::step(
+                    c,
+                    st,
+                    &GyroMonitorInput {
+                        gyro_b_rad_s: g.map(v3),
+                        mag_b_t: b.map(v3),
+                    },
+                );
+                let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
+                (o.failed, o.newly_failed, o.fault, sub, o.status)
+            }
+        };
+        let d = PyDict::new(py);
+        d.set_item("failed", failed)?;
+        d.set_item("newly_failed", newly)?;
+        d.set_item("fault", gyro_fault_name(fault))?;
+        d.set_item(
+            "substitute_rate_b_rad_s",
+            sub.map(|v| PyArray1::from_slice(py, &v)),
+        )?;
+        d.set_item("status", status.bits())?;
+        Ok(d)
+    }
+
+    /// The latched verdict.
+    #[getter]
+    fn failed(&self) -> bool {
+        match &self.inner {
+            GyroMonInner::F32(_, st) => st.failed(),
+            GyroMonInner::F64(_, st) => st.failed(),
+        }
+    }
+
+    /// Its cause: `"none"`, `"inconsistent"` or `"frozen"`.
+    #[getter]
+    fn fault(&self) -> &'static str {
+        gyro_fault_name(match &self.inner {
+            GyroMonInner::F32(_, st) => st.fault(),
+            GyroMonInner::F64(_, st) => st.fault(),
+        })
+    }
+
+    /// Clears the verdict and the counts, keeping the witness warm (ground command).
+    fn clear(&mut self) {
+        match &mut self.inner {
+            GyroMonInner::F32(_, st) => st.clear(),
+            GyroMonInner::F64(_, st) => st.clear(),
+        }
+    }
+
+    /// `"f32"` or `"f64"`.
+    #[getter]
+    fn precision(&self) -> &'static str {
+        match self.inner {
+            GyroMonInner::F32(..) => "f32",
+            GyroMonInner::F64(..) => "f64",
+        }
+    }
+}
+
 /// Adds the classes and functions to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Mekf>()?;
     m.add_class::<MagMonitor>()?;
+    m.add_class::<GyroMonitor>()?;
     m.add_function(wrap_pyfunction!(estimation_triad, m)?)?;
     m.add_function(wrap_pyfunction!(estimation_quest, m)?)?;
     Ok(())

@@ -10,7 +10,7 @@ import pytest
 
 import adcs
 from adcs.control import Status
-from adcs.estimation import MagMonitor, Mekf, quest, triad
+from adcs.estimation import GyroMonitor, MagMonitor, Mekf, quest, triad
 
 
 # --- numpy quaternion helpers (scalar first, Hamilton), independent of adcs --------------------------
@@ -317,3 +317,60 @@ def test_mag_monitor_rejects_bad_config():
     with pytest.raises(adcs.ConfigError) as e:
         MagMonitor(2e-6, 0.1, 5, 1)
     assert "frozen_cycles" in str(e.value)
+
+
+# --- gyro monitor ------------------------------------------------------------------------------------
+def _rot(axis_angle):
+    """Rotation matrix of a rotation vector (Rodrigues), numpy only."""
+    th = np.linalg.norm(axis_angle)
+    if th == 0.0:
+        return np.eye(3)
+    k = axis_angle / th
+    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + math.sin(th) * kx + (1 - math.cos(th)) * kx @ kx
+
+
+@pytest.mark.parametrize("precision", ["f64", "f32"])
+def test_gyro_monitor_dead_gyro_found_and_substitute_rate(precision):
+    # Tumbling at 0.84 rad/s in a fixed 40 µT field; the gyro dies at cycle 100. The residual low-pass
+    # (k = 0.1) crosses 0.06 rad/s at once (0.1 × 0.8 rad/s), then 20 inconsistent cycles declare.
+    mon = GyroMonitor(0.1, 1e-6, 0.1, 0.06, 0.25, 20, 50, precision=precision)
+    w = np.array([0.5, 0.55, -0.4])
+    b_i = np.array([2.4e-5, -1.6e-5, 2.7e-5])
+    r_ib = np.eye(3)
+    step_rot = _rot(w * 0.1)
+    declared = None
+    for k in range(200):
+        r_ib = r_ib @ step_rot  # body → inertial, body rate w
+        b_b = r_ib.T @ b_i
+        s = 1.0 if k % 2 == 0 else -1.0
+        gyro = (w if k < 100 else np.zeros(3)) + 1e-5 * s
+        out = mon.step(gyro, b_b)
+        if out["newly_failed"]:
+            declared = k
+    assert declared == 119
+    assert mon.failed and mon.fault == "inconsistent"
+    assert Status(out["status"]) & Status.SENSOR_FAILED
+    # The substitute is the low-passed ω⊥ = w − b̂(b̂·w): its component along w is |w| sin²θ exactly
+    # (the rest turns with the field and is attenuated by the filter).
+    b_hat = b_b / np.linalg.norm(b_b)
+    w_hat = w / np.linalg.norm(w)
+    along = np.linalg.norm(w) * (1.0 - np.dot(b_hat, w_hat) ** 2)
+    sub = out["substitute_rate_b_rad_s"]
+    assert abs(np.dot(sub, w_hat) - along) < 0.05 * along
+    mon.clear()
+    assert not mon.failed
+
+
+def test_gyro_monitor_frozen_and_config_errors():
+    mon = GyroMonitor(0.1, 1e-6, 0.1, 0.06, 0.25, 20, 5)
+    for k in range(4):
+        assert not mon.step([0.01, 0.02, 0.03], None)["failed"], k
+    out = mon.step([0.01, 0.02, 0.03], None)
+    assert out["failed"] and out["fault"] == "frozen" and out["substitute_rate_b_rad_s"] is None
+    with pytest.raises(adcs.ConfigError) as e:
+        GyroMonitor(0.1, 1e-6, 0.0, 0.06, 0.25, 20, 5)
+    assert "smoothing" in str(e.value)
+    with pytest.raises(adcs.ConfigError) as e:
+        GyroMonitor(0.1, 1e-6, 0.1, 0.0, 0.25, 20, 5)
+    assert "abs_tol_rad_s" in str(e.value)

@@ -9,7 +9,11 @@
 //!    1°/day, so holding it for 1 s costs 1e-5°).
 //! 2. **Determination** — the magnetometer health monitor ([`crate::estimation::mag_monitor`]: its
 //!    magnitude against the model's, a frozen output; a failed magnetometer is no longer used and is a
-//!    sensor fault for the mode manager, hence SAFE with the rods off), then the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
+//!    sensor fault for the mode manager, hence SAFE with the rods off), the gyro health monitor
+//!    ([`crate::estimation::gyro_monitor`]: its rate against the magnetometer-derived one, a frozen
+//!    output; a failed gyro is replaced, for the estimator and the laws, by the magnetometer-derived rate
+//!    perpendicular to the field, whose missing part along the field the MEKF's bias state absorbs),
+//!    then the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
 //!    the magnetometer and the Sun sensor against those models; initialised (and re-initialised on
 //!    divergence) from TRIAD ([`crate::estimation::triad`]). In *perfect-knowledge* mode the caller's truth
 //!    replaces the estimate (analysis only, e.g. seed B's study).
@@ -37,6 +41,9 @@ use crate::control::safe_sun_spin::{self, SafeSunSpinConfig, SafeSunSpinInput};
 use crate::control::sun_pointing_seed_b::{self, SunPointingConfig, SunPointingInput};
 use crate::control::{Status, bdot};
 use crate::error::ConfigError;
+use crate::estimation::gyro_monitor::{
+    self, GyroFault, GyroMonitorConfig, GyroMonitorInput, GyroMonitorState,
+};
 use crate::estimation::mag_monitor::{
     self, MagFault, MagMonitorConfig, MagMonitorInput, MagMonitorState,
 };
@@ -103,6 +110,9 @@ pub struct FswParams<T: Real> {
     /// Magnetometer health monitor (magnitude against the on-board field model, frozen output); `None`:
     /// no on-board detection.
     pub mag_monitor: Option<MagMonitorConfig<T>>,
+    /// Gyro health monitor (consistency with the magnetometer-derived rate, frozen output); `None`: no
+    /// on-board detection.
+    pub gyro_monitor: Option<GyroMonitorConfig<T>>,
 }
 
 /// Validated configuration of the flight cycle.
@@ -180,6 +190,8 @@ pub struct FswState<T: Real> {
     pub rod_monitor: RodMonitorState,
     /// Magnetometer monitor state (its latched verdict; `clear()` on a ground command).
     pub mag_monitor: MagMonitorState<T>,
+    /// Gyro monitor state (its latched verdict; `clear()` on a ground command).
+    pub gyro_monitor: GyroMonitorState<T>,
     /// Dipole commanded by the previous cycle (what the rods were driven at when the currents of this
     /// cycle's [`FswInput::rod_current_a`] were sensed).
     last_dipole_b_am2: Vector3<T>,
@@ -215,6 +227,7 @@ impl<T: Real> Default for FswState<T> {
             replan: ReplanState::default(),
             rod_monitor: RodMonitorState::default(),
             mag_monitor: MagMonitorState::default(),
+            gyro_monitor: GyroMonitorState::default(),
             last_dipole_b_am2: Vector3::zeros(),
             igrf_countdown: 0,
             igrf_coeffs: IgrfCoeffs::zero(),
@@ -339,6 +352,10 @@ pub struct FswOutput<T: Real> {
     /// The magnetometer monitor's latched verdict ([`MagFault::None`]: healthy or not monitored). While
     /// failed, the magnetometer is not used and the mode manager sees a sensor fault.
     pub mag_fault: MagFault,
+    /// The gyro monitor's latched verdict ([`GyroFault::None`]: healthy or not monitored). While failed,
+    /// the gyro is not used: the magnetometer-derived rate perpendicular to the field stands in for it
+    /// (the law status then carries `SENSOR_FAILED`).
+    pub gyro_fault: GyroFault,
 }
 
 fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
@@ -417,7 +434,7 @@ pub fn step<T: Real>(
     let p = &cfg.p;
     st.cycles = st.cycles.saturating_add(1);
     let mut mag_b = finite_or_none(input.mag_b_t);
-    let gyro_b = finite_or_none(input.gyro_b_rad_s);
+    let mut gyro_b = finite_or_none(input.gyro_b_rad_s);
     let sun_meas_b = finite_or_none(input.sun_b).and_then(|s| normalize(&s, T::lit(1e-3)));
     let r_i = finite_or_none(input.r_i_m);
     let v_i = finite_or_none(input.v_i_m_s);
@@ -442,6 +459,29 @@ pub fn step<T: Real>(
             out.fault
         }
         None => MagFault::None,
+    };
+    // Gyro health against the rate the (trusted) magnetometer sees; a failed gyro is replaced by that
+    // rate (the part perpendicular to the field), for the estimator too: the MEKF's bias state then
+    // absorbs the slowly varying part it lacks (the rate along the field). NOTE: measured on detumble-3u
+    // with the gyro dead at 1000 s, Sun pointing reached at 12 646 s (Sun angle mean 16.5°, max 32.7°);
+    // with the estimator run without rates and the substitute given to the laws directly, 24 147 s
+    // (mean 28.1°, max 78.3°) and lost again.
+    let (gyro_fault, substitute_rate) = match &p.gyro_monitor {
+        Some(m) => {
+            let out = gyro_monitor::step(
+                m,
+                &mut st.gyro_monitor,
+                &GyroMonitorInput {
+                    gyro_b_rad_s: gyro_b,
+                    mag_b_t: mag_b,
+                },
+            );
+            if out.failed {
+                gyro_b = out.substitute_rate_b_rad_s;
+            }
+            (out.fault, out.substitute_rate_b_rad_s)
+        }
+        None => (GyroFault::None, None),
     };
     // The Sun moves ~1°/day in J2000: evaluated with the IGRF (every `igrf_period_steps`), held between.
     if st.sun_countdown == 0 || !st.sun_valid {
@@ -510,18 +550,23 @@ pub fn step<T: Real>(
         );
         mekf_status = out.status;
         let initialized = out.status.initialized;
+        let gyro_failed = gyro_fault != GyroFault::None;
         Knowledge {
             q_ib: out.q_ib,
-            // Before initialisation the raw gyro is the best rate.
-            omega_ib_b: if initialized {
-                out.omega_ib_b
-            } else {
-                gyro_b.unwrap_or_else(Vector3::zeros)
+            // Before initialisation the raw gyro (or its substitute) is the best rate.
+            omega_ib_b: match (gyro_failed, initialized) {
+                (_, true) => out.omega_ib_b,
+                (true, false) => substitute_rate.unwrap_or_else(Vector3::zeros),
+                (false, false) => gyro_b.unwrap_or_else(Vector3::zeros),
             },
             bias_b: out.bias_b,
             sigma_att_rad: out.sigma_att_rad,
             attitude_valid: initialized && !out.status.initialized_now,
-            rate_valid: gyro_b.is_some(),
+            rate_valid: if gyro_failed {
+                substitute_rate.is_some()
+            } else {
+                gyro_b.is_some()
+            },
         }
     };
 
@@ -695,13 +740,18 @@ pub fn step<T: Real>(
             Vector3::zeros()
         },
         mode,
-        law_status: cmd.status,
+        law_status: if gyro_fault == GyroFault::None {
+            cmd.status
+        } else {
+            cmd.status | Status::SENSOR_FAILED
+        },
         knowledge,
         mekf: mekf_status,
         b_ref_i_t: b_ref_i.unwrap_or_else(Vector3::zeros),
         sun_i,
         rods_failed,
         mag_fault,
+        gyro_fault,
     }
 }
 
@@ -821,6 +871,16 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
         )?),
         // 2 µT + 10 % of |B| (noise, IGRF degree 10, calibration scale), 3 s; frozen for 5 s.
         mag_monitor: Some(MagMonitorConfig::new(l(2e-6), l(0.1), 30, 50)?),
+        // Witness low-passed at 0.05 (2 s), 0.06 rad/s + 25 %, 5 s; frozen for 5 s.
+        gyro_monitor: Some(GyroMonitorConfig::new(
+            dt,
+            l(1e-6),
+            l(0.05),
+            l(0.06),
+            l(0.25),
+            50,
+            50,
+        )?),
     })
 }
 
@@ -1075,6 +1135,82 @@ mod tests {
         assert!(st.mag_monitor.failed());
     }
 
+    /// A gyro that dies (reads only noise) while tumbling at 50°/s: its monitor finds it against the
+    /// magnetometer-derived rate, the cycle runs on that rate and stays in DETUMBLE; blind (no monitor),
+    /// the mode manager believes the reading and leaves DETUMBLE after its 60 s calm time.
+    #[test]
+    fn dead_gyro_while_tumbling_is_replaced_by_the_magnetometer_rate() {
+        let w = Vector3::new(0.5, 0.55, -0.4);
+        let r = input::<f64>(Vector3::zeros(), Vector3::zeros())
+            .r_i_m
+            .unwrap();
+        let b_i = igrf::field_eci(epoch(), &r, 10).0;
+        let run = |monitor: bool| {
+            let p = example_params::<f64>().unwrap();
+            let p = if monitor {
+                p
+            } else {
+                FswParams {
+                    gyro_monitor: None,
+                    ..p
+                }
+            };
+            let cfg = FswConfig::new(p).unwrap();
+            let mut st = FswState::default();
+            let mut q = UnitQuaternion::identity();
+            let mut declared = None;
+            let mut left_detumble = None;
+            let mut last = None;
+            for k in 0..1000 {
+                q *= crate::math::propagate::exp_rotation(&(w * 0.1));
+                let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+                let gyro = if k < 100 { w } else { Vector3::zeros() } + Vector3::repeat(1e-5 * s);
+                let mag = q.inverse() * b_i + Vector3::repeat(1e-9 * s);
+                let out = step(&cfg, &mut st, &input(mag, gyro));
+                if out.gyro_fault != GyroFault::None && declared.is_none() {
+                    declared = Some(k);
+                }
+                if out.mode.mode != crate::modes::Mode::Detumble && left_detumble.is_none() {
+                    left_detumble = Some(k);
+                }
+                last = Some(out);
+            }
+            (declared, left_detumble, last.unwrap())
+        };
+        let (declared, left, out) = run(true);
+        // The gyro dies at cycle 100; the residual low-pass (k = 0.05) crosses 0.06 rad/s on the second
+        // cycle (0.041, then 0.080 rad/s for the 0.82 rad/s it lost), then 50 inconsistent cycles.
+        assert_eq!(declared, Some(150));
+        assert_eq!(out.gyro_fault, GyroFault::Inconsistent);
+        assert_eq!(left, None, "left DETUMBLE at cycle {left:?}");
+        assert!(out.law_status.contains(Status::SENSOR_FAILED));
+        // The knowledge rate is the low-passed ω⊥ = w − b̂(b̂·w). In the body the field turns about w,
+        // so ω⊥ is a constant part along w, |w| sin²θ (θ the angle between w and the field, constant),
+        // plus a part turning with the field, which the 2 s low-pass attenuates at this 0.84 rad/s.
+        let w_hat = w.normalize();
+        let cos_theta = (q_last_field(&b_i, &w, 1000)).normalize().dot(&w_hat);
+        let along = w.norm() * (1.0 - cos_theta * cos_theta);
+        let got = out.knowledge.omega_ib_b;
+        assert!(
+            (got.dot(&w_hat) - along).abs() < 0.05 * along && got.norm() <= w.norm(),
+            "{got:?}: {} along w vs {along}",
+            got.dot(&w_hat)
+        );
+        let (declared, left, _) = run(false);
+        assert_eq!(declared, None);
+        // Calm for the 60 s of example_params (600 cycles) from the gyro's death at cycle 100.
+        assert!(left.is_some_and(|k| (690..=710).contains(&k)), "{left:?}");
+    }
+
+    /// The body-frame field after `n` cycles of 0.1 s at body rate `w` from the identity.
+    fn q_last_field(b_i: &Vector3<f64>, w: &Vector3<f64>, n: u32) -> Vector3<f64> {
+        let mut q = UnitQuaternion::identity();
+        for _ in 0..n {
+            q *= crate::math::propagate::exp_rotation(&(w * 0.1));
+        }
+        q.inverse() * b_i
+    }
+
     /// Target tracking with the x rod failed: the quaternion-feedback torque demand itself is allocated
     /// to the y and z rods (the nominal allocation of it saturates here).
     #[test]
@@ -1097,8 +1233,11 @@ mod tests {
             if out.mode.mode == crate::modes::Mode::TargetTracking {
                 break;
             }
-            // ±1 nT of "noise": bit-identical samples would be a frozen magnetometer to its monitor.
-            inp.mag_b_t = Some(b_b + Vector3::repeat(if k % 2 == 0 { 1e-9 } else { -1e-9 }));
+            // ±1 nT and ±1e-6 rad/s of "noise": bit-identical samples would be a frozen sensor to its
+            // monitor.
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            inp.mag_b_t = Some(b_b + Vector3::repeat(1e-9 * s));
+            inp.gyro_b_rad_s = Some(Vector3::repeat(1e-6 * s));
             inp.command = if out.mode.mode == crate::modes::Mode::SunPointing {
                 ModeCommand::GoTargetTracking
             } else {
@@ -1107,6 +1246,10 @@ mod tests {
             out = step(&cfg, &mut st, &inp);
         }
         assert_eq!(out.mode.mode, crate::modes::Mode::TargetTracking);
+        assert_eq!(
+            (out.mag_fault, out.gyro_fault),
+            (MagFault::None, GyroFault::None)
+        );
         inp.command = ModeCommand::None;
         inp.rods_failed = [true, false, false];
         let mut st_healthy = st;

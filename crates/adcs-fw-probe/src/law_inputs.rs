@@ -368,6 +368,26 @@ pub static MAG_MONITOR_META: [(usize, bool); 6] = [
     (3, true),
 ];
 
+/// `[gyro (3) rad/s, field (3) T]` for `gyro_monitor::step` (0.1 s, k = 0.05, 0.06 rad/s + 25 %, 50
+/// cycles, frozen 50).
+pub static GYRO_MONITOR: Inputs<6, 4> = Inputs::new([
+    [0.5, 0.55, -0.4, 2.4e-5, -1.6e-5, 2.7e-5], // a tumble, the field of the primed sequence
+    [0.0, 0.0, 0.0, 2.4e-5, -1.6e-5, 2.7e-5],   // dead gyro
+    [0.5, 0.55, -0.4, NAN, 0.0, 0.0],           // no field: the frozen test only
+    [NAN, 0.0, 0.0, 2.4e-5, -1.6e-5, 2.7e-5],   // unusable gyro (stale)
+]);
+
+/// `(row of GYRO_MONITOR, primed)`: primed = a warm witness (60 cycles of a 0.05 rad/s turn) and 49
+/// inconsistent cycles and 49 repeats of the row's gyro sample (the step that declares).
+pub static GYRO_MONITOR_META: [(usize, bool); 6] = [
+    (0, false),
+    (1, false),
+    (0, true),
+    (1, true),
+    (2, true),
+    (3, true),
+];
+
 /// `(row of ROD_MONITOR, primed)`: primed = from a state one inconsistent cycle short of the persistence
 /// on every rod (the step that declares).
 pub static ROD_MONITOR_META: [(usize, bool); 6] = [

@@ -20,7 +20,9 @@ use adcs_core::control::{
     time_sharing,
 };
 use adcs_core::estimation::observation::VectorObservation;
-use adcs_core::estimation::{css, gyroless_rate, mag_calibration, mag_monitor, mekf, quest, triad};
+use adcs_core::estimation::{
+    css, gyro_monitor, gyroless_rate, mag_calibration, mag_monitor, mekf, quest, triad,
+};
 use adcs_core::guidance::inverse_dynamics::{GgAeroModel, InverseDynamicsConfig};
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic};
 use adcs_core::guidance::{fourier, inverse_dynamics, replan};
@@ -424,6 +426,60 @@ pub fn mag_monitor<T: Scalar>() -> Stats {
             mag_monitor::MagMonitorState::default()
         };
         Some(mag_monitor::step(&cfg, &mut st, &input(i)?))
+    })
+}
+
+/// `estimation::gyro_monitor::step` (0.1 s, 1 µT, k = 0.05, 0.06 rad/s + 25 %, 50 cycles, frozen 50).
+pub fn gyro_monitor<T: Scalar>() -> Stats {
+    let l = T::lit;
+    let Ok(cfg) =
+        gyro_monitor::GyroMonitorConfig::new(l(0.1), l(1e-6), l(0.05), l(0.06), l(0.25), 50, 50)
+    else {
+        return Stats::default();
+    };
+    let rows = T::pick(&li::GYRO_MONITOR);
+    let input = |i: usize| {
+        let &[gx, gy, gz, bx, by, bz] = rows.get(i)?;
+        Some(gyro_monitor::GyroMonitorInput {
+            gyro_b_rad_s: Some(v3(gx, gy, gz)),
+            mag_b_t: Some(v3(bx, by, bz)),
+        })
+    };
+    // Primed (untimed): the field turning at 0.05 rad/s about z for 109 cycles while the gyro repeats
+    // the row's sample, so that the timed step's turn is the next one and both counts are one short.
+    let turn = |k: u32| {
+        let (s, c) = (l(0.005 * f64::from(k))).sin_cos();
+        let (x, y, z) = (l(2.4e-5), l(-1.6e-5), l(2.7e-5));
+        v3(c * x - s * y, s * x + c * y, z)
+    };
+    let primed = |i: usize| {
+        let mut st = gyro_monitor::GyroMonitorState::default();
+        if let Some(row) = input(i) {
+            for k in 0..109 {
+                gyro_monitor::step(
+                    &cfg,
+                    &mut st,
+                    &gyro_monitor::GyroMonitorInput {
+                        mag_b_t: Some(turn(k)),
+                        ..row
+                    },
+                );
+            }
+        }
+        st
+    };
+    let primed = [primed(0), primed(1), primed(2), primed(3)];
+    time(&li::GYRO_MONITOR_META, |&(i, p): &(usize, bool)| {
+        let mut st = if p {
+            *primed.get(i)?
+        } else {
+            gyro_monitor::GyroMonitorState::default()
+        };
+        let mut inp = input(i)?;
+        if p && inp.mag_b_t.is_some_and(|b| b.x.is_finite()) {
+            inp.mag_b_t = Some(turn(109));
+        }
+        Some(gyro_monitor::step(&cfg, &mut st, &inp))
     })
 }
 

@@ -136,6 +136,7 @@ static STEPS: &[Step] = &steps! {
     "actuation.rod_drive" => "actuation.rod_drive", rod_drive, [f32, f64];
     "actuation.rod_monitor" => "actuation.rod_monitor", rod_monitor, [f32, f64];
     "estimation.mag_monitor" => "estimation.mag_monitor", mag_monitor, [f32, f64];
+    "estimation.gyro_monitor" => "estimation.gyro_monitor", gyro_monitor, [f32, f64];
     "modes.step" => "modes.step", modes, [f32, f64];
     "guidance.quintic_plan" => "guidance.quintic_replan", quintic_plan, [f32, f64];
     "guidance.quintic_evaluate" => "guidance.quintic_eval", quintic_eval, [f32, f64];

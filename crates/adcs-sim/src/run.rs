@@ -49,6 +49,7 @@ use adcs_core::actuation::rod_monitor::RodMonitorConfig;
 use adcs_core::app::{self, FswConfig, FswInput, FswParams, FswState, SunPointingLaw};
 use adcs_core::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
 use adcs_core::estimation::css::{self, CSS_MAX_SENSORS, CssConfig, CssThresholds};
+use adcs_core::estimation::gyro_monitor::{GyroFault, GyroMonitorConfig};
 use adcs_core::estimation::mag_monitor::{MagFault, MagMonitorConfig};
 use adcs_core::estimation::{mekf, triad::TriadConfig};
 use adcs_core::models::time::Epoch as CoreEpoch;
@@ -154,6 +155,8 @@ pub struct Summary {
     /// First time the flight cycle's magnetometer monitor declared the magnetometer failed, s, and why
     /// (`"magnitude"` or `"frozen"`); `None` if it never did.
     pub mag_declared_failed: Option<(f64, String)>,
+    /// The same for the gyro monitor (`"inconsistent"` or `"frozen"`).
+    pub gyro_declared_failed: Option<(f64, String)>,
     /// Seed A eq. (12) Φ between the achieved and the target attitude in the trajectory frame at the end, deg.
     pub reorientation_error_deg: Option<f64>,
     /// Largest spatial angle of attack (body x against the flow) over the second half of the run, deg.
@@ -251,6 +254,9 @@ impl std::fmt::Display for Summary {
         }
         if let Some((t, why)) = &self.mag_declared_failed {
             writeln!(f, "magnetometer failed {why}@{t:.1}s (FSW)")?;
+        }
+        if let Some((t, why)) = &self.gyro_declared_failed {
+            writeln!(f, "gyro failed         {why}@{t:.1}s (FSW)")?;
         }
         writeln!(
             f,
@@ -509,6 +515,29 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
         } else {
             None
         },
+        gyro_monitor: if f.gyro_monitor {
+            // The residual's noise: the chord of two samples with σ_B/|B| direction noise each (|B| =
+            // 20 µT, a LEO minimum), per axis √2 σ_B/(|B| dt), low-passed with k = 0.05 (× √(k/(2 − k))).
+            let k: f64 = 0.05;
+            let dt_s = 1.0 / f.rate_hz;
+            let sigma =
+                2f64.sqrt() * sc.sensors.mag_noise_t / 20e-6 / dt_s * (k / (2.0 - k)).sqrt();
+            let persistence = (5.0 * f.rate_hz).ceil().clamp(3.0, 10_000.0) as u16;
+            Some(
+                GyroMonitorConfig::new(
+                    l(dt_s),
+                    l(1e-6),
+                    l(k),
+                    l((6.0 * sigma).clamp(0.02, 1.0)),
+                    l(0.25),
+                    persistence,
+                    persistence.max(2),
+                )
+                .map_err(cfg_err("fsw.gyro_monitor"))?,
+            )
+        } else {
+            None
+        },
         mag_monitor: if f.mag_monitor {
             // τ_abs: 2 µT (on-board IGRF degree and age), plus the uncalibrated bias and 5σ of the
             // noise on the norm of three axes; τ_rel 10 %; 3 s (at least 3 cycles); frozen for 5 s.
@@ -591,6 +620,9 @@ mod msg {
         /// The magnetometer monitor's verdict (`adcs_core::estimation::mag_monitor::MagFault`: 0 healthy,
         /// 1 magnitude, 2 frozen).
         pub mag_fault: u8,
+        /// The gyro monitor's verdict (`adcs_core::estimation::gyro_monitor::GyroFault`: 0 healthy,
+        /// 1 inconsistent with the magnetometer-derived rate, 2 frozen).
+        pub gyro_fault: u8,
     }
 }
 
@@ -648,6 +680,7 @@ struct FlightOut {
     law_status: u32,
     rods_failed: [bool; 3],
     mag_fault: MagFault,
+    gyro_fault: GyroFault,
     q_est: UnitQuaternion<f64>,
     omega_est: Vector3<f64>,
     bias_est: Vector3<f64>,
@@ -737,6 +770,7 @@ impl<T: Real> Flight<T> {
             law_status: out.law_status.bits(),
             rods_failed: out.rods_failed,
             mag_fault: out.mag_fault,
+            gyro_fault: out.gyro_fault,
             q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
                 k.q_ib.w.to_f64(),
                 k.q_ib.i.to_f64(),
@@ -1008,6 +1042,7 @@ fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Chan
                     ("mode_name", "string"),
                     ("status_word", "integer"),
                     ("mag_fault", "integer"),
+                    ("gyro_fault", "integer"),
                 ],
             ),
         )?,
@@ -1199,6 +1234,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut rods_declared_failed_s: [Option<f64>; 3] = [None; 3];
     let mut mag_declared_failed: Option<(f64, String)> = None;
     let mut mag_frozen_sample: Option<Vector3<f64>> = None;
+    let mut gyro_declared_failed: Option<(f64, String)> = None;
+    let mut gyro_frozen_sample: Option<Vector3<f64>> = None;
     let mut attack_cos_min_late = 1.0f64;
     let mut fsw_samples: Vec<f64> =
         Vec::with_capacity((n_ticks / FLIGHT_TIMING_EVERY + 1) as usize);
@@ -1289,7 +1326,14 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 }
                 _ => mag.measure(&b_b, &Vector3::zeros()),
             };
-            let gyro_meas = gyro.measure(&omega_prev_mean);
+            let gyro_meas = match se.gyro_failure.as_str() {
+                "dead" if t >= se.gyro_failure_time_s => gyro.measure(&Vector3::zeros()),
+                "frozen" if t >= se.gyro_failure_time_s => {
+                    let m = gyro.measure(&omega_prev_mean);
+                    *gyro_frozen_sample.get_or_insert(m)
+                }
+                _ => gyro.measure(&omega_prev_mean),
+            };
             css_sensors.measure(&sun_b_true, lit, None, &mut currents);
             let (r_meas, v_meas) = gnss.measure(&x.r_i_m, &x.v_i_m_s);
 
@@ -1338,6 +1382,14 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     "magnitude"
                 };
                 mag_declared_failed = Some((t, why.to_owned()));
+            }
+            if fo.gyro_fault != GyroFault::None && gyro_declared_failed.is_none() {
+                let why = if fo.gyro_fault == GyroFault::Frozen {
+                    "frozen"
+                } else {
+                    "inconsistent"
+                };
+                gyro_declared_failed = Some((t, why.to_owned()));
             }
             if last_mode != Some(fo.mode) {
                 timeline.push((t, mode_name(fo.mode).to_owned()));
@@ -1455,6 +1507,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                             mode_name: mode_name(fo.mode),
                             status_word: fo.mode_word,
                             mag_fault: fo.mag_fault as u8,
+                            gyro_fault: fo.gyro_fault as u8,
                         },
                     )?;
                     log.write(
@@ -1586,6 +1639,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         rod_energy_j: rod_energy,
         rods_declared_failed_s,
         mag_declared_failed,
+        gyro_declared_failed,
         attack_angle_max_late_deg: attack_cos_min_late.clamp(-1.0, 1.0).acos().to_degrees(),
         reorientation_error_deg: sc.fsw.target_q_ob_wxyz.and_then(|q| {
             let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;

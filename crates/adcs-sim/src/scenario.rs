@@ -443,6 +443,12 @@ pub struct SensorsSpec {
     pub mag_failure: String,
     /// When the magnetometer fails, s after the start.
     pub mag_failure_time_s: f64,
+    /// Gyro failure injected at `gyro_failure_time_s`: `"none"`, `"dead"` (the sensing element reads no
+    /// rate: only bias and noise remain) or `"frozen"` (the output holds the sample taken at the failure
+    /// time, bit for bit).
+    pub gyro_failure: String,
+    /// When the gyro fails, s after the start.
+    pub gyro_failure_time_s: f64,
 }
 
 impl Default for SensorsSpec {
@@ -458,6 +464,8 @@ impl Default for SensorsSpec {
             rod_current_noise_a: 1e-3,
             mag_failure: "none".into(),
             mag_failure_time_s: 0.0,
+            gyro_failure: "none".into(),
+            gyro_failure_time_s: 0.0,
         }
     }
 }
@@ -563,6 +571,12 @@ pub struct FswSpec {
     /// above 2 µT + |`sensors.mag_bias_t`| + 5√3 `sensors.mag_noise_t` + 10 % of `|B_IGRF|` for 3 s, or
     /// 5 s of bit-identical samples, declares the magnetometer failed (not used any more; SAFE).
     pub mag_monitor: bool,
+    /// On-board gyro monitor (`adcs_core::estimation::gyro_monitor`): the gyro's rate perpendicular to
+    /// the field against the magnetometer-derived one, residual low-passed over 2 s, above 6σ of that
+    /// residual's noise (from `sensors.mag_noise_t` on a 20 µT field, at least 0.02 rad/s) + 25 % for
+    /// 5 s, or 5 s of bit-identical samples, declares the gyro failed; the flight software then runs on
+    /// the magnetometer-derived rate.
+    pub gyro_monitor: bool,
 }
 
 impl Default for FswSpec {
@@ -587,6 +601,7 @@ impl Default for FswSpec {
             handover_s: 15.0,
             rod_monitor: true,
             mag_monitor: true,
+            gyro_monitor: true,
         }
     }
 }
@@ -800,21 +815,28 @@ impl Scenario {
             0.0,
             1.0,
         );
-        if !["none", "dead", "frozen"].contains(&se.mag_failure.as_str()) {
-            c.fail(
+        for (field, mode, time_field, t) in [
+            (
                 "sensors.mag_failure",
-                format!(
-                    "{:?}; allowed \"none\", \"dead\", \"frozen\"",
-                    se.mag_failure
-                ),
-            );
+                &se.mag_failure,
+                "sensors.mag_failure_time_s",
+                se.mag_failure_time_s,
+            ),
+            (
+                "sensors.gyro_failure",
+                &se.gyro_failure,
+                "sensors.gyro_failure_time_s",
+                se.gyro_failure_time_s,
+            ),
+        ] {
+            if !["none", "dead", "frozen"].contains(&mode.as_str()) {
+                c.fail(
+                    field,
+                    format!("{mode:?}; allowed \"none\", \"dead\", \"frozen\""),
+                );
+            }
+            c.range(time_field, t, 0.0, self.duration_s.max(0.0));
         }
-        c.range(
-            "sensors.mag_failure_time_s",
-            se.mag_failure_time_s,
-            0.0,
-            self.duration_s.max(0.0),
-        );
         let a = &self.actuators;
         c.range_all("actuators.max_dipole_am2", &a.max_dipole_am2, 1e-6, 1e5);
         let f = &self.fsw;

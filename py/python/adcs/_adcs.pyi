@@ -78,6 +78,7 @@ __all__ = [
     "RodDrive",
     "RodMonitor",
     "MagMonitor",
+    "GyroMonitor",
     "Quintic",
     "GgAeroModel",
     "InverseDynamics",
@@ -523,6 +524,31 @@ class MagMonitor:
     ) -> MagMonitor: ...
     def step(
         self, mag_b_t: Optional[ArrayLike] = None, b_ref_norm_t: Optional[float] = None
+    ) -> Dict[str, Any]: ...
+    @property
+    def failed(self) -> bool: ...
+    @property
+    def fault(self) -> str: ...
+    def clear(self) -> None: ...
+    @property
+    def precision(self) -> str: ...
+
+@final
+class GyroMonitor:
+    def __new__(
+        cls,
+        dt_s: float,
+        min_field_t: float,
+        smoothing: float,
+        abs_tol_rad_s: float,
+        rel_tol: float,
+        persistence_cycles: int,
+        frozen_cycles: int,
+        *,
+        precision: str = "f64",
+    ) -> GyroMonitor: ...
+    def step(
+        self, gyro_b_rad_s: Optional[ArrayLike] = None, mag_b_t: Optional[ArrayLike] = None
     ) -> Dict[str, Any]: ...
     @property
     def failed(self) -> bool: ...

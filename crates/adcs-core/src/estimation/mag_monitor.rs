@@ -27,6 +27,7 @@
 use crate::Real;
 use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::estimation::fdir::{RepeatCount, check_cycles, persist};
 use crate::math::vector::{all_finite, norm};
 use nalgebra::Vector3;
 
@@ -70,18 +71,7 @@ impl<T: Real> MagMonitorConfig<T> {
             "[1e-9, 1e-3]",
         )?;
         check::in_range(rel_tol, T::zero(), T::lit(0.99), "rel_tol", "[0, 0.99]")?;
-        if !(1..=10_000).contains(&persistence_cycles) {
-            return Err(ConfigError::OutOfRange {
-                field: "persistence_cycles",
-                allowed: "[1, 10000]",
-            });
-        }
-        if !(2..=10_000).contains(&frozen_cycles) {
-            return Err(ConfigError::OutOfRange {
-                field: "frozen_cycles",
-                allowed: "[2, 10000]",
-            });
-        }
+        check_cycles(persistence_cycles, frozen_cycles)?;
         Ok(Self {
             abs_tol_t,
             rel_tol,
@@ -118,9 +108,7 @@ pub enum MagFault {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MagMonitorState<T: nalgebra::Scalar> {
     magnitude_count: u16,
-    repeats: u16,
-    /// The previous usable sample (all zeros before the first: a zero sample is caught by magnitude).
-    last_b_t: Vector3<T>,
+    frozen: RepeatCount<T>,
     fault: MagFault,
 }
 
@@ -128,8 +116,7 @@ impl<T: Real> Default for MagMonitorState<T> {
     fn default() -> Self {
         Self {
             magnitude_count: 0,
-            repeats: 0,
-            last_b_t: Vector3::zeros(),
+            frozen: RepeatCount::new(),
             fault: MagFault::None,
         }
     }
@@ -234,14 +221,7 @@ pub fn step<T: Real>(
         Some(b) if !was_failed && all_finite(&b) => {
             // Frozen: bit-identical to the previous sample (`==` on floats; ±0 compare equal, which
             // only matters for a sensor reading exact zeros, which the magnitude test catches anyway).
-            let l = &st.last_b_t;
-            st.repeats = if b.x == l.x && b.y == l.y && b.z == l.z {
-                st.repeats.saturating_add(1)
-            } else {
-                0
-            };
-            st.last_b_t = b;
-            if st.repeats.saturating_add(1) >= cfg.frozen_cycles {
+            if st.frozen.update(&b) >= cfg.frozen_cycles {
                 st.fault = MagFault::Frozen;
             }
             match input.b_ref_norm_t {
@@ -249,11 +229,7 @@ pub fn step<T: Real>(
                     // An overflowed norm (finite but absurd readings) is not `<=` any threshold: it
                     // counts as inconsistent, as such a reading should.
                     let consistent = (norm(&b) - r).abs() <= cfg.abs_tol_t + cfg.rel_tol * r;
-                    st.magnitude_count = if consistent {
-                        0
-                    } else {
-                        st.magnitude_count.saturating_add(1)
-                    };
+                    persist(&mut st.magnitude_count, !consistent);
                     if st.magnitude_count >= cfg.persistence_cycles && st.fault == MagFault::None {
                         st.fault = MagFault::Magnitude;
                     }
@@ -443,8 +419,7 @@ mod tests {
             let c = cfg::<f64>();
             let mut st = MagMonitorState {
                 magnitude_count: 29,
-                repeats: 0,
-                last_b_t: Vector3::zeros(),
+                frozen: RepeatCount::new(),
                 fault: if prior { MagFault::Frozen } else { MagFault::None },
             };
             let out = step(&c, &mut st, &input(b, Some(r)));

@@ -1,9 +1,14 @@
-//! A failed magnetometer in the closed loop (`detumble-3u`). The simulator's magnetometer fails at a set
-//! time (`[sensors] mag_failure`): `"frozen"` holds one sample bit for bit, `"dead"` reads only its bias
-//! and noise. The flight cycle's magnetometer monitor (`estimation::mag_monitor`: the magnitude against
-//! the on-board IGRF for 3 s, or 5 s of identical samples) declares it failed; from then on neither the
-//! estimator nor the laws use it, and the mode manager's sensor fault takes the spacecraft to SAFE with
-//! the rods off (every law here needs the body field to make a torque).
+//! Failed sensors in the closed loop (`detumble-3u`).
+//!
+//! * **Magnetometer** (`[sensors] mag_failure`): `"frozen"` holds one sample bit for bit, `"dead"` reads
+//!   only its bias and noise. The flight cycle's magnetometer monitor (`estimation::mag_monitor`: the
+//!   magnitude against the on-board IGRF for 3 s, or 5 s of identical samples) declares it failed; from
+//!   then on neither the estimator nor the laws use it, and the mode manager's sensor fault takes the
+//!   spacecraft to SAFE with the rods off (every law here needs the body field to make a torque).
+//! * **Gyro** (`[sensors] gyro_failure`, the same two modes). The gyro monitor
+//!   (`estimation::gyro_monitor`: the gyro's rate perpendicular to the field against the
+//!   magnetometer-derived one for 5 s, or 5 s of identical samples) declares it failed; from then on
+//!   the magnetometer-derived rate stands in for it, in the estimator and the laws.
 //!
 //! The long runs are `#[ignore]` in debug; `scripts/test.sh` runs them in release.
 
@@ -11,7 +16,8 @@ use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
 use adcs_validation::{read_mcap, shipped_scenario};
 
-/// `detumble-3u` for `duration_s` with the magnetometer failing (`mode`) at `t_fail_s`.
+/// `detumble-3u` for `duration_s` with the magnetometer failing (`mode`) at `t_fail_s`, its monitor on or
+/// off.
 fn with_failed_mag(mode: &str, t_fail_s: f64, monitor: bool, duration_s: f64) -> Scenario {
     let mut sc = shipped_scenario("detumble-3u");
     sc.duration_s = duration_s;
@@ -134,7 +140,7 @@ fn dead_magnetometer_from_the_start_goes_safe_with_rods_off() {
 }
 
 #[test]
-fn mag_failure_fields_are_validated() {
+fn sensor_failure_fields_are_validated() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/detumble-3u.toml");
     let text = std::fs::read_to_string(path).unwrap();
@@ -144,6 +150,8 @@ fn mag_failure_fields_are_validated() {
     };
     assert!(with("mag_failure = \"frozen\"\nmag_failure_time_s = 100.0").is_ok());
     for (bad, field) in [
+        ("gyro_failure = \"noisy\"", "sensors.gyro_failure"),
+        ("gyro_failure_time_s = -5.0", "sensors.gyro_failure_time_s"),
         ("mag_failure = \"stuck\"", "sensors.mag_failure"),
         ("mag_failure_time_s = -1.0", "sensors.mag_failure_time_s"),
         ("mag_failure_time_s = 1e12", "sensors.mag_failure_time_s"),
@@ -151,5 +159,79 @@ fn mag_failure_fields_are_validated() {
         let e = with(bad).unwrap_err();
         assert_eq!(e.field, field, "{bad}: {e}");
         assert!(e.message.contains("allowed") && e.line > 0, "{e}");
+    }
+}
+
+/// `detumble-3u` (8 h) with the gyro failing (`mode`) at 1 000 s, mid-detumble (still ~40°/s), its
+/// monitor on or off.
+fn with_failed_gyro(mode: &str, monitor: bool) -> Scenario {
+    let mut sc = shipped_scenario("detumble-3u");
+    sc.sensors.gyro_failure = mode.to_owned();
+    sc.sensors.gyro_failure_time_s = 1000.0;
+    sc.fsw.gyro_monitor = monitor;
+    sc
+}
+
+/// The gyro dies or freezes mid-detumble. Found within its 5 s (plus the residual filter's two cycles),
+/// the cycle runs on the magnetometer-derived rate: detumbling is unaffected (B-dot needs no gyro) and
+/// the mode manager still sees the end of it, then the Sun spin reaches Sun pointing on that rate.
+/// Blind, a dead gyro makes the mode manager leave DETUMBLE at once while the spacecraft still tumbles,
+/// and a frozen one keeps it in DETUMBLE for ever.
+#[test]
+#[ignore = "four 8 h runs: run in release by scripts/test.sh"]
+fn failed_gyro_mid_detumble_is_found_and_replaced() {
+    let nominal_orbits = 1.573; // shipped detumble-3u, all sensors healthy
+    for (mode, why, window) in [
+        ("dead", "inconsistent", 1005.0..=1006.0),
+        ("frozen", "frozen", 1004.85..=1004.95),
+    ] {
+        let s = run(&with_failed_gyro(mode, true), &RunOptions::default())
+            .unwrap()
+            .summary;
+        println!("{mode}, monitored: {s}");
+        let (t_decl, w) = s.gyro_declared_failed.clone().expect("never declared");
+        assert_eq!(w, why);
+        assert!(window.contains(&t_decl), "{mode}: {t_decl}");
+        assert!(
+            s.to_string()
+                .contains(&format!("gyro failed         {why}@"))
+        );
+        // Measured (f32, seed 1): both 1.547 orbits to 1°/s; Sun pointing from 12 646 s (nominal
+        // 10 239 s), Sun angle mean 16.5°, max 32.7° (nominal 5.2°, 17.4°).
+        let orbits = s.orbits_to_1deg.expect("never below 1 deg/s");
+        assert!((orbits - nominal_orbits).abs() < 0.1, "{mode}: {orbits}");
+        assert_eq!(s.final_mode, "sun_pointing", "{mode}");
+        assert!(s.sun_angle_max_deg.unwrap() < 45.0, "{mode}");
+
+        let r = run(
+            &with_failed_gyro(mode, false),
+            &RunOptions {
+                keep_series: true,
+                ..RunOptions::default()
+            },
+        )
+        .unwrap();
+        let b = &r.summary;
+        println!("{mode}, blind: {b}");
+        assert_eq!(b.gyro_declared_failed, None);
+        let left = b.mode_timeline.iter().find(|(_, m)| m != "detumble");
+        match mode {
+            "dead" => {
+                // Measured: out of DETUMBLE at 1 947 s, the true rate then 16.6°/s.
+                let &(t_left, _) = left.expect("never left DETUMBLE");
+                let ser = &r.series;
+                let k = ser.t_s.iter().position(|t| *t >= t_left).unwrap();
+                let w = ser.omega_ib_b[k];
+                let rate = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+                    .sqrt()
+                    .to_degrees();
+                println!("blind: left DETUMBLE at {t_left:.0} s at {rate:.1} deg/s");
+                assert!(t_left < 3000.0 && rate > 5.0, "{t_left} {rate}");
+            }
+            _ => {
+                // The frozen tumble rate never looks calm: DETUMBLE for the whole 8 h.
+                assert!(left.is_none(), "{:?}", b.mode_timeline);
+            }
+        }
     }
 }

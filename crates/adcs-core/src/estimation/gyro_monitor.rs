@@ -1,0 +1,567 @@
+//! Gyro health monitor (FDIR): declares the gyro failed when its rate disagrees with the rate the
+//! magnetometer sees, or when its output is frozen; while failed, the magnetometer-derived rate stands in.
+//!
+//! Not from the seeds. The independent witness is the gyro-less rate of [`super::gyroless_rate`]:
+//! successive field samples give the body rate perpendicular to the field, `ω⊥ = (Ḃ × B)/|B|²`, without
+//! any attitude. The monitor runs that chord estimate (unfiltered) on every magnetometer sample, so that
+//! its witness is warm when the gyro dies.
+//!
+//! * **Consistency test**: per cycle the residual `e = P(ω_gyro − ω⊥,mag)`, with `P = I − b̂b̂ᵀ` the
+//!   projection perpendicular to the field (the only part the magnetometer sees), is low-passed,
+//!   `ē ← ē + k(e − ē)`, and `|ē|` compared with `τ = τ_abs + τ_rel |P ω_gyro|`. `|ē| > τ` adds one to a
+//!   count, `|ē| ≤ τ` resets it; a count reaching `persistence_cycles` declares the failure. Filtering
+//!   the residual, not the two rates apart, keeps a healthy gyro's residual at the witness's noise
+//!   whatever the rate (a filtered rate lags a tumble). `τ_abs` covers that noise (magnetometer noise
+//!   differenced over one cycle, then low-passed) and the field's own turn along the orbit (≈ 2e-3
+//!   rad/s); `τ_rel` the chord's cone error when the rate has a component along the field (first order in
+//!   `|ω| dt`) and the gyro's scale error. It catches a dead gyro (reads zero or noise) or a sign or axis
+//!   error while the spacecraft turns faster than about `τ_abs`, a scale factor far off, and a frozen
+//!   output once the true rate has moved away from it. Below `τ_abs` a dead gyro cannot be told from a
+//!   slow spin: that is the test's floor.
+//! * **Frozen test**: a healthy gyro's samples always differ by noise; `frozen_cycles` consecutive
+//!   bit-identical samples declare the failure.
+//!
+//! A declared failure is **latched** until [`GyroMonitorState::clear`] (a ground command). A missing or
+//! non-finite gyro sample, or a cycle whose witness is not ready, changes no consistency count
+//! (`STALE`). The witness is ready after `⌈3/k⌉` consecutive usable field samples (the filters have then
+//! come within 5 % of a constant input from a cold start or a gap).
+//!
+//! While failed, [`GyroMonitorOutput::substitute_rate_b_rad_s`] is the witness `ω⊥` low-passed with the
+//! same `k` (the component along the field is unobserved: zero; a tumble's turning `ω⊥` is attenuated
+//! by the filter, a slow rate is not). That is enough for the B-dot family, whose torque `m × B` cannot
+//! act along the field either, and a lower bound of `|ω|` for the mode manager's rate tests.
+
+use crate::Real;
+use crate::control::Status;
+use crate::error::{ConfigError, check};
+use crate::estimation::fdir::{RepeatCount, check_cycles, persist};
+use crate::estimation::gyroless_rate::{self, GyrolessConfig, GyrolessState, GyrolessStatus};
+use crate::math::{lin3, vector::all_finite, vector::norm};
+use nalgebra::Vector3;
+
+/// Validated monitor configuration.
+///
+/// ```
+/// use adcs_core::estimation::gyro_monitor::GyroMonitorConfig;
+/// // 10 Hz, 1 µT field floor, low-pass 0.05; 0.06 rad/s + 25 %, 5 s; frozen for 5 s.
+/// assert!(GyroMonitorConfig::new(0.1_f32, 1e-6, 0.05, 0.06, 0.25, 50, 50).is_ok());
+/// assert!(GyroMonitorConfig::new(0.1_f32, 1e-6, 0.05, 0.06, 1.0, 50, 50).is_err());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroMonitorConfig<T: Real> {
+    witness: GyrolessConfig<T>,
+    smoothing: T,
+    abs_tol_rad_s: T,
+    rel_tol: T,
+    persistence_cycles: u16,
+    frozen_cycles: u16,
+    warmup_cycles: u16,
+}
+
+impl<T: Real> GyroMonitorConfig<T> {
+    /// The cycle period `dt_s` (`> 0`, s), the smallest usable field `min_field_t` (`> 0`, T), the
+    /// low-pass gain `k` of the residual and of the substitute rate (in `(0, 1]`), the absolute
+    /// threshold `τ_abs` (rad/s, in `[1e-4, 1]`), the relative one `τ_rel` (in `[0, 0.99]`: a gyro reading
+    /// zero while turning must fail), the persistence of the consistency test in cycles (`[1, 10000]`)
+    /// and the number of identical samples that make a frozen output (`[2, 10000]`).
+    ///
+    /// ```
+    /// use adcs_core::estimation::gyro_monitor::GyroMonitorConfig;
+    /// assert!(GyroMonitorConfig::new(0.1_f64, 1e-6, 0.05, 0.0, 0.25, 50, 50).is_err());
+    /// assert!(GyroMonitorConfig::new(0.1_f64, 1e-6, 0.0, 0.06, 0.25, 50, 50).is_err());
+    /// assert!(GyroMonitorConfig::new(0.1_f64, 1e-6, 0.05, 0.06, 0.25, 50, 1).is_err());
+    /// ```
+    pub fn new(
+        dt_s: T,
+        min_field_t: T,
+        smoothing: T,
+        abs_tol_rad_s: T,
+        rel_tol: T,
+        persistence_cycles: u16,
+        frozen_cycles: u16,
+    ) -> Result<Self, ConfigError> {
+        // The chord estimate unfiltered, saturated below its aliasing limit π/dt.
+        let dt_s = check::positive(dt_s, "dt_s")?;
+        let witness = GyrolessConfig::new(dt_s, min_field_t, T::one(), T::lit(3.0) / dt_s)?;
+        // Same range and field name as GyrolessConfig's smoothing.
+        GyrolessConfig::new(dt_s, min_field_t, smoothing, T::one())?;
+        check::in_range(
+            abs_tol_rad_s,
+            T::lit(1e-4),
+            T::one(),
+            "abs_tol_rad_s",
+            "[1e-4, 1]",
+        )?;
+        check::in_range(rel_tol, T::zero(), T::lit(0.99), "rel_tol", "[0, 0.99]")?;
+        check_cycles(persistence_cycles, frozen_cycles)?;
+        // ⌈3/k⌉ for k in (0, 1] (GyrolessConfig's range), in [3, 10000].
+        let warm = (T::lit(3.0) / smoothing).ceil();
+        let warmup_cycles = if warm < T::lit(10_000.0) {
+            warm.to_f64() as u16
+        } else {
+            10_000
+        };
+        Ok(Self {
+            witness,
+            smoothing,
+            abs_tol_rad_s,
+            rel_tol,
+            persistence_cycles,
+            frozen_cycles,
+            warmup_cycles,
+        })
+    }
+}
+
+/// Why the gyro was declared failed (the `u8` value is stable for logs).
+///
+/// ```
+/// use adcs_core::estimation::gyro_monitor::GyroFault;
+/// assert_eq!(GyroFault::Inconsistent as u8, 1);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(u8)]
+pub enum GyroFault {
+    /// Healthy.
+    #[default]
+    None = 0,
+    /// The rate disagreed with the magnetometer-derived rate for the persistence time.
+    Inconsistent = 1,
+    /// The output repeated bit for bit for `frozen_cycles` samples.
+    Frozen = 2,
+}
+
+/// Monitor state: the witness, the counts, the previous sample and the latched verdict.
+///
+/// ```
+/// let s = adcs_core::estimation::gyro_monitor::GyroMonitorState::<f32>::default();
+/// assert!(!s.failed());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroMonitorState<T: Real> {
+    witness: GyrolessState<T>,
+    /// Consecutive usable witness samples (saturating).
+    warm: u16,
+    /// Low-passed residual `ē` and witness (the substitute rate), rad/s, body.
+    residual_lp: Vector3<T>,
+    witness_lp: Vector3<T>,
+    count: u16,
+    frozen: RepeatCount<T>,
+    fault: GyroFault,
+}
+
+impl<T: Real> Default for GyroMonitorState<T> {
+    fn default() -> Self {
+        Self {
+            witness: GyrolessState {
+                prev_b: None,
+                omega_perp_b: Vector3::zeros(),
+            },
+            warm: 0,
+            residual_lp: Vector3::zeros(),
+            witness_lp: Vector3::zeros(),
+            count: 0,
+            frozen: RepeatCount::new(),
+            fault: GyroFault::None,
+        }
+    }
+}
+
+impl<T: Real> GyroMonitorState<T> {
+    /// The latched verdict.
+    ///
+    /// ```
+    /// # use adcs_core::estimation::gyro_monitor::GyroMonitorState;
+    /// assert!(!GyroMonitorState::<f64>::default().failed());
+    /// ```
+    pub fn failed(&self) -> bool {
+        self.fault != GyroFault::None
+    }
+
+    /// The cause of the latched verdict ([`GyroFault::None`] while healthy).
+    ///
+    /// ```
+    /// # use adcs_core::estimation::gyro_monitor::{GyroFault, GyroMonitorState};
+    /// assert_eq!(GyroMonitorState::<f64>::default().fault(), GyroFault::None);
+    /// ```
+    pub fn fault(&self) -> GyroFault {
+        self.fault
+    }
+
+    /// Clears the verdict and the counts, keeping the witness and its warm-up (ground command).
+    ///
+    /// ```
+    /// # use adcs_core::estimation::gyro_monitor::GyroMonitorState;
+    /// let mut s = GyroMonitorState::<f32>::default();
+    /// s.clear();
+    /// assert!(!s.failed());
+    /// ```
+    pub fn clear(&mut self) {
+        *self = Self {
+            witness: self.witness,
+            warm: self.warm,
+            witness_lp: self.witness_lp,
+            ..Self::default()
+        };
+    }
+}
+
+/// One cycle's evidence.
+///
+/// ```
+/// use adcs_core::estimation::gyro_monitor::GyroMonitorInput;
+/// use nalgebra::Vector3;
+/// let i = GyroMonitorInput { gyro_b_rad_s: Some(Vector3::new(0.1_f32, 0.0, 0.0)),
+///     mag_b_t: Some(Vector3::new(2e-5, 0.0, 3e-5)) };
+/// assert!(i.gyro_b_rad_s.is_some());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroMonitorInput<T: nalgebra::Scalar> {
+    /// The gyro sample, body axes, rad/s; `None` if not read.
+    pub gyro_b_rad_s: Option<Vector3<T>>,
+    /// The magnetometer sample of the cycle (taken with the torquers off), body axes, T; `None` if not
+    /// read or not trusted.
+    pub mag_b_t: Option<Vector3<T>>,
+}
+
+/// Verdict of one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroMonitorOutput<T: nalgebra::Scalar> {
+    /// Latched verdict after this step.
+    pub failed: bool,
+    /// Declared by this step.
+    pub newly_failed: bool,
+    /// Its cause.
+    pub fault: GyroFault,
+    /// The magnetometer-derived rate perpendicular to the field (rad/s, body), for use in place of a
+    /// failed gyro; `None` while the witness is not ready (no field, or warming up).
+    pub substitute_rate_b_rad_s: Option<Vector3<T>>,
+    /// `SENSOR_FAILED` once failed; `STALE` if the consistency test could not run this step.
+    pub status: Status,
+}
+
+/// One monitor step (module doc).
+///
+/// ```
+/// use adcs_core::estimation::gyro_monitor::*;
+/// use adcs_core::math::quat::elementary_z;
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// // Low-pass 0.5: ready after 6 samples; 5 inconsistent cycles declare.
+/// let cfg = GyroMonitorConfig::new(0.1_f64, 1e-6, 0.5, 0.03, 0.25, 5, 50).unwrap();
+/// let mut st = GyroMonitorState::default();
+/// // Spinning at 0.5 rad/s about z, field ⊥ z, but the gyro reads nothing.
+/// let b_i = Vector3::new(3e-5, 0.0, 0.0);
+/// let mut q = UnitQuaternion::identity();
+/// let mut out = None;
+/// for k in 0..12 {
+///     q *= elementary_z(0.05);
+///     let gyro = Vector3::new(1e-4 * k as f64, 0.0, 0.0);
+///     out = Some(step(&cfg, &mut st, &GyroMonitorInput { gyro_b_rad_s: Some(gyro),
+///         mag_b_t: Some(q.inverse() * b_i) }));
+/// }
+/// let out = out.unwrap();
+/// assert!(out.failed);
+/// assert_eq!(out.fault, GyroFault::Inconsistent);
+/// assert!((out.substitute_rate_b_rad_s.unwrap() - Vector3::new(0.0, 0.0, 0.5)).norm() < 0.05);
+/// ```
+pub fn step<T: Real>(
+    cfg: &GyroMonitorConfig<T>,
+    st: &mut GyroMonitorState<T>,
+    input: &GyroMonitorInput<T>,
+) -> GyroMonitorOutput<T> {
+    let was_failed = st.failed();
+    let mut status = Status::OK;
+    let k = cfg.smoothing;
+    // The witness: the raw chord ω⊥ and the unit field of this cycle, or nothing. A gap restarts the
+    // warm-up (the chord needs two consecutive samples, the filters ⌈3/k⌉).
+    let witness = match input.mag_b_t {
+        Some(b) => {
+            let out = gyroless_rate::step(&cfg.witness, &mut st.witness, &b);
+            match out.status {
+                GyrolessStatus::Ok | GyrolessStatus::Saturated => {
+                    // `gyroless_rate` accepted `b`: finite and above its field floor.
+                    let raw = out.omega_perp_b;
+                    st.witness_lp += (raw - st.witness_lp) * k;
+                    st.warm = st.warm.saturating_add(1);
+                    Some((raw, b / norm(&b)))
+                }
+                GyrolessStatus::FirstSample | GyrolessStatus::InvalidField => None,
+            }
+        }
+        None => None,
+    };
+    if witness.is_none() {
+        st.warm = 0;
+    }
+    let ready = st.warm >= cfg.warmup_cycles;
+    match input.gyro_b_rad_s {
+        Some(g) if !was_failed && all_finite(&g) => {
+            if st.frozen.update(&g) >= cfg.frozen_cycles {
+                st.fault = GyroFault::Frozen;
+            }
+            match witness {
+                Some((raw, b_hat)) => {
+                    let g_perp = g - b_hat * lin3::dot(&b_hat, &g);
+                    let e = g_perp - raw;
+                    let e_perp = e - b_hat * lin3::dot(&b_hat, &e);
+                    st.residual_lp += (e_perp - st.residual_lp) * k;
+                    if ready {
+                        // An overflowed residual is not `<=` any threshold: inconsistent, as it
+                        // should be.
+                        let consistent = norm(&st.residual_lp)
+                            <= cfg.abs_tol_rad_s + cfg.rel_tol * norm(&g_perp);
+                        persist(&mut st.count, !consistent);
+                        if st.count >= cfg.persistence_cycles && st.fault == GyroFault::None {
+                            st.fault = GyroFault::Inconsistent;
+                        }
+                    } else {
+                        status |= Status::STALE;
+                    }
+                }
+                None => status |= Status::STALE,
+            }
+        }
+        _ if was_failed => {}
+        _ => status |= Status::STALE,
+    }
+    // An overflow (finite but absurd samples) must not poison the filters for later steps.
+    if !all_finite(&st.residual_lp) {
+        st.residual_lp = Vector3::zeros();
+    }
+    if !all_finite(&st.witness_lp) {
+        st.witness_lp = Vector3::zeros();
+    }
+    let failed = st.failed();
+    if failed {
+        status |= Status::SENSOR_FAILED;
+    }
+    GyroMonitorOutput {
+        failed,
+        newly_failed: failed && !was_failed,
+        fault: st.fault,
+        substitute_rate_b_rad_s: ready.then_some(st.witness_lp),
+        status,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::propagate::exp_rotation;
+    use nalgebra::UnitQuaternion;
+    use proptest::prelude::*;
+
+    fn cfg<T: Real>() -> GyroMonitorConfig<T> {
+        GyroMonitorConfig::new(
+            T::lit(0.1),
+            T::lit(1e-6),
+            T::lit(0.1),
+            T::lit(0.03),
+            T::lit(0.25),
+            50,
+            50,
+        )
+        .unwrap()
+    }
+
+    /// `n` cycles of a body turning at `w_true` (rad/s, body, constant) in a fixed 40 µT field, with
+    /// deterministic ±0.1 µT magnetometer and ±1e-4 rad/s gyro "noise"; the gyro reads `gyro(k, w_true)`.
+    /// Returns the first cycle the monitor declared and its last output.
+    fn run<T: Real>(
+        n: u32,
+        w_true: Vector3<f64>,
+        st: &mut GyroMonitorState<T>,
+        gyro: impl Fn(u32, Vector3<f64>) -> Vector3<f64>,
+    ) -> (Option<u32>, GyroMonitorOutput<T>) {
+        let c = cfg::<T>();
+        let b_i = Vector3::new(2.4e-5, -1.6e-5, 2.7e-5);
+        let mut q = UnitQuaternion::identity();
+        let mut first = None;
+        let mut last = None;
+        for k in 0..n {
+            q *= exp_rotation(&(w_true * 0.1));
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let b = q.inverse() * b_i + Vector3::new(1e-7 * s, -1e-7 * s, 0.5e-7);
+            let g = gyro(k, w_true) + Vector3::new(1e-4 * s, 0.0, -1e-4 * s);
+            let out = step(
+                &c,
+                st,
+                &GyroMonitorInput {
+                    gyro_b_rad_s: Some(g.map(T::lit)),
+                    mag_b_t: Some(b.map(T::lit)),
+                },
+            );
+            if out.newly_failed {
+                first = Some(k);
+            }
+            last = Some(out);
+        }
+        (first, last.unwrap())
+    }
+
+    fn healthy_gyro_never_fails<T: Real>() {
+        // Tumbling at 50°/s about a general axis, and spinning slowly at 2°/s: the gyro reads the truth
+        // (5 % scale error).
+        for w in [
+            Vector3::new(0.5, 0.55, -0.4),
+            Vector3::new(0.0, 0.005, 0.035),
+        ] {
+            let mut st = GyroMonitorState::<T>::default();
+            let (first, out) = run(20_000, w, &mut st, |_, w| w * 1.05);
+            assert_eq!(first, None, "{w:?}");
+            assert!(out.status.is_ok());
+        }
+    }
+
+    #[test]
+    fn healthy_gyro_never_fails_f32_f64() {
+        healthy_gyro_never_fails::<f32>();
+        healthy_gyro_never_fails::<f64>();
+    }
+
+    #[test]
+    fn dead_gyro_while_tumbling_is_inconsistent_and_latched() {
+        let mut st = GyroMonitorState::<f64>::default();
+        // 50°/s at 77° from the field (the witness sees 0.82 of 0.84 rad/s).
+        let w = Vector3::new(0.5, 0.55, -0.4);
+        // Healthy for 10 s, then it reads only its noise.
+        let (first, out) = run(
+            300,
+            w,
+            &mut st,
+            |k, w| if k < 100 { w } else { Vector3::zeros() },
+        );
+        // 50 inconsistent cycles: declared at cycle 149.
+        assert_eq!(first, Some(149));
+        assert!(out.failed && out.fault == GyroFault::Inconsistent);
+        assert!(out.status.contains(Status::SENSOR_FAILED));
+        // The substitute is the part of ω perpendicular to the field (to the witness's 25 % cone error).
+        let sub = out.substitute_rate_b_rad_s.unwrap();
+        assert!(sub.norm() > 0.3 && sub.norm() <= w.norm() * 1.01, "{sub:?}");
+        // Latched through a good gyro; the ground command clears it.
+        let (first, out) = run(10, w, &mut st, |_, w| w);
+        assert!(first.is_none() && out.failed);
+        st.clear();
+        assert!(!st.failed());
+    }
+
+    #[test]
+    fn frozen_gyro_fails_after_frozen_cycles() {
+        let mut st = GyroMonitorState::<f32>::default();
+        // Spinning at 2°/s (below what the consistency test can judge), the gyro freezes at cycle 10.
+        let w = Vector3::new(0.0, 0.005, 0.035);
+        let c = cfg::<f32>();
+        let mut declared = None;
+        for k in 0..100u32 {
+            // Noisy (different every cycle) before, the same bits from cycle 10 on.
+            let g = if k < 10 {
+                w + Vector3::repeat(1e-5 * f64::from(k))
+            } else {
+                w
+            };
+            let out = step(
+                &c,
+                &mut st,
+                &GyroMonitorInput {
+                    gyro_b_rad_s: Some(g.map(|x| x as f32)),
+                    mag_b_t: None,
+                },
+            );
+            if out.newly_failed {
+                declared = Some(k);
+            }
+        }
+        // Samples 10..=59 are the 50 identical ones.
+        assert_eq!(declared, Some(59));
+        assert_eq!(st.fault(), GyroFault::Frozen);
+    }
+
+    #[test]
+    fn wrong_sign_axis_is_inconsistent() {
+        let mut st = GyroMonitorState::<f64>::default();
+        let w = Vector3::new(0.3, 0.2, -0.1);
+        let (first, _) = run(200, w, &mut st, |_, w| Vector3::new(-w.x, w.y, w.z));
+        // Ready after 30 samples (⌈3/0.1⌉, from the second), then 50 inconsistent cycles.
+        assert!(first.is_some_and(|k| k <= 80), "{first:?}");
+    }
+
+    #[test]
+    fn degenerate_missing_or_garbage_evidence_changes_nothing() {
+        let c = cfg::<f64>();
+        let mut st = GyroMonitorState::<f64>::default();
+        for bad in [
+            GyroMonitorInput {
+                gyro_b_rad_s: None,
+                mag_b_t: Some(Vector3::new(2e-5, 0.0, 0.0)),
+            },
+            GyroMonitorInput {
+                gyro_b_rad_s: Some(Vector3::new(f64::NAN, 0.0, 0.0)),
+                mag_b_t: Some(Vector3::new(2e-5, 0.0, 0.0)),
+            },
+            GyroMonitorInput {
+                gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
+                mag_b_t: Some(Vector3::new(f64::INFINITY, 0.0, 0.0)),
+            },
+            GyroMonitorInput {
+                gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
+                mag_b_t: None,
+            },
+        ] {
+            // 40 repeats: below the 50 of the frozen test (the gyro samples here are all the same).
+            for _ in 0..40 {
+                let out = step(&c, &mut st, &bad);
+                assert!(!out.failed && out.status.contains(Status::STALE), "{bad:?}");
+            }
+            st.frozen = RepeatCount::new();
+        }
+    }
+
+    #[test]
+    fn config_rejects_bad_fields() {
+        let c = |dt, k, a, r, p, f| GyroMonitorConfig::new(dt, 1e-6, k, a, r, p, f);
+        for (r, field) in [
+            (c(0.0, 0.1, 0.03, 0.25, 50, 50), "dt_s"),
+            (c(0.1, 0.0, 0.03, 0.25, 50, 50), "smoothing"),
+            (c(0.1, 0.1, 0.0, 0.25, 50, 50), "abs_tol_rad_s"),
+            (c(0.1, 0.1, f64::NAN, 0.25, 50, 50), "abs_tol_rad_s"),
+            (c(0.1, 0.1, 0.03, -0.1, 50, 50), "rel_tol"),
+            (c(0.1, 0.1, 0.03, 0.25, 0, 50), "persistence_cycles"),
+            (c(0.1, 0.1, 0.03, 0.25, 50, 10_001), "frozen_cycles"),
+        ] {
+            let e = r.unwrap_err();
+            assert!(
+                format!("{e:?}").contains(field),
+                "{e:?} should name {field}"
+            );
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+        /// Any bits: no panic, finite substitute, and the verdict only ever turns on.
+        #[test]
+        fn any_bits_finite_and_monotone(
+            g in prop::array::uniform3(any::<f64>()),
+            b0 in prop::array::uniform3(any::<f64>()),
+            b1 in prop::array::uniform3(any::<f64>()),
+            prior in any::<bool>(),
+        ) {
+            let c = cfg::<f64>();
+            let mut st = GyroMonitorState::<f64> {
+                count: 49,
+                fault: if prior { GyroFault::Frozen } else { GyroFault::None },
+                ..GyroMonitorState::default()
+            };
+            for b in [b0, b1] {
+                let out = step(&c, &mut st, &GyroMonitorInput {
+                    gyro_b_rad_s: Some(Vector3::from(g)),
+                    mag_b_t: Some(Vector3::from(b)),
+                });
+                prop_assert!(out.failed || !prior);
+                if let Some(s) = out.substitute_rate_b_rad_s {
+                    prop_assert!(all_finite(&s) && s.norm() <= 30.0 + 1e-9);
+                }
+            }
+        }
+    }
+}
