@@ -99,11 +99,57 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
         s.actuators.rod_failure_reported = false;
         s.actuators.failed_rods = failed;
     }
+    // After the rods, for the same reason.
+    if d.sensor_failure_probability > 0.0 {
+        let se = &mut s.sensors;
+        for (mode, time) in [
+            (&mut se.mag_failure, &mut se.mag_failure_time_s),
+            (&mut se.gyro_failure, &mut se.gyro_failure_time_s),
+        ] {
+            if rng.random::<f64>() < d.sensor_failure_probability {
+                *mode = if rng.random::<bool>() {
+                    "dead"
+                } else {
+                    "frozen"
+                }
+                .to_owned();
+                *time = rng.random::<f64>() * sc.duration_s;
+            }
+        }
+    }
     s
 }
 
-/// One run's summary with its drawn rod failure (the failed axes, e.g. `"xz"`, and the failure time).
-type RunRow = (Summary, (String, f64));
+/// What a run had drawn: the failed rods (e.g. `"xz"`) and their failure time, the magnetometer's and
+/// the gyro's failure (`"dead@1234.5"`, or empty).
+struct Drawn {
+    rods: String,
+    rod_time_s: f64,
+    mag: String,
+    gyro: String,
+}
+
+impl Drawn {
+    fn of(s: &Scenario) -> Self {
+        let sensor = |mode: &str, t: f64| {
+            if mode == "none" {
+                String::new()
+            } else {
+                format!("{mode}@{t:.1}")
+            }
+        };
+        let se = &s.sensors;
+        Self {
+            rods: s.actuators.failed_rods.concat(),
+            rod_time_s: s.actuators.rod_failure_time_s,
+            mag: sensor(&se.mag_failure, se.mag_failure_time_s),
+            gyro: sensor(&se.gyro_failure, se.gyro_failure_time_s),
+        }
+    }
+}
+
+/// One run's summary with what it had drawn.
+type RunRow = (Summary, Drawn);
 
 fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     if sorted.is_empty() {
@@ -132,10 +178,7 @@ pub fn monte_carlo(
         .into_par_iter()
         .map(|k| {
             let s = dispersed(sc, base_seed + k as u64);
-            let failure = (
-                s.actuators.failed_rods.concat(),
-                s.actuators.rod_failure_time_s,
-            );
+            let failure = Drawn::of(&s);
             run(&s, &RunOptions::default())
                 .map(|r| (r.summary, failure))
                 .map_err(|source| McError::Run { run: k, source })
@@ -150,12 +193,15 @@ pub fn monte_carlo(
         std::fs::create_dir_all(dir).map_err(io)?;
     }
     let mut f = std::io::BufWriter::new(std::fs::File::create(csv).map_err(io)?);
-    writeln!(f, "run,seed,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,final_mode,rod_energy_j,knowledge_error_rms_deg,failed_rods,rod_failure_time_s")
+    writeln!(f, "run,seed,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,final_mode,rod_energy_j,knowledge_error_rms_deg,failed_rods,rod_failure_time_s,mag_failure,mag_declared_s,gyro_failure,gyro_declared_s")
         .map_err(io)?;
-    for (k, (s, (failed, t_fail))) in rows.iter().enumerate() {
+    let declared =
+        |d: &Option<(f64, String)>| d.as_ref().map_or(String::new(), |(t, _)| format!("{t:.1}"));
+    for (k, (s, drawn)) in rows.iter().enumerate() {
+        let failed = &drawn.rods;
         writeln!(
             f,
-            "{k},{},{:.6},{:.6},{},{},{:.6},{},{failed},{}",
+            "{k},{},{:.6},{:.6},{},{},{:.6},{},{failed},{},{},{},{},{}",
             base_seed + k as u64,
             s.initial_rate_deg_s,
             s.final_rate_deg_s,
@@ -168,8 +214,12 @@ pub fn monte_carlo(
             if failed.is_empty() {
                 String::new()
             } else {
-                format!("{t_fail:.1}")
+                format!("{:.1}", drawn.rod_time_s)
             },
+            drawn.mag,
+            declared(&s.mag_declared_failed),
+            drawn.gyro,
+            declared(&s.gyro_declared_failed),
         )
         .map_err(io)?;
     }
@@ -224,5 +274,44 @@ mod tests {
         }
         // 6000 Bernoulli(0.25) draws: mean 1500, σ = √(6000·0.25·0.75) = 33.5; bound 4σ.
         assert!((failed as f64 - 1500.0).abs() < 134.0, "{failed}");
+    }
+
+    #[test]
+    fn sensor_failures_are_drawn_after_the_rods_at_the_declared_rate() {
+        let mut rods = detumble_3u();
+        rods.dispersions.rod_failure_probability = 0.25;
+        let mut both = rods.clone();
+        both.dispersions.sensor_failure_probability = 0.3;
+        let (mut n_fail, mut n_dead, n) = (0usize, 0usize, 2000u64);
+        for seed in 0..n {
+            let a = dispersed(&rods, seed);
+            let b = dispersed(&both, seed);
+            // Everything drawn before is unchanged, the rod failures included.
+            assert_eq!(a.initial.omega_ib_b_deg_s, b.initial.omega_ib_b_deg_s);
+            assert_eq!(a.actuators.failed_rods, b.actuators.failed_rods);
+            assert_eq!(
+                a.actuators.rod_failure_time_s,
+                b.actuators.rod_failure_time_s
+            );
+            assert_eq!(a.sensors.mag_failure, "none");
+            for (mode, t) in [
+                (&b.sensors.mag_failure, b.sensors.mag_failure_time_s),
+                (&b.sensors.gyro_failure, b.sensors.gyro_failure_time_s),
+            ] {
+                if mode != "none" {
+                    n_fail += 1;
+                    n_dead += usize::from(mode == "dead");
+                    assert!(mode == "frozen" || mode == "dead");
+                    assert!((0.0..rods.duration_s).contains(&t), "{t}");
+                }
+            }
+        }
+        // 4000 Bernoulli(0.3) draws: mean 1200, σ = √(4000·0.3·0.7) = 29; bound 4σ. Dead among them
+        // Bernoulli(0.5): σ ≈ √(1200·0.25) = 17.3; bound 4σ around half.
+        assert!((n_fail as f64 - 1200.0).abs() < 116.0, "{n_fail}");
+        assert!(
+            (n_dead as f64 - n_fail as f64 / 2.0).abs() < 70.0,
+            "{n_dead} of {n_fail}"
+        );
     }
 }

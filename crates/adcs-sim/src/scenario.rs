@@ -638,6 +638,12 @@ pub struct DispersionSpec {
     /// (`fsw.rod_monitor`). Not combinable with `actuators.failed_rods`.
     #[serde(default)]
     pub rod_failure_probability: f64,
+    /// Probability that the magnetometer fails during a run, and (drawn apart) that the gyro does: each
+    /// failure is `"dead"` or `"frozen"` with equal odds, at a time uniform over the run, unreported (the
+    /// flight software's monitors `fsw.mag_monitor`, `fsw.gyro_monitor` must find it). Drawn after the
+    /// rod failures. Not combinable with `sensors.mag_failure` or `sensors.gyro_failure`.
+    #[serde(default)]
+    pub sensor_failure_probability: f64,
 }
 
 /// The epoch as calendar fields `(y, mo, d, h, mi, s, ns)`.
@@ -934,6 +940,20 @@ impl Scenario {
             c.fail(
                 "dispersions.rod_failure_probability",
                 "> 0 with actuators.failed_rods set; allowed: one of the two",
+            );
+        }
+        c.range(
+            "dispersions.sensor_failure_probability",
+            d.sensor_failure_probability,
+            0.0,
+            1.0,
+        );
+        if d.sensor_failure_probability > 0.0
+            && (se.mag_failure != "none" || se.gyro_failure != "none")
+        {
+            c.fail(
+                "dispersions.sensor_failure_probability",
+                "> 0 with sensors.mag_failure or sensors.gyro_failure set; allowed: one of the two",
             );
         }
         c.finish()
