@@ -1039,7 +1039,7 @@ static CYCLE_CASES: [CycleCase; 5] = [
 /// `app::step`, the whole 10 Hz flight-software cycle of `app::example_params` (reference models with
 /// IGRF degree 10 at 1 Hz, TRIAD fallback, MEKF with two vectors, modes, law, allocation): one call runs
 /// [`CYCLES_PER_CALL`] consecutive cycles (the probe divides the count by it), from an MEKF initialised
-/// by 20 untimed cycles on consistent measurements (truth attitude [`li::Q_ATT`], the same IGRF and Sun
+/// (and the sensor monitors warm) by 70 untimed cycles on consistent measurements (truth attitude [`li::Q_ATT`], the same IGRF and Sun
 /// models), with the mode forced at entry.
 pub fn cycle<T: Scalar>() -> Stats {
     use adcs_core::app;
@@ -1172,10 +1172,20 @@ fn cycle_setup<T: Scalar>() -> Option<(
 )> {
     let (cfg, input, gyro_pointing, gyro_tumble) = cycle_inputs::<T>()?;
     let mut st = adcs_core::app::FswState::default();
-    for _ in 0..20 {
-        adcs_core::app::step(&cfg, &mut st, &input);
+    // 70 cycles with ±1 nT and ±1 µrad/s of alternating "noise" (bit-identical samples would be frozen
+    // sensors to their monitors): the MEKF initialised and the gyro monitor's witness warm (⌈3/0.05⌉ =
+    // 60 samples), so that the timed cycles run every monitor's full test.
+    for k in 0..70 {
+        let s = T::lit(if k % 2 == 0 { 1.0 } else { -1.0 });
+        let mut noisy = input;
+        noisy.mag_b_t = input.mag_b_t.map(|b| b + Vector3::repeat(T::lit(1e-9) * s));
+        noisy.gyro_b_rad_s = input
+            .gyro_b_rad_s
+            .map(|g| g + Vector3::repeat(T::lit(1e-6) * s));
+        adcs_core::app::step(&cfg, &mut st, &noisy);
     }
     st.mekf.initialized.then_some(())?;
+    (!st.mag_monitor.failed() && !st.gyro_monitor.failed()).then_some(())?;
     Some((cfg, st, input, gyro_pointing, gyro_tumble))
 }
 
