@@ -604,15 +604,17 @@ fn gyro_fault_name(f: GyroFault) -> &'static str {
         GyroFault::None => "none",
         GyroFault::Inconsistent => "inconsistent",
         GyroFault::Frozen => "frozen",
+        GyroFault::Silent => "silent",
     }
 }
 
 /// Gyro health monitor (`adcs_core::estimation::gyro_monitor`): the gyro's rate perpendicular to the
 /// field against the magnetometer-derived one (residual low-passed with `smoothing`), above
 /// `abs_tol_rad_s + rel_tol·|P ω_gyro|` for `persistence_cycles` steps, or `frozen_cycles` bit-identical
-/// samples, declare it failed (latched). `step(gyro_b_rad_s, mag_b_t)` returns `{"failed",
-/// "newly_failed", "fault", "substitute_rate_b_rad_s", "status"}` (`fault`: `"none"`, `"inconsistent"`
-/// or `"frozen"`; the substitute is `None` while the witness warms up); `clear()` is the ground command.
+/// samples, or `persistence_cycles` without a usable sample, declare it failed (latched).
+/// `step(gyro_b_rad_s, mag_b_t, mag_pending=False)` returns `{"failed",
+/// "newly_failed", "fault", "substitute_rate_b_rad_s", "status"}` (`fault`: `"none"`, `"inconsistent"`,
+/// `"frozen"` or `"silent"`; the substitute is `None` while the witness warms up); `clear()` is the ground command.
 #[pyclass(module = "adcs", name = "GyroMonitor")]
 pub struct GyroMonitor {
     inner: GyroMonInner,
@@ -667,14 +669,16 @@ impl GyroMonitor {
         Ok(Self { inner })
     }
 
-    /// One monitor step: the gyro sample (rad/s, body; `None` if not read) and the magnetometer sample
-    /// of the cycle (T, body; `None` if not read or not trusted).
-    #[pyo3(signature = (gyro_b_rad_s = None, mag_b_t = None))]
+    /// One monitor step: the gyro sample (rad/s, body; `None` if not read), the magnetometer sample of
+    /// the cycle (T, body; `None` if not read or not trusted) and whether the magnetometer's own monitor
+    /// has evidence pending against it (the consistency count is then held).
+    #[pyo3(signature = (gyro_b_rad_s = None, mag_b_t = None, mag_pending = false))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         gyro_b_rad_s: Option<&Bound<'py, PyAny>>,
         mag_b_t: Option<&Bound<'py, PyAny>>,
+        mag_pending: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let g = gyro_b_rad_s
             .map(|v| vec3_any(v, "gyro_b_rad_s"))
@@ -688,6 +692,7 @@ impl GyroMonitor {
                     &GyroMonitorInput {
                         gyro_b_rad_s: g.map(v3),
                         mag_b_t: b.map(v3),
+                        mag_pending,
                     },
                 );
                 let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
@@ -700,6 +705,7 @@ impl GyroMonitor {
                     &GyroMonitorInput {
                         gyro_b_rad_s: g.map(v3),
                         mag_b_t: b.map(v3),
+                        mag_pending,
                     },
                 );
                 let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
@@ -727,7 +733,7 @@ impl GyroMonitor {
         }
     }
 
-    /// Its cause: `"none"`, `"inconsistent"` or `"frozen"`.
+    /// Its cause: `"none"`, `"inconsistent"`, `"frozen"` or `"silent"`.
     #[getter]
     fn fault(&self) -> &'static str {
         gyro_fault_name(match &self.inner {

@@ -368,6 +368,10 @@ def test_gyro_monitor_frozen_and_config_errors():
         assert not mon.step([0.01, 0.02, 0.03], None)["failed"], k
     out = mon.step([0.01, 0.02, 0.03], None)
     assert out["failed"] and out["fault"] == "frozen" and out["substitute_rate_b_rad_s"] is None
+    # A gyro that stops answering: silent after the persistence (3 cycles here).
+    quiet = GyroMonitor(0.1, 1e-6, 0.1, 0.06, 0.25, 3, 5)
+    assert [quiet.step(None, None)["failed"] for _ in range(3)] == [False, False, True]
+    assert quiet.fault == "silent"
     with pytest.raises(adcs.ConfigError) as e:
         GyroMonitor(0.1, 1e-6, 0.0, 0.06, 0.25, 20, 5)
     assert "smoothing" in str(e.value)

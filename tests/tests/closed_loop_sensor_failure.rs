@@ -49,6 +49,8 @@ fn frozen_magnetometer_in_sun_pointing_is_found_and_isolated() {
     println!("declared {why} at {t_decl:.1} s; {s}");
     assert_eq!(why, "frozen");
     assert!((15_004.85..=15_004.95).contains(&t_decl), "{t_decl}");
+    // The gyro is not blamed for the stale field.
+    assert_eq!(s.gyro_declared_failed, None);
     assert!(s.to_string().contains("magnetometer failed frozen@"));
     // SAFE (the mode manager's fault persistence, 5 s), and nothing before the failure.
     let safe_at = s
@@ -128,6 +130,7 @@ fn dead_magnetometer_from_the_start_goes_safe_with_rods_off() {
     // 30 inconsistent cycles: the 30th at 2.9 s.
     assert_eq!(why, "magnitude");
     assert!((2.85..=2.95).contains(&t_decl), "{t_decl}");
+    assert_eq!(s.gyro_declared_failed, None);
     assert_eq!(s.final_mode, "safe");
     // Before the declaration B-dot differentiates the noise of a field-free sensor (saturated dipoles
     // for 3 s, the price of the persistence); from it on the rods are off.
@@ -175,8 +178,8 @@ fn with_failed_gyro(mode: &str, monitor: bool) -> Scenario {
 /// The gyro dies or freezes mid-detumble. Found within its 5 s (plus the residual filter's two cycles),
 /// the cycle runs on the magnetometer-derived rate: detumbling is unaffected (B-dot needs no gyro) and
 /// the mode manager still sees the end of it, then the Sun spin reaches Sun pointing on that rate.
-/// Blind, a dead gyro makes the mode manager leave DETUMBLE at once while the spacecraft still tumbles,
-/// and a frozen one keeps it in DETUMBLE for ever.
+/// Blind, a dead gyro makes the mode manager leave DETUMBLE while the spacecraft still tumbles (947 s
+/// after the failure, measured), and a frozen one keeps it in DETUMBLE for ever.
 #[test]
 #[ignore = "four 8 h runs: run in release by scripts/test.sh"]
 fn failed_gyro_mid_detumble_is_found_and_replaced() {
@@ -192,6 +195,8 @@ fn failed_gyro_mid_detumble_is_found_and_replaced() {
         let (t_decl, w) = s.gyro_declared_failed.clone().expect("never declared");
         assert_eq!(w, why);
         assert!(window.contains(&t_decl), "{mode}: {t_decl}");
+        // The magnetometer, the witness, stays trusted.
+        assert_eq!(s.mag_declared_failed, None, "{mode}");
         assert!(
             s.to_string()
                 .contains(&format!("gyro failed         {why}@"))

@@ -461,8 +461,10 @@ pub fn step<T: Real>(
         None => MagFault::None,
     };
     // Gyro health against the rate the (trusted) magnetometer sees; a failed gyro is replaced by that
-    // rate (the part perpendicular to the field), for the estimator too: the MEKF's bias state then
-    // absorbs the slowly varying part it lacks (the rate along the field). NOTE: measured on detumble-3u
+    // rate (the part perpendicular to the field), for the estimator too. The MEKF's bias state can then
+    // absorb the part it lacks (the rate along the field) only where that part varies slowly and stays
+    // under `max_bias_rad_s`, as in a slow Sun spin, not in a tumble; and the filter keeps the real
+    // gyro's noise model, so its covariance is optimistic. NOTE: measured on detumble-3u
     // with the gyro dead at 1000 s, Sun pointing reached at 12 646 s (Sun angle mean 16.5°, max 32.7°);
     // with the estimator run without rates and the substitute given to the laws directly, 24 147 s
     // (mean 28.1°, max 78.3°) and lost again.
@@ -474,10 +476,17 @@ pub fn step<T: Real>(
                 &GyroMonitorInput {
                     gyro_b_rad_s: gyro_b,
                     mag_b_t: mag_b,
+                    // Without a magnetometer monitor nothing vouches for the field: held as well.
+                    mag_pending: p.mag_monitor.is_none() || st.mag_monitor.pending(),
                 },
             );
             if out.failed {
                 gyro_b = out.substitute_rate_b_rad_s;
+            }
+            // The bias the filter estimated belongs to the failed gyro: restart it (and the
+            // covariance) for the substitute.
+            if out.newly_failed && st.mekf.initialized {
+                mekf::reinflate(&p.mekf, &mut st.mekf);
             }
             (out.fault, out.substitute_rate_b_rad_s)
         }
@@ -721,7 +730,10 @@ pub fn step<T: Real>(
             )
         }
     };
-    let cmd = if rods_failed.contains(&true) && mode.law != ActiveLaw::QuaternionFeedback {
+    // Quaternion feedback through the rods allocated its demand to the healthy rods above; the
+    // re-planning guidance commands a torque actuator, not the rods (its zero dipole gets `DEGRADED`).
+    let allocated = mode.law == ActiveLaw::QuaternionFeedback && p.replan.is_none();
+    let cmd = if rods_failed.contains(&true) && !allocated {
         reallocate(&p.dipole, &cmd, &mag, rods_failed)
     } else {
         cmd
@@ -959,9 +971,24 @@ mod tests {
     #[test]
     fn garbage_input_gives_finite_limited_output() {
         let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
-        // Every rod healthy, then each one reported failed (its component must stay exactly zero).
-        for failed in [None, Some(0), Some(1), Some(2)] {
+        // Every rod healthy, then each one reported failed (its component must stay exactly zero); from
+        // a fresh state and from one whose magnetometer and gyro monitors have declared their sensors
+        // failed (60 identical samples: both frozen), so that the substitute paths see garbage too.
+        for (failed, declared) in [None, Some(0), Some(1), Some(2)]
+            .into_iter()
+            .flat_map(|f| [(f, false), (f, true)])
+        {
             let mut st = FswState::default();
+            if declared {
+                let still = input(
+                    Vector3::new(2e-5, -1e-5, 1.5e-5),
+                    Vector3::new(0.1, 0.0, 0.0),
+                );
+                for _ in 0..60 {
+                    step(&cfg, &mut st, &still);
+                }
+                assert!(st.mag_monitor.failed() && st.gyro_monitor.failed());
+            }
             for x in [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, 1e38, -1e-38] {
                 let mut inp = input(Vector3::new(x, 1e-5, x), Vector3::new(x, x, 0.1));
                 inp.sun_b = Some(Vector3::new(x, 0.0, 1.0));
@@ -1109,11 +1136,14 @@ mod tests {
             let a = 0.05 * k as f32;
             Vector3::new(a.cos(), a.sin(), 0.5).normalize() * b_ref
         };
-        let gyro = Vector3::new(0.5, 0.5, 0.5);
         let mut declared = None;
         for k in 0..200 {
+            // A gyro with changing bits (a constant one would be frozen to its own monitor).
+            let gyro = Vector3::new(0.5, 0.5, 0.5 + 1e-6 * (k % 7) as f32);
             // Frozen from cycle 20 on: the sample of cycle 20 repeated.
             let out = step(&cfg, &mut st, &input(field(k.min(20)), gyro));
+            // The gyro is not blamed for the frozen field (its count is held meanwhile).
+            assert_eq!(out.gyro_fault, GyroFault::None, "cycle {k}");
             if k < 20 {
                 assert_eq!(out.mag_fault, MagFault::None, "cycle {k}");
                 assert_eq!(out.mode.mode, crate::modes::Mode::Detumble);
@@ -1291,16 +1321,26 @@ mod tests {
     fn all_rods_failed_is_an_actuator_fault_and_rods_stay_off() {
         let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
         let mut st = FswState::default();
-        let mut inp = input(
-            Vector3::new(2e-5, -1e-5, 1.5e-5),
-            Vector3::new(0.5, 0.5, 0.5),
-        );
+        let mut inp = input(Vector3::zeros(), Vector3::new(0.5, 0.5, 0.5));
+        // A field of the model's magnitude (the magnetometer monitor must stay quiet).
+        let b_ref = igrf::field_eci(epoch(), &inp.r_i_m.unwrap(), 10).0.norm();
+        inp.mag_b_t = Some(Vector3::new(2e-5, -1e-5, 1.5e-5).normalize() * b_ref);
         inp.rods_failed = [true; 3];
         let mut out = step(&cfg, &mut st, &inp);
-        for _ in 0..600 {
+        let b0 = inp.mag_b_t.unwrap();
+        for k in 0..600 {
             assert_eq!(out.dipole_b_am2, Vector3::zeros());
+            // Changing bits: identical samples would make it a (frozen) sensor fault instead.
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            inp.mag_b_t = Some(b0 + Vector3::repeat(1e-9 * s));
+            inp.gyro_b_rad_s = Some(Vector3::new(0.5, 0.5, 0.5 + 1e-6 * s));
             out = step(&cfg, &mut st, &inp);
         }
+        assert_eq!(out.mag_fault, MagFault::None);
+        assert_ne!(
+            out.mode.faults & crate::modes::ModeStatus::FAULT_ACTUATOR,
+            0
+        );
         // The fault persists for the mode manager's T_fault (well under the 60 s run here): SAFE, law off.
         assert_eq!(out.mode.mode, crate::modes::Mode::Safe);
         assert_ne!(

@@ -377,8 +377,9 @@ pub static GYRO_MONITOR: Inputs<6, 4> = Inputs::new([
     [NAN, 0.0, 0.0, 2.4e-5, -1.6e-5, 2.7e-5],   // unusable gyro (stale)
 ]);
 
-/// `(row of GYRO_MONITOR, primed)`: primed = a warm witness (60 cycles of a 0.05 rad/s turn) and 49
-/// inconsistent cycles and 49 repeats of the row's gyro sample (the step that declares).
+/// `(row of GYRO_MONITOR, primed)`: primed = a warm witness (109 cycles of a 0.05 rad/s turn, read by
+/// the gyro for 60 of them) and 49 repeats of the row's gyro sample (the step that the frozen test
+/// declares, after the full consistency test).
 pub static GYRO_MONITOR_META: [(usize, bool); 6] = [
     (0, false),
     (1, false),

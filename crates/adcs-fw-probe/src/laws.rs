@@ -443,10 +443,12 @@ pub fn gyro_monitor<T: Scalar>() -> Stats {
         Some(gyro_monitor::GyroMonitorInput {
             gyro_b_rad_s: Some(v3(gx, gy, gz)),
             mag_b_t: Some(v3(bx, by, bz)),
+            mag_pending: false,
         })
     };
-    // Primed (untimed): the field turning at 0.05 rad/s about z for 109 cycles while the gyro repeats
-    // the row's sample, so that the timed step's turn is the next one and both counts are one short.
+    // Primed (untimed): the field turning at 0.05 rad/s about z for 109 cycles; the gyro reads that
+    // turn (with changing bits) for 60 cycles, then repeats the row's sample for 49, so that the timed
+    // step runs the full consistency test with a warm witness and is the one the frozen test declares.
     let turn = |k: u32| {
         let (s, c) = (l(0.005 * f64::from(k))).sin_cos();
         let (x, y, z) = (l(2.4e-5), l(-1.6e-5), l(2.7e-5));
@@ -456,12 +458,18 @@ pub fn gyro_monitor<T: Scalar>() -> Stats {
         let mut st = gyro_monitor::GyroMonitorState::default();
         if let Some(row) = input(i) {
             for k in 0..109 {
+                let turning = v3(l(0.0), l(0.0), l(-0.05 - 1e-7 * f64::from(k)));
                 gyro_monitor::step(
                     &cfg,
                     &mut st,
                     &gyro_monitor::GyroMonitorInput {
+                        gyro_b_rad_s: if k < 60 {
+                            Some(turning)
+                        } else {
+                            row.gyro_b_rad_s
+                        },
                         mag_b_t: Some(turn(k)),
-                        ..row
+                        mag_pending: false,
                     },
                 );
             }

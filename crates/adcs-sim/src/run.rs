@@ -155,7 +155,7 @@ pub struct Summary {
     /// First time the flight cycle's magnetometer monitor declared the magnetometer failed, s, and why
     /// (`"magnitude"` or `"frozen"`); `None` if it never did.
     pub mag_declared_failed: Option<(f64, String)>,
-    /// The same for the gyro monitor (`"inconsistent"` or `"frozen"`).
+    /// The same for the gyro monitor (`"inconsistent"`, `"frozen"` or `"silent"`).
     pub gyro_declared_failed: Option<(f64, String)>,
     /// Seed A eq. (12) Φ between the achieved and the target attitude in the trajectory frame at the end, deg.
     pub reorientation_error_deg: Option<f64>,
@@ -528,7 +528,8 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
                     l(dt_s),
                     l(1e-6),
                     l(k),
-                    l((6.0 * sigma).clamp(0.02, 1.0)),
+                    // Plus the gyro's uncorrected bias (what the scenario states of it).
+                    l((6.0 * sigma + v3(sc.sensors.gyro_bias_rad_s).norm()).clamp(0.02, 1.0)),
                     l(0.25),
                     persistence,
                     persistence.max(2),
@@ -621,7 +622,7 @@ mod msg {
         /// 1 magnitude, 2 frozen).
         pub mag_fault: u8,
         /// The gyro monitor's verdict (`adcs_core::estimation::gyro_monitor::GyroFault`: 0 healthy,
-        /// 1 inconsistent with the magnetometer-derived rate, 2 frozen).
+        /// 1 inconsistent with the magnetometer-derived rate, 2 frozen, 3 silent).
         pub gyro_fault: u8,
     }
 }
@@ -1384,10 +1385,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 mag_declared_failed = Some((t, why.to_owned()));
             }
             if fo.gyro_fault != GyroFault::None && gyro_declared_failed.is_none() {
-                let why = if fo.gyro_fault == GyroFault::Frozen {
-                    "frozen"
-                } else {
-                    "inconsistent"
+                let why = match fo.gyro_fault {
+                    GyroFault::Frozen => "frozen",
+                    GyroFault::Silent => "silent",
+                    _ => "inconsistent",
                 };
                 gyro_declared_failed = Some((t, why.to_owned()));
             }

@@ -573,7 +573,8 @@ pub struct FswSpec {
     pub mag_monitor: bool,
     /// On-board gyro monitor (`adcs_core::estimation::gyro_monitor`): the gyro's rate perpendicular to
     /// the field against the magnetometer-derived one, residual low-passed over 2 s, above 6σ of that
-    /// residual's noise (from `sensors.mag_noise_t` on a 20 µT field, at least 0.02 rad/s) + 25 % for
+    /// residual's noise (from `sensors.mag_noise_t` on a 20 µT field) + |`sensors.gyro_bias_rad_s`| (at
+    /// least 0.02 rad/s) + 25 % for
     /// 5 s, or 5 s of bit-identical samples, declares the gyro failed; the flight software then runs on
     /// the magnetometer-derived rate.
     pub gyro_monitor: bool,

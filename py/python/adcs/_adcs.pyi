@@ -548,7 +548,10 @@ class GyroMonitor:
         precision: str = "f64",
     ) -> GyroMonitor: ...
     def step(
-        self, gyro_b_rad_s: Optional[ArrayLike] = None, mag_b_t: Optional[ArrayLike] = None
+        self,
+        gyro_b_rad_s: Optional[ArrayLike] = None,
+        mag_b_t: Optional[ArrayLike] = None,
+        mag_pending: bool = False,
     ) -> Dict[str, Any]: ...
     @property
     def failed(self) -> bool: ...

@@ -80,8 +80,9 @@ impl Status {
     /// least-squares best fit in the span of the healthy rods
     /// ([`crate::actuation::dipole::allocate_with_failed`]).
     pub const DEGRADED: Self = Self(1 << 17);
-    /// A sensor was declared failed by an on-board monitor (e.g.
-    /// [`crate::estimation::mag_monitor`]); its samples are no longer used.
+    /// A sensor was declared failed by an on-board monitor ([`crate::estimation::mag_monitor`],
+    /// [`crate::estimation::gyro_monitor`]: in their statuses); its samples are no longer used. The
+    /// flight cycle's law status carries it while the laws run on the gyro's substitute rate.
     pub const SENSOR_FAILED: Self = Self(1 << 18);
 
     /// The raw bits, for logs.

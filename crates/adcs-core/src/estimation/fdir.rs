@@ -26,8 +26,7 @@ pub struct RepeatCount<T: nalgebra::Scalar> {
 }
 
 impl<T: Real> RepeatCount<T> {
-    /// No sample yet (the first sample counts 1, or 2 if it is exactly zero: a zero output is what the
-    /// other tests of a monitor catch anyway).
+    /// No sample yet (the first sample counts 1).
     ///
     /// ```
     /// assert_eq!(adcs_core::estimation::fdir::RepeatCount::<f64>::new().identical(), 0);

@@ -8,23 +8,30 @@
 //!
 //! * **Consistency test**: per cycle the residual `e = P(ω_gyro − ω⊥,mag)`, with `P = I − b̂b̂ᵀ` the
 //!   projection perpendicular to the field (the only part the magnetometer sees), is low-passed,
-//!   `ē ← ē + k(e − ē)`, and `|ē|` compared with `τ = τ_abs + τ_rel |P ω_gyro|`. `|ē| > τ` adds one to a
+//!   `ē ← ē + k(e − ē)`, and `|ē|` compared with `τ = τ_abs + τ_rel |P ω_gyro| + |ω_gyro|² dt/2` (the
+//!   last term the chord's own error, first order in the turn per cycle). `|ē| > τ` adds one to a
 //!   count, `|ē| ≤ τ` resets it; a count reaching `persistence_cycles` declares the failure. Filtering
 //!   the residual, not the two rates apart, keeps a healthy gyro's residual at the witness's noise
 //!   whatever the rate (a filtered rate lags a tumble). `τ_abs` covers that noise (magnetometer noise
-//!   differenced over one cycle, then low-passed) and the field's own turn along the orbit (≈ 2e-3
-//!   rad/s); `τ_rel` the chord's cone error when the rate has a component along the field (first order in
-//!   `|ω| dt`) and the gyro's scale error. It catches a dead gyro (reads zero or noise) or a sign or axis
+//!   differenced over one cycle, then low-passed), the field's own turn along the orbit (≈ 2e-3 rad/s)
+//!   and the gyro's uncorrected bias; `τ_rel` its scale error. Above `|ω_gyro| dt = 1 rad` per cycle the
+//!   chord is not judged at all (it aliases at π). The count is also held while the magnetometer's own
+//!   monitor has evidence pending against it ([`GyroMonitorInput::mag_pending`]): a failing magnetometer
+//!   must not get a healthy gyro declared failed. It catches a dead gyro (reads zero or noise) or a sign or axis
 //!   error while the spacecraft turns faster than about `τ_abs`, a scale factor far off, and a frozen
 //!   output once the true rate has moved away from it. Below `τ_abs` a dead gyro cannot be told from a
 //!   slow spin: that is the test's floor.
 //! * **Frozen test**: a healthy gyro's samples always differ by noise; `frozen_cycles` consecutive
 //!   bit-identical samples declare the failure.
+//! * **Silence**: `persistence_cycles` consecutive cycles without a usable gyro sample (missing,
+//!   non-finite: a hung bus) declare it failed, so that the substitute takes over.
 //!
 //! A declared failure is **latched** until [`GyroMonitorState::clear`] (a ground command). A missing or
 //! non-finite gyro sample, or a cycle whose witness is not ready, changes no consistency count
-//! (`STALE`). The witness is ready after `⌈3/k⌉` consecutive usable field samples (the filters have then
-//! come within 5 % of a constant input from a cold start or a gap).
+//! (`STALE`). The witness is ready after `⌈3/k⌉ + 1` consecutive usable field samples (the first gives no
+//! chord; the residual filter has then come within 5 % of a constant input). A gap in the field samples
+//! restarts the chord and the warm-up; the substitute rate stays available (held, then updated again)
+//! through gaps shorter than the warm-up.
 //!
 //! While failed, [`GyroMonitorOutput::substitute_rate_b_rad_s`] is the witness `ω⊥` low-passed with the
 //! same `k` (the component along the field is unobserved: zero; a tumble's turning `ω⊥` is attenuated
@@ -56,6 +63,9 @@ pub struct GyroMonitorConfig<T: Real> {
     persistence_cycles: u16,
     frozen_cycles: u16,
     warmup_cycles: u16,
+    half_dt_s: T,
+    /// `dt²`: a turn `|ω| dt` above 1 rad per cycle is not judged.
+    turn_limit_s2: T,
 }
 
 impl<T: Real> GyroMonitorConfig<T> {
@@ -109,6 +119,8 @@ impl<T: Real> GyroMonitorConfig<T> {
             persistence_cycles,
             frozen_cycles,
             warmup_cycles,
+            half_dt_s: dt_s * T::lit(0.5),
+            turn_limit_s2: dt_s * dt_s,
         })
     }
 }
@@ -129,6 +141,8 @@ pub enum GyroFault {
     Inconsistent = 1,
     /// The output repeated bit for bit for `frozen_cycles` samples.
     Frozen = 2,
+    /// No usable sample for `persistence_cycles` cycles.
+    Silent = 3,
 }
 
 /// Monitor state: the witness, the counts, the previous sample and the latched verdict.
@@ -142,6 +156,12 @@ pub struct GyroMonitorState<T: Real> {
     witness: GyrolessState<T>,
     /// Consecutive usable witness samples (saturating).
     warm: u16,
+    /// The substitute has been ready since the last gap at least as long as the warm-up.
+    substitute_ok: bool,
+    /// Consecutive cycles without a usable field sample (saturating).
+    gap: u16,
+    /// Consecutive cycles without a usable gyro sample (saturating).
+    silent: u16,
     /// Low-passed residual `ē` and witness (the substitute rate), rad/s, body.
     residual_lp: Vector3<T>,
     witness_lp: Vector3<T>,
@@ -158,6 +178,9 @@ impl<T: Real> Default for GyroMonitorState<T> {
                 omega_perp_b: Vector3::zeros(),
             },
             warm: 0,
+            substitute_ok: false,
+            gap: 0,
+            silent: 0,
             residual_lp: Vector3::zeros(),
             witness_lp: Vector3::zeros(),
             count: 0,
@@ -200,6 +223,8 @@ impl<T: Real> GyroMonitorState<T> {
         *self = Self {
             witness: self.witness,
             warm: self.warm,
+            substitute_ok: self.substitute_ok,
+            gap: self.gap,
             witness_lp: self.witness_lp,
             ..Self::default()
         };
@@ -212,7 +237,7 @@ impl<T: Real> GyroMonitorState<T> {
 /// use adcs_core::estimation::gyro_monitor::GyroMonitorInput;
 /// use nalgebra::Vector3;
 /// let i = GyroMonitorInput { gyro_b_rad_s: Some(Vector3::new(0.1_f32, 0.0, 0.0)),
-///     mag_b_t: Some(Vector3::new(2e-5, 0.0, 3e-5)) };
+///     mag_b_t: Some(Vector3::new(2e-5, 0.0, 3e-5)), mag_pending: false };
 /// assert!(i.gyro_b_rad_s.is_some());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -222,6 +247,9 @@ pub struct GyroMonitorInput<T: nalgebra::Scalar> {
     /// The magnetometer sample of the cycle (taken with the torquers off), body axes, T; `None` if not
     /// read or not trusted.
     pub mag_b_t: Option<Vector3<T>>,
+    /// The magnetometer's monitor has evidence pending against it (a count running): the consistency
+    /// count is held (neither raised nor reset).
+    pub mag_pending: bool,
 }
 
 /// Verdict of one step.
@@ -234,7 +262,8 @@ pub struct GyroMonitorOutput<T: nalgebra::Scalar> {
     /// Its cause.
     pub fault: GyroFault,
     /// The magnetometer-derived rate perpendicular to the field (rad/s, body), for use in place of a
-    /// failed gyro; `None` while the witness is not ready (no field, or warming up).
+    /// failed gyro; `None` while the witness is not ready (warming up, or a gap in the field samples as
+    /// long as the warm-up).
     pub substitute_rate_b_rad_s: Option<Vector3<T>>,
     /// `SENSOR_FAILED` once failed; `STALE` if the consistency test could not run this step.
     pub status: Status,
@@ -257,7 +286,7 @@ pub struct GyroMonitorOutput<T: nalgebra::Scalar> {
 ///     q *= elementary_z(0.05);
 ///     let gyro = Vector3::new(1e-4 * k as f64, 0.0, 0.0);
 ///     out = Some(step(&cfg, &mut st, &GyroMonitorInput { gyro_b_rad_s: Some(gyro),
-///         mag_b_t: Some(q.inverse() * b_i) }));
+///         mag_b_t: Some(q.inverse() * b_i), mag_pending: false }));
 /// }
 /// let out = out.unwrap();
 /// assert!(out.failed);
@@ -273,7 +302,7 @@ pub fn step<T: Real>(
     let mut status = Status::OK;
     let k = cfg.smoothing;
     // The witness: the raw chord ω⊥ and the unit field of this cycle, or nothing. A gap restarts the
-    // warm-up (the chord needs two consecutive samples, the filters ⌈3/k⌉).
+    // chord (its previous sample is forgotten: never a difference across the gap) and the warm-up.
     let witness = match input.mag_b_t {
         Some(b) => {
             let out = gyroless_rate::step(&cfg.witness, &mut st.witness, &b);
@@ -281,35 +310,50 @@ pub fn step<T: Real>(
                 GyrolessStatus::Ok | GyrolessStatus::Saturated => {
                     // `gyroless_rate` accepted `b`: finite and above its field floor.
                     let raw = out.omega_perp_b;
-                    st.witness_lp += (raw - st.witness_lp) * k;
+                    st.witness_lp = lin3::axpy(&st.witness_lp, k, &lin3::sub(&raw, &st.witness_lp));
                     st.warm = st.warm.saturating_add(1);
-                    Some((raw, b / norm(&b)))
+                    Some((raw, lin3::scale(&b, T::one() / norm(&b))))
                 }
                 GyrolessStatus::FirstSample | GyrolessStatus::InvalidField => None,
             }
         }
-        None => None,
+        None => {
+            st.witness.prev_b = None;
+            None
+        }
     };
-    if witness.is_none() {
+    if witness.is_some() {
+        st.gap = 0;
+    } else {
         st.warm = 0;
+        st.gap = st.gap.saturating_add(1);
     }
     let ready = st.warm >= cfg.warmup_cycles;
+    if ready {
+        st.substitute_ok = true;
+    } else if st.gap >= cfg.warmup_cycles {
+        st.substitute_ok = false;
+    }
     match input.gyro_b_rad_s {
         Some(g) if !was_failed && all_finite(&g) => {
+            st.silent = 0;
             if st.frozen.update(&g) >= cfg.frozen_cycles {
                 st.fault = GyroFault::Frozen;
             }
+            let g2 = lin3::norm_sq(&g);
             match witness {
-                Some((raw, b_hat)) => {
-                    let g_perp = g - b_hat * lin3::dot(&b_hat, &g);
-                    let e = g_perp - raw;
-                    let e_perp = e - b_hat * lin3::dot(&b_hat, &e);
-                    st.residual_lp += (e_perp - st.residual_lp) * k;
-                    if ready {
-                        // An overflowed residual is not `<=` any threshold: inconsistent, as it
-                        // should be.
-                        let consistent = norm(&st.residual_lp)
-                            <= cfg.abs_tol_rad_s + cfg.rel_tol * norm(&g_perp);
+                Some((raw, b_hat)) if g2 * cfg.turn_limit_s2 <= T::one() => {
+                    let g_perp = lin3::axpy(&g, -lin3::dot(&b_hat, &g), &b_hat);
+                    let e = lin3::sub(&g_perp, &raw);
+                    let e_perp = lin3::axpy(&e, -lin3::dot(&b_hat, &e), &b_hat);
+                    st.residual_lp =
+                        lin3::axpy(&st.residual_lp, k, &lin3::sub(&e_perp, &st.residual_lp));
+                    if ready && !input.mag_pending {
+                        // Squares compared (the threshold is positive). An overflowed residual is not
+                        // `<=` any threshold: inconsistent, as it should be.
+                        let tol =
+                            cfg.abs_tol_rad_s + cfg.rel_tol * norm(&g_perp) + g2 * cfg.half_dt_s;
+                        let consistent = lin3::norm_sq(&st.residual_lp) <= tol * tol;
                         persist(&mut st.count, !consistent);
                         if st.count >= cfg.persistence_cycles && st.fault == GyroFault::None {
                             st.fault = GyroFault::Inconsistent;
@@ -318,11 +362,17 @@ pub fn step<T: Real>(
                         status |= Status::STALE;
                     }
                 }
-                None => status |= Status::STALE,
+                _ => status |= Status::STALE,
             }
         }
         _ if was_failed => {}
-        _ => status |= Status::STALE,
+        _ => {
+            status |= Status::STALE;
+            st.silent = st.silent.saturating_add(1);
+            if st.silent >= cfg.persistence_cycles {
+                st.fault = GyroFault::Silent;
+            }
+        }
     }
     // An overflow (finite but absurd samples) must not poison the filters for later steps.
     if !all_finite(&st.residual_lp) {
@@ -339,7 +389,7 @@ pub fn step<T: Real>(
         failed,
         newly_failed: failed && !was_failed,
         fault: st.fault,
-        substitute_rate_b_rad_s: ready.then_some(st.witness_lp),
+        substitute_rate_b_rad_s: st.substitute_ok.then_some(st.witness_lp),
         status,
     }
 }
@@ -389,6 +439,7 @@ mod tests {
                 &GyroMonitorInput {
                     gyro_b_rad_s: Some(g.map(T::lit)),
                     mag_b_t: Some(b.map(T::lit)),
+                    mag_pending: false,
                 },
             );
             if out.newly_failed {
@@ -465,6 +516,7 @@ mod tests {
                 &GyroMonitorInput {
                     gyro_b_rad_s: Some(g.map(|x| x as f32)),
                     mag_b_t: None,
+                    mag_pending: false,
                 },
             );
             if out.newly_failed {
@@ -485,35 +537,133 @@ mod tests {
         assert!(first.is_some_and(|k| k <= 80), "{first:?}");
     }
 
+    /// A warm, healthy state (witness ready, substitute available) one inconsistent cycle short of the
+    /// persistence.
+    fn warm_state() -> GyroMonitorState<f64> {
+        let mut st = GyroMonitorState::<f64>::default();
+        let (first, out) = run(100, Vector3::new(0.5, 0.55, -0.4), &mut st, |_, w| w);
+        assert!(first.is_none() && out.substitute_rate_b_rad_s.is_some() && out.status.is_ok());
+        st.count = 49;
+        st
+    }
+
     #[test]
     fn degenerate_missing_or_garbage_evidence_changes_nothing() {
         let c = cfg::<f64>();
-        let mut st = GyroMonitorState::<f64>::default();
-        for bad in [
-            GyroMonitorInput {
-                gyro_b_rad_s: None,
-                mag_b_t: Some(Vector3::new(2e-5, 0.0, 0.0)),
-            },
-            GyroMonitorInput {
-                gyro_b_rad_s: Some(Vector3::new(f64::NAN, 0.0, 0.0)),
-                mag_b_t: Some(Vector3::new(2e-5, 0.0, 0.0)),
-            },
-            GyroMonitorInput {
-                gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
-                mag_b_t: Some(Vector3::new(f64::INFINITY, 0.0, 0.0)),
-            },
-            GyroMonitorInput {
-                gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
-                mag_b_t: None,
-            },
+        let b = Vector3::new(2e-5, 0.0, 0.0);
+        for (bad, cycles) in [
+            // A missing or non-finite gyro: 49 cycles (one short of the silence persistence).
+            (
+                GyroMonitorInput {
+                    gyro_b_rad_s: None,
+                    mag_b_t: Some(b),
+                    mag_pending: false,
+                },
+                49,
+            ),
+            (
+                GyroMonitorInput {
+                    gyro_b_rad_s: Some(Vector3::new(f64::NAN, 0.0, 0.0)),
+                    mag_b_t: Some(b),
+                    mag_pending: false,
+                },
+                49,
+            ),
+            // A garbage or missing field: the witness restarts, the count is held.
+            (
+                GyroMonitorInput {
+                    gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
+                    mag_b_t: Some(Vector3::new(f64::INFINITY, 0.0, 0.0)),
+                    mag_pending: false,
+                },
+                20,
+            ),
+            (
+                GyroMonitorInput {
+                    gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
+                    mag_b_t: None,
+                    mag_pending: false,
+                },
+                20,
+            ),
+            // The magnetometer under suspicion: the count is held although the gyro disagrees.
+            (
+                GyroMonitorInput {
+                    gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
+                    mag_b_t: Some(b),
+                    mag_pending: true,
+                },
+                20,
+            ),
         ] {
-            // 40 repeats: below the 50 of the frozen test (the gyro samples here are all the same).
-            for _ in 0..40 {
-                let out = step(&c, &mut st, &bad);
-                assert!(!out.failed && out.status.contains(Status::STALE), "{bad:?}");
+            let mut st = warm_state();
+            for k in 0..cycles {
+                // Varying gyro bits (not frozen); the field is the same every cycle for `b`.
+                let mut inp = bad;
+                inp.gyro_b_rad_s = bad.gyro_b_rad_s.map(|g| g * (1.0 + 1e-9 * f64::from(k)));
+                let out = step(&c, &mut st, &inp);
+                assert!(
+                    !out.failed && out.status.contains(Status::STALE),
+                    "{bad:?} {k}"
+                );
+                // Short gaps keep the substitute (20 < the 30-cycle warm-up).
+                assert!(out.substitute_rate_b_rad_s.is_some(), "{bad:?} {k}");
+                assert_eq!(st.count, 49, "{bad:?}");
             }
-            st.frozen = RepeatCount::new();
         }
+    }
+
+    #[test]
+    fn silent_gyro_is_declared_and_a_long_gap_drops_the_substitute() {
+        let c = cfg::<f64>();
+        let mut st = warm_state();
+        let mut declared = None;
+        for k in 0..60 {
+            let out = step(
+                &c,
+                &mut st,
+                &GyroMonitorInput {
+                    gyro_b_rad_s: None,
+                    mag_b_t: None,
+                    mag_pending: false,
+                },
+            );
+            if out.newly_failed {
+                declared = Some(k);
+                assert_eq!(out.fault, GyroFault::Silent);
+            }
+            // The substitute is held through the first 29 cycles of the field gap, then dropped.
+            assert_eq!(out.substitute_rate_b_rad_s.is_some(), k < 29, "{k}");
+        }
+        assert_eq!(declared, Some(49));
+    }
+
+    #[test]
+    fn a_gap_is_never_differenced() {
+        // Turning at 0.5 rad/s about z in a field ⊥ z; five samples missing: the first chord after
+        // the gap must not see five cycles of turn as one.
+        let c = GyroMonitorConfig::new(0.1, 1e-6, 1.0, 0.03, 0.25, 50, 50).unwrap();
+        let mut st = GyroMonitorState::<f64>::default();
+        let b_i = Vector3::new(3e-5, 0.0, 0.0);
+        let mut worst: f64 = 0.0;
+        for k in 0..40u32 {
+            let q = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05 * f64::from(k));
+            let mag = (!(10..15).contains(&k)).then(|| q.inverse() * b_i);
+            let out = step(
+                &c,
+                &mut st,
+                &GyroMonitorInput {
+                    gyro_b_rad_s: Some(Vector3::new(0.0, 0.0, 0.5 + 1e-9 * f64::from(k))),
+                    mag_b_t: mag,
+                    mag_pending: false,
+                },
+            );
+            if let (Some(s), true) = (out.substitute_rate_b_rad_s, mag.is_some()) {
+                worst = worst.max((s - Vector3::new(0.0, 0.0, 0.5)).norm());
+            }
+        }
+        // k = 1 (no filtering): every chord is the exact 0.5 rad/s, to rounding.
+        assert!(worst < 1e-9, "{worst}");
     }
 
     #[test]
@@ -538,7 +688,8 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
-        /// Any bits: no panic, finite substitute, and the verdict only ever turns on.
+        /// Any bits, from a warm state one cycle short of declaring: no panic, a finite substitute (the
+        /// held one survives garbage), and the verdict only ever turns on.
         #[test]
         fn any_bits_finite_and_monotone(
             g in prop::array::uniform3(any::<f64>()),
@@ -547,15 +698,15 @@ mod tests {
             prior in any::<bool>(),
         ) {
             let c = cfg::<f64>();
-            let mut st = GyroMonitorState::<f64> {
-                count: 49,
-                fault: if prior { GyroFault::Frozen } else { GyroFault::None },
-                ..GyroMonitorState::default()
-            };
+            let mut st = warm_state();
+            if prior {
+                st.fault = GyroFault::Frozen;
+            }
             for b in [b0, b1] {
                 let out = step(&c, &mut st, &GyroMonitorInput {
                     gyro_b_rad_s: Some(Vector3::from(g)),
                     mag_b_t: Some(Vector3::from(b)),
+                    mag_pending: false,
                 });
                 prop_assert!(out.failed || !prior);
                 if let Some(s) = out.substitute_rate_b_rad_s {

@@ -143,6 +143,17 @@ impl<T: Real> MagMonitorState<T> {
         self.fault
     }
 
+    /// Evidence is pending against the sensor: a magnitude count running, or the last two samples
+    /// bit-identical (a gyro monitor judging against this magnetometer holds its own count meanwhile).
+    ///
+    /// ```
+    /// # use adcs_core::estimation::mag_monitor::MagMonitorState;
+    /// assert!(!MagMonitorState::<f64>::default().pending());
+    /// ```
+    pub fn pending(&self) -> bool {
+        self.magnitude_count > 0 || self.frozen.identical() >= 2
+    }
+
     /// Clears the verdict and the counts (ground command after a repair or a false alarm).
     ///
     /// ```
