@@ -358,6 +358,13 @@ pub struct FswOutput<T: Real> {
     pub gyro_fault: GyroFault,
 }
 
+/// `|r|` between 100 km above the IGRF reference sphere (6 471.2 km) and 100 000 km: where a spacecraft can
+/// be; the magnetometer monitor's magnitude test runs only there.
+fn orbital_radius<T: Real>(r_i_m: &Vector3<T>) -> bool {
+    let r2 = crate::math::lin3::norm_sq(r_i_m);
+    r2 >= T::lit(6.4712e6 * 6.4712e6) && r2 <= T::lit(1e8 * 1e8)
+}
+
 fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
     v.filter(all_finite)
 }
@@ -450,7 +457,11 @@ pub fn step<T: Real>(
                 &mut st.mag_monitor,
                 &MagMonitorInput {
                     mag_b_t: mag_b,
-                    b_ref_norm_t: b_ref_i.map(|b| crate::math::vector::norm(&b)),
+                    // Only at an orbital radius ([`orbital_radius`]): a position fault inside the
+                    // Earth would otherwise blame the magnetometer for the model's field there.
+                    b_ref_norm_t: b_ref_i
+                        .filter(|_| r_i.is_some_and(|r| orbital_radius(&r)))
+                        .map(|b| crate::math::vector::norm(&b)),
                 },
             );
             if out.failed {
@@ -1239,6 +1250,28 @@ mod tests {
             q *= crate::math::propagate::exp_rotation(&(w * 0.1));
         }
         q.inverse() * b_i
+    }
+
+    /// A position fault inside the Earth (a GNSS glitch at 0.6 Earth radii, where IGRF still answers
+    /// with a 4x stronger field) must not get a healthy magnetometer declared failed.
+    #[test]
+    fn position_fault_does_not_blame_the_magnetometer() {
+        let cfg = FswConfig::new(example_params::<f64>().unwrap()).unwrap();
+        let mut st = FswState::default();
+        let good = input::<f64>(Vector3::zeros(), Vector3::zeros());
+        let b_i = igrf::field_eci(epoch(), &good.r_i_m.unwrap(), 10).0;
+        for k in 0..100 {
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let mut inp = input(b_i + Vector3::repeat(1e-9 * s), Vector3::repeat(1e-6 * s));
+            inp.r_i_m = Some(Vector3::new(0.6 * 6.3712e6, 0.0, 0.0));
+            let out = step(&cfg, &mut st, &inp);
+            assert_eq!(out.mag_fault, MagFault::None, "cycle {k}");
+        }
+        // The same samples at the true position are consistent, and at a radius inside the window
+        // a wrong field would be caught: the gate only drops impossible positions.
+        assert!(orbital_radius(&good.r_i_m.unwrap()));
+        assert!(!orbital_radius(&Vector3::new(0.6 * 6.3712e6, 0.0, 0.0)));
+        assert!(!orbital_radius(&Vector3::new(2e8, 0.0, 0.0)));
     }
 
     /// Target tracking with the x rod failed: the quaternion-feedback torque demand itself is allocated
