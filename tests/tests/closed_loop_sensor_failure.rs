@@ -27,15 +27,16 @@ fn with_failed_mag(mode: &str, t_fail_s: f64, monitor: bool, duration_s: f64) ->
     sc
 }
 
-/// Frozen in Sun pointing (the spin about +z on the Sun, entered at 10 239 s): found after 5 s of
-/// identical samples, SAFE, rods off. Without the monitor the Sun spin keeps acting on the stale field.
+/// Frozen in Sun pointing (the spin about +z on the Sun, entered at 10 239 s), run for a day: found after
+/// 5 s of identical samples, SAFE, rods off, and the passive spin holds. Without the monitor the Sun spin
+/// keeps acting on the stale field.
 #[test]
-#[ignore = "two 20 000 s runs: run in release by scripts/test.sh"]
+#[ignore = "two one-day runs: run in release by scripts/test.sh"]
 fn frozen_magnetometer_in_sun_pointing_is_found_and_isolated() {
     let t_fail = 15_000.0;
     let out = std::env::temp_dir().join(format!("adcs-mag-failure-{}.mcap", std::process::id()));
     let r = run(
-        &with_failed_mag("frozen", t_fail, true, 20_000.0),
+        &with_failed_mag("frozen", t_fail, true, 86_400.0),
         &RunOptions {
             keep_series: true,
             out: Some(out.clone()),
@@ -88,7 +89,7 @@ fn frozen_magnetometer_in_sun_pointing_is_found_and_isolated() {
 
     // Blind (no monitor): the cycle never notices; the Sun spin acts on the stale field.
     let blind = run(
-        &with_failed_mag("frozen", t_fail, false, 20_000.0),
+        &with_failed_mag("frozen", t_fail, false, 86_400.0),
         &RunOptions::default(),
     )
     .unwrap()
@@ -98,7 +99,7 @@ fn frozen_magnetometer_in_sun_pointing_is_found_and_isolated() {
     assert!(!blind.mode_timeline.iter().any(|(_, m)| m == "safe"));
     // Measured (f32, seed 1): isolated, the passive spin keeps the Sun angle at its pre-failure maximum
     // (17.4° over the whole Sun-pointing time); blind, the spin law torques on the stale field and the
-    // Sun drifts to 68° and out of Sun pointing (back to Sun acquisition at 15 795 s). Bounds: the 20°
+    // Sun drifts to 84° (over the day) and out of Sun pointing (back to Sun acquisition at 15 795 s). Bounds: the 20°
     // of the nominal run's margin, and half-way to the blind run's excursion.
     let (iso, bl) = (
         s.sun_angle_max_deg.unwrap(),
@@ -111,6 +112,14 @@ fn frozen_magnetometer_in_sun_pointing_is_found_and_isolated() {
             .iter()
             .any(|(t, m)| *t > t_fail && m == "sun_acquisition")
     );
+    // Over the rest of the day (measured): isolated, the passive spin holds at 2.05°/s (the Sun spin's
+    // 2°/s); blind, the run ends back in DETUMBLE at 5.5°/s. Bounds: within 25 % of the spin rate.
+    assert!(
+        (s.final_rate_deg_s - 2.0).abs() < 0.5,
+        "{}",
+        s.final_rate_deg_s
+    );
+    assert!(blind.final_rate_deg_s > 3.0, "{}", blind.final_rate_deg_s);
 }
 
 /// Dead from the start (only the 0.1 µT noise left where IGRF says ~40 µT): the magnitude test declares
