@@ -479,7 +479,7 @@ pub fn step<T: Real>(
     // with the gyro dead at 1000 s, Sun pointing reached at 12 646 s (Sun angle mean 16.5°, max 32.7°);
     // with the estimator run without rates and the substitute given to the laws directly, 24 147 s
     // (mean 28.1°, max 78.3°) and lost again.
-    let (gyro_fault, substitute_rate) = match &p.gyro_monitor {
+    let gyro_fault = match &p.gyro_monitor {
         Some(m) => {
             let out = gyro_monitor::step(
                 m,
@@ -499,9 +499,9 @@ pub fn step<T: Real>(
             if out.newly_failed && st.mekf.initialized {
                 mekf::reinflate(&p.mekf, &mut st.mekf);
             }
-            (out.fault, out.substitute_rate_b_rad_s)
+            out.fault
         }
-        None => (GyroFault::None, None),
+        None => GyroFault::None,
     };
     // The Sun moves ~1°/day in J2000: evaluated with the IGRF (every `igrf_period_steps`), held between.
     if st.sun_countdown == 0 || !st.sun_valid {
@@ -570,23 +570,18 @@ pub fn step<T: Real>(
         );
         mekf_status = out.status;
         let initialized = out.status.initialized;
-        let gyro_failed = gyro_fault != GyroFault::None;
         Knowledge {
             q_ib: out.q_ib,
-            // Before initialisation the raw gyro (or its substitute) is the best rate.
-            omega_ib_b: match (gyro_failed, initialized) {
-                (_, true) => out.omega_ib_b,
-                (true, false) => substitute_rate.unwrap_or_else(Vector3::zeros),
-                (false, false) => gyro_b.unwrap_or_else(Vector3::zeros),
+            // Before initialisation the raw gyro (for a failed gyro: its substitute) is the best rate.
+            omega_ib_b: if initialized {
+                out.omega_ib_b
+            } else {
+                gyro_b.unwrap_or_else(Vector3::zeros)
             },
             bias_b: out.bias_b,
             sigma_att_rad: out.sigma_att_rad,
             attitude_valid: initialized && !out.status.initialized_now,
-            rate_valid: if gyro_failed {
-                substitute_rate.is_some()
-            } else {
-                gyro_b.is_some()
-            },
+            rate_valid: gyro_b.is_some(),
         }
     };
 

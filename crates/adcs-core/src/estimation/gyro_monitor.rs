@@ -308,11 +308,11 @@ pub fn step<T: Real>(
             let out = gyroless_rate::step(&cfg.witness, &mut st.witness, &b);
             match out.status {
                 GyrolessStatus::Ok | GyrolessStatus::Saturated => {
-                    // `gyroless_rate` accepted `b`: finite and above its field floor.
+                    // `gyroless_rate` accepted `b` and kept its unit vector as the chord's next start.
                     let raw = out.omega_perp_b;
                     st.witness_lp = lin3::axpy(&st.witness_lp, k, &lin3::sub(&raw, &st.witness_lp));
                     st.warm = st.warm.saturating_add(1);
-                    Some((raw, lin3::scale(&b, T::one() / norm(&b))))
+                    st.witness.prev_b.map(|b_hat| (raw, b_hat))
                 }
                 GyrolessStatus::FirstSample | GyrolessStatus::InvalidField => None,
             }

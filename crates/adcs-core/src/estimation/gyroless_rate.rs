@@ -70,16 +70,6 @@ impl<T: Real> GyrolessConfig<T> {
             max_rate_rad_s,
         })
     }
-
-    /// The low-pass gain `k`.
-    ///
-    /// ```
-    /// use adcs_core::estimation::gyroless_rate::GyrolessConfig;
-    /// assert_eq!(GyrolessConfig::new(0.1_f64, 1e-6, 0.5, 1.0).unwrap().smoothing(), 0.5);
-    /// ```
-    pub fn smoothing(&self) -> T {
-        self.smoothing
-    }
 }
 
 /// State: the previous field sample and the filtered rate.
