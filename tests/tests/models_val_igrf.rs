@@ -1,8 +1,16 @@
 //! IGRF-14 against the reference evaluator `ppigrf` 2.1.0 (tests/data/igrf_ppigrf.csv, written by
 //! scripts/gen_igrf_reference.py): 60 points, latitudes ±89.5°, heights 0–1000 km, dates 2000–2030.
 //!
-//! Tolerances (issue 4): f64 within 0.1 nT per component, f32 within 10 nT, both at degree 13. The
-//! CSV prints the field to 1e-6 nT, so its rounding is negligible against either.
+//! Tolerances, per component, at degree 13, on all three paths (geodetic NED, geocentric NED, ECEF):
+//! * f64 within 1e-3 nT. IGRF-14 prints its coefficients to 0.01 nT (0.01 nT/yr for the secular
+//!   variation), so a wrong digit in any one of them moves the field by more than this bound, and the CSV's
+//!   1e-6 nT rounding is far below it. The measured residual (printed, about two thirds of the bound) is
+//!   the two evaluators' own difference, deterministic: adcs-core's arithmetic is pure Rust, so it does
+//!   not vary by platform; the margin is for a reordering of the sums.
+//! * f32 within 0.04 nT: the single-precision rounding of a ~60 000 nT field (one f32 ulp is 0.004 nT)
+//!   accumulated over the 195 terms of the degree-13 sum. The measured maximum (printed) is about two
+//!   thirds of the bound; the margin again allows a reordering of the sums, each of which moves the
+//!   result by a few ulps.
 
 use adcs_core::Real;
 use adcs_core::models::igrf::{self, EpochValidity, IgrfCoeffs};
@@ -90,22 +98,22 @@ fn max_errors<T: Real>(pts: &[Point]) -> [f64; 3] {
 }
 
 #[test]
-fn igrf_f64_within_0_1_nt_of_ppigrf() {
+fn igrf_f64_within_1e_3_nt_of_ppigrf() {
     let pts = load();
     let e = max_errors::<f64>(&pts);
     println!("IGRF f64 vs ppigrf, max component error nT [geodetic, geocentric, ecef]: {e:?}");
     for x in e {
-        assert!(x < 0.1, "{e:?}");
+        assert!(x < 1e-3, "{e:?}");
     }
 }
 
 #[test]
-fn igrf_f32_within_10_nt_of_ppigrf() {
+fn igrf_f32_within_0_04_nt_of_ppigrf() {
     let pts = load();
     let e = max_errors::<f32>(&pts);
     println!("IGRF f32 vs ppigrf, max component error nT [geodetic, geocentric, ecef]: {e:?}");
     for x in e {
-        assert!(x < 10.0, "{e:?}");
+        assert!(x < 0.04, "{e:?}");
     }
 }
 

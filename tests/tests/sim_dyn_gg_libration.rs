@@ -5,8 +5,16 @@
 //! Setup: point-mass Earth, circular orbit at 500 km altitude integrated with the attitude (0.1 s RK4),
 //! `I = diag(0.05, 0.06, 0.02)` kg·m² (so `3(I_x − I_z)/I_y = 1.5`, libration period ≈ 4 630 s), initial
 //! pitch 1° with the body at rest in the orbital frame. Frequency from linearly interpolated zero
-//! crossings of the pitch angle over ten libration periods. The finite amplitude shifts the frequency by
-//! about `(2θ₀)²/16 ≈ 8e-5` (pendulum in `2θ`), far inside the 1 % tolerance of the issue.
+//! crossings of the pitch angle over ten libration periods.
+//!
+//! Planar pitch obeys `θ̈ = −(ω²/2) sin 2θ`, a pendulum in `2θ`, whose frequency at amplitude `2θ₀` is
+//! `ω (1 − (2θ₀)²/16 + (2θ₀)⁴/3072 − …)`: at 1° the linear theory is `7.6e-5` high. Two checks:
+//! * against the linear theory within 1e-4 relative (the README's figure): the finite amplitude alone
+//!   uses three quarters of it;
+//! * against the amplitude-corrected frequency within 1e-10 relative, six orders below the amplitude
+//!   effect it resolves. What may remain is the series' next term (`−3.1e-5 (2θ₀)⁶ ≈ −6e-14`), RK4 at
+//!   0.1 s on a 4 630 s period (`(ω dt)⁴ ~ 1e-16`) and the interpolated zero crossings, where `θ̈`
+//!   vanishes; the measured residual is printed. The margin is for rounding over 460 000 steps.
 
 use adcs_core::math::dcm;
 use adcs_sim::dynamics::{EARTH_MU_M3_S2, GravityGradient, Inputs, Spacecraft, State, rk4_step};
@@ -71,11 +79,18 @@ fn libration_frequency(inertia: Vector3<f64>, theta0_deg: f64, periods: f64) -> 
 
 #[test]
 fn pitch_libration_matches_linear_theory() {
-    let (w, expect) = libration_frequency(Vector3::new(0.05, 0.06, 0.02), 1.0, 10.0);
+    let theta0_deg = 1.0;
+    let (w, expect) = libration_frequency(Vector3::new(0.05, 0.06, 0.02), theta0_deg, 10.0);
     let rel = (w - expect) / expect;
-    println!("pitch libration: measured {w:.9e} rad/s, theory {expect:.9e} rad/s, rel {rel:.2e}");
-    // Tolerance 1 % (issue 6); expected deviation ~1e-4 from the finite amplitude.
-    assert!(rel.abs() < 0.01, "{rel}");
+    let a = 2.0 * f64::to_radians(theta0_deg);
+    let pendulum = expect * (1.0 - a * a / 16.0 + a.powi(4) / 3072.0);
+    let rel_pendulum = (w - pendulum) / pendulum;
+    println!(
+        "pitch libration: measured {w:.9e} rad/s, linear theory {expect:.9e} rad/s (rel {rel:.3e}), \
+         amplitude-corrected {pendulum:.9e} rad/s (rel {rel_pendulum:.2e})"
+    );
+    assert!(rel.abs() < 1e-4, "{rel}");
+    assert!(rel_pendulum.abs() < 1e-10, "{rel_pendulum}");
 }
 
 #[test]
