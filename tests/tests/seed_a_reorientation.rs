@@ -212,11 +212,13 @@ fn open_loop_continuous(truth_w0: f64) -> f64 {
 #[test]
 fn perfect_knowledge_open_loop_tracks_program() {
     // DIGEST Part E item 6: torque (9) on the exact model reproduces the program; the digest's own check
-    // reached 2e-6°. Tolerance 1e-3° (the figure); RK4 at 0.1 s on a 300 s manoeuvre has a
-    // truncation error far below it.
+    // reached 2e-6°. What is left is f64 rounding (the measured error, printed, is a few hundred ulps of
+    // a unit quaternion): RK4 at 0.1 s with the torque evaluated at every stage is exact to far below it.
+    // Tolerance 1e-11°, five times the measured figure, for rounding that differs with the order of the
+    // operations; a modelling error (a term of (9) wrong by 1e-9 of its size) exceeds it.
     let err = open_loop_continuous(orbit_rate());
     println!("perfect knowledge, continuous torque (9): max tracking error {err:.3e} deg");
-    assert!(err < 1e-3, "tracking error {err} deg");
+    assert!(err < 1e-11, "tracking error {err} deg");
 }
 
 #[test]
@@ -256,17 +258,21 @@ fn perfect_knowledge_through_step<T: Real>(variant: ReplanVariant, n_skv: u32) -
 #[test]
 fn perfect_knowledge_through_flight_step() {
     // The same manoeuvre through `replan::step` (zero-order hold at 10 Hz, torque at the step midpoint).
-    // f64 open loop: the hold costs O(dt²) per step; tolerance 1e-3°. f32 (flight type) with variant 2 and
-    // n_skv = 40: re-planning from the f32 state; tolerance 1e-2° (f32 quaternion resolution ~1e-5°, and
-    // each re-plan restarts from a state rounded to f32).
+    // f64 open loop: the hold's O(dt²) error per step, deterministic (the measured figure is printed);
+    // tolerance 3.5e-5°, a 30 % margin for rounding only. f32 (flight type), variants 2 and 1 with
+    // n_skv = 40: each re-plan restarts from the state rounded to f32, so the final error is of the f32
+    // quaternion resolution (one ulp, 6e-8, is 6.8e-6° of rotation; measured below one ulp, printed);
+    // tolerance 3e-5°, about four ulps, since which ulp the rounding lands on changes with any change of
+    // the arithmetic.
     let e64 = perfect_knowledge_through_step::<f64>(ReplanVariant::LocalTime, 1);
     let e32 = perfect_knowledge_through_step::<f32>(ReplanVariant::LocalTime, 40);
     let e32_v1 = perfect_knowledge_through_step::<f32>(ReplanVariant::AbsoluteTime, 40);
     println!(
         "flight step, perfect knowledge: f64 open loop {e64:.2e} deg, f32 variant 2 n=40 {e32:.2e} deg, f32 variant 1 n=40 {e32_v1:.2e} deg"
     );
-    assert!(e64 < 1e-3, "f64 {e64}");
-    assert!(e32 < 1e-2, "f32 {e32}");
+    assert!(e64 < 3.5e-5, "f64 {e64}");
+    assert!(e32 < 3e-5, "f32 variant 2 {e32}");
+    assert!(e32_v1 < 3e-5, "f32 variant 1 {e32_v1}");
 }
 
 // ---------------------------------------------------------------- guidance configuration
@@ -510,10 +516,58 @@ fn with(s: Scheme, name: &'static str, f: impl FnOnce(&mut Scheme)) -> Scheme {
     s
 }
 
+/// The rows of every Monte Carlo table of docs/seed-a-reorientation.md (eight columns, an integer n_skv),
+/// in the order of the document.
+fn documented_rows() -> Vec<Vec<String>> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../docs/seed-a-reorientation.md"
+    );
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    text.lines()
+        .filter(|l| l.starts_with("| "))
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_owned())
+                .collect::<Vec<_>>()
+        })
+        .filter(|c| c.len() == 8 && c[1].parse::<u32>().is_ok())
+        .collect()
+}
+
+/// Whether a computed row reproduces the documented one: the same scheme, and each Φ figure equal to the
+/// printed two decimals within 0.01° (a rounding flip) or, for f32 absolute-time rows, within 10 % (the
+/// f32 absolute-time programme amplifies rounding chaotically; see `error_model_replanning_monte_carlo`).
+fn matches_documented(doc: &[String], got: &str) -> Result<(), String> {
+    let got: Vec<&str> = got.trim_matches('|').split('|').map(str::trim).collect();
+    if got[..5] != doc[..5].iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        return Err(format!(
+            "scheme {:?} vs documented {:?}",
+            &got[..5],
+            &doc[..5]
+        ));
+    }
+    let chaotic = doc[2] == "absolute" && doc[4] == "f32";
+    for (g, d) in got[5..].iter().zip(&doc[5..]) {
+        let (g, d): (f64, f64) = (g.parse().unwrap(), d.parse().unwrap());
+        let ok = if chaotic {
+            (g / d - 1.0).abs() < 0.10
+        } else {
+            (g - d).abs() <= 0.0101
+        };
+        if !ok {
+            return Err(format!("{got:?}: {g} vs documented {d}"));
+        }
+    }
+    Ok(())
+}
+
 #[test]
 #[ignore = "report: ~5000 runs, ~20 s; cargo test -p adcs-validation --test seed_a_reorientation -- --ignored --nocapture"]
 fn seed_a_reorientation_report() {
-    // Prints the tables of docs/seed-a-reorientation.md.
+    // Prints the tables of docs/seed-a-reorientation.md and checks that the document holds exactly these
+    // rows, in this order, with these figures (tolerances in `matches_documented`).
     let schemes = [
         OPEN_LOOP,
         V1,
@@ -531,9 +585,11 @@ fn seed_a_reorientation_report() {
         with(V2, "variant 2 + hold", |s| s.handover_s = 30.0),
         with(V1, "variant 1 + hold", |s| s.handover_s = 15.0),
     ];
+    let mut rows = Vec::new();
     println!("## Monte Carlo, {RUNS} runs, n_skv = 40\n\n{HEADER}");
     for s in &schemes {
-        println!("{}", row(s, &monte_carlo(s, RUNS)));
+        rows.push(row(s, &monte_carlo(s, RUNS)));
+        println!("{}", rows[rows.len() - 1]);
     }
     println!("\n## Sweep of n_skv, {RUNS} runs each\n\n{HEADER}");
     for base in [
@@ -544,7 +600,46 @@ fn seed_a_reorientation_report() {
     ] {
         for n in [5, 10, 20, 40, 80, 160] {
             let s = with(base, base.name, |s| s.n_skv = n);
-            println!("{}", row(&s, &monte_carlo(&s, RUNS)));
+            rows.push(row(&s, &monte_carlo(&s, RUNS)));
+            println!("{}", rows[rows.len() - 1]);
         }
     }
+    let doc = documented_rows();
+    assert_eq!(
+        doc.len(),
+        rows.len(),
+        "docs/seed-a-reorientation.md has {} table rows, the report {}",
+        doc.len(),
+        rows.len()
+    );
+    let wrong: Vec<String> = doc
+        .iter()
+        .zip(&rows)
+        .filter_map(|(d, r)| matches_documented(d, r).err())
+        .collect();
+    assert!(
+        wrong.is_empty(),
+        "docs/seed-a-reorientation.md disagrees:\n{}",
+        wrong.join("\n")
+    );
+}
+
+/// The document check can fail: a figure moved by more than its tolerance, or another scheme, is reported.
+#[test]
+fn documented_row_check_discriminates() {
+    let doc = documented_rows();
+    assert_eq!(
+        doc.len(),
+        35,
+        "the two tables of docs/seed-a-reorientation.md"
+    );
+    let first = &doc[0];
+    let as_row = |c: &[String]| format!("| {} |", c.join(" | "));
+    assert_eq!(matches_documented(first, &as_row(first)), Ok(()));
+    let mut moved = first.clone();
+    moved[5] = format!("{:.2}", first[5].parse::<f64>().unwrap() + 0.02);
+    assert!(matches_documented(first, &as_row(&moved)).is_err());
+    let mut other = first.clone();
+    other[4] = "f64".into();
+    assert!(matches_documented(first, &as_row(&other)).is_err());
 }
