@@ -7,16 +7,16 @@
 #      `panic-never,deliberate-panic` (must fail on the undefined panic symbol: the self-test);
 #   3. reports flash, static RAM and the largest functions (arm-none-eabi-size / nm);
 #   4. runs the probe under QEMU (mps2-an386, -icount shift=0) and reads instructions per call;
-#   5. optionally (nightly with rust-src available) computes the static worst-case stack of the flight
-#      image (the f32 flight application alone, `--features flight-image`, which the memory budgets bound);
+#   5. computes the static worst-case stack of the flight image (the f32 flight application alone,
+#      `--features flight-image`, which the memory budgets bound) with nightly and rust-src;
 #   6. writes docs/embedded-budget.md and exits non-zero if any budget in
 #      crates/adcs-fw-probe/budgets.toml is exceeded or a measured step has no budget.
 #
 # Usage: scripts/embedded-report.sh            (from any directory; needs no terminal)
-# Environment: ADCS_SKIP_STACK=1 skips step 5; QEMU_TIMEOUT (seconds, default 300);
+# Environment: QEMU_TIMEOUT (seconds, default 300);
 #   ADCS_BUDGET_ADVISORY=1 reports exceeded per-step/memory budgets without failing (link checks still fail).
-# Installs what is missing, idempotently: the rustup target, and (apt, as root or via sudo)
-# qemu-system-arm, binutils-arm-none-eabi and python3.
+# Installs what is missing, idempotently: the rustup target, the nightly toolchain with rust-src (step 5),
+# and (apt, as root or via sudo) qemu-system-arm, binutils-arm-none-eabi and python3.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -99,32 +99,33 @@ if ! timeout "$QEMU_TIMEOUT" "${qemu_cmd[@]}" </dev/null >"$WORK/qemu.log" 2>"$W
 fi
 grep -q '^DONE' "$WORK/qemu.log" || die "probe output incomplete (see $WORK/qemu.log)"
 
-# ---- 5. static worst-case stack (optional) -----------------------------------------------------------
-stack_args=()
-if [[ "${ADCS_SKIP_STACK:-0}" != 1 ]] && rustup run nightly rustc --version >/dev/null 2>&1; then
-    if ! rustup component list --toolchain nightly --installed 2>/dev/null | grep -q '^rust-src'; then
-        rustup component add rust-src --toolchain nightly >/dev/null 2>&1 || true
-    fi
-    if rustup component list --toolchain nightly --installed 2>/dev/null | grep -q '^rust-src'; then
-        say "static stack (nightly, -Z emit-stack-sizes, -Z build-std=core)"
-        if (cd "$PROBE" && RUSTFLAGS="-C link-arg=-Tlink.x -C symbol-mangling-version=v0 -Z emit-stack-sizes" \
-            cargo +nightly build -q --release --features panic-never,flight-image -Z build-std=core \
-            --target-dir "$PROBE/target/stack") >"$WORK/stack-build.log" 2>&1; then
-            SELF="$PROBE/target/stack/$TARGET/release/adcs-fw-probe"
-            arm-none-eabi-objdump -d --no-show-raw-insn "$SELF" >"$WORK/stack-objdump.txt"
-            arm-none-eabi-nm -S -C "$SELF" >"$WORK/stack-nm.txt"
-            python3 "$PROBE/report.py" stack "$SELF" "$WORK/stack-objdump.txt" "$WORK/stack-nm.txt" \
-                "$WORK/stack.json"
-            stack_args=(--stack "$WORK/stack.json")
-        else
-            say "stack build failed, skipping (see $WORK/stack-build.log)"
-        fi
-    else
-        say "nightly rust-src unavailable, skipping the stack analysis"
-    fi
-else
-    say "skipping the stack analysis (no nightly toolchain, or ADCS_SKIP_STACK=1)"
+# ---- 5. static worst-case stack ---------------------------------------------------------------------
+# Frame sizes come from nightly's -Z emit-stack-sizes on a core rebuilt with -Z build-std=core, so the
+# nightly toolchain and its rust-src are installed here when missing (idempotent; rustup's dist server).
+# The stack budget is gated on every run: a missing toolchain or a failed build fails the report.
+installed_nightly_components() { rustup component list --toolchain nightly --installed 2>/dev/null || true; }
+if ! rustup run nightly rustc --version >/dev/null 2>&1; then
+    say "rustup toolchain install nightly --profile minimal --component rust-src"
+    rustup toolchain install nightly --profile minimal --component rust-src \
+        || die "cannot install the nightly toolchain the stack analysis needs"
 fi
+if ! installed_nightly_components | grep -q '^rust-src'; then
+    say "rustup component add rust-src --toolchain nightly"
+    rustup component add rust-src --toolchain nightly \
+        || die "cannot add rust-src to the nightly toolchain (needed by -Z build-std=core)"
+fi
+say "static stack (nightly, -Z emit-stack-sizes, -Z build-std=core)"
+(cd "$PROBE" && RUSTFLAGS="-C link-arg=-Tlink.x -C symbol-mangling-version=v0 -Z emit-stack-sizes" \
+    cargo +nightly build -q --release --features panic-never,flight-image -Z build-std=core \
+    --target-dir "$PROBE/target/stack") >"$WORK/stack-build.log" 2>&1 \
+    || { tail -n 30 "$WORK/stack-build.log" >&2; die "the stack-analysis build failed (see $WORK/stack-build.log)"; }
+SELF="$PROBE/target/stack/$TARGET/release/adcs-fw-probe"
+arm-none-eabi-objdump -d --no-show-raw-insn "$SELF" >"$WORK/stack-objdump.txt"
+arm-none-eabi-nm -S -C "$SELF" >"$WORK/stack-nm.txt"
+python3 "$PROBE/report.py" stack "$SELF" "$WORK/stack-objdump.txt" "$WORK/stack-nm.txt" "$WORK/stack.json" \
+    || die "the static stack analysis failed"
+[[ -s "$WORK/stack.json" ]] || die "the static stack analysis wrote no result"
+stack_args=(--stack "$WORK/stack.json")
 
 # ---- 6. report ---------------------------------------------------------------------------------------
 say "writing ${DOC#"$ROOT"/}"

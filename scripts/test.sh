@@ -2,7 +2,8 @@
 # The one test command (README, .ci/run). Installs what is missing, idempotently, then runs every check:
 # formatting, clippy, the workspace tests, the slow reproductions in release mode, the no_std build of
 # adcs-core for the flight target, the firmware probe (panic-never link, sizes, QEMU instruction counts
-# against budgets) and the Python package tests.
+# and the static worst-case stack against budgets) and the Python package tests. Nothing is skipped: a
+# check that cannot run fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
@@ -47,17 +48,24 @@ cargo test --workspace
 step "slow reproductions (ignored in debug) in release"
 cargo test --workspace --release -- --ignored
 
-if [ -x scripts/embedded-report.sh ]; then
-  step "firmware probe: panic-never link, sizes, QEMU instruction counts vs budgets"
-  # Every check fails the run: the no_std build, the panic-never links (timing and flight images) and
-  # the deliberate-panic self-test, and every per-step instruction budget and the flight image's flash,
-  # RAM and stack budgets (crates/adcs-fw-probe/budgets.toml; QEMU -icount counts are deterministic).
-  bash scripts/embedded-report.sh
-fi
+# The firmware report and the Python tests are part of every run: their scripts are called through bash
+# (a lost run bit cannot skip them) and a missing script fails the run.
+require_script() {
+  [[ -f "$1" ]] || { echo "test.sh: $1 is missing: the run cannot be complete" >&2; exit 1; }
+}
 
-if [ -x scripts/py-test.sh ]; then
-  step "python package (clippy of the bindings, wheel build, pytest)"
-  ADCS_PY_CLIPPY=1 bash scripts/py-test.sh
-fi
+step "firmware probe: panic-never link, sizes, QEMU instruction counts, stack vs budgets"
+# Every check fails the run: the no_std build, the panic-never links (timing and flight images) and
+# the deliberate-panic self-test, every per-step instruction budget and the flight image's flash,
+# RAM and static worst-case stack budgets (crates/adcs-fw-probe/budgets.toml; QEMU -icount counts are
+# deterministic). The stack analysis installs the nightly toolchain and rust-src if missing.
+# ADCS_BUDGET_ADVISORY is a local-report option; the test command always gates the budgets.
+require_script scripts/embedded-report.sh
+env -u ADCS_BUDGET_ADVISORY bash scripts/embedded-report.sh
+
+step "python package (clippy of the bindings, wheel build, pytest)"
+# Always a fresh wheel (ADCS_PY_SKIP_BUILD would test a stale one); -rs lists any skipped test's reason.
+require_script scripts/py-test.sh
+env -u ADCS_PY_SKIP_BUILD ADCS_PY_CLIPPY=1 bash scripts/py-test.sh -rs
 
 step "all checks passed in $(( $(date +%s) - t0 )) s"
