@@ -105,8 +105,8 @@ grep -q '^DONE' "$WORK/qemu.log" || die "probe output incomplete (see $WORK/qemu
 # The stack budget is gated on every run: a missing toolchain or a failed build fails the report.
 installed_nightly_components() { rustup component list --toolchain nightly --installed 2>/dev/null || true; }
 if ! rustup run nightly rustc --version >/dev/null 2>&1; then
-    say "rustup toolchain install nightly --profile minimal --component rust-src"
-    rustup toolchain install nightly --profile minimal --component rust-src \
+    say "rustup toolchain install nightly --profile minimal --component rust-src --no-self-update"
+    rustup toolchain install nightly --profile minimal --component rust-src --no-self-update \
         || die "cannot install the nightly toolchain the stack analysis needs"
 fi
 if ! installed_nightly_components | grep -q '^rust-src'; then

@@ -239,6 +239,10 @@ fn detumble_3u_sun_spin_settles_on_the_sun() {
     assert!(median < 2.0 && max < 10.0, "median {median} max {max}");
 }
 
+/// Seed B's largest axis rate after the first orbit, laws (6)+(9) and (6)+(10), °/s (measured; see
+/// `seed_b_six_days_laws_9_and_10`).
+const MEASURED_MAX_RATE_DEG_S: [f64; 2] = [0.0119, 0.0131];
+
 /// Seed B, DIGEST Part E item 24: six days, |ω_i| small, φ(Ox2, Sun) below 20°, law (10) at least as good.
 #[test]
 #[ignore = "six simulated days: run in release by scripts/test.sh"]
@@ -248,7 +252,18 @@ fn seed_b_six_days_laws_9_and_10() {
     sc.fsw.sun_pointing_law = "seed_b_10".into();
     let r10 = run(&sc, &RunOptions::default()).unwrap().summary;
     println!("law (6)+(9):  {r9}\nlaw (6)+(10): {r10}");
-    for r in [&r9, &r10] {
+    // The paper: |ω_i| < 0.01°/s. This simulator gives more, and so do the paper's own printed equations
+    // (2) with its printed parameters, integrated independently (tests/tests/seed_b_reference.rs,
+    // docs/seed-b-six-days.md): the excess is ω₁ alone, a forced oscillation driven by gravity gradient
+    // through the dipole law (6), with ω₂, ω₃ ≤ 0.008°/s; ξ = 5e-4 instead of 1e-3 would meet the
+    // paper's bound (and its mean φ ≈ 15°) but peaks φ at 21–25°. So the assertion is the measured level
+    // per law, MEASURED_MAX_RATE_DEG_S, within 3 %: ten times the figure's sensitivity to what
+    // legitimately differs between implementations (the 1 Hz hold, the node frame, a 10 % density: each
+    // ≤ 0.2 %, seed_b_reference.rs), and a fifth of the gap to the paper's 0.01°/s.
+    for (r, law, want) in [
+        (&r9, "law (9)", MEASURED_MAX_RATE_DEG_S[0]),
+        (&r10, "law (10)", MEASURED_MAX_RATE_DEG_S[1]),
+    ] {
         assert_eq!(
             r.mode_timeline.len(),
             1,
@@ -256,14 +271,11 @@ fn seed_b_six_days_laws_9_and_10() {
             r.mode_timeline
         );
         assert!(r.sun_angle_max_deg.unwrap() < 20.0, "{r}");
-        // The paper: |ω_i| < 0.01°/s. Measured here after the first orbit: 0.0119 (law 9) and 0.0131°/s
-        // (law 10): ω₁ alone, a forced oscillation driven by gravity gradient through the dipole law (6);
-        // ω₂, ω₃ ≤ 0.008°/s. An independent integration of the paper's own printed equations (2) with its
-        // printed parameters gives the same (tests/tests/seed_b_reference.rs, docs/seed-b-six-days.md):
-        // the paper's bound is not reproduced by its equations at ξ = 1e-3; ξ = 5e-4 would meet it (and the
-        // mean φ ≈ 15°) but peaks φ at 21–25°. The assertion keeps the measured level with 50 % margin,
-        // not the paper's figure.
-        assert!(r.sun_pointing_max_axis_rate_deg_s.unwrap() < 0.02, "{r}");
+        let rate = r.sun_pointing_max_axis_rate_deg_s.unwrap();
+        assert!(
+            (rate / want - 1.0).abs() < 0.03,
+            "{law}: {rate} vs {want}: {r}"
+        );
     }
     // Measured mean φ: 4.18° (law 9), 3.44° (law 10); max 9.8° and 9.3° (the paper: below 20°, mean ≈ 15°).
     assert!(r10.sun_angle_mean_deg.unwrap() <= r9.sun_angle_mean_deg.unwrap());

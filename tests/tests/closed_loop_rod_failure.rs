@@ -9,7 +9,7 @@
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
-use adcs_validation::{read_mcap, shipped_scenario};
+use adcs_validation::{McRow, read_mc_csv, read_mcap, shipped_scenario};
 
 /// How the flight software learns of the failure.
 #[derive(Clone, Copy, Debug)]
@@ -129,6 +129,54 @@ fn rod_failing_mid_detumble_is_found_and_dropped() {
         "x rod failed at 3000 s, found by the monitor: below 1 deg/s after {orbits:.3} orbits"
     );
     assert!(orbits < 2.0, "{}", r.summary);
+}
+
+/// The 200-run campaign the README quotes: `adcs_sim::mc` on `detumble-3u` (its own seed as the base) with
+/// `rod_failure_probability = 0.2`, 17 000 s each, every failure unreported (the rod monitor must find it).
+/// Grouped by the number of failed rods: (runs, below 1°/s, median time to 1°/s over those, runs ending in
+/// SAFE).
+#[test]
+#[ignore = "200 runs of 17 000 s: run in release by scripts/test.sh"]
+fn rod_failure_campaign_of_the_readme() {
+    let mut sc = shipped_scenario("detumble-3u");
+    sc.dispersions.rod_failure_probability = 0.2;
+    let csv = std::env::temp_dir().join(format!("adcs-rod-campaign-{}.csv", std::process::id()));
+    let stats = adcs_sim::mc::monte_carlo(&sc, 200, sc.seed, Some(17_000.0), &csv).unwrap();
+    let rows = read_mc_csv(&csv);
+    std::fs::remove_file(&csv).ok();
+    println!("{stats}");
+    assert_eq!(rows.len(), 200);
+    let group = |n: usize| -> (usize, usize, Option<f64>, usize) {
+        let g: Vec<&McRow> = rows.iter().filter(|r| r.failed_rods.len() == n).collect();
+        let mut t: Vec<f64> = g.iter().filter_map(|r| r.time_to_1deg_s).collect();
+        t.sort_by(f64::total_cmp);
+        let median = (!t.is_empty()).then(|| t[t.len() / 2]);
+        let safe = g.iter().filter(|r| r.final_mode == "safe").count();
+        (g.len(), t.len(), median, safe)
+    };
+    let g: Vec<_> = (0..=3).map(group).collect();
+    for (n, (runs, below, median, safe)) in g.iter().enumerate() {
+        println!(
+            "{n} rods failed: {below}/{runs} below 1 deg/s, median {median:?} s, {safe} end in SAFE"
+        );
+    }
+    // The draws are exact (seeded ChaCha8, independent of the simulation): the group sizes are those of
+    // the README.
+    assert_eq!(g.iter().map(|x| x.0).collect::<Vec<_>>(), [121, 62, 15, 2]);
+    // Every run with all rods or one rod lost detumbles (re-allocation to the two healthy rods).
+    assert_eq!((g[0].1, g[1].1), (121, 62));
+    // Medians: README 10 727 s and 10 630 s, within 2 %: a median over 60-120 runs whose times spread over
+    // thousands of seconds moves by about that much when a few runs change (a change in the draws' use or
+    // in floating-point order), while a slower detumbling law moves it by more.
+    for (m, want) in [(g[0].2, 10_727.0), (g[1].2, 10_630.0)] {
+        let m = m.unwrap();
+        assert!((m / want - 1.0).abs() < 0.02, "median {m} s vs {want} s");
+    }
+    // Two rods: README 11 of 15; a single healthy rod makes a torque only in one plane, so whether a run
+    // gets there depends on its geometry: at least 9 of 15 (the measured count less two runs).
+    assert!((9..=15).contains(&g[2].1), "two rods: {} of 15", g[2].1);
+    // Three rods: no torque at all; the flight software goes to SAFE with the rods off.
+    assert_eq!((g[3].1, g[3].3), (0, 2));
 }
 
 #[test]

@@ -14,7 +14,7 @@
 
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
-use adcs_validation::{read_mcap, shipped_scenario};
+use adcs_validation::{read_mc_csv, read_mcap, shipped_scenario};
 
 /// `detumble-3u` for `duration_s` with the magnetometer failing (`mode`) at `t_fail_s`, its monitor on or
 /// off.
@@ -248,4 +248,96 @@ fn failed_gyro_mid_detumble_is_found_and_replaced() {
             }
         }
     }
+}
+
+/// The 200-run campaign the README quotes: `adcs_sim::mc` on `detumble-3u` (its own seed as the base) with
+/// `sensor_failure_probability = 0.2` (magnetometer and gyro each fail dead or frozen at a random time),
+/// 17 000 s each.
+#[test]
+#[ignore = "200 runs of 17 000 s: run in release by scripts/test.sh"]
+fn sensor_failure_campaign_of_the_readme() {
+    let mut sc = shipped_scenario("detumble-3u");
+    sc.dispersions.sensor_failure_probability = 0.2;
+    let csv = std::env::temp_dir().join(format!("adcs-sensor-campaign-{}.csv", std::process::id()));
+    let stats = adcs_sim::mc::monte_carlo(&sc, 200, sc.seed, Some(17_000.0), &csv).unwrap();
+    let rows = read_mc_csv(&csv);
+    std::fs::remove_file(&csv).ok();
+    println!("{stats}");
+    assert_eq!(rows.len(), 200);
+    let of = |f: &Option<(String, f64)>, mode: &str| f.as_ref().is_some_and(|(m, _)| m == mode);
+    // The draws are exact (seeded ChaCha8, independent of the simulation): the counts of the README.
+    let nominal: Vec<_> = rows
+        .iter()
+        .filter(|r| r.mag_failure.is_none() && r.gyro_failure.is_none())
+        .collect();
+    let mags: Vec<_> = rows.iter().filter(|r| r.mag_failure.is_some()).collect();
+    let frozen_gyros: Vec<_> = rows
+        .iter()
+        .filter(|r| of(&r.gyro_failure, "frozen"))
+        .collect();
+    let dead_gyros: Vec<_> = rows
+        .iter()
+        .filter(|r| of(&r.gyro_failure, "dead"))
+        .collect();
+    println!(
+        "no failure {} runs, {} below 1 deg/s; magnetometer failures {}; gyros frozen {}, dead {}",
+        nominal.len(),
+        nominal
+            .iter()
+            .filter(|r| r.time_to_1deg_s.is_some())
+            .count(),
+        mags.len(),
+        frozen_gyros.len(),
+        dead_gyros.len()
+    );
+    assert_eq!(
+        (
+            nominal.len(),
+            mags.len(),
+            frozen_gyros.len(),
+            dead_gyros.len()
+        ),
+        (150, 27, 14, 14)
+    );
+    assert!(nominal.iter().all(|r| r.time_to_1deg_s.is_some()));
+    // Every magnetometer failure declared within the monitor's persistence (3 s for the magnitude test
+    // that finds a dead one, 5 s of identical samples for a frozen one), plus the 0.1 s cycle that sees
+    // it first; then SAFE, which the run does not leave.
+    for r in &mags {
+        let (mode, t_fail) = r.mag_failure.clone().unwrap();
+        let latency = r.mag_declared_s.map(|t| t - t_fail);
+        let bound = if mode == "dead" { 3.1 } else { 5.1 };
+        println!(
+            "seed {}: magnetometer {mode} at {t_fail:.1} s, declared after {latency:?} s",
+            r.seed
+        );
+        assert!(latency.is_some_and(|l| (0.0..=bound).contains(&l)), "{r:?}");
+        assert_eq!(r.final_mode, "safe", "{r:?}");
+    }
+    // Every frozen gyro declared within the 5 s of identical samples (plus a cycle).
+    for r in &frozen_gyros {
+        let t_fail = r.gyro_failure.as_ref().unwrap().1;
+        let latency = r.gyro_declared_s.map(|t| t - t_fail);
+        assert!(latency.is_some_and(|l| (0.0..=5.1).contains(&l)), "{r:?}");
+    }
+    // A dead gyro reads only bias and noise; the monitor compares it with the magnetometer-derived rate
+    // above its floor, so it is found only while the spacecraft still turns: README 5 of 14 declared,
+    // within 9.0 s. Every other one died after 8 700 s (the spacecraft slower than the floor), and those
+    // runs detumble all the same.
+    let mut declared = 0;
+    for r in &dead_gyros {
+        let t_fail = r.gyro_failure.as_ref().unwrap().1;
+        match r.gyro_declared_s {
+            Some(t) => {
+                declared += 1;
+                assert!((0.0..=9.0).contains(&(t - t_fail)), "{r:?}");
+            }
+            None => {
+                assert!(t_fail > 8_700.0, "{r:?}");
+                assert!(r.time_to_1deg_s.is_some(), "{r:?}");
+            }
+        }
+    }
+    println!("dead gyros declared: {declared} of {}", dead_gyros.len());
+    assert!(declared >= 5, "{declared}");
 }

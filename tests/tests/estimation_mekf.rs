@@ -404,8 +404,26 @@ fn steady_state_error_figure() {
             assert!(r.frac_inside[d] >= 0.8, "{}", r.frac_inside[d]);
             assert!((r.mean_over_time[d] - 1.0).abs() < 0.15);
         }
+        // The README's figure, 0.063° 1σ per axis, and the filter's own σ, each within 5 % on every
+        // axis. The runs are seeded, so the figure repeats exactly; the margin is the Monte Carlo
+        // spread a change in the random draws would bring (200 runs × 2400 s, errors correlated over
+        // tens of seconds: about 1 % on a σ), plus f32 rounding, which adds about 3 % to the error.
+        for axis in 0..3 {
+            let (got, own) = (r.rms_att_deg[axis], r.pred_att_deg[axis]);
+            assert!(
+                (got / STEADY_STATE_SIGMA_DEG - 1.0).abs() < 0.05,
+                "{label} axis {axis}: {got} deg vs {STEADY_STATE_SIGMA_DEG}"
+            );
+            assert!(
+                (got / own - 1.0).abs() < 0.05,
+                "{label} axis {axis}: {got} deg vs the filter's own {own}"
+            );
+        }
     }
 }
+
+/// The steady-state 1σ attitude error per axis the README quotes for this sensor set, degrees.
+const STEADY_STATE_SIGMA_DEG: f64 = 0.063;
 
 fn outliers<T: Real>(label: &str) {
     let opt = RunOptions {
