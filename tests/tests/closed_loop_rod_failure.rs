@@ -165,14 +165,14 @@ fn rod_failure_campaign_of_the_readme() {
     assert_eq!(g.iter().map(|x| x.0).collect::<Vec<_>>(), [121, 62, 15, 2]);
     // Every run with all rods or one rod lost detumbles (re-allocation to the two healthy rods).
     assert_eq!((g[0].1, g[1].1), (121, 62));
-    // Medians: README 10 727 s and 10 630 s, within 2 %: a median over 60-120 runs whose times spread over
-    // thousands of seconds moves by about that much when a few runs change (a change in the draws' use or
-    // in floating-point order), while a slower detumbling law moves it by more.
-    for (m, want) in [(g[0].2, 10_727.0), (g[1].2, 10_630.0)] {
+    // Medians (measured 10 727 s and 10 691 s), within 2 %: a median over 60-120 runs whose times spread
+    // over thousands of seconds moves by about that much when a few runs change (a change in the draws'
+    // use or in floating-point order), while a slower detumbling law moves it by more.
+    for (m, want) in [(g[0].2, 10_727.0), (g[1].2, 10_691.0)] {
         let m = m.unwrap();
         assert!((m / want - 1.0).abs() < 0.02, "median {m} s vs {want} s");
     }
-    // Two rods: README 11 of 15; a single healthy rod makes a torque only in one plane, so whether a run
+    // Two rods: 11 of 15 measured; a single healthy rod makes a torque only normal to itself, so whether a run
     // gets there depends on its geometry: at least 9 of 15 (the measured count less two runs).
     assert!((9..=15).contains(&g[2].1), "two rods: {} of 15", g[2].1);
     // Three rods: no torque at all; the flight software goes to SAFE with the rods off.

@@ -301,8 +301,8 @@ fn sensor_failure_campaign_of_the_readme() {
     );
     assert!(nominal.iter().all(|r| r.time_to_1deg_s.is_some()));
     // Every magnetometer failure declared within the monitor's persistence (3 s for the magnitude test
-    // that finds a dead one, 5 s of identical samples for a frozen one), plus the 0.1 s cycle that sees
-    // it first; then SAFE, which the run does not leave.
+    // that finds a dead one, 5 s of identical samples for a frozen one), plus 0.1 s: the CSV rounds both
+    // times to 0.1 s. Then SAFE, which the run does not leave.
     for r in &mags {
         let (mode, t_fail) = r.mag_failure.clone().unwrap();
         let latency = r.mag_declared_s.map(|t| t - t_fail);
@@ -314,7 +314,7 @@ fn sensor_failure_campaign_of_the_readme() {
         assert!(latency.is_some_and(|l| (0.0..=bound).contains(&l)), "{r:?}");
         assert_eq!(r.final_mode, "safe", "{r:?}");
     }
-    // Every frozen gyro declared within the 5 s of identical samples (plus a cycle).
+    // Every frozen gyro declared within the 5 s of identical samples (plus the CSV's rounding).
     for r in &frozen_gyros {
         let t_fail = r.gyro_failure.as_ref().unwrap().1;
         let latency = r.gyro_declared_s.map(|t| t - t_fail);
