@@ -14,7 +14,7 @@
 //!
 //! **Measured** (`steady_state_error_figure`, 200 runs × 3000 s, steady state from 600 s): 1σ attitude
 //! error per body axis 0.063°, 0.062°, 0.063° (f64) and 0.064°, 0.065°, 0.064° (f32), matching the
-//! filter's own σ to 2 %.
+//! filter's own σ within 2.5 %.
 //!
 //! **NEES test.** For each of N runs the initial attitude and bias errors are drawn from P₀
 //! (σ = 17.3°/axis, so 30° RMS in total; 0.1 °/s/axis). At evaluation times t_j (every 10 s from 250 s

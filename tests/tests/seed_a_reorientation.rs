@@ -212,7 +212,7 @@ fn open_loop_continuous(truth_w0: f64) -> f64 {
 #[test]
 fn perfect_knowledge_open_loop_tracks_program() {
     // DIGEST Part E item 6: torque (9) on the exact model reproduces the program; the digest's own check
-    // reached 2e-6°. What is left is f64 rounding (the measured error, printed, is a few hundred ulps of
+    // reached 2e-6°. What is left is f64 rounding (the measured error, printed, is about a hundred ulps of
     // a unit quaternion): RK4 at 0.1 s with the torque evaluated at every stage is exact to far below it.
     // Tolerance 1e-11°, five times the measured figure, for rounding that differs with the order of the
     // operations; a modelling error (a term of (9) wrong by 1e-9 of its size) exceeds it.
