@@ -4,7 +4,7 @@
 //! The long runs are `#[ignore]` in debug; `scripts/test.sh` runs them in release.
 
 use adcs_sim::run::{RunOptions, run};
-use adcs_sim::scenario::{Scenario, Source};
+use adcs_sim::scenario::{Knowledge, Scenario, Source, SunPointingLawSpec};
 use adcs_validation::read_mcap;
 use adcs_validation::shipped_scenario as scenario;
 use std::path::{Path, PathBuf};
@@ -245,7 +245,7 @@ fn detumble_3u_sun_spin_settles_on_the_sun() {
 fn seed_b_six_days_laws_9_and_10() {
     let mut sc = scenario("sun-pointing-gyrostat");
     let r9 = run(&sc, &RunOptions::default()).unwrap().summary;
-    sc.fsw.sun_pointing_law = "seed_b_10".into();
+    sc.fsw.sun_pointing_law = SunPointingLawSpec::SeedB10;
     let r10 = run(&sc, &RunOptions::default()).unwrap().summary;
     println!("law (6)+(9):  {r9}\nlaw (6)+(10): {r10}");
     for r in [&r9, &r10] {
@@ -294,7 +294,7 @@ fn reorientation_3u_reaches_10b() {
     let sc = scenario("reorientation-3u");
     let est = run(&sc, &RunOptions::default()).unwrap().summary;
     let mut perfect = sc.clone();
-    perfect.fsw.knowledge = "perfect".into();
+    perfect.fsw.knowledge = Knowledge::Perfect;
     let ideal = run(&perfect, &RunOptions::default()).unwrap().summary;
     println!("estimated: {est}\nperfect: {ideal}");
     // Measured 0.002° and 1.36°; the manoeuvre itself is 119.2°.

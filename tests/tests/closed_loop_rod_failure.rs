@@ -26,7 +26,7 @@ enum Knows {
 fn with_failed_rod(axis: &str, t_fail_s: f64, knows: Knows) -> Scenario {
     let mut sc = shipped_scenario("detumble-3u");
     sc.duration_s = 4.0 * 5677.0;
-    sc.actuators.failed_rods = vec![axis.to_owned()];
+    sc.actuators.failed_rods = vec![axis.parse().unwrap()];
     sc.actuators.rod_failure_time_s = t_fail_s;
     sc.actuators.rod_failure_reported = matches!(knows, Knows::Reported);
     sc.fsw.rod_monitor = !matches!(knows, Knows::Blind);

@@ -21,7 +21,7 @@ use adcs_validation::{read_mcap, shipped_scenario};
 fn with_failed_mag(mode: &str, t_fail_s: f64, monitor: bool, duration_s: f64) -> Scenario {
     let mut sc = shipped_scenario("detumble-3u");
     sc.duration_s = duration_s;
-    sc.sensors.mag_failure = mode.to_owned();
+    sc.sensors.mag_failure = mode.parse().unwrap();
     sc.sensors.mag_failure_time_s = t_fail_s;
     sc.fsw.mag_monitor = monitor;
     sc
@@ -178,7 +178,7 @@ fn sensor_failure_fields_are_validated() {
 /// monitor on or off.
 fn with_failed_gyro(mode: &str, monitor: bool) -> Scenario {
     let mut sc = shipped_scenario("detumble-3u");
-    sc.sensors.gyro_failure = mode.to_owned();
+    sc.sensors.gyro_failure = mode.parse().unwrap();
     sc.sensors.gyro_failure_time_s = 1000.0;
     sc.fsw.gyro_monitor = monitor;
     sc

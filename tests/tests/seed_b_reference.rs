@@ -112,7 +112,7 @@ fn seed_b_six_days_match_independent_reference() {
         ("seed_b_9", "gcrfzoh9", "csszoh9"),
         ("seed_b_10", "gcrfzoh10", "csszoh10"),
     ] {
-        sc.fsw.sun_pointing_law = law.into();
+        sc.fsw.sun_pointing_law = law.parse().unwrap();
         let s = run(&sc, &RunOptions::default()).unwrap().summary;
         let (rate, mean, max) = (
             s.sun_pointing_max_axis_rate_deg_s.unwrap(),

@@ -3,7 +3,7 @@
 //! reproduced alone with `adcs-sim run --seed base+k` on the dispersed scenario.
 
 use crate::run::{RunError, RunOptions, Summary, run};
-use crate::scenario::Scenario;
+use crate::scenario::{BodyAxis, InitialAttitude, Scenario, SensorFailure};
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
@@ -76,7 +76,7 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
     }
     if d.random_attitude {
         let q: [f64; 4] = core::array::from_fn(|_| StandardNormal.sample(&mut rng));
-        s.initial.attitude = "quaternion".into();
+        s.initial.attitude = InitialAttitude::Quaternion;
         s.initial.q_ib_wxyz = q;
     }
     // The truth inertia is dispersed; the flight software keeps the nominal (its knowledge).
@@ -90,9 +90,9 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
     // Drawn last and only when asked for, so that the draws above stay those of a scenario without it.
     if d.rod_failure_probability > 0.0 {
         let mut failed = Vec::new();
-        for axis in ["x", "y", "z"] {
+        for axis in [BodyAxis::X, BodyAxis::Y, BodyAxis::Z] {
             if rng.random::<f64>() < d.rod_failure_probability {
-                failed.push(axis.to_owned());
+                failed.push(axis);
             }
         }
         s.actuators.rod_failure_time_s = rng.random::<f64>() * sc.duration_s;
@@ -108,11 +108,10 @@ pub fn dispersed(sc: &Scenario, seed: u64) -> Scenario {
         ] {
             if rng.random::<f64>() < d.sensor_failure_probability {
                 *mode = if rng.random::<bool>() {
-                    "dead"
+                    SensorFailure::Dead
                 } else {
-                    "frozen"
-                }
-                .to_owned();
+                    SensorFailure::Frozen
+                };
                 *time = rng.random::<f64>() * sc.duration_s;
             }
         }
@@ -131,8 +130,8 @@ struct Drawn {
 
 impl Drawn {
     fn of(s: &Scenario) -> Self {
-        let sensor = |mode: &str, t: f64| {
-            if mode == "none" {
+        let sensor = |mode: SensorFailure, t: f64| {
+            if mode == SensorFailure::None {
                 String::new()
             } else {
                 format!("{mode}@{t:.1}")
@@ -140,10 +139,10 @@ impl Drawn {
         };
         let se = &s.sensors;
         Self {
-            rods: s.actuators.failed_rods.concat(),
+            rods: s.actuators.failed_rods.iter().map(|a| a.as_str()).collect(),
             rod_time_s: s.actuators.rod_failure_time_s,
-            mag: sensor(&se.mag_failure, se.mag_failure_time_s),
-            gyro: sensor(&se.gyro_failure, se.gyro_failure_time_s),
+            mag: sensor(se.mag_failure, se.mag_failure_time_s),
+            gyro: sensor(se.gyro_failure, se.gyro_failure_time_s),
         }
     }
 }
@@ -293,15 +292,14 @@ mod tests {
                 a.actuators.rod_failure_time_s,
                 b.actuators.rod_failure_time_s
             );
-            assert_eq!(a.sensors.mag_failure, "none");
+            assert_eq!(a.sensors.mag_failure, SensorFailure::None);
             for (mode, t) in [
-                (&b.sensors.mag_failure, b.sensors.mag_failure_time_s),
-                (&b.sensors.gyro_failure, b.sensors.gyro_failure_time_s),
+                (b.sensors.mag_failure, b.sensors.mag_failure_time_s),
+                (b.sensors.gyro_failure, b.sensors.gyro_failure_time_s),
             ] {
-                if mode != "none" {
+                if mode != SensorFailure::None {
                     n_fail += 1;
-                    n_dead += usize::from(mode == "dead");
-                    assert!(mode == "frozen" || mode == "dead");
+                    n_dead += usize::from(mode == SensorFailure::Dead);
                     assert!((0.0..rods.duration_s).contains(&t), "{t}");
                 }
             }

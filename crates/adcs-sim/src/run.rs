@@ -36,7 +36,10 @@ use crate::log::{
     Channel, FrameTransform, LogError, McapLog, frame_transform_schema, object_schema,
 };
 use crate::orbit::{self, kepler::KeplerElements};
-use crate::scenario::{Scenario, ScenarioError, parse_epoch};
+use crate::scenario::{
+    AeroModel, AtmosphereModel, BodyAxis, FlightScalar, GravityModel, InitialAttitude, InitialMode,
+    Knowledge, Scenario, ScenarioError, SensorFailure, SunPointingLawSpec, parse_epoch,
+};
 use crate::sensors::coarse_sun::CoarseSunSensors;
 use crate::sensors::gnss::Gnss;
 use crate::sensors::gyro::{Gyro, GyroConfig};
@@ -332,11 +335,11 @@ fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-fn axis_of(s: &str) -> (safe_sun_spin::Axis, Vector3<f64>) {
+fn axis_of(s: BodyAxis) -> (safe_sun_spin::Axis, Vector3<f64>) {
     match s {
-        "x" => (safe_sun_spin::Axis::X, Vector3::x()),
-        "y" => (safe_sun_spin::Axis::Y, Vector3::y()),
-        _ => (safe_sun_spin::Axis::Z, Vector3::z()),
+        BodyAxis::X => (safe_sun_spin::Axis::X, Vector3::x()),
+        BodyAxis::Y => (safe_sun_spin::Axis::Y, Vector3::y()),
+        BodyAxis::Z => (safe_sun_spin::Axis::Z, Vector3::z()),
     }
 }
 
@@ -382,14 +385,14 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
     let diff =
         bdot::DifferentiatorConfig::new(l(dt), l(3.0 * dt), 3).map_err(cfg_err("B-dot filter"))?;
     let bdot_cfg = bdot::BdotConfig::new(l(gain), alloc, diff).map_err(cfg_err("B-dot"))?;
-    let (axis, axis_b) = axis_of(&f.spin_axis);
+    let (axis, axis_b) = axis_of(f.spin_axis);
     let spin_rate = f.spin_rate_deg_s.to_radians();
     let spin =
         safe_sun_spin::SafeSunSpinConfig::new(jv, axis, l(spin_rate), l(5e-3), l(5e-4), alloc)
             .map_err(cfg_err("Sun spin (fsw.spin_*)"))?;
-    let (law, seed_b) = match f.sun_pointing_law.as_str() {
-        "seed_b_9" | "seed_b_10" => {
-            let law = if f.sun_pointing_law == "seed_b_9" {
+    let (law, seed_b) = match f.sun_pointing_law {
+        SunPointingLawSpec::SeedB9 | SunPointingLawSpec::SeedB10 => {
+            let law = if f.sun_pointing_law == SunPointingLawSpec::SeedB9 {
                 sun_pointing_seed_b::SeedBLaw::Law9
             } else {
                 sun_pointing_seed_b::SeedBLaw::Law10
@@ -410,7 +413,7 @@ pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswPa
             ))?;
             (SunPointingLaw::SeedB, Some(c))
         }
-        _ => (SunPointingLaw::Spin, None),
+        SunPointingLawSpec::Spin => (SunPointingLaw::Spin, None),
     };
     let pointing_axis = if law == SunPointingLaw::SeedB {
         Vector3::y()
@@ -711,10 +714,10 @@ impl<T: Real> Flight<T> {
         let cfg =
             FswConfig::new(fsw_params::<T>(sc, orbit_rate)?).map_err(cfg_err("flight cycle"))?;
         let mut st = FswState::default();
-        let initial = match sc.fsw.initial_mode.as_str() {
-            "sun_pointing" => Some(Mode::SunPointing),
-            "target_tracking" => Some(Mode::TargetTracking),
-            _ => None,
+        let initial = match sc.fsw.initial_mode {
+            InitialMode::SunPointing => Some(Mode::SunPointing),
+            InitialMode::TargetTracking => Some(Mode::TargetTracking),
+            InitialMode::Detumble => None,
         };
         if let Some(m) = initial {
             st.modes.mode = m;
@@ -1098,20 +1101,20 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let period = 2.0 * std::f64::consts::PI / n_orb;
     let sun0 = truth_sun::sun_unit_gcrf(&epoch0);
     let q_io0 = adcs_core::app::trajectory_frame(&r0, &v0).unwrap_or_else(UnitQuaternion::identity);
-    let q0 = match sc.initial.attitude.as_str() {
-        "seed_b_sun" => seed_b_sun_attitude(&sun0, &r0, &v0),
-        "trajectory" => {
+    let q0 = match sc.initial.attitude {
+        InitialAttitude::SeedBSun => seed_b_sun_attitude(&sun0, &r0, &v0),
+        InitialAttitude::Trajectory => {
             let w = sc.initial.q_ib_wxyz;
             q_io0
                 * UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
         }
-        _ => {
+        InitialAttitude::Quaternion => {
             let w = sc.initial.q_ib_wxyz;
             UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
         }
     };
     let mut omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
-    if sc.initial.attitude == "trajectory" {
+    if sc.initial.attitude == InitialAttitude::Trajectory {
         // Relative rate given: add the trajectory frame's own rate (n about its Y axis) in body axes.
         omega0 += q0.inverse() * (q_io0 * Vector3::new(0.0, n_orb, 0.0));
     }
@@ -1119,8 +1122,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         .with_attitude(q0)
         .with_rate(omega0);
 
-    let aero_box = match (sc.spacecraft.aero.as_str(), sc.spacecraft.box_dims_m) {
-        ("box", Some(dm)) => Some(
+    let aero_box = match (sc.spacecraft.aero, sc.spacecraft.box_dims_m) {
+        (AeroModel::Box, Some(dm)) => Some(
             BoxAero::new(
                 dm[0],
                 dm[1],
@@ -1132,21 +1135,21 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         ),
         _ => None,
     };
-    let aero_cyl = (sc.spacecraft.aero == "seed_b_cylinder").then(CylinderPanels::seed_b);
-    let atmosphere: Option<Box<dyn Atmosphere>> = match sc.environment.atmosphere.as_str() {
-        "exponential" => Some(Box::new(atmosphere::exponential::Exponential)),
-        "us1976" => Some(Box::new(atmosphere::us1976::Us1976)),
-        "nrlmsise00" => Some(Box::new(atmosphere::msis::Nrlmsise00::new(
+    let aero_cyl = (sc.spacecraft.aero == AeroModel::SeedBCylinder).then(CylinderPanels::seed_b);
+    let atmosphere: Option<Box<dyn Atmosphere>> = match sc.environment.atmosphere {
+        AtmosphereModel::Exponential => Some(Box::new(atmosphere::exponential::Exponential)),
+        AtmosphereModel::Us1976 => Some(Box::new(atmosphere::us1976::Us1976)),
+        AtmosphereModel::Nrlmsise00 => Some(Box::new(atmosphere::msis::Nrlmsise00::new(
             atmosphere::msis::SpaceWeather {
                 f107_sfu: sc.environment.f107,
                 f107a_sfu: sc.environment.f107a,
                 ap: sc.environment.ap,
             },
         ))),
-        _ => None,
+        AtmosphereModel::None => None,
     };
     let residual = v3(sc.spacecraft.residual_dipole_b_am2);
-    let j2 = sc.orbit.gravity == "j2";
+    let j2 = sc.orbit.gravity == GravityModel::J2;
     let gg_inertia = if !sc.environment.gravity_gradient {
         GgInertia::Off
     } else if inertia == Matrix3::from_diagonal(&inertia.diagonal()) {
@@ -1189,13 +1192,13 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     })
     .map_err(cfg_err("actuators.*"))?;
 
-    let mut flight = match sc.fsw.scalar.as_str() {
-        "f64" => AnyFlight::F64(Box::new(Flight::<f64>::new(sc, n_orb)?)),
-        _ => AnyFlight::F32(Box::new(Flight::<f32>::new(sc, n_orb)?)),
+    let mut flight = match sc.fsw.scalar {
+        FlightScalar::F64 => AnyFlight::F64(Box::new(Flight::<f64>::new(sc, n_orb)?)),
+        FlightScalar::F32 => AnyFlight::F32(Box::new(Flight::<f32>::new(sc, n_orb)?)),
     };
-    let perfect = sc.fsw.knowledge == "perfect";
-    let (_, pointing_axis_b) = axis_of(&sc.fsw.spin_axis);
-    let pointing_axis_b = if sc.fsw.sun_pointing_law.starts_with("seed_b") {
+    let perfect = sc.fsw.knowledge == Knowledge::Perfect;
+    let (_, pointing_axis_b) = axis_of(sc.fsw.spin_axis);
+    let pointing_axis_b = if sc.fsw.sun_pointing_law.is_seed_b() {
         Vector3::y()
     } else {
         pointing_axis_b
@@ -1317,19 +1320,21 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
 
             // Sensors.
             // An injected failure keeps the noise draws (the other sensors' streams are unchanged).
-            let mag_meas = match se.mag_failure.as_str() {
-                "dead" if t >= se.mag_failure_time_s => {
+            let mag_meas = match se.mag_failure {
+                SensorFailure::Dead if t >= se.mag_failure_time_s => {
                     mag.measure(&Vector3::zeros(), &Vector3::zeros())
                 }
-                "frozen" if t >= se.mag_failure_time_s => {
+                SensorFailure::Frozen if t >= se.mag_failure_time_s => {
                     let m = mag.measure(&b_b, &Vector3::zeros());
                     *mag_frozen_sample.get_or_insert(m)
                 }
                 _ => mag.measure(&b_b, &Vector3::zeros()),
             };
-            let gyro_meas = match se.gyro_failure.as_str() {
-                "dead" if t >= se.gyro_failure_time_s => gyro.measure(&Vector3::zeros()),
-                "frozen" if t >= se.gyro_failure_time_s => {
+            let gyro_meas = match se.gyro_failure {
+                SensorFailure::Dead if t >= se.gyro_failure_time_s => {
+                    gyro.measure(&Vector3::zeros())
+                }
+                SensorFailure::Frozen if t >= se.gyro_failure_time_s => {
                     let m = gyro.measure(&omega_prev_mean);
                     *gyro_frozen_sample.get_or_insert(m)
                 }
@@ -1623,7 +1628,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let time_to_1deg = detumbled_at;
     let summary = Summary {
         scenario: sc.name.clone(),
-        scalar: sc.fsw.scalar.clone(),
+        scalar: sc.fsw.scalar.as_str().to_owned(),
         simulated_s: t,
         stopped_early: stopped || diverged,
         initial_rate_deg_s: omega0.norm().to_degrees(),

@@ -3,14 +3,14 @@
 //! ```text
 //! adcs-sim run SCENARIO [--out FILE.mcap] [--duration S] [--seed N] [--json]
 //! adcs-sim mc SCENARIO --runs N [--csv FILE] [--duration S] [--seed N]
-//! adcs-sim check SCENARIO
+//! adcs-sim check SCENARIO [--strict]
 //! ```
 //!
 //! Exit codes: 0 success; 2 invalid scenario or arguments; 3 run failed (the log written so far is
 //! finished and readable); 130 interrupted by Ctrl-C (log finished, summary of what ran printed).
 
 use adcs_sim::run::{RunOptions, run};
-use adcs_sim::scenario::{Scenario, Source};
+use adcs_sim::scenario::{Scenario, Source, Strictness};
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -72,24 +72,38 @@ enum Cmd {
     Check {
         /// Scenario file (TOML).
         scenario: PathBuf,
+        /// Refuse what is only warned about (an epoch outside the field model's validity).
+        #[arg(long)]
+        strict: bool,
     },
 }
 
-fn load(path: &std::path::Path) -> Result<Scenario, ExitCode> {
+fn load(path: &std::path::Path, strictness: Strictness) -> Result<Scenario, ExitCode> {
     let src = Source::from_path(path).map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(2)
     })?;
-    Scenario::load(&src).map_err(|e| {
+    let (sc, warnings) = Scenario::load_with(&src, strictness).map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(2)
-    })
+    })?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(sc)
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Check { scenario } => match load(&scenario) {
+        Cmd::Check { scenario, strict } => match load(
+            &scenario,
+            if strict {
+                Strictness::Strict
+            } else {
+                Strictness::Lenient
+            },
+        ) {
             Ok(sc) => {
                 println!("{}: ok ({}: {})", scenario.display(), sc.name, sc.purpose);
                 ExitCode::SUCCESS
@@ -104,7 +118,7 @@ fn main() -> ExitCode {
             seed,
             json,
         } => {
-            let sc = match load(&scenario) {
+            let sc = match load(&scenario, Strictness::Lenient) {
                 Ok(sc) => sc,
                 Err(code) => return code,
             };
@@ -165,7 +179,7 @@ fn main() -> ExitCode {
             duration,
             seed,
         } => {
-            let sc = match load(&scenario) {
+            let sc = match load(&scenario, Strictness::Lenient) {
                 Ok(sc) => sc,
                 Err(code) => return code,
             };

@@ -1,0 +1,599 @@
+//! Validation of a scenario: the range of every key, the consistency between keys, and the build of the
+//! flight and truth configurations the run makes, so that what `adcs-sim check` accepts also runs.
+//!
+//! Every refusal is a [`ScenarioError`] naming the file, the line, the dotted field and the allowed
+//! range. [`Scenario::warnings`] lists what is accepted but outside a model's validity (the epoch
+//! against the IGRF table); [`Strictness::Strict`] refuses those too.
+
+use super::load::{ScenarioError, Source};
+use super::schema::{AeroModel, BodyAxis, FlightScalar, Scenario, SensorFailure, parse_epoch};
+use crate::run::{RunError, fsw_params, initial_orbit};
+use crate::time::Epoch as SimEpoch;
+use adcs_core::Real;
+use adcs_core::models::igrf::{EpochValidity, IgrfCoeffs};
+use adcs_core::models::time::Epoch as CoreEpoch;
+
+/// Longest scenario `name`, characters (it becomes a file name).
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// Whether findings outside a model's validity are warnings or errors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Strictness {
+    /// Warn ([`Scenario::warnings`]) and run.
+    #[default]
+    Lenient,
+    /// Refuse them as errors.
+    Strict,
+}
+
+/// Range checks that produce a [`ScenarioError`] naming the field and the allowed range.
+#[derive(Debug)]
+pub struct Checker<'a> {
+    src: &'a Source,
+    errors: Vec<ScenarioError>,
+}
+
+impl<'a> Checker<'a> {
+    /// A checker for `src`.
+    pub fn new(src: &'a Source) -> Self {
+        Self {
+            src,
+            errors: Vec::new(),
+        }
+    }
+
+    /// Requires `lo <= x <= hi` (finite).
+    pub fn range(&mut self, field: &str, x: f64, lo: f64, hi: f64) {
+        if !x.is_finite() || x < lo || x > hi {
+            self.errors.push(
+                self.src
+                    .error(field, format!("{x} is out of range; allowed [{lo}, {hi}]")),
+            );
+        }
+    }
+
+    /// Requires `x > 0` and `x <= hi` (finite).
+    pub fn positive(&mut self, field: &str, x: f64, hi: f64) {
+        if !x.is_finite() || x <= 0.0 || x > hi {
+            self.errors.push(
+                self.src
+                    .error(field, format!("{x} is out of range; allowed (0, {hi}]")),
+            );
+        }
+    }
+
+    /// Requires every component in `[lo, hi]`.
+    pub fn range_all(&mut self, field: &str, xs: &[f64], lo: f64, hi: f64) {
+        for &x in xs {
+            if !x.is_finite() || x < lo || x > hi {
+                self.errors.push(self.src.error(
+                    field,
+                    format!("component {x} is out of range; allowed [{lo}, {hi}]"),
+                ));
+                return;
+            }
+        }
+    }
+
+    /// Records a custom error.
+    pub fn fail(&mut self, field: &str, message: impl Into<String>) {
+        self.errors.push(self.src.error(field, message));
+    }
+
+    /// The first error, if any (all are kept; the first is what a user fixes first).
+    pub fn finish(mut self) -> Result<(), ScenarioError> {
+        if self.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(self.errors.remove(0))
+        }
+    }
+}
+
+impl Checker<'_> {
+    /// Requires a finite, non-zero quaternion (it is normalised where used).
+    fn quaternion(&mut self, field: &str, q: &[f64; 4]) {
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !q.iter().all(|x| x.is_finite()) || n < 1e-6 {
+            self.fail(
+                field,
+                format!("{q:?}; allowed: four finite numbers, not all zero (it is normalised)"),
+            );
+        }
+    }
+
+    /// Requires principal moments that a rigid body can have (each at most the sum of the others).
+    fn inertia(&mut self, field: &str, j: &[f64; 3]) {
+        self.range_all(field, j, 1e-6, 1e7);
+        if j[0] + j[1] < j[2] || j[1] + j[2] < j[0] || j[0] + j[2] < j[1] {
+            self.fail(
+                field,
+                format!(
+                    "{j:?} violates the triangle inequality (not a rigid body); allowed: each moment \
+                     at most the sum of the other two"
+                ),
+            );
+        }
+    }
+}
+
+/// Why a scenario `name` cannot be a file name inside the output folder, if it cannot.
+fn bad_name(name: &str) -> Option<String> {
+    let n = name.chars().count();
+    if n == 0 || n > MAX_NAME_CHARS {
+        return Some(format!(
+            "{n} characters; allowed 1 to {MAX_NAME_CHARS} (it names the output files)"
+        ));
+    }
+    if name.starts_with('.')
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+    {
+        return Some(format!(
+            "{name:?} is not a plain file name; allowed: ASCII letters, digits, '-', '_' and '.', not \
+             starting with '.' (it names the output files, inside the output folder)"
+        ));
+    }
+    None
+}
+
+/// The epoch's calendar fields, checked as the run's two time scales check them.
+fn epoch_fields(s: &str) -> Result<(i32, u32, u32, u32, u32, u32, u32), String> {
+    let (y, mo, d, h, mi, sec, ns) =
+        parse_epoch(s).ok_or_else(|| format!("{s:?} is not YYYY-MM-DDTHH:MM:SS[.fff][Z]"))?;
+    CoreEpoch::from_utc(y, mo, d, h, mi, sec, ns).map_err(|e| format!("{s:?}: {e}"))?;
+    Ok((y, mo, d, h, mi, sec, ns))
+}
+
+/// The dotted scenario field a run-time configuration error names in its context (e.g. `fsw.spin_axis`
+/// in "Sun spin (fsw.spin_*)"), or `fallback`.
+fn field_of_context(context: &str, fallback: &str) -> String {
+    context
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+        .find(|w| w.contains('.') && !w.starts_with('.') && !w.ends_with('.'))
+        .map(|w| w.trim_end_matches('_').to_owned())
+        .unwrap_or_else(|| fallback.to_owned())
+}
+
+impl Scenario {
+    /// Parses and validates a scenario (warnings are not errors; see [`Scenario::load_with`]).
+    pub fn load(src: &Source) -> Result<Self, ScenarioError> {
+        Self::load_with(src, Strictness::Lenient).map(|(sc, _)| sc)
+    }
+
+    /// Parses and validates a scenario; returns it with its warnings ([`Scenario::warnings`]), which
+    /// [`Strictness::Strict`] turns into an error (the first).
+    pub fn load_with(
+        src: &Source,
+        strictness: Strictness,
+    ) -> Result<(Self, Vec<ScenarioError>), ScenarioError> {
+        let sc: Scenario = src.parse()?;
+        sc.validate(src)?;
+        let warnings = sc.warnings(src);
+        match (strictness, warnings.first()) {
+            (Strictness::Strict, Some(w)) => Err(ScenarioError {
+                message: format!("{} (refused in strict mode)", w.message),
+                ..w.clone()
+            }),
+            _ => Ok((sc, warnings)),
+        }
+    }
+
+    /// What is accepted but outside a model's validity: an epoch (at the start or the end of the run)
+    /// outside the IGRF table, where the truth's and the flight software's field models both hold the
+    /// nearest end row's coefficients (no secular variation).
+    pub fn warnings(&self, src: &Source) -> Vec<ScenarioError> {
+        let mut out = Vec::new();
+        let Ok((y, mo, d, h, mi, s, ns)) = epoch_fields(&self.epoch_utc) else {
+            return out;
+        };
+        let Ok(start) = CoreEpoch::from_utc(y, mo, d, h, mi, s, ns) else {
+            return out;
+        };
+        let (first, last) = (
+            adcs_core::models::igrf_coeffs::FIRST_YEAR,
+            adcs_core::models::igrf_coeffs::LAST_YEAR,
+        );
+        for (what, epoch) in [
+            ("starts", start),
+            ("ends", start.add_seconds(self.duration_s.max(0.0))),
+        ] {
+            let (_, validity) = IgrfCoeffs::<f64>::at(epoch);
+            let held = match validity {
+                EpochValidity::Valid => continue,
+                EpochValidity::ClampedBefore => format!("{first}-01-01"),
+                EpochValidity::ClampedAfter => format!("{last}-01-01"),
+            };
+            out.push(src.error(
+                "epoch_utc",
+                format!(
+                    "the run {what} outside the IGRF-14 table of this build ({first}-01-01 to \
+                     {last}-01-01): the truth and on-board field models hold the {held} coefficients \
+                     there (no secular variation); allowed without a warning: inside the table"
+                ),
+            ));
+            break;
+        }
+        out
+    }
+
+    /// Every check of the scenario: the range of each key, the consistency between keys, then the build
+    /// of the flight and truth configurations the run makes ([`Scenario::validate_for_run`]).
+    pub fn validate(&self, src: &Source) -> Result<(), ScenarioError> {
+        self.validate_fields(src)?;
+        self.validate_for_run(src)
+    }
+
+    /// The range of each key and the consistency between keys, naming the field and its allowed range.
+    pub fn validate_fields(&self, src: &Source) -> Result<(), ScenarioError> {
+        let mut c = Checker::new(src);
+        if let Some(why) = bad_name(&self.name) {
+            c.fail("name", why);
+        }
+        if let Err(why) = epoch_fields(&self.epoch_utc) {
+            c.fail("epoch_utc", why);
+        }
+        c.positive("duration_s", self.duration_s, 1e8);
+        let o = &self.orbit;
+        match (&o.tle_line1, &o.tle_line2, o.perigee_altitude_m) {
+            (Some(l1), Some(l2), _) => {
+                if let Err(e) = crate::orbit::tle::Tle::from_lines(l1, l2) {
+                    c.fail(
+                        "orbit.tle_line1",
+                        format!("{e}; allowed: the two lines of a valid TLE"),
+                    );
+                }
+            }
+            (None, None, Some(hp)) => {
+                c.range("orbit.perigee_altitude_m", hp, 100e3, 1e8);
+                if let Some(ha) = o.apogee_altitude_m {
+                    c.range("orbit.apogee_altitude_m", ha, hp, 1e8);
+                }
+            }
+            _ => c.fail(
+                "orbit",
+                "give either perigee_altitude_m (elements) or tle_line1 and tle_line2",
+            ),
+        }
+        c.range("orbit.inclination_deg", o.inclination_deg, 0.0, 180.0);
+        c.range("orbit.raan_deg", o.raan_deg, -360.0, 360.0);
+        c.range("orbit.arg_perigee_deg", o.arg_perigee_deg, -360.0, 360.0);
+        c.range("orbit.true_anomaly_deg", o.true_anomaly_deg, -360.0, 360.0);
+        let s = &self.spacecraft;
+        c.inertia("spacecraft.inertia_kgm2", &s.inertia_kgm2);
+        if let Some(t) = s.truth_inertia_kgm2 {
+            c.inertia("spacecraft.truth_inertia_kgm2", &t);
+        }
+        c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
+        if s.aero == AeroModel::Box {
+            match s.box_dims_m {
+                Some(d) => c.range_all("spacecraft.box_dims_m", &d, 1e-3, 100.0),
+                None => c.fail("spacecraft.box_dims_m", "required when aero = \"box\""),
+            }
+        }
+        c.range_all("spacecraft.cop_offset_b_m", &s.cop_offset_b_m, -10.0, 10.0);
+        c.positive("spacecraft.drag_coefficient", s.drag_coefficient, 5.0);
+        c.range_all(
+            "spacecraft.residual_dipole_b_am2",
+            &s.residual_dipole_b_am2,
+            -100.0,
+            100.0,
+        );
+        c.range_all(
+            "spacecraft.internal_momentum_b_nms",
+            &s.internal_momentum_b_nms,
+            -1e4,
+            1e4,
+        );
+        let i = &self.initial;
+        c.quaternion("initial.q_ib_wxyz", &i.q_ib_wxyz);
+        c.range_all(
+            "initial.omega_ib_b_deg_s",
+            &i.omega_ib_b_deg_s,
+            -720.0,
+            720.0,
+        );
+        let e = &self.environment;
+        c.range("environment.igrf_degree", e.igrf_degree as f64, 1.0, 13.0);
+        c.range("environment.f107", e.f107, 50.0, 400.0);
+        c.range("environment.f107a", e.f107a, 50.0, 400.0);
+        c.range("environment.ap", e.ap, 0.0, 400.0);
+        let se = &self.sensors;
+        c.range("sensors.mag_noise_t", se.mag_noise_t, 0.0, 1e-5);
+        c.range_all("sensors.mag_bias_t", &se.mag_bias_t, -1e-4, 1e-4);
+        c.range(
+            "sensors.gyro_arw_rad_sqrt_s",
+            se.gyro_arw_rad_sqrt_s,
+            0.0,
+            1e-2,
+        );
+        c.range(
+            "sensors.gyro_rrw_rad_s_sqrt_s",
+            se.gyro_rrw_rad_s_sqrt_s,
+            0.0,
+            1e-3,
+        );
+        c.range_all("sensors.gyro_bias_rad_s", &se.gyro_bias_rad_s, -0.05, 0.05);
+        c.range("sensors.css_noise", se.css_noise, 0.0, 0.5);
+        c.range("sensors.gnss_noise_m", se.gnss_noise_m, 0.0, 1e5);
+        c.range(
+            "sensors.rod_current_noise_a",
+            se.rod_current_noise_a,
+            0.0,
+            1.0,
+        );
+        let end = self.duration_s.max(0.0);
+        c.range(
+            "sensors.mag_failure_time_s",
+            se.mag_failure_time_s,
+            0.0,
+            end,
+        );
+        c.range(
+            "sensors.gyro_failure_time_s",
+            se.gyro_failure_time_s,
+            0.0,
+            end,
+        );
+        let a = &self.actuators;
+        c.range_all("actuators.max_dipole_am2", &a.max_dipole_am2, 1e-6, 1e5);
+        let f = &self.fsw;
+        c.range("fsw.rate_hz", f.rate_hz, 0.01, 1000.0);
+        c.range(
+            "actuators.measurement_window_s",
+            a.measurement_window_s,
+            0.0,
+            0.9 / f.rate_hz.max(0.01),
+        );
+        c.positive("actuators.rod_am2_per_a", a.rod_am2_per_a, 1e6);
+        c.positive("actuators.rod_resistance_ohm", a.rod_resistance_ohm, 1e6);
+        if f.rod_monitor {
+            // The monitor's absolute threshold, 5 % of the smallest rod's full current, must lie in
+            // [1e-9, 100] A (`RodMonitorConfig`).
+            let i_full_a = a
+                .max_dipole_am2
+                .iter()
+                .fold(f64::INFINITY, |m, x| m.min(x / a.rod_am2_per_a));
+            if !(2e-8..=2000.0).contains(&i_full_a) {
+                c.fail(
+                    "actuators.max_dipole_am2",
+                    format!(
+                        "with fsw.rod_monitor, the smallest full rod current max_dipole_am2 / \
+                         rod_am2_per_a is {i_full_a} A; allowed [2e-8, 2000] A"
+                    ),
+                );
+            }
+        }
+        for (k, r) in a.failed_rods.iter().enumerate() {
+            if a.failed_rods[..k].contains(r) {
+                c.fail(
+                    "actuators.failed_rods",
+                    format!(
+                        "{:?} twice; allowed: each of \"x\", \"y\", \"z\" at most once",
+                        r.as_str()
+                    ),
+                );
+            }
+        }
+        c.range(
+            "actuators.rod_failure_time_s",
+            a.rod_failure_time_s,
+            0.0,
+            end,
+        );
+        c.positive("fsw.xi_per_s", f.xi_per_s, 1.0);
+        c.positive("fsw.detumble_exit_deg_s", f.detumble_exit_deg_s, 30.0);
+        c.range("fsw.detumble_calm_s", f.detumble_calm_s, 0.0, 1e5);
+        c.positive("fsw.spin_rate_deg_s", f.spin_rate_deg_s, 30.0);
+        let j = s.inertia_kgm2;
+        let major = if j[0] >= j[1] && j[0] >= j[2] {
+            BodyAxis::X
+        } else if j[1] >= j[2] {
+            BodyAxis::Y
+        } else {
+            BodyAxis::Z
+        };
+        if j[f.spin_axis.index()] < j[major.index()] {
+            c.fail(
+                "fsw.spin_axis",
+                format!(
+                    "\"{}\" is not the major axis of spacecraft.inertia_kgm2 {j:?}; allowed: \"{}\" (the \
+                     safe-mode spin is about the major axis)",
+                    f.spin_axis, major
+                ),
+            );
+        }
+        c.range("fsw.bdot_gain_nms", f.bdot_gain_nms, 0.0, 1e3);
+        c.range("fsw.igrf_degree", f.igrf_degree as f64, 1.0, 13.0);
+        c.positive("fsw.manoeuvre_s", f.manoeuvre_s, 1e6);
+        c.range("fsw.replan_variant", f64::from(f.replan_variant), 1.0, 2.0);
+        c.range("fsw.handover_s", f.handover_s, 0.0, f.manoeuvre_s);
+        if let Some(q) = f.target_q_ob_wxyz {
+            c.quaternion("fsw.target_q_ob_wxyz", &q);
+            if self.actuators.torque_limit_nm.is_none() {
+                c.fail(
+                    "actuators.torque_limit_nm",
+                    "required with fsw.target_q_ob_wxyz (the guidance commands torque)",
+                );
+            }
+            // The re-planning needs a flight step per segment at least: n_skv ≤ T / dt.
+            let max_n = (f.manoeuvre_s * f.rate_hz).floor().clamp(1.0, 100_000.0);
+            c.range("fsw.n_skv", f64::from(f.n_skv), 1.0, max_n);
+        } else {
+            c.range("fsw.n_skv", f64::from(f.n_skv), 1.0, 100_000.0);
+        }
+        if let Some(l) = self.actuators.torque_limit_nm {
+            c.range_all("actuators.torque_limit_nm", &l, 1e-9, 10.0);
+        }
+        c.positive("log.rate_hz", self.log.rate_hz, f.rate_hz.max(0.01));
+        let d = &self.dispersions;
+        c.range(
+            "dispersions.initial_rate_sigma_deg_s",
+            d.initial_rate_sigma_deg_s,
+            0.0,
+            100.0,
+        );
+        c.range(
+            "dispersions.inertia_sigma_rel",
+            d.inertia_sigma_rel,
+            0.0,
+            0.3,
+        );
+        c.range(
+            "dispersions.rod_failure_probability",
+            d.rod_failure_probability,
+            0.0,
+            1.0,
+        );
+        if d.rod_failure_probability > 0.0 && !a.failed_rods.is_empty() {
+            c.fail(
+                "dispersions.rod_failure_probability",
+                "> 0 with actuators.failed_rods set; allowed: one of the two",
+            );
+        }
+        c.range(
+            "dispersions.sensor_failure_probability",
+            d.sensor_failure_probability,
+            0.0,
+            1.0,
+        );
+        if d.sensor_failure_probability > 0.0
+            && (se.mag_failure != SensorFailure::None || se.gyro_failure != SensorFailure::None)
+        {
+            c.fail(
+                "dispersions.sensor_failure_probability",
+                "> 0 with sensors.mag_failure or sensors.gyro_failure set; allowed: one of the two",
+            );
+        }
+        c.finish()
+    }
+
+    /// Builds what the run builds from the scenario before its first step — the epoch in both time
+    /// scales, the initial orbit, the truth spacecraft, aerodynamics, sensors and actuators, and the
+    /// flight software's configuration in its scalar — and turns a refusal into a located error. Call
+    /// after [`Scenario::validate_fields`] (it assumes the ranges hold).
+    pub fn validate_for_run(&self, src: &Source) -> Result<(), ScenarioError> {
+        let (y, mo, d, h, mi, s, ns) =
+            epoch_fields(&self.epoch_utc).map_err(|why| src.error("epoch_utc", why))?;
+        let epoch = SimEpoch::from_utc(y, mo, d, h, mi, f64::from(s) + f64::from(ns) * 1e-9);
+        let (r, v) = initial_orbit(self, &epoch).map_err(|e| locate(src, "orbit", e))?;
+        let mu = crate::orbit::MU_EARTH_M3_S2;
+        let energy = v.norm_squared() / 2.0 - mu / r.norm();
+        let n_orb = (mu / (-mu / (2.0 * energy)).powi(3)).sqrt();
+        if !(r.iter().chain(v.iter()).all(|x| x.is_finite()) && energy < 0.0 && n_orb.is_finite()) {
+            return Err(src.error(
+                "orbit",
+                "the initial orbit is not a closed (elliptic) orbit; allowed: an Earth orbit",
+            ));
+        }
+        self.truth_configs(src)?;
+        match self.fsw.scalar {
+            FlightScalar::F32 => flight_config::<f32>(self, n_orb),
+            FlightScalar::F64 => flight_config::<f64>(self, n_orb),
+        }
+        .map_err(|e| locate(src, "fsw", e))
+    }
+
+    /// The truth models the run builds, each refusal named by its field.
+    fn truth_configs(&self, src: &Source) -> Result<(), ScenarioError> {
+        use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
+        use crate::dynamics::Spacecraft;
+        use crate::sensors::{
+            coarse_sun::CoarseSunSensors, gnss::Gnss, gyro::Gyro, gyro::GyroConfig,
+            magnetometer::Magnetometer, magnetometer::MagnetometerConfig,
+            rod_current::RodCurrentSense,
+        };
+        use crate::torques::aero_box::BoxAero;
+        use nalgebra::{Matrix3, Vector3};
+        let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
+        let at =
+            |field: &'static str| move |e: adcs_core::ConfigError| src.error(field, e.to_string());
+        let sc = &self.spacecraft;
+        let (j_field, j) = match sc.truth_inertia_kgm2 {
+            Some(j) => ("spacecraft.truth_inertia_kgm2", j),
+            None => ("spacecraft.inertia_kgm2", sc.inertia_kgm2),
+        };
+        Spacecraft::<0>::new(
+            Matrix3::from_diagonal(&v3(j)),
+            v3(sc.internal_momentum_b_nms),
+            [],
+            true,
+        )
+        .map_err(at(j_field))?;
+        if let (AeroModel::Box, Some(dm)) = (sc.aero, sc.box_dims_m) {
+            BoxAero::new(
+                dm[0],
+                dm[1],
+                dm[2],
+                sc.drag_coefficient,
+                v3(sc.cop_offset_b_m),
+            )
+            .map_err(at("spacecraft.box_dims_m"))?;
+        }
+        let se = &self.sensors;
+        let dt = 1.0 / self.fsw.rate_hz;
+        Magnetometer::new(
+            MagnetometerConfig {
+                bias_t: v3(se.mag_bias_t),
+                ..MagnetometerConfig::white(se.mag_noise_t)
+            },
+            0,
+            1,
+        )
+        .map_err(at("sensors.mag_noise_t"))?;
+        Gyro::new(
+            GyroConfig {
+                initial_bias_rad_s: v3(se.gyro_bias_rad_s),
+                ..GyroConfig::random_walks(dt, se.gyro_arw_rad_sqrt_s, se.gyro_rrw_rad_s_sqrt_s)
+            },
+            0,
+            2,
+        )
+        .map_err(at("sensors.gyro_arw_rad_sqrt_s"))?;
+        CoarseSunSensors::cube(1.0, 85f64.to_radians(), se.css_noise, 0, 3)
+            .map_err(at("sensors.css_noise"))?;
+        Gnss::new(se.gnss_noise_m, 0.1, 0, 4).map_err(at("sensors.gnss_noise_m"))?;
+        RodCurrentSense::new(se.rod_current_noise_a, 0, 5)
+            .map_err(at("sensors.rod_current_noise_a"))?;
+        Magnetorquers::new(MagnetorquerConfig {
+            max_dipole_am2: v3(self.actuators.max_dipole_am2),
+            steps: 0,
+            drive: Drive::Linear,
+            tick_s: dt,
+            measurement_window_s: self.actuators.measurement_window_s,
+        })
+        .map_err(at("actuators.max_dipole_am2"))?;
+        Ok(())
+    }
+}
+
+/// A run-time refusal as a located scenario error: the field it names (or `fallback`) and its line.
+fn locate(src: &Source, fallback: &str, e: RunError) -> ScenarioError {
+    match e {
+        RunError::Scenario(e) => ScenarioError {
+            file: src.file.clone(),
+            line: src.line_of_field(&e.field),
+            ..e
+        },
+        RunError::Config { context, source } => {
+            let field = field_of_context(context, fallback);
+            if field == context {
+                src.error(&field, source.to_string())
+            } else {
+                src.error(&field, format!("{context}: {source}"))
+            }
+        }
+        other => src.error(fallback, other.to_string()),
+    }
+}
+
+/// The flight software's configuration in scalar `T`, as the run builds it.
+fn flight_config<T: Real>(sc: &Scenario, n_orb: f64) -> Result<(), RunError> {
+    let params = fsw_params::<T>(sc, n_orb)?;
+    adcs_core::app::FswConfig::new(params).map_err(|source| RunError::Config {
+        context: "flight cycle",
+        source,
+    })?;
+    Ok(())
+}
