@@ -117,9 +117,25 @@ impl Source {
     }
 
     /// Best-effort line of a dotted key path (`a.b.c`, array indices ignored): the line of `c =` inside
-    /// table `[a.b]`, or of the table header, or 0.
+    /// table `[a.b]`; for a key the file leaves out (its default applies), the header of the nearest
+    /// table of the path the file has; else 1.
     pub fn line_of_field(&self, field: &str) -> usize {
-        let field = field.split('[').next().unwrap_or(field);
+        let mut path = field.split('[').next().unwrap_or(field);
+        loop {
+            let line = self.line_in_table(path);
+            if line > 0 {
+                return line;
+            }
+            match path.rsplit_once('.') {
+                Some((parent, _)) => path = parent,
+                None => return 1,
+            }
+        }
+    }
+
+    /// The line of `field` (`a.b.c`) inside table `[a.b]`, of that table's header when the key is
+    /// absent, or 0.
+    fn line_in_table(&self, field: &str) -> usize {
         let parts: Vec<&str> = field.split('.').collect();
         let (key, table) = match parts.split_last() {
             Some((k, t)) => (*k, t.join(".")),
@@ -213,7 +229,7 @@ impl Source {
                 file: self.file.clone(),
                 line: e.span().map_or(0, |_| self.line_of(at)),
                 field: self.field_at(at),
-                message: e.message().trim().to_owned(),
+                message: format!("TOML syntax: {}", e.message().trim()),
             }
         })?;
         serde_path_to_error::deserialize(de).map_err(|e| {

@@ -10,11 +10,15 @@ use serde::{Deserialize, Deserializer};
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// Short name (used for output file names).
+    /// Short name, used for output file names: 1 to 100 ASCII letters, digits, `-`, `_` or `.`, not
+    /// starting with `.` (so the log stays inside the output folder).
     pub name: String,
     /// One line: what the scenario shows.
     pub purpose: String,
-    /// Start epoch, UTC, `YYYY-MM-DDTHH:MM:SS` (optionally with fractional seconds and `Z`).
+    /// Start epoch, UTC, `YYYY-MM-DDTHH:MM:SS` (optionally with fractional seconds and `Z`), a calendar
+    /// date in 1800–2200. A run starting or ending outside the IGRF table (2000–2030; 1900–2030 with
+    /// adcs-core's `igrf-historic`) is warned about (`adcs-sim check --strict` refuses it): both field
+    /// models hold the end row's coefficients there.
     pub epoch_utc: String,
     /// Simulated duration, s.
     pub duration_s: f64,
@@ -104,7 +108,7 @@ pub struct SpacecraftSpec {
     #[serde(default)]
     #[serde(deserialize_with = "exact")]
     pub cop_offset_b_m: [f64; 3],
-    /// Drag coefficient c0 (seed A: 2.2).
+    /// Drag coefficient c0 (seed A: 2.2), in (0, 5].
     #[serde(default = "default_c0")]
     pub drag_coefficient: f64,
     /// Residual magnetic dipole, body axes, A·m².
@@ -296,7 +300,7 @@ pub struct FswSpec {
     pub scalar: FlightScalar,
     /// `estimated` (MEKF) or `perfect` (truth to the laws; analysis only).
     pub knowledge: Knowledge,
-    /// Initial mode: `detumble` or `sun_pointing`.
+    /// Initial mode: `detumble`, `sun_pointing` or `target_tracking`.
     pub initial_mode: InitialMode,
     /// Sun-pointing law: `spin`, `seed_b_9` or `seed_b_10`.
     pub sun_pointing_law: SunPointingLawSpec,
@@ -306,9 +310,9 @@ pub struct FswSpec {
     pub detumble_exit_deg_s: f64,
     /// Persistence below the exit rate before leaving detumble, s.
     pub detumble_calm_s: f64,
-    /// Spin axis of the Sun spin: `x`, `y` or `z` (the major axis).
+    /// Spin axis of the Sun spin: `x`, `y` or `z`; must be the major axis of `spacecraft.inertia_kgm2`.
     pub spin_axis: BodyAxis,
-    /// Sun spin rate, deg/s.
+    /// Sun spin rate, deg/s, in (0, 30].
     pub spin_rate_deg_s: f64,
     /// B-dot gain, N·m·s; 0 = Avanzini & Giulietti's from the orbit.
     pub bdot_gain_nms: f64,
@@ -320,7 +324,8 @@ pub struct FswSpec {
     pub target_q_ob_wxyz: Option<[f64; 4]>,
     /// Manoeuvre time T, s.
     pub manoeuvre_s: f64,
-    /// Re-planning segments n_skv (1 = open loop).
+    /// Re-planning segments n_skv (1 = open loop), at most `manoeuvre_s · rate_hz` (a flight step per
+    /// segment).
     pub n_skv: u32,
     /// Re-planning variant: 1 (absolute time, eqs. (13)–(14)) or 2 (local time, eq. (15)).
     pub replan_variant: u32,
