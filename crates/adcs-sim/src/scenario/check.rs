@@ -138,8 +138,11 @@ fn bad_name(name: &str) -> Option<String> {
     None
 }
 
+/// Calendar fields of an epoch: year, month, day, hour, minute, second, nanosecond.
+type EpochFields = (i32, u32, u32, u32, u32, u32, u32);
+
 /// The epoch's calendar fields, checked as the run's two time scales check them.
-fn epoch_fields(s: &str) -> Result<(i32, u32, u32, u32, u32, u32, u32), String> {
+fn epoch_fields(s: &str) -> Result<EpochFields, String> {
     let (y, mo, d, h, mi, sec, ns) =
         parse_epoch(s).ok_or_else(|| format!("{s:?} is not YYYY-MM-DDTHH:MM:SS[.fff][Z]"))?;
     CoreEpoch::from_utc(y, mo, d, h, mi, sec, ns).map_err(|e| format!("{s:?}: {e}"))?;
@@ -596,4 +599,77 @@ fn flight_config<T: Real>(sc: &Scenario, n_orb: f64) -> Result<(), RunError> {
         source,
     })?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn range_error_names_field_line_and_range() {
+        let src = Source::from_text("a = 1.0\n[sub]\ngain = -2.0\n");
+        let mut c = Checker::new(&src);
+        c.positive("sub.gain", -2.0, 10.0);
+        c.range("a", 1.0, 0.0, 2.0);
+        let e = c.finish().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "<string>:3: sub.gain: -2 is out of range; allowed (0, 10]"
+        );
+    }
+
+    #[test]
+    fn names_must_be_plain_file_names() {
+        for ok in ["detumble-3u", "a", "run_2.v3", &"x".repeat(MAX_NAME_CHARS)] {
+            assert_eq!(bad_name(ok), None, "{ok}");
+        }
+        for bad in [
+            "",
+            "..",
+            ".",
+            "../x",
+            "a/b",
+            "a\\b",
+            ".hidden",
+            "a b",
+            "é",
+            &"x".repeat(101),
+        ] {
+            assert!(
+                bad_name(bad).is_some_and(|m| m.contains("allowed")),
+                "{bad:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn run_contexts_name_their_scenario_field() {
+        assert_eq!(field_of_context("Sun spin (fsw.spin_*)", "fsw"), "fsw.spin");
+        assert_eq!(
+            field_of_context("actuators.max_dipole_am2", "fsw"),
+            "actuators.max_dipole_am2"
+        );
+        assert_eq!(field_of_context("B-dot filter", "fsw"), "fsw");
+        // A context naming a table prefix still locates: `fsw.spin` falls back to the [fsw] header.
+        let src = Source::from_text("name = \"a\"\n[fsw]\nrate_hz = 1.0\n");
+        assert_eq!(src.line_of_field("fsw.spin"), 2);
+        assert_eq!(src.line_of_field("spacecraft.aero"), 1);
+    }
+
+    #[test]
+    fn epoch_fields_follow_the_calendar() {
+        assert!(epoch_fields("2024-02-29T23:59:59.5Z").is_ok());
+        for bad in [
+            "2023-02-29T00:00:00Z",
+            "2024-13-01T00:00:00Z",
+            "2024-04-31T00:00:00Z",
+            "2024-01-01T24:00:00Z",
+            "2024-01-01T00:60:00Z",
+            "2024-01-01T00:00:60Z",
+            "1799-12-31T00:00:00Z",
+            "2024-01-01",
+        ] {
+            assert!(epoch_fields(bad).is_err(), "{bad}");
+        }
+    }
 }

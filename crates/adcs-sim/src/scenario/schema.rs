@@ -642,3 +642,48 @@ impl SunPointingLawSpec {
         matches!(self, Self::SeedB9 | Self::SeedB10)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, Deserialize)]
+    struct A {
+        #[serde(deserialize_with = "exact")]
+        v: [f64; 3],
+        #[serde(default, deserialize_with = "exact_opt")]
+        o: Option<[f64; 4]>,
+    }
+
+    #[test]
+    fn fixed_arrays_refuse_other_lengths() {
+        let a: A = toml::from_str("v = [1, 2.5, 3]\no = [1, 0, 0, 0]").unwrap();
+        assert_eq!((a.v, a.o), ([1.0, 2.5, 3.0], Some([1.0, 0.0, 0.0, 0.0])));
+        assert_eq!(toml::from_str::<A>("v = [1, 2, 3]").unwrap().o, None);
+        for bad in [
+            "v = [1, 2]",
+            "v = [1, 2, 3, 4]",
+            "v = [1, 2, 3]\no = [1, 2, 3]",
+        ] {
+            let e = toml::from_str::<A>(bad).unwrap_err();
+            assert!(e.message().contains("invalid length"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn enum_values_round_trip_and_others_are_refused() {
+        for v in SunPointingLawSpec::ALL {
+            assert_eq!(v.as_str().parse::<SunPointingLawSpec>(), Ok(*v));
+        }
+        assert_eq!("nrlmsise00".parse(), Ok(AtmosphereModel::Nrlmsise00));
+        let e = "msis".parse::<AtmosphereModel>().unwrap_err();
+        assert!(e.contains("allowed") && e.contains("\"us1976\""), "{e}");
+        #[derive(Debug, Deserialize)]
+        struct K {
+            #[allow(dead_code)]
+            k: Knowledge,
+        }
+        let e = toml::from_str::<K>("k = \"Perfect\"").unwrap_err();
+        assert!(e.message().contains("`perfect`"), "{e}");
+    }
+}
