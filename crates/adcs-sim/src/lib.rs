@@ -5,6 +5,7 @@
 //! MCAP logs and Monte Carlo.
 
 pub mod actuators;
+pub mod analysis;
 pub mod dynamics;
 pub mod environment;
 pub mod frames;

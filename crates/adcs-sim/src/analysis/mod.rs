@@ -1,0 +1,19 @@
+//! Seed B's analysis method (DIGEST B.4 and B.7): the reduced gyrostat model, the frozen-frame system (2′)
+//! on one revolution, its periodic solutions with the boundary conditions (11) by shooting, their
+//! multipliers and degree of stability `σ = −ln ρ / T` (B-u17), the approximation of the six-day run
+//! revolution by revolution, and families of periodic solutions over the node longitude (Figs. 13–16).
+//!
+//! * [`gyrostat_reduced`]: eqs. (3), (4), (B-u7)–(B-u11), the periodic solution of (4).
+//! * [`frozen_system`]: (2′) with everything that must be frozen for exact periodicity.
+//! * [`monodromy`]: the variational equations (B-u13)–(B-u15), the monodromy matrix, σ.
+//! * [`shooting`]: the 7×6 system (B-u16) solved by SVD.
+//! * [`run_nodes`]: the six-day run's states at its ascending nodes, and the periodic solution of each
+//!   revolution against the run.
+//! * [`families`]: continuation over the ascending-node longitude.
+
+pub mod families;
+pub mod frozen_system;
+pub mod gyrostat_reduced;
+pub mod monodromy;
+pub mod run_nodes;
+pub mod shooting;
