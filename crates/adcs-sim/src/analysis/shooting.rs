@@ -14,9 +14,10 @@
 //! at most 6 of the 7 rows are independent). Update `Q ← (Q + ½Q∘θ)/|·|`, `ω ← ω + Δω`. `Q(t₀+T)` is
 //! taken with the sign nearest `Q(t₀)` (`Q ≡ −Q`).
 //!
-//! Convergence: `|θ(t₀)| < tol_theta_rad` and `|Δω(t₀)| < tol_omega_rad_s` (defaults 1e-9 rad and 1e-12
-//! rad/s, a few hundred times the integration error of one revolution at the tolerances of
-//! [`super::monodromy::integrator`]), within `max_iterations` (default 12); otherwise
+//! Convergence: `|θ(t₀)| < tol_theta_rad` and `|Δω(t₀)| < tol_omega_rad_s` (defaults 1e-8 rad and 1e-11
+//! rad/s, about ten times the floor below which the Newton steps stagnate: the adaptive integration of
+//! one revolution at the tolerances of [`super::monodromy::integrator`] is reproducible to ~1e-9 rad and
+//! ~1e-12 rad/s as the initial state changes), within `max_iterations` (default 12); otherwise
 //! [`ShootingError::NotConverged`] with the last step sizes. The monodromy matrix is then recomputed at
 //! the converged initial state.
 
@@ -39,8 +40,8 @@ pub struct ShootingConfig {
 impl Default for ShootingConfig {
     fn default() -> Self {
         Self {
-            tol_theta_rad: 1e-9,
-            tol_omega_rad_s: 1e-12,
+            tol_theta_rad: 1e-8,
+            tol_omega_rad_s: 1e-11,
             max_iterations: 12,
         }
     }
