@@ -23,6 +23,7 @@
 //! test fails until the `.pyi` matches). No panic may cross the boundary: the crate denies `unwrap`,
 //! `expect`, `panic!` and indexing, as the flight crate does.
 
+mod analysis;
 mod arrays;
 mod control;
 mod env_models;
@@ -53,5 +54,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     magnetic_laws::register(m)?;
     guidance::register(m)?;
     env_models::register(m)?;
+    analysis::register(m)?;
     Ok(())
 }

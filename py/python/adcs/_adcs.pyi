@@ -54,6 +54,8 @@ __all__ = [
     "DipoleCommand",
     "Bdot",
     "sim_run",
+    "analysis_periodic_orbit",
+    "analysis_families",
     "sim_monte_carlo",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
@@ -228,6 +230,24 @@ def sim_monte_carlo(
     seed: Optional[int] = None,
     duration_s: Optional[float] = None,
 ) -> Tuple[int, int, Optional[float], Optional[float], float, float]: ...
+
+# analysis (seed B periodic solutions, py/src/analysis.rs)
+def analysis_periodic_orbit(
+    law: str,
+    epoch_utc: Tuple[int, int, int, int, int, float],
+    r_i_m: Optional[ArrayLike] = None,
+    v_i_m_s: Optional[ArrayLike] = None,
+    q_guess_wxyz: Optional[Sequence[float]] = None,
+    omega_guess_b: Optional[ArrayLike] = None,
+    xi_per_s: float = 1e-3,
+    node_longitude_deg: Optional[float] = None,
+) -> Dict[str, Any]: ...
+def analysis_families(
+    law: str,
+    epoch_utc: Tuple[int, int, int, int, int, float],
+    longitudes_deg: Sequence[float],
+    xi_per_s: float = 1e-3,
+) -> Dict[str, Any]: ...
 
 # estimation
 _Observation = Tuple[ArrayLike, ArrayLike, float]
