@@ -29,7 +29,11 @@ fn law_of(py: Python<'_>, law: &str) -> PyResult<SeedBLaw> {
 
 fn epoch_of(py: Python<'_>, e: (i32, u32, u32, u32, u32, f64)) -> PyResult<Epoch> {
     let (y, mo, d, h, mi, s) = e;
-    if !(1..=12).contains(&mo) || !(1..=31).contains(&d) || h > 23 || mi > 59 || !(0.0..61.0).contains(&s)
+    if !(1..=12).contains(&mo)
+        || !(1..=31).contains(&d)
+        || h > 23
+        || mi > 59
+        || !(0.0..61.0).contains(&s)
     {
         return Err(input_error(
             py,
@@ -91,14 +95,19 @@ fn analysis_periodic_orbit<'py>(
             Vector3::from(vec3_any(&v, "v_i_m_s")?),
         ),
         (None, None) => seed_b_node(&epoch),
-        _ => return Err(input_error(py, "`r_i_m` and `v_i_m_s` must be given together")),
+        _ => {
+            return Err(input_error(
+                py,
+                "`r_i_m` and `v_i_m_s` must be given together",
+            ));
+        }
     };
     let w0 = match omega_guess_b {
         Some(w) => Vector3::from(vec3_any(&w, "omega_guess_b")?),
         None => Vector3::zeros(),
     };
-    let base = FrozenRevolution::new(&cfg, &epoch, &r, &v)
-        .map_err(|e| input_error(py, e.to_string()))?;
+    let base =
+        FrozenRevolution::new(&cfg, &epoch, &r, &v).map_err(|e| input_error(py, e.to_string()))?;
     let fr = match node_longitude_deg {
         Some(l) if l.is_finite() => FrozenRevolution::with_frame_shift(
             &cfg,
@@ -115,19 +124,25 @@ fn analysis_periodic_orbit<'py>(
         Some(q) => {
             let qq = Quaternion::new(q[0], q[1], q[2], q[3]);
             if !(qq.norm() > 0.5 && qq.norm().is_finite()) {
-                return Err(input_error(py, "`q_guess_wxyz` must be a finite quaternion of norm ~1"));
+                return Err(input_error(
+                    py,
+                    "`q_guess_wxyz` must be a finite quaternion of norm ~1",
+                ));
             }
             UnitQuaternion::new_normalize(qq)
         }
-        None => fr
-            .sun_attitude()
-            .ok_or_else(|| input_error(py, "the Sun is along the orbit normal: give `q_guess_wxyz`"))?,
+        None => fr.sun_attitude().ok_or_else(|| {
+            input_error(py, "the Sun is along the orbit normal: give `q_guess_wxyz`")
+        })?,
     };
     let res = py.detach(|| shoot(&fr, &q0, &w0, &ShootingConfig::default()));
     let o = res.map_err(|e| simulation_error(py, e.to_string()))?;
     let d = PyDict::new(py);
     let q = o.q0_gb;
-    d.set_item("q0_gb_wxyz", PyArray1::from_vec(py, vec![q.w, q.i, q.j, q.k]))?;
+    d.set_item(
+        "q0_gb_wxyz",
+        PyArray1::from_vec(py, vec![q.w, q.i, q.j, q.k]),
+    )?;
     d.set_item(
         "omega0_b",
         PyArray1::from_vec(py, vec![o.omega0_b.x, o.omega0_b.y, o.omega0_b.z]),
@@ -163,7 +178,10 @@ fn analysis_families<'py>(
     let cfg = config(py, law, xi_per_s)?;
     let epoch = epoch_of(py, epoch_utc)?;
     if longitudes_deg.is_empty() || longitudes_deg.iter().any(|l| !l.is_finite()) {
-        return Err(input_error(py, "`longitudes_deg` must be a non-empty list of finite degrees"));
+        return Err(input_error(
+            py,
+            "`longitudes_deg` must be a non-empty list of finite degrees",
+        ));
     }
     let e1 = Epoch::from_utc(2013, 5, 5, 7, 13, 7.0);
     let el = if epoch.seconds_since(&e1) == 0.0 {
@@ -172,7 +190,15 @@ fn analysis_families<'py>(
         seed_b_elements_after(epoch.seconds_since(&e1))
     };
     let fam = py
-        .detach(|| family(&cfg, &epoch, &el, &longitudes_deg, &ShootingConfig::default()))
+        .detach(|| {
+            family(
+                &cfg,
+                &epoch,
+                &el,
+                &longitudes_deg,
+                &ShootingConfig::default(),
+            )
+        })
         .map_err(|e| input_error(py, e.to_string()))?;
     let n = fam.len();
     let (mut gdb, mut w, mut rho, mut sigma, mut ok, mut mre, mut mim) = (

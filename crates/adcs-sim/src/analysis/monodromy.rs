@@ -38,6 +38,9 @@ pub fn integrator() -> Dop853 {
 }
 
 type Y43 = SVector<f64, 43>;
+
+/// End of a variational integration: attitude, rate and the 6×6 matrix in `(θ, Δω)`.
+pub type VariationalEnd = (UnitQuaternion<f64>, Vector3<f64>, Matrix6<f64>);
 type Y7 = SVector<f64, 7>;
 
 fn pack7(q: &UnitQuaternion<f64>, w: &Vector3<f64>) -> Y7 {
@@ -126,7 +129,7 @@ pub fn propagate_variational(
     q: &UnitQuaternion<f64>,
     w: &Vector3<f64>,
     tau1_s: f64,
-) -> Result<(UnitQuaternion<f64>, Vector3<f64>, Matrix6<f64>), IntegrationError> {
+) -> Result<VariationalEnd, IntegrationError> {
     // Scaled coordinates: z = S (θ, Δω) with S = diag(1, 1, 1, 1/W, 1/W, 1/W).
     let mut y0 = Y43::zeros();
     y0.fixed_rows_mut::<7>(0).copy_from(&pack7(q, w));

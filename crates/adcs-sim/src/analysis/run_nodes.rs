@@ -168,6 +168,12 @@ pub struct Revolution {
     pub max_rate_diff_rad_s: f64,
     /// Largest `|ω_run|` over the revolution, rad/s (scale for the rate difference).
     pub max_rate_rad_s: f64,
+    /// Largest attitude angle between the run and (2′) integrated from the run's own state at the node,
+    /// rad: the error of the frozen model itself over one revolution, without the run's offset from the
+    /// periodic solution.
+    pub max_angle_model_rad: f64,
+    /// ... and the largest rate difference of that comparison, rad/s.
+    pub max_rate_diff_model_rad_s: f64,
 }
 
 /// Analyse the revolution starting at node `k` of `nodes` (needs node `k + 1` for its draconic period),
@@ -196,7 +202,9 @@ pub fn analyse_revolution(
     })?;
     let start_angle_rad = q_gb.angle_to(&orbit.q0_gb);
     let (mut max_a, mut max_w, mut max_rate) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut max_am, mut max_wm) = (0.0f64, 0.0f64);
     let (mut q, mut wp, mut tau) = (orbit.q0_gb, orbit.omega0_b, 0.0);
+    let (mut qm, mut wm) = (q_gb, w);
     let first = series.t_s.partition_point(|&x| x < nd.t_s);
     for i in first..series.t_s.len() {
         let ts = series.t_s[i];
@@ -205,6 +213,7 @@ pub fn analyse_revolution(
         }
         let tau1 = ts - nd.t_s;
         (q, wp) = propagate(&fr, &q, &wp, tau, tau1)?;
+        (qm, wm) = propagate(&fr, &qm, &wm, tau, tau1)?;
         tau = tau1;
         let a = series.q_ib[i];
         let qr = g * UnitQuaternion::new_normalize(Quaternion::new(a[0], a[1], a[2], a[3]));
@@ -212,6 +221,8 @@ pub fn analyse_revolution(
         max_a = max_a.max(qr.angle_to(&q));
         max_w = max_w.max((wr - wp).norm());
         max_rate = max_rate.max(wr.norm());
+        max_am = max_am.max(qr.angle_to(&qm));
+        max_wm = max_wm.max((wr - wm).norm());
     }
     Ok(Revolution {
         t0_s: nd.t_s,
@@ -222,5 +233,7 @@ pub fn analyse_revolution(
         max_angle_rad: max_a,
         max_rate_diff_rad_s: max_w,
         max_rate_rad_s: max_rate,
+        max_angle_model_rad: max_am,
+        max_rate_diff_model_rad_s: max_wm,
     })
 }
