@@ -123,13 +123,15 @@ fn six_day_run_revolutions_are_approximated_by_stable_periodic_solutions() {
         // revolution to the next. Bound: 8° of attitude, and the rate difference below the rate itself.
         assert!(worst_a < 8.0, "{law_name}: {worst_a} deg");
         assert!(worst_w < 1.0, "{law_name}: {worst_w}");
-        // The frozen model itself, started from the run's own state at the node, must follow the run far
-        // more closely than that: the frozen Earth (24° of rotation per revolution) and the frozen Sun are
-        // its only differences from the run. Bound: a quarter of the periodic solution's distance.
+        // The frozen model itself, started from the run's own state at the node, must follow the run more
+        // closely than the periodic solution does (that distance adds the lag), and within what freezing
+        // the Earth allows: over a revolution the Earth turns by 24°, which moves the direction of a field
+        // whose dipole is tilted by 10° by up to 2·sin(12°)·10° ≈ 4.2°.
         assert!(
-            worst_m < 0.25 * worst_a,
+            worst_m < worst_a,
             "{law_name}: model {worst_m} deg vs periodic {worst_a} deg"
         );
+        assert!(worst_m < 4.2, "{law_name}: model {worst_m} deg");
     }
     let ratio = mean_sigma[1] / mean_sigma[0];
     eprintln!("mean sigma(10) / mean sigma(9) = {ratio:.3} (paper: almost 2)");
@@ -225,4 +227,52 @@ fn dipole_of_the_field_is_about_12_deg_from_sy3() {
     // The paper's "about 12°" is not reproduced: the 2013 dipole is within 9.5–10.1° of the pole
     // (reported in docs/seed-b-periodic.md).
     assert!((9.5..10.1).contains(&t), "{t}");
+}
+
+/// Rows of a committed CSV as `(header → value)` maps.
+fn committed(name: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(docs(name)).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(str::to_owned))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn committed_tables_hold_the_claims() {
+    // The CSV files quoted by docs/seed-b-periodic.md (written by the ignored sweeps above): every
+    // revolution of both laws, every longitude of both families, with the properties claimed there.
+    let f = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+    let revs = committed("seed_b_periodic_revolutions.csv");
+    let mut mean = [0.0; 2];
+    for (i, law) in ["seed_b_9", "seed_b_10"].iter().enumerate() {
+        let r: Vec<_> = revs.iter().filter(|r| r["law"] == *law).collect();
+        // Revolutions 1..=88 of the six-day run (90 nodes; the last one has no successor).
+        assert_eq!(r.len(), 88, "{law}");
+        for x in &r {
+            assert!(f(x, "sigma_per_s") > 0.0 && f(x, "rho") < 1.0);
+            assert!(f(x, "kepler_s") > f(x, "draconic_s"));
+            assert!(f(x, "iterations") <= 12.0);
+            assert!(f(x, "model_max_angle_deg") < 4.2);
+        }
+        mean[i] = r.iter().map(|x| f(x, "sigma_per_s")).sum::<f64>() / r.len() as f64;
+    }
+    assert!(mean[1] > mean[0], "law (10) more stable than law (9)");
+    let fam = committed("seed_b_families.csv");
+    assert_eq!(fam.len(), 72);
+    for x in &fam {
+        assert_eq!(x["converged"], "1");
+        assert!(f(x, "sigma_per_s") > 0.0);
+    }
 }
