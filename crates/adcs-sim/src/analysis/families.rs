@@ -154,8 +154,6 @@ pub fn seed_b_elements_after(dt_s: f64) -> KeplerElements {
 /// (claim 29; the paper: about 12°).
 pub fn dipole_tilt_deg(epoch: &Epoch) -> f64 {
     let c = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch_of(epoch)).0;
-    // The field at two antipodal points on each axis gives the degree-1 Gauss coefficients' direction:
-    // the dipole part is the odd part of B(r) at fixed radius; take it from the degree-1 field directly.
     let r = 7.0e6;
     let (bn, _) = adcs_core::models::igrf::field_ecef_with(&c, &Vector3::new(0.0, 0.0, r), 1);
     let (bx, _) = adcs_core::models::igrf::field_ecef_with(&c, &Vector3::new(r, 0.0, 0.0), 1);
@@ -164,4 +162,39 @@ pub fn dipole_tilt_deg(epoch: &Epoch) -> f64 {
     // B_y·y, B_z·z).
     let m = Vector3::new(bx.x, by.y, bn.z);
     (m.z.abs() / m.norm()).acos().to_degrees()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::FRAC_PI_2;
+    use nalgebra::{Rotation3, Vector3};
+
+    #[test]
+    fn gamma_delta_beta_inverts_b_u3() {
+        // a = R_Y(δ+π/2) R_Z(β) R_X(γ) (DIGEST B.1) in the CZ frame of an inclined orbit.
+        let n = Vector3::new(0.3, -0.5, 0.8).normalize();
+        let z3 = Vector3::z().cross(&n).normalize();
+        let c = Matrix3::from_columns(&[n.cross(&z3), n, z3]);
+        let (g, d, b) = (0.4, -1.1, 0.2);
+        let a = Rotation3::from_axis_angle(&Vector3::y_axis(), d + FRAC_PI_2)
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), b)
+            * Rotation3::from_axis_angle(&Vector3::x_axis(), g);
+        let q = UnitQuaternion::from_matrix(&(c * a.matrix()));
+        let out = gamma_delta_beta(&q, &n).unwrap();
+        // Tolerance: rounding of the matrix products.
+        for (x, y) in out.iter().zip([g, d, b]) {
+            assert!((x - y).abs() < 1e-12, "{out:?}");
+        }
+        assert!(gamma_delta_beta(&q, &Vector3::z()).is_none());
+    }
+
+    #[test]
+    fn j2_node_regression_of_the_seed_b_orbit() {
+        // DIGEST B.1 check: −3.15°/day for this orbit.
+        let k0 = seed_b_elements();
+        let k1 = seed_b_elements_after(86_400.0);
+        let rate = (k1.raan_rad - k0.raan_rad).to_degrees();
+        assert!((rate + 3.15).abs() < 0.01, "{rate}");
+    }
 }

@@ -16,9 +16,9 @@
 //! * **Orbit normal** for `s⊥` of law (10): the ellipse's, fixed.
 //!
 //! Field and density depend on time only through the position on the ellipse, so they are tabulated once
-//! at `TABLE_STEP_S` spacing over `[0, T)` and interpolated periodically with cubic Catmull–Rom (the field
-//! along a 5750 s orbit has its energy below the 13th orbital harmonic: the interpolation error is ~1e-9
-//! relative at 10 s). Position and velocity are exact Keplerian at every call. With these, (2′) is
+//! at `TABLE_STEP_S` spacing over `[0, T)` and interpolated periodically with cubic Catmull–Rom (the unit
+//! test checks it against direct IGRF off the table nodes). Position and velocity are exact Keplerian at
+//! every call. With these, (2′) is
 //! exactly `T`-periodic in time.
 //!
 //! The control law is continuous (evaluated at every call), as in the paper; the simulator runs it at 1 Hz

@@ -234,3 +234,26 @@ pub fn stability_degree(mults: &[Complex<f64>; 6], period_s: f64) -> f64 {
     let rho = mults.iter().map(|c| c.norm()).fold(0.0, f64::max);
     -rho.ln() / period_s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sigma_of_a_known_monodromy() {
+        // Multipliers 0.5 ± 0.5i (|m| = 0.7071), 0.2, 0.1, 0.05, −0.9: ρ = 0.9, σ = −ln 0.9 / T.
+        let mut m = Matrix6::zeros();
+        m[(0, 0)] = 0.5;
+        m[(0, 1)] = -0.5;
+        m[(1, 0)] = 0.5;
+        m[(1, 1)] = 0.5;
+        m[(2, 2)] = 0.2;
+        m[(3, 3)] = 0.1;
+        m[(4, 4)] = 0.05;
+        m[(5, 5)] = -0.9;
+        let mu = multipliers(&m);
+        assert!((mu[0].norm() - 0.9).abs() < 1e-12 && (mu[1].norm() - 0.5f64.sqrt()).abs() < 1e-12);
+        let t = 5752.0;
+        assert!((stability_degree(&mu, t) + 0.9f64.ln() / t).abs() < 1e-18);
+    }
+}

@@ -237,3 +237,41 @@ pub fn analyse_revolution(
         max_rate_diff_model_rad_s: max_wm,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn series_interpolation_and_coverage() {
+        let q1 = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.2);
+        let s = Series {
+            t_s: vec![0.0, 10.0],
+            q_ib: vec![[1.0, 0.0, 0.0, 0.0], [q1.w, q1.i, q1.j, q1.k]],
+            omega_ib_b: vec![[0.0, 0.0, 0.0], [0.0, 0.0, 2e-2]],
+            ..Series::default()
+        };
+        let (q, w) = series_state_at(&s, 2.5).unwrap();
+        // A constant rate about z: a quarter of the way is a quarter of the angle.
+        assert!((q.angle() - 0.05).abs() < 1e-12 && (w.z - 5e-3).abs() < 1e-15);
+        assert!(matches!(
+            series_state_at(&s, 10.5),
+            Err(RunNodesError::OutsideSeries { .. })
+        ));
+    }
+
+    #[test]
+    fn nodes_of_a_j2_orbit_are_one_draconic_period_apart() {
+        let k = crate::analysis::families::seed_b_elements();
+        let (r, v) = k.to_state(crate::orbit::MU_EARTH_M3_S2);
+        let e = Epoch::from_utc(2013, 5, 5, 7, 13, 7.0);
+        let nodes = ascending_nodes(&e, &r, &v, 12_000.0).unwrap();
+        assert!(nodes.len() >= 2);
+        let p = nodes[1].t_s - nodes[0].t_s;
+        // The Keplerian period is 5752.7 s; J2 shortens the draconic one by a few seconds.
+        assert!(p > 5700.0 && p < 5752.7, "{p}");
+        for n in &nodes {
+            assert!(z_tod(&e, n.t_s, &n.r_i_m).abs() < 1e-2 && n.v_i_m_s.z > 0.0);
+        }
+    }
+}

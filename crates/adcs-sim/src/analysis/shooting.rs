@@ -194,3 +194,19 @@ pub fn shoot(
         omega_rad_s: dw_n,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Quaternion;
+
+    #[test]
+    fn q_times_pure_is_the_hamilton_product() {
+        let q = UnitQuaternion::from_euler_angles(0.3, -0.7, 1.9);
+        let th = Vector3::new(0.2, -0.1, 0.4);
+        let p = q.into_inner() * Quaternion::from_imag(th);
+        let m = q_times_pure(&q) * th;
+        // Tolerance: rounding.
+        assert!((m - nalgebra::Vector4::new(p.w, p.i, p.j, p.k)).norm() < 1e-15);
+    }
+}
