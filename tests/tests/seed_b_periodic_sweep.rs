@@ -56,7 +56,8 @@ fn six_day_run_revolutions_are_approximated_by_stable_periodic_solutions() {
         let cfg = SeedBConfig::seed_b(law);
         let (mut sum, mut n) = (0.0, 0);
         let (mut worst_a, mut worst_w, mut worst_m) = (0.0f64, 0.0f64, 0.0f64);
-        // Revolution 0 holds the transient from ω(0) = 0.01°/s; the paper omits it too.
+        // The revolution from the first node found (5744 s) still holds the transient from
+        // ω(0) = 0.01°/s; the paper omits it too.
         for k in (1..nodes.len() - 1).step_by(stride) {
             let rev = analyse_revolution(
                 &cfg,
@@ -258,7 +259,8 @@ fn committed_tables_hold_the_claims() {
     let mut mean = [0.0; 2];
     for (i, law) in ["seed_b_9", "seed_b_10"].iter().enumerate() {
         let r: Vec<_> = revs.iter().filter(|r| r["law"] == *law).collect();
-        // Revolutions 1..=88 of the six-day run (90 nodes; the last one has no successor).
+        // Revolutions from nodes 1..=88 of the six-day run (90 nodes; node 0 is skipped as the transient,
+        // the last one has no successor).
         assert_eq!(r.len(), 88, "{law}");
         for x in &r {
             assert!(f(x, "sigma_per_s") > 0.0 && f(x, "rho") < 1.0);
