@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from adcs import _adcs
 
@@ -21,8 +21,11 @@ SEED_B_EPOCH_UTC: Tuple[int, int, int, int, int, float] = (2013, 5, 5, 7, 13, 7.
 SEED_B_PSI_MIN_EPOCH_UTC: Tuple[int, int, int, int, int, float] = (2013, 6, 24, 23, 48, 30.0)
 
 
-def _multipliers(d: Dict[str, Any]) -> np.ndarray:
-    return np.asarray(d.pop("multipliers_re")) + 1j * np.asarray(d.pop("multipliers_im"))
+def _multipliers(d: Dict[str, Any]) -> "NDArray[np.complex128]":
+    re = np.asarray(d.pop("multipliers_re"), dtype=np.float64)
+    im = np.asarray(d.pop("multipliers_im"), dtype=np.float64)
+    out: NDArray[np.complex128] = re + 1j * im
+    return out
 
 
 def periodic_orbit(
