@@ -1,14 +1,29 @@
 //! Monte Carlo runs over a scenario's declared dispersions, in parallel (rayon), deterministic per seed:
-//! run `k` uses seed `base + k` for both its dispersion draws and its sensor noise, so a run can be
-//! reproduced alone with `adcs-sim run --seed base+k` on the dispersed scenario.
+//! run `k` uses seed `base + k` (wrapping) for both its dispersion draws and its sensor noise, so a run
+//! can be reproduced alone with `adcs-sim run --seed base+k` on the dispersed scenario.
+//!
+//! Partial output: the CSV is created (header line) before the first run, so an unwritable path fails
+//! at once; runs are dispatched in index order, and each completed run's line is written and flushed
+//! as it finishes (the `run` column orders them). When the campaign ends, completed or stopped, the
+//! file is rewritten sorted by run index (a temporary file renamed over it, so it is never half
+//! written). A stop request (Ctrl-C, `SIGTERM`) dispatches no further run and cuts the running ones
+//! short; those are dropped, so the CSV holds exactly the runs that completed.
 
 use crate::run::{RunError, RunOptions, Summary, run};
 use crate::scenario::Scenario;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
-use rayon::prelude::*;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// Largest campaign, runs: the per-run summaries are held for the statistics, and at the fastest
+/// (a short scenario, about a second of CPU per run) this is a day of a multi-core machine.
+pub const MAX_RUNS: usize = 100_000;
+
+/// The CSV header line.
+pub const CSV_HEADER: &str = "run,seed,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,final_mode,rod_energy_j,knowledge_error_rms_deg,failed_rods,rod_failure_time_s,mag_failure,mag_declared_s,gyro_failure,gyro_declared_s";
 
 /// Errors of a Monte Carlo campaign.
 #[derive(Debug, thiserror::Error)]
@@ -21,6 +36,12 @@ pub enum McError {
         /// Its error.
         source: RunError,
     },
+    /// The number of runs is out of range.
+    #[error("runs = {runs} is out of range; allowed 1 to {MAX_RUNS}")]
+    Runs {
+        /// The number asked for.
+        runs: usize,
+    },
     /// The CSV could not be written.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -31,18 +52,22 @@ pub enum McError {
     },
 }
 
-/// Campaign statistics.
+/// Campaign statistics, over the completed runs.
 #[derive(Debug, Clone)]
 pub struct McStats {
-    /// Runs.
+    /// Runs completed (those in the CSV and the statistics).
     pub runs: usize,
+    /// Runs asked for.
+    pub requested: usize,
+    /// A stop request ended the campaign before every run completed.
+    pub interrupted: bool,
     /// Runs that reached |ω| < 1°/s.
     pub detumbled: usize,
     /// Median time to 1°/s over the detumbled runs, s.
     pub median_time_to_1deg_s: Option<f64>,
     /// 95th percentile of the same.
     pub p95_time_to_1deg_s: Option<f64>,
-    /// Median final rate, deg/s.
+    /// Median final rate, deg/s (NaN when no run completed).
     pub median_final_rate_deg_s: f64,
     /// Wall time, s.
     pub wall_s: f64,
@@ -51,14 +76,22 @@ pub struct McStats {
 impl std::fmt::Display for McStats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let o = |x: Option<f64>| x.map_or("—".into(), |v| format!("{v:.0} s"));
+        let rate = if self.median_final_rate_deg_s.is_finite() {
+            format!("{:.4} deg/s", self.median_final_rate_deg_s)
+        } else {
+            "—".into()
+        };
+        let runs = if self.runs == self.requested {
+            self.runs.to_string()
+        } else {
+            format!("{} of {}", self.runs, self.requested)
+        };
         write!(
             f,
-            "runs {}  below 1 deg/s {}  median time {}  p95 {}  median final rate {:.4} deg/s  wall {:.1} s",
-            self.runs,
+            "runs {runs}  below 1 deg/s {}  median time {}  p95 {}  median final rate {rate}  wall {:.1} s",
             self.detumbled,
             o(self.median_time_to_1deg_s),
             o(self.p95_time_to_1deg_s),
-            self.median_final_rate_deg_s,
             self.wall_s
         )
     }
@@ -148,9 +181,6 @@ impl Drawn {
     }
 }
 
-/// One run's summary with what it had drawn.
-type RunRow = (Summary, Drawn);
-
 fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     if sorted.is_empty() {
         return None;
@@ -159,7 +189,86 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     sorted.get(i).copied()
 }
 
-/// Runs `runs` dispersed copies of `sc` in parallel and writes one CSV line per run.
+/// The CSV line of run `k` (seed `seed`).
+fn csv_line(k: usize, seed: u64, s: &Summary, drawn: &Drawn) -> String {
+    let declared =
+        |d: &Option<(f64, String)>| d.as_ref().map_or(String::new(), |(t, _)| format!("{t:.1}"));
+    let failed = &drawn.rods;
+    format!(
+        "{k},{seed},{:.6},{:.6},{},{},{:.6},{},{failed},{},{},{},{},{}",
+        s.initial_rate_deg_s,
+        s.final_rate_deg_s,
+        s.time_to_1deg_s
+            .map_or(String::new(), |t| format!("{t:.1}")),
+        s.final_mode,
+        s.rod_energy_j,
+        s.knowledge_error_rms_deg
+            .map_or(String::new(), |e| format!("{e:.4}")),
+        if failed.is_empty() {
+            String::new()
+        } else {
+            format!("{:.1}", drawn.rod_time_s)
+        },
+        drawn.mag,
+        declared(&s.mag_declared_failed),
+        drawn.gyro,
+        declared(&s.gyro_declared_failed),
+    )
+}
+
+/// The CSV being written: completed runs' lines in completion order, each flushed.
+struct CsvOut {
+    file: std::fs::File,
+    lines: Vec<(usize, String)>,
+    summaries: Vec<Summary>,
+}
+
+/// Creates the CSV (its directory too) with its header line, flushed.
+fn create_csv(csv: &Path, io: &impl Fn(std::io::Error) -> McError) -> Result<CsvOut, McError> {
+    if let Some(dir) = csv.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let mut file = std::fs::File::create(csv).map_err(io)?;
+    file.write_all(format!("{CSV_HEADER}\n").as_bytes())
+        .map_err(io)?;
+    Ok(CsvOut {
+        file,
+        lines: Vec::new(),
+        summaries: Vec::new(),
+    })
+}
+
+/// Rewrites the regular file behind `csv` with its lines sorted by run index: written to a temporary
+/// file beside it, then renamed over it, so the file is always either the old or the new whole.
+/// Anything else (`/dev/stdout`, a pipe) keeps its completion order.
+fn rewrite_sorted(csv: &Path, lines: &mut [(usize, String)]) -> std::io::Result<()> {
+    let Ok(target) = std::fs::canonicalize(csv) else {
+        return Ok(());
+    };
+    if !std::fs::metadata(&target).is_ok_and(|m| m.is_file()) {
+        return Ok(());
+    }
+    lines.sort_by_key(|(k, _)| *k);
+    let mut name = target.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".{}.tmp", std::process::id()));
+    let tmp: PathBuf = target.with_file_name(name);
+    let res = (|| {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        writeln!(f, "{CSV_HEADER}")?;
+        for (_, line) in lines.iter() {
+            writeln!(f, "{line}")?;
+        }
+        f.into_inner().map_err(|e| e.into_error())?.sync_data()?;
+        std::fs::rename(&tmp, &target)
+    })();
+    if res.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    res
+}
+
+/// Runs `runs` dispersed copies of `sc` in parallel and writes one CSV line per run (see the module
+/// documentation for the partial-output guarantees).
 pub fn monte_carlo(
     sc: &Scenario,
     runs: usize,
@@ -167,70 +276,110 @@ pub fn monte_carlo(
     duration_s: Option<f64>,
     csv: &Path,
 ) -> Result<McStats, McError> {
+    monte_carlo_until(sc, runs, base_seed, duration_s, csv, None)
+}
+
+/// [`monte_carlo`] that stops when `stop` is set: no further run is dispatched, the running ones are
+/// cut short and dropped, and the statistics and the CSV cover the completed runs
+/// ([`McStats::interrupted`] set). A failed run also stops the dispatch; the runs already running
+/// complete and are written, and the first failure is returned.
+pub fn monte_carlo_until(
+    sc: &Scenario,
+    runs: usize,
+    base_seed: u64,
+    duration_s: Option<f64>,
+    csv: &Path,
+    stop: Option<&Arc<AtomicBool>>,
+) -> Result<McStats, McError> {
     let t0 = std::time::Instant::now();
+    if !(1..=MAX_RUNS).contains(&runs) {
+        return Err(McError::Runs { runs });
+    }
+    let io = |source| McError::Io {
+        path: csv.display().to_string(),
+        source,
+    };
+    let out = Mutex::new(create_csv(csv, &io)?);
     // The duration override applies before the draws (a dispersed failure time falls inside the run).
     let mut nominal = sc.clone();
     if let Some(d) = duration_s {
         nominal.duration_s = d;
     }
     let sc = &nominal;
-    let results: Vec<Result<RunRow, McError>> = (0..runs)
-        .into_par_iter()
-        .map(|k| {
-            let s = dispersed(sc, base_seed + k as u64);
-            let failure = Drawn::of(&s);
-            run(&s, &RunOptions::default())
-                .map(|r| (r.summary, failure))
-                .map_err(|source| McError::Run { run: k, source })
-        })
-        .collect();
-    let rows: Vec<RunRow> = results.into_iter().collect::<Result<_, _>>()?;
-    let io = |source| McError::Io {
-        path: csv.display().to_string(),
-        source,
+    let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let first_error: Mutex<Option<McError>> = Mutex::new(None);
+    let fail = |e: McError| {
+        failed.store(true, Ordering::Relaxed);
+        let mut slot = first_error.lock().unwrap_or_else(|p| p.into_inner());
+        slot.get_or_insert(e);
     };
-    if let Some(dir) = csv.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(io)?;
+    let opts = RunOptions {
+        stop: stop.cloned(),
+        ..RunOptions::default()
+    };
+    // Each worker takes the next run index, so runs start (and mostly finish) in index order.
+    let worker = || {
+        loop {
+            if stopped() || failed.load(Ordering::Relaxed) {
+                return;
+            }
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            if k >= runs {
+                return;
+            }
+            let seed = base_seed.wrapping_add(k as u64);
+            let s = dispersed(sc, seed);
+            let drawn = Drawn::of(&s);
+            match run(&s, &opts) {
+                // Cut short by the stop request: not a completed run.
+                Ok(r) if r.summary.stopped_early => return,
+                Ok(r) => {
+                    let line = csv_line(k, seed, &r.summary, &drawn);
+                    let mut o = out.lock().unwrap_or_else(|p| p.into_inner());
+                    // One write per line, so a killed campaign leaves whole lines only.
+                    let res = o.file.write_all(format!("{line}\n").as_bytes());
+                    if let Err(e) = res {
+                        drop(o);
+                        fail(io(e));
+                        return;
+                    }
+                    o.lines.push((k, line));
+                    o.summaries.push(r.summary);
+                }
+                Err(source) => {
+                    fail(McError::Run { run: k, source });
+                    return;
+                }
+            }
+        }
+    };
+    let n_workers = rayon::current_num_threads().clamp(1, runs);
+    rayon::scope(|s| {
+        for _ in 0..n_workers {
+            s.spawn(|_| worker());
+        }
+    });
+    let mut out = out.into_inner().unwrap_or_else(|p| p.into_inner());
+    let sorted = rewrite_sorted(csv, &mut out.lines).map_err(io);
+    if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
     }
-    let mut f = std::io::BufWriter::new(std::fs::File::create(csv).map_err(io)?);
-    writeln!(f, "run,seed,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,final_mode,rod_energy_j,knowledge_error_rms_deg,failed_rods,rod_failure_time_s,mag_failure,mag_declared_s,gyro_failure,gyro_declared_s")
-        .map_err(io)?;
-    let declared =
-        |d: &Option<(f64, String)>| d.as_ref().map_or(String::new(), |(t, _)| format!("{t:.1}"));
-    for (k, (s, drawn)) in rows.iter().enumerate() {
-        let failed = &drawn.rods;
-        writeln!(
-            f,
-            "{k},{},{:.6},{:.6},{},{},{:.6},{},{failed},{},{},{},{},{}",
-            base_seed + k as u64,
-            s.initial_rate_deg_s,
-            s.final_rate_deg_s,
-            s.time_to_1deg_s
-                .map_or(String::new(), |t| format!("{t:.1}")),
-            s.final_mode,
-            s.rod_energy_j,
-            s.knowledge_error_rms_deg
-                .map_or(String::new(), |e| format!("{e:.4}")),
-            if failed.is_empty() {
-                String::new()
-            } else {
-                format!("{:.1}", drawn.rod_time_s)
-            },
-            drawn.mag,
-            declared(&s.mag_declared_failed),
-            drawn.gyro,
-            declared(&s.gyro_declared_failed),
-        )
-        .map_err(io)?;
-    }
-    let summaries: Vec<&Summary> = rows.iter().map(|(s, _)| s).collect();
-    f.flush().map_err(io)?;
-    let mut times: Vec<f64> = summaries.iter().filter_map(|s| s.time_to_1deg_s).collect();
+    sorted?;
+    let completed = out.summaries.len();
+    let mut times: Vec<f64> = out
+        .summaries
+        .iter()
+        .filter_map(|s| s.time_to_1deg_s)
+        .collect();
     times.sort_by(f64::total_cmp);
-    let mut finals: Vec<f64> = summaries.iter().map(|s| s.final_rate_deg_s).collect();
+    let mut finals: Vec<f64> = out.summaries.iter().map(|s| s.final_rate_deg_s).collect();
     finals.sort_by(f64::total_cmp);
     Ok(McStats {
-        runs,
+        runs: completed,
+        requested: runs,
+        interrupted: completed < runs,
         detumbled: times.len(),
         median_time_to_1deg_s: percentile(&times, 0.5),
         p95_time_to_1deg_s: percentile(&times, 0.95),

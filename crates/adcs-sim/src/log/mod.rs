@@ -2,12 +2,22 @@
 //!
 //! One channel per stream, JSON-encoded messages with a JSON schema per channel, so Foxglove opens and
 //! plots the file directly (and a `foxglove.FrameTransform` channel drives its 3D view). Chunks are zstd
-//! compressed. The writer flushes a chunk at least every `flush_interval_s` of wall-clock time (checked every
-//! [`FLUSH_CHECK_EVERY`] messages), so a
-//! killed run loses at most the last that-many seconds of work (flushing by simulated time instead would
-//! make thousands of tiny chunks per second on a fast run); every orderly exit path (end of run, error, Ctrl-C) calls
-//! [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop ignores write
-//! errors, so nothing panics).
+//! compressed.
+//!
+//! Flush policy (what a killed run keeps): the open chunk is closed and handed to the operating system
+//! before the first message of a tick whose time is [`FLUSH_SIM_S`] or more simulated seconds after the
+//! chunk's first message, so chunks end between ticks and a `SIGKILL` loses less than `FLUSH_SIM_S` of
+//! simulated time plus one log period. Independently, at least every `flush_interval_s` of wall-clock
+//! time (the clock is read at a tick boundary once per [`FLUSH_CHECK_EVERY`] messages) the chunk is closed
+//! and the file synced to the disk, which bounds what a power loss takes on a slow run. A file cut
+//! anywhere is rebuilt into a complete one by [`recover`]. Every orderly exit path (end of run, error,
+//! Ctrl-C) calls [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop
+//! ignores write errors, so nothing panics). After a failed write the writer refuses to pretend:
+//! [`McapLog::finish`] reports [`LogError::Incomplete`] with the first failure.
+
+pub mod recover;
+
+pub use recover::{FileState, RecoverError, Recovered, file_state, recover};
 
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -20,6 +30,13 @@ pub const ZSTD_LEVEL: u32 = 1;
 
 /// The wall-clock flush interval is checked once per this many messages.
 pub const FLUSH_CHECK_EVERY: u64 = 64;
+
+/// Simulated time a chunk spans at most before it is flushed to the operating system, s: the most a
+/// killed run loses, beyond one log period.
+pub const FLUSH_SIM_S: f64 = 10.0;
+
+/// Target size of a chunk, bytes (a chunk also ends here whatever its time span).
+pub const CHUNK_SIZE_BYTES: u64 = 1 << 20;
 
 /// Errors of the log writer, with the file they concern.
 #[derive(Debug, thiserror::Error)]
@@ -51,6 +68,17 @@ pub enum LogError {
     /// The log was already finished.
     #[error("log {0} is already finished")]
     Finished(PathBuf),
+    /// An earlier write failed, so the file has no summary section.
+    #[error(
+        "log {path} is incomplete (no summary section): an earlier write failed: {first}; \
+         `adcs-sim recover` rebuilds the chunks written before the failure"
+    )]
+    Incomplete {
+        /// The path.
+        path: PathBuf,
+        /// The first failure.
+        first: String,
+    },
 }
 
 /// Handle of a channel added to a [`McapLog`].
@@ -74,8 +102,18 @@ pub struct McapLog {
     sequence: u32,
     epoch_unix_ns: u64,
     flush_interval: std::time::Duration,
-    last_flush: std::time::Instant,
+    last_sync: std::time::Instant,
+    /// Second handle on the file, to sync it to the disk.
+    sync_file: File,
+    /// Time of the first message of the open chunk, s; `None` when no chunk is open.
+    chunk_t0_s: Option<f64>,
+    /// Time of the last message written, s.
+    last_t_s: f64,
+    /// Messages since the wall clock was last read.
+    since_clock: u64,
     messages: u64,
+    /// The first write failure, if any (the file is then incomplete).
+    failed: Option<String>,
     buf: Vec<u8>,
 }
 
@@ -91,8 +129,8 @@ impl std::fmt::Debug for McapLog {
 
 impl McapLog {
     /// Creates `path` (parent directories too). Message times are `epoch_unix_ns` plus simulated time, so
-    /// Foxglove shows the scenario's UTC time. A chunk is flushed at least every `flush_interval_s` of
-    /// wall-clock time.
+    /// Foxglove shows the scenario's UTC time. A chunk is flushed every [`FLUSH_SIM_S`] of simulated
+    /// time, and flushed and synced to the disk at least every `flush_interval_s` of wall-clock time.
     pub fn create(
         path: &Path,
         epoch_unix_ns: u64,
@@ -104,16 +142,18 @@ impl McapLog {
                 source,
             })?;
         }
-        let file = File::create(path).map_err(|source| LogError::Create {
+        let create = |source| LogError::Create {
             path: path.to_owned(),
             source,
-        })?;
+        };
+        let file = File::create(path).map_err(create)?;
+        let sync_file = file.try_clone().map_err(create)?;
         let writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             // zstd level 1: 2× faster than the default 3 for ~10 % larger chunks on these JSON messages
             // (compression was a quarter of a logged detumble run at level 3).
             .compression_level(ZSTD_LEVEL)
-            .chunk_size(Some(1 << 20))
+            .chunk_size(Some(CHUNK_SIZE_BYTES))
             .profile("")
             .library(concat!("adcs-sim ", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
@@ -127,9 +167,18 @@ impl McapLog {
             topics: Vec::new(),
             sequence: 0,
             epoch_unix_ns,
-            flush_interval: std::time::Duration::from_secs_f64(flush_interval_s.clamp(0.0, 3600.0)),
-            last_flush: std::time::Instant::now(),
+            flush_interval: std::time::Duration::from_secs_f64(if flush_interval_s.is_nan() {
+                1.0
+            } else {
+                flush_interval_s.clamp(0.0, 3600.0)
+            }),
+            last_sync: std::time::Instant::now(),
+            sync_file,
+            chunk_t0_s: None,
+            last_t_s: f64::NAN,
+            since_clock: 0,
             messages: 0,
+            failed: None,
             buf: Vec::with_capacity(512),
         })
     }
@@ -146,11 +195,37 @@ impl McapLog {
             .ok_or_else(|| LogError::Finished(path.clone()))
     }
 
-    fn mcap_err(&self, source: mcap::McapError) -> LogError {
-        LogError::Mcap {
+    /// Records the first failure (the file is incomplete from then on) and builds its error.
+    fn mcap_err(&mut self, source: mcap::McapError) -> LogError {
+        let e = LogError::Mcap {
             path: self.path.clone(),
             source,
+        };
+        if self.failed.is_none() {
+            self.failed = Some(e.to_string());
         }
+        e
+    }
+
+    /// Ends the open chunk and hands it to the operating system; with `sync`, also to the disk.
+    fn flush_chunk(&mut self, sync: bool) -> Result<(), LogError> {
+        self.chunk_t0_s = None;
+        let res = self.writer()?.flush();
+        res.map_err(|e| self.mcap_err(e))?;
+        if sync {
+            self.last_sync = std::time::Instant::now();
+            match self.sync_file.sync_data() {
+                // Character devices (`/dev/null`) and some filesystems cannot sync: nothing to keep.
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::InvalidInput | std::io::ErrorKind::Unsupported
+                    ) => {}
+                Err(e) => return Err(self.mcap_err(mcap::McapError::Io(e))),
+                Ok(()) => {}
+            }
+        }
+        Ok(())
     }
 
     /// Adds a JSON channel `topic` whose messages follow `schema` (a JSON Schema object) named
@@ -190,6 +265,24 @@ impl McapLog {
                 .unwrap_or_default();
             return Err(LogError::Serialize { topic, source });
         }
+        // A new tick (a new message time) is where a chunk may end, so a flushed file holds whole ticks.
+        if t_s != self.last_t_s {
+            self.last_t_s = t_s;
+            if let Some(t0) = self.chunk_t0_s {
+                // The clock is read every FLUSH_CHECK_EVERY messages only (a clock read per message was
+                // a measurable share of a logged run).
+                let wall_due = self.since_clock >= FLUSH_CHECK_EVERY && {
+                    self.since_clock = 0;
+                    self.last_sync.elapsed() >= self.flush_interval
+                };
+                if wall_due || t_s - t0 >= FLUSH_SIM_S {
+                    self.flush_chunk(wall_due)?;
+                }
+            }
+        }
+        if self.chunk_t0_s.is_none() {
+            self.chunk_t0_s = Some(t_s);
+        }
         let t_ns = (t_s.max(0.0) * 1e9) as u64;
         let header = mcap::records::MessageHeader {
             channel_id: channel.0,
@@ -198,39 +291,34 @@ impl McapLog {
             publish_time: self.epoch_unix_ns.saturating_add(t_ns),
         };
         self.sequence = self.sequence.wrapping_add(1);
-        let buf = std::mem::take(&mut self.buf);
-        let res = self.writer().and_then(|w| {
-            w.write_to_known_channel(&header, &buf)
-                .map_err(|source| LogError::Mcap {
-                    path: PathBuf::new(),
-                    source,
-                })
-        });
-        self.buf = buf;
-        res.map_err(|e| match e {
-            LogError::Mcap { source, .. } => self.mcap_err(source),
-            other => other,
-        })?;
+        let res = match self.writer.as_mut() {
+            Some(w) => w.write_to_known_channel(&header, &self.buf),
+            None => return Err(LogError::Finished(self.path.clone())),
+        };
+        res.map_err(|e| self.mcap_err(e))?;
         self.messages += 1;
-        // The clock is read every FLUSH_CHECK_EVERY messages only (a clock read per message was ~1 % of a
-        // logged run): the flush comes at most that many messages late.
-        if self.messages.is_multiple_of(FLUSH_CHECK_EVERY)
-            && self.last_flush.elapsed() >= self.flush_interval
-        {
-            self.last_flush = std::time::Instant::now();
-            let res = self.writer()?.flush();
-            res.map_err(|e| self.mcap_err(e))?;
-        }
+        self.since_clock += 1;
         Ok(())
     }
 
     /// Writes the summary and footer. Idempotent in effect: a second call returns [`LogError::Finished`].
+    /// After a failed write it returns [`LogError::Incomplete`] naming the first failure (the file then
+    /// has no summary section; [`recover`] rebuilds what was flushed).
     pub fn finish(&mut self) -> Result<LogStats, LogError> {
         let mut w = self
             .writer
             .take()
             .ok_or_else(|| LogError::Finished(self.path.clone()))?;
-        w.finish().map_err(|e| self.mcap_err(e))?;
+        let res = w.finish();
+        if let Err(e) = res {
+            self.mcap_err(e);
+        }
+        if let Some(first) = self.failed.clone() {
+            return Err(LogError::Incomplete {
+                path: self.path.clone(),
+                first,
+            });
+        }
         Ok(LogStats {
             messages: self.messages,
             channels: self.topics.len(),
@@ -509,6 +597,86 @@ mod tests {
         }
         assert_eq!(read_back(&path).len(), 10);
         std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn chunks_span_less_than_the_flush_interval_and_end_between_ticks() {
+        let dir = std::env::temp_dir().join(format!("adcs-log-chunks-{}", std::process::id()));
+        let path = dir.join("c.mcap");
+        // A wall interval of an hour: only the simulated-time rule ends chunks here.
+        let mut log = McapLog::create(&path, 0, 3600.0).unwrap();
+        let ch = log
+            .add_channel(
+                "/x",
+                "Sample",
+                &object_schema("Sample", &[("t_s", "number")]),
+            )
+            .unwrap();
+        // 7 messages per tick (as a run logs), ticks 0.3 s apart, 100 s.
+        let n_ticks = 334;
+        for k in 0..n_ticks {
+            let t = f64::from(k) * 0.3;
+            for _ in 0..7 {
+                log.write(
+                    ch,
+                    t,
+                    &Sample {
+                        t_s: t,
+                        v: [0.0; 3],
+                    },
+                )
+                .unwrap();
+            }
+        }
+        log.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let mut chunks = summary.chunk_indexes.clone();
+        chunks.sort_by_key(|c| c.message_start_time);
+        // A chunk holds the ticks from its first to the last one less than 10 s later: ceil(10 / 0.3) =
+        // 34 ticks, so ceil(334 / 34) = 10 chunks (the size limit is far away).
+        assert_eq!(chunks.len(), 10);
+        for c in &chunks {
+            let span_s = (c.message_end_time - c.message_start_time) as f64 * 1e-9;
+            assert!(span_s < FLUSH_SIM_S, "{span_s}");
+        }
+        for w in chunks.windows(2) {
+            // Consecutive chunks meet between two ticks (0.3 s apart), never inside one.
+            let gap_s = (w[1].message_start_time - w[0].message_end_time) as f64 * 1e-9;
+            assert!((gap_s - 0.3).abs() < 1e-6, "{gap_s}");
+        }
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn a_failed_write_makes_finish_report_the_log_incomplete() {
+        // /dev/full accepts the open and fails every write with ENOSPC, as a full disk does.
+        let path = Path::new("/dev/full");
+        if !path.exists() {
+            return;
+        }
+        let mut log = McapLog::create(path, 0, 3600.0).unwrap();
+        // The first write through to the device (opening the first chunk, or a later one) fails.
+        let mut first = None;
+        match log.add_channel("/x", "S", &object_schema("S", &[("t_s", "number")])) {
+            Err(e) => first = Some(e.to_string()),
+            Ok(ch) => {
+                for k in 0..100_000 {
+                    let s = Sample {
+                        t_s: 0.0,
+                        v: [0.0; 3],
+                    };
+                    if let Err(e) = log.write(ch, f64::from(k), &s) {
+                        first = Some(e.to_string());
+                        break;
+                    }
+                }
+            }
+        }
+        let first = first.expect("a write to /dev/full fails");
+        let e = log.finish().unwrap_err();
+        assert!(matches!(e, LogError::Incomplete { .. }), "{e}");
+        assert!(e.to_string().contains(&first), "{e} / {first}");
     }
 
     #[test]

@@ -1,0 +1,353 @@
+//! `adcs-sim`: run, check or Monte-Carlo a scenario, or recover a cut log.
+//!
+//! ```text
+//! adcs-sim run SCENARIO [--out FILE.mcap | --no-log] [--duration S] [--seed N] [--json]
+//! adcs-sim mc SCENARIO --runs N [--csv FILE] [--duration S] [--seed N]
+//! adcs-sim check SCENARIO
+//! adcs-sim recover FILE.mcap [--out FILE.mcap]
+//! ```
+//!
+//! Exit status (docs/reliability.md states what each path promises):
+//! - 0: done.
+//! - 2: invalid scenario, argument or output path; nothing was run and no file was written.
+//! - 3: the run, campaign or recovery failed; stderr says what the log or CSV then holds.
+//! - 130: stopped by SIGINT, SIGTERM or SIGHUP; the log is finished, the summary covers what ran, the
+//!   Monte Carlo CSV holds every completed run.
+//! - 141: standard output was closed (`adcs-sim … | head`); nothing more is printed.
+
+mod args;
+mod paths;
+
+use adcs_sim::log::{FileState, file_state};
+use adcs_sim::run::{RunOptions, run};
+use adcs_sim::scenario::{Scenario, Source};
+use clap::{Parser, Subcommand};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Invalid input: nothing was run.
+const EXIT_INVALID: u8 = 2;
+/// The work failed part way.
+const EXIT_FAILED: u8 = 3;
+/// Stopped by a signal.
+const EXIT_STOPPED: u8 = 130;
+/// Standard output closed (128 + SIGPIPE, what a process killed by the signal reports).
+const EXIT_STDOUT_CLOSED: u8 = 141;
+
+#[derive(Parser)]
+#[command(
+    name = "adcs-sim",
+    version,
+    about = "Closed-loop ADCS simulation with the adcs-core flight code in the loop"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Simulate a scenario end to end and print its summary.
+    Run {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// MCAP log to write (default: out/<name>.mcap).
+        #[arg(long, conflicts_with = "no_log")]
+        out: Option<PathBuf>,
+        /// Do not write a log.
+        #[arg(long)]
+        no_log: bool,
+        /// Override the duration, s: (0, 1e8], at least one flight-software cycle.
+        #[arg(long, value_parser = args::duration_s, allow_negative_numbers = true)]
+        duration: Option<f64>,
+        /// Override the seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Monte Carlo over the scenario's dispersions (parallel), a CSV line per run.
+    Mc {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Number of runs, 1 to 100000.
+        #[arg(long, value_parser = args::runs, allow_negative_numbers = true)]
+        runs: usize,
+        /// CSV output (default: out/<name>-mc.csv).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Override the duration, s: (0, 1e8], at least one flight-software cycle.
+        #[arg(long, value_parser = args::duration_s, allow_negative_numbers = true)]
+        duration: Option<f64>,
+        /// Base seed (run k uses seed + k, wrapping).
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Validate a scenario file only.
+    Check {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+    },
+    /// Rebuild a complete log from a cut one (a killed run, a full disk): every complete chunk.
+    Recover {
+        /// The cut MCAP log.
+        input: PathBuf,
+        /// The rebuilt log (default: the input's name with `.recovered.mcap`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// Prints to stderr; a closed stderr is ignored (there is nobody to tell).
+fn warn(text: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
+
+/// An invalid-input exit with its message.
+fn invalid(text: &str) -> ExitCode {
+    warn(&format!("error: {text}"));
+    ExitCode::from(EXIT_INVALID)
+}
+
+/// Prints a line to stdout. A closed stdout (`| head`) ends the program quietly with
+/// [`EXIT_STDOUT_CLOSED`]; another write failure with a message and [`EXIT_FAILED`].
+fn say(text: &str) -> Result<(), ExitCode> {
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            Err(ExitCode::from(EXIT_STDOUT_CLOSED))
+        }
+        Err(e) => {
+            warn(&format!("error: cannot write to standard output: {e}"));
+            Err(ExitCode::from(EXIT_FAILED))
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<Scenario, ExitCode> {
+    let src = Source::from_path(path).map_err(|e| invalid(&e.to_string()))?;
+    Scenario::load(&src).map_err(|e| invalid(&e.to_string()))
+}
+
+/// The stop flag, set by SIGINT, SIGTERM or SIGHUP.
+fn stop_flag() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let s2 = stop.clone();
+    if let Err(e) = ctrlc::set_handler(move || s2.store(true, Ordering::Relaxed)) {
+        warn(&format!(
+            "warning: signals not handled ({e}); a signal will end the run without finishing its output"
+        ));
+    }
+    stop
+}
+
+/// Refuses a duration shorter than one flight-software cycle (the run would be empty).
+fn check_duration(duration_s: Option<f64>, sc: &Scenario) -> Result<(), ExitCode> {
+    match duration_s {
+        Some(d) if d * sc.fsw.rate_hz < 1.0 => Err(invalid(&format!(
+            "invalid value '{d}' for '--duration': shorter than one flight-software cycle ({} s at \
+             fsw.rate_hz = {})",
+            1.0 / sc.fsw.rate_hz,
+            sc.fsw.rate_hz
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Size and modification time of a file, to tell whether a run touched it.
+fn stamp(p: &Path) -> Option<(u64, Option<std::time::SystemTime>)> {
+    std::fs::metadata(p)
+        .ok()
+        .map(|m| (m.len(), m.modified().ok()))
+}
+
+/// Tells on stderr what the log at `p` holds after a failed run.
+fn report_log(p: &Path, before: Option<(u64, Option<std::time::SystemTime>)>) {
+    let shown = p.display();
+    if before.is_some() && stamp(p) == before {
+        warn(&format!(
+            "no log was written (the run failed before opening it); {shown} is as it was"
+        ));
+        return;
+    }
+    match file_state(p) {
+        FileState::Missing => warn("no log was written (the run failed before opening it)"),
+        FileState::Complete { messages } => warn(&format!(
+            "the log of what ran is finished and readable: {shown} ({messages} messages)"
+        )),
+        FileState::Incomplete => warn(&format!(
+            "the log {shown} is incomplete (no summary section); `adcs-sim recover {shown}` \
+             rebuilds its complete chunks"
+        )),
+    }
+}
+
+fn cmd_run(
+    scenario: &Path,
+    out: Option<PathBuf>,
+    no_log: bool,
+    duration: Option<f64>,
+    seed: Option<u64>,
+    json: bool,
+) -> Result<ExitCode, ExitCode> {
+    let sc = load(scenario)?;
+    check_duration(duration, &sc)?;
+    let out = if no_log {
+        None
+    } else {
+        Some(out.unwrap_or_else(|| PathBuf::from(format!("out/{}.mcap", sc.name))))
+    };
+    if let Some(p) = &out {
+        paths::check_output("--out", p, &[scenario]).map_err(|e| invalid(&e))?;
+    }
+    let before = out.as_deref().and_then(stamp);
+    let stop = stop_flag();
+    let opts = RunOptions {
+        out: out.clone(),
+        duration_s: duration,
+        seed,
+        progress: std::io::stderr().is_terminal(),
+        stop: Some(stop.clone()),
+        keep_series: false,
+    };
+    match run(&sc, &opts) {
+        Ok(r) => {
+            if json {
+                say(&serde_json::to_string_pretty(&r.summary).unwrap_or_default())?;
+            } else {
+                say(&r.summary.to_string())?;
+                if let Some(p) = &r.mcap {
+                    say(&format!(
+                        "log                 {} (open it in Foxglove: File > Open local file)",
+                        p.display()
+                    ))?;
+                }
+            }
+            if stop.load(Ordering::Relaxed) && r.summary.stopped_early {
+                warn("stopped by a signal: the summary covers what ran; the log is finished");
+                Ok(ExitCode::from(EXIT_STOPPED))
+            } else {
+                Ok(ExitCode::SUCCESS)
+            }
+        }
+        Err(e) => {
+            warn(&format!("error: {e}"));
+            // What the file holds is read back from it, not assumed from the kind of error.
+            if let Some(p) = &out {
+                report_log(p, before);
+            }
+            Ok(ExitCode::from(EXIT_FAILED))
+        }
+    }
+}
+
+fn cmd_mc(
+    scenario: &Path,
+    runs: usize,
+    csv: Option<PathBuf>,
+    duration: Option<f64>,
+    seed: Option<u64>,
+) -> Result<ExitCode, ExitCode> {
+    let sc = load(scenario)?;
+    check_duration(duration, &sc)?;
+    let csv = csv.unwrap_or_else(|| PathBuf::from(format!("out/{}-mc.csv", sc.name)));
+    paths::check_output("--csv", &csv, &[scenario]).map_err(|e| invalid(&e))?;
+    let stop = stop_flag();
+    let base = seed.unwrap_or(sc.seed);
+    match adcs_sim::mc::monte_carlo_until(&sc, runs, base, duration, &csv, Some(&stop)) {
+        Ok(stats) => {
+            say(&stats.to_string())?;
+            say(&format!("csv                 {}", csv.display()))?;
+            if stats.interrupted {
+                warn(&format!(
+                    "stopped by a signal: {} of {} runs completed, all of them in {}",
+                    stats.runs,
+                    stats.requested,
+                    csv.display()
+                ));
+                Ok(ExitCode::from(EXIT_STOPPED))
+            } else {
+                Ok(ExitCode::SUCCESS)
+            }
+        }
+        Err(e) => {
+            warn(&format!("error: {e}"));
+            if matches!(e, adcs_sim::mc::McError::Run { .. }) {
+                let lines = std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count());
+                warn(&format!(
+                    "{} holds the {} runs completed before the failure",
+                    csv.display(),
+                    lines.saturating_sub(1)
+                ));
+            }
+            Ok(ExitCode::from(EXIT_FAILED))
+        }
+    }
+}
+
+fn cmd_recover(input: &Path, out: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+    if !input.is_file() {
+        return Err(invalid(&format!(
+            "{}: no such file (give the cut .mcap log)",
+            input.display()
+        )));
+    }
+    let out = out.unwrap_or_else(|| {
+        let stem = input.file_stem().unwrap_or_default().to_string_lossy();
+        input.with_file_name(format!("{stem}.recovered.mcap"))
+    });
+    paths::check_output("--out", &out, &[input]).map_err(|e| invalid(&e))?;
+    match adcs_sim::log::recover(input, &out) {
+        Ok(r) => {
+            say(&r.to_string())?;
+            say(&format!("wrote {}", out.display()))?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e @ adcs_sim::log::RecoverError::Write { .. }) => {
+            warn(&format!("error: {e}"));
+            let _ = std::fs::remove_file(&out);
+            Ok(ExitCode::from(EXIT_FAILED))
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&out);
+            Err(invalid(&e.to_string()))
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let res = match cli.cmd {
+        Cmd::Check { scenario } => load(&scenario).and_then(|sc| {
+            say(&format!(
+                "{}: ok ({}: {})",
+                scenario.display(),
+                sc.name,
+                sc.purpose
+            ))
+            .map(|()| ExitCode::SUCCESS)
+        }),
+        Cmd::Run {
+            scenario,
+            out,
+            no_log,
+            duration,
+            seed,
+            json,
+        } => cmd_run(&scenario, out, no_log, duration, seed, json),
+        Cmd::Mc {
+            scenario,
+            runs,
+            csv,
+            duration,
+            seed,
+        } => cmd_mc(&scenario, runs, csv, duration, seed),
+        Cmd::Recover { input, out } => cmd_recover(&input, out),
+    };
+    res.unwrap_or_else(|code| code)
+}
