@@ -14,6 +14,10 @@
 //! Ctrl-C) calls [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop
 //! ignores write errors, so nothing panics). After a failed write the writer refuses to pretend:
 //! [`McapLog::finish`] reports [`LogError::Incomplete`] with the first failure.
+//!
+//! Fault injection: with the environment variable [`HALT_ENV`] set to a time `T` (s), the writer stops
+//! before writing the first message at or after `T`, prints `log halted at t = T s` on stderr and
+//! sleeps until the process is killed, so a test can `SIGKILL` a run at a known simulated time.
 
 pub mod recover;
 
@@ -35,6 +39,9 @@ pub const FLUSH_CHECK_EVERY: u64 = 64;
 /// killed run loses, beyond one log period.
 pub const FLUSH_SIM_S: f64 = 10.0;
 
+/// Environment variable naming the simulated time at which the writer halts (fault injection).
+pub const HALT_ENV: &str = "ADCS_SIM_LOG_HALT_AT_S";
+
 /// Target size of a chunk, bytes (a chunk also ends here whatever its time span).
 pub const CHUNK_SIZE_BYTES: u64 = 1 << 20;
 
@@ -50,7 +57,7 @@ pub enum LogError {
         source: std::io::Error,
     },
     /// The MCAP writer failed.
-    #[error("MCAP write to {path} failed: {source}")]
+    #[error("MCAP write to {path} failed: {}", with_causes(.source))]
     Mcap {
         /// The path.
         path: PathBuf,
@@ -79,6 +86,18 @@ pub enum LogError {
         /// The first failure.
         first: String,
     },
+}
+
+/// An error with the chain of its causes (the `mcap` I/O error hides the operating system's reason).
+fn with_causes(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
 }
 
 /// Handle of a channel added to a [`McapLog`].
@@ -114,6 +133,8 @@ pub struct McapLog {
     messages: u64,
     /// The first write failure, if any (the file is then incomplete).
     failed: Option<String>,
+    /// Fault injection: halt before the first message at or after this time, s.
+    halt_at_s: f64,
     buf: Vec<u8>,
 }
 
@@ -179,6 +200,10 @@ impl McapLog {
             since_clock: 0,
             messages: 0,
             failed: None,
+            halt_at_s: std::env::var(HALT_ENV)
+                .ok()
+                .and_then(|v| v.trim().parse().ok())
+                .unwrap_or(f64::INFINITY),
             buf: Vec::with_capacity(512),
         })
     }
@@ -265,6 +290,9 @@ impl McapLog {
                 .unwrap_or_default();
             return Err(LogError::Serialize { topic, source });
         }
+        if t_s >= self.halt_at_s {
+            halt(t_s);
+        }
         // A new tick (a new message time) is where a chunk may end, so a flushed file holds whole ticks.
         if t_s != self.last_t_s {
             self.last_t_s = t_s;
@@ -323,6 +351,16 @@ impl McapLog {
             messages: self.messages,
             channels: self.topics.len(),
         })
+    }
+}
+
+/// Fault injection ([`HALT_ENV`]): announces the halt and sleeps until the process is killed.
+#[cold]
+fn halt(t_s: f64) -> ! {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "log halted at t = {t_s} s");
+    loop {
+        std::thread::sleep(std::time::Duration::from_secs(3600));
     }
 }
 

@@ -107,10 +107,17 @@ pub enum FileState {
     },
     /// The file exists but has no valid summary (cut, or not an MCAP file).
     Incomplete,
+    /// Not a regular file (a device such as `/dev/null`): not read.
+    NotAFile,
 }
 
 /// Reads `path` and tells whether it is a complete MCAP file.
 pub fn file_state(path: &Path) -> FileState {
+    match std::fs::metadata(path) {
+        Err(_) => return FileState::Missing,
+        Ok(m) if !m.is_file() => return FileState::NotAFile,
+        Ok(_) => {}
+    }
     let Ok(bytes) = std::fs::read(path) else {
         return if path.exists() {
             FileState::Incomplete
@@ -393,6 +400,7 @@ mod tests {
         assert!(e.to_string().contains("junk.mcap"), "{e}");
         assert_eq!(file_state(&src), FileState::Incomplete);
         assert_eq!(file_state(&d.join("none.mcap")), FileState::Missing);
+        assert_eq!(file_state(Path::new("/dev/zero")), FileState::NotAFile);
         std::fs::remove_dir_all(d).ok();
     }
 }

@@ -19,7 +19,7 @@ mod args;
 mod paths;
 
 use adcs_sim::log::{FileState, file_state};
-use adcs_sim::run::{RunOptions, run};
+use adcs_sim::run::{RunError, RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
 use clap::{Parser, Subcommand};
 use std::io::{IsTerminal, Write};
@@ -61,10 +61,10 @@ enum Cmd {
         #[arg(long)]
         no_log: bool,
         /// Override the duration, s: (0, 1e8], at least one flight-software cycle.
-        #[arg(long, value_parser = args::duration_s, allow_negative_numbers = true)]
+        #[arg(long, value_parser = args::duration_s, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Override the seed.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         seed: Option<u64>,
         /// Print the summary as JSON.
         #[arg(long)]
@@ -75,16 +75,16 @@ enum Cmd {
         /// Scenario file (TOML).
         scenario: PathBuf,
         /// Number of runs, 1 to 100000.
-        #[arg(long, value_parser = args::runs, allow_negative_numbers = true)]
+        #[arg(long, value_parser = args::runs, allow_hyphen_values = true)]
         runs: usize,
         /// CSV output (default: out/<name>-mc.csv).
         #[arg(long)]
         csv: Option<PathBuf>,
         /// Override the duration, s: (0, 1e8], at least one flight-software cycle.
-        #[arg(long, value_parser = args::duration_s, allow_negative_numbers = true)]
+        #[arg(long, value_parser = args::duration_s, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Base seed (run k uses seed + k, wrapping).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         seed: Option<u64>,
     },
     /// Validate a scenario file only.
@@ -166,24 +166,26 @@ fn stamp(p: &Path) -> Option<(u64, Option<std::time::SystemTime>)> {
         .map(|m| (m.len(), m.modified().ok()))
 }
 
-/// Tells on stderr what the log at `p` holds after a failed run.
-fn report_log(p: &Path, before: Option<(u64, Option<std::time::SystemTime>)>) {
+/// Tells on stderr what the log at `p` holds after a failed run; `write_failed` when the error was the
+/// log's own.
+fn report_log(p: &Path, before: Option<(u64, Option<std::time::SystemTime>)>, write_failed: bool) {
     let shown = p.display();
-    if before.is_some() && stamp(p) == before {
+    let recover_hint = || {
         warn(&format!(
-            "no log was written (the run failed before opening it); {shown} is as it was"
-        ));
-        return;
-    }
-    match file_state(p) {
-        FileState::Missing => warn("no log was written (the run failed before opening it)"),
-        FileState::Complete { messages } => warn(&format!(
-            "the log of what ran is finished and readable: {shown} ({messages} messages)"
-        )),
-        FileState::Incomplete => warn(&format!(
             "the log {shown} is incomplete (no summary section); `adcs-sim recover {shown}` \
              rebuilds its complete chunks"
+        ));
+    };
+    match file_state(p) {
+        FileState::NotAFile => warn(&format!("the log went to {shown}, not a regular file")),
+        FileState::Missing => warn("no log was written"),
+        _ if !write_failed && before.is_some() && stamp(p) == before => warn(&format!(
+            "no log was written (the run failed before opening it); {shown} is as it was"
         )),
+        FileState::Complete { messages } if !write_failed => warn(&format!(
+            "the log of what ran is finished and readable: {shown} ({messages} messages)"
+        )),
+        _ => recover_hint(),
     }
 }
 
@@ -239,7 +241,7 @@ fn cmd_run(
             warn(&format!("error: {e}"));
             // What the file holds is read back from it, not assumed from the kind of error.
             if let Some(p) = &out {
-                report_log(p, before);
+                report_log(p, before, matches!(e, RunError::Log(_)));
             }
             Ok(ExitCode::from(EXIT_FAILED))
         }
