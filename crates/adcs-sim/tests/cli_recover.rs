@@ -63,10 +63,8 @@ fn a_killed_run_is_recovered_to_within_the_flush_interval() {
         "{text}{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(
-        text.contains("recovered ") && text.contains("unreadable"),
-        "{text}"
-    );
+    assert!(text.contains("recovered "), "{text}");
+    assert!(!text.contains("was complete"), "the input was cut: {text}");
 
     // The same run, uninterrupted.
     let out = run(&[

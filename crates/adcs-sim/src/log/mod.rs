@@ -26,7 +26,7 @@ pub use recover::{FileState, RecoverError, Recovered, file_state, recover};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// zstd level of the chunks.
@@ -113,9 +113,41 @@ pub struct LogStats {
     pub channels: usize,
 }
 
+/// A buffered file that knows its position: the MCAP writer asks for it several times per chunk, and
+/// `BufWriter`'s answer is a flush and an `lseek` each time (most of a small chunk's cost).
+struct PosWriter {
+    inner: BufWriter<File>,
+    pos: u64,
+}
+
+impl Write for PosWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.pos += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+impl Seek for PosWriter {
+    fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
+        match to {
+            SeekFrom::Current(0) => Ok(self.pos),
+            SeekFrom::Start(p) if p == self.pos => Ok(p),
+            _ => {
+                self.pos = self.inner.seek(to)?;
+                Ok(self.pos)
+            }
+        }
+    }
+}
+
 /// An MCAP file being written.
 pub struct McapLog {
-    writer: Option<mcap::Writer<BufWriter<File>>>,
+    writer: Option<mcap::Writer<PosWriter>>,
     path: PathBuf,
     topics: Vec<String>,
     sequence: u32,
@@ -175,9 +207,18 @@ impl McapLog {
             // (compression was a quarter of a logged detumble run at level 3).
             .compression_level(ZSTD_LEVEL)
             .chunk_size(Some(CHUNK_SIZE_BYTES))
+            // Chunks are assembled in memory and written whole (the bytes are the same as when the
+            // writer seeks back to fill in a chunk's header): the file never holds half a chunk.
+            .disable_seeking(true)
+            // Compression in the writing thread: with chunks of a few simulated seconds, handing each
+            // to worker threads costs more than it saves.
+            .compression_threads(0)
             .profile("")
             .library(concat!("adcs-sim ", env!("CARGO_PKG_VERSION")))
-            .create(BufWriter::new(file))
+            .create(PosWriter {
+                inner: BufWriter::new(file),
+                pos: 0,
+            })
             .map_err(|source| LogError::Mcap {
                 path: path.to_owned(),
                 source,
@@ -213,7 +254,7 @@ impl McapLog {
         &self.path
     }
 
-    fn writer(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>, LogError> {
+    fn writer(&mut self) -> Result<&mut mcap::Writer<PosWriter>, LogError> {
         let path = &self.path;
         self.writer
             .as_mut()

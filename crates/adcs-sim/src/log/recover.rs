@@ -83,6 +83,11 @@ impl std::fmt::Display for Recovered {
             write!(f, "; the input's data section was complete")?;
         } else if let Some(why) = &self.stopped_at {
             write!(f, "; the rest of the input was unreadable ({why})")?;
+        } else {
+            write!(
+                f,
+                "; the input ended between two records, before its data section's end"
+            )?;
         }
         if self.orphan_messages > 0 {
             write!(
