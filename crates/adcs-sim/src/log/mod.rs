@@ -9,7 +9,9 @@
 //! chunk's first message, so chunks end between ticks and a `SIGKILL` loses less than `FLUSH_SIM_S` of
 //! simulated time plus one log period. Independently, at least every `flush_interval_s` of wall-clock
 //! time (the clock is read at a tick boundary once per [`FLUSH_CHECK_EVERY`] messages) the chunk is closed
-//! and the file synced to the disk, which bounds what a power loss takes on a slow run. A file cut
+//! and the file synced to the disk, which bounds what a power loss takes on a slow run. Chunks are
+//! assembled in memory and written with one `write`, so a killed run's file ends with whole chunks
+//! (docs/reliability.md has the measured cost of this policy). A file cut
 //! anywhere is rebuilt into a complete one by [`recover`]. Every orderly exit path (end of run, error,
 //! Ctrl-C) calls [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop
 //! ignores write errors, so nothing panics). After a failed write the writer refuses to pretend:
