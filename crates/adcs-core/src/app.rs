@@ -29,6 +29,24 @@
 //!    the law status carries `DEGRADED`; with all three failed the mode manager sees an actuator fault
 //!    (SAFE, rods off).
 //!
+//! **Invalid and out-of-range samples.** No invalid sample may read as "calm":
+//!
+//! * A gyro sample at or beyond the range (`MekfParams::gyro_range_rad_s`, a saturated gyro) means "rate
+//!   unknown, large" ([`RateSource::OverRange`]): not a rate (`rate_valid` false), a tumble for the mode
+//!   manager ([`ModeInput::rate_over_range`]: DETUMBLE is kept or re-entered, never left on it, and
+//!   its B-dot runs on the magnetometer alone), `RATE_OVER_RANGE` in the law status, not judged by the
+//!   gyro monitor (saturated is not failed), and the estimator restarted from TRIAD each such cycle
+//!   (its held rate would propagate a wrong attitude; the attitude is then flagged not valid).
+//! * A missing or non-finite sample (any sensor) is "no sample": the flag of what needs it is off
+//!   (rate, field, Sun, position), which the mode manager reads as a fault of the mode that needs it,
+//!   never as a condition met; the gyro monitor declares a gyro silent after its persistence time.
+//! * The substitute for a failed gyro is the rate perpendicular to the field, a lower bound of `|ω|`:
+//!   a spin hidden along the field cannot stay hidden for the 60 s calm time at a tumble rate, since
+//!   the field direction turns along the orbit (about 0.13°/s) while the spin axis stays inertially
+//!   fixed, so the perpendicular part grows with the tumble rate.
+//! * The estimator's bias estimate is limited to `max_bias_rad_s` and the witness chord to `3/dt_s`:
+//!   both limits cut large values to large values, never to zero.
+//!
 //! Everything is bounded: no loop depends on data, no allocation, and every output is finite and within
 //! the configured limits for any input.
 
@@ -54,7 +72,7 @@ use crate::estimation::observation::VectorObservation;
 use crate::estimation::triad::{self, TriadConfig};
 use crate::guidance::inverse_dynamics::NoDisturbance;
 use crate::guidance::replan::{self, ReplanConfig, ReplanInput, ReplanState};
-use crate::math::vector::{all_finite, normalize};
+use crate::math::vector::{all_finite, normalize, saturate_box};
 use crate::models::igrf::{self, IgrfCoeffs};
 use crate::models::{frames, sun, time::Epoch};
 use crate::modes::{self, ActiveLaw, ModeCommand, ModeConfig, ModeInput, ModeState, ModeStatus};
@@ -324,8 +342,32 @@ pub struct Knowledge<T: Real> {
     pub sigma_att_rad: Vector3<T>,
     /// The attitude is usable (estimator initialised, or truth given).
     pub attitude_valid: bool,
-    /// The rate is usable.
+    /// The rate is usable (`rate_source` is `Gyro`, `Substitute` or `Truth`).
     pub rate_valid: bool,
+    /// Where the rate comes from, or why there is none.
+    pub rate_source: RateSource,
+}
+
+/// Where the cycle's body rate comes from (the `u8` value is stable for logs).
+///
+/// ```
+/// assert_eq!(adcs_core::app::RateSource::OverRange as u8, 2);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum RateSource {
+    /// The gyro, in range (bias-corrected by the estimator once it runs).
+    Gyro = 0,
+    /// The magnetometer-derived rate perpendicular to the field, standing in for a failed gyro.
+    Substitute = 1,
+    /// The gyro is at or beyond its range: the rate is unknown but large. `omega_ib_b` is the sample
+    /// scaled into the range (direction kept, a lower bound of `|ω|`), `rate_valid` is false, the mode manager treats it
+    /// as a tumble and the law status carries `RATE_OVER_RANGE`.
+    OverRange = 2,
+    /// Perfect knowledge (analysis only).
+    Truth = 3,
+    /// No usable rate (no sample or a non-finite one, and no substitute).
+    Unavailable = 4,
 }
 
 /// Result of one cycle.
@@ -441,7 +483,11 @@ pub fn step<T: Real>(
     let p = &cfg.p;
     st.cycles = st.cycles.saturating_add(1);
     let mut mag_b = finite_or_none(input.mag_b_t);
-    let mut gyro_b = finite_or_none(input.gyro_b_rad_s);
+    // A finite gyro sample at or beyond the range (a saturated gyro) says the rate is large, not what it
+    // is: it is not a rate (`gyro_b`), and it must not read as "no information" either (module doc).
+    let gyro_raw = finite_or_none(input.gyro_b_rad_s);
+    let gyro_beyond_range = gyro_raw.is_some_and(|g| !mekf::gyro_in_range(&p.mekf, &g));
+    let mut gyro_b = gyro_raw.filter(|_| !gyro_beyond_range);
     let sun_meas_b = finite_or_none(input.sun_b).and_then(|s| normalize(&s, T::lit(1e-3)));
     let r_i = finite_or_none(input.r_i_m);
     let v_i = finite_or_none(input.v_i_m_s);
@@ -485,10 +531,12 @@ pub fn step<T: Real>(
                 m,
                 &mut st.gyro_monitor,
                 &GyroMonitorInput {
-                    gyro_b_rad_s: gyro_b,
+                    gyro_b_rad_s: gyro_raw,
                     mag_b_t: mag_b,
                     // Without a magnetometer monitor nothing vouches for the field: held as well.
                     mag_pending: p.mag_monitor.is_none() || st.mag_monitor.pending(),
+                    // Saturated is not failed: such a sample is not judged.
+                    over_range: gyro_beyond_range,
                 },
             );
             if out.failed {
@@ -503,6 +551,8 @@ pub fn step<T: Real>(
         }
         None => GyroFault::None,
     };
+    // The raw gyro is what the cycle would use (not replaced by a substitute) and it is saturated.
+    let rate_over_range = gyro_beyond_range && gyro_fault == GyroFault::None;
     // The Sun moves ~1°/day in J2000: evaluated with the IGRF (every `igrf_period_steps`), held between.
     if st.sun_countdown == 0 || !st.sun_valid {
         st.sun_i = sun::sun_j2000::<T>(input.epoch).u;
@@ -536,15 +586,28 @@ pub fn step<T: Real>(
     });
     let mut mekf_status = MekfStatus::default();
     let knowledge = if let Some((q, w)) = input.truth {
+        let rate_valid = all_finite(&w);
         Knowledge {
             q_ib: q,
             omega_ib_b: w,
             bias_b: Vector3::zeros(),
             sigma_att_rad: Vector3::zeros(),
             attitude_valid: crate::math::quat::is_valid(&q),
-            rate_valid: all_finite(&w),
+            rate_valid,
+            rate_source: if rate_valid {
+                RateSource::Truth
+            } else {
+                RateSource::Unavailable
+            },
         }
     } else {
+        // Beyond the gyro's range the filter has no rate to propagate with (holding the last one would
+        // propagate an attitude known to be wrong): it restarts from TRIAD every such cycle, so the
+        // attitude is TRIAD's snapshot, flagged not valid, and the filter starts afresh (P0, zero bias)
+        // from the last one when the gyro is back in range.
+        if rate_over_range {
+            st.mekf.initialized = false;
+        }
         let fallback = if st.mekf.initialized && st.mekf.p.iter().all(|x| x.is_finite()) {
             None
         } else {
@@ -570,20 +633,31 @@ pub fn step<T: Real>(
         );
         mekf_status = out.status;
         let initialized = out.status.initialized;
+        let rate_source = match (gyro_b.is_some(), gyro_fault != GyroFault::None) {
+            (true, false) => RateSource::Gyro,
+            (true, true) => RateSource::Substitute,
+            _ if rate_over_range => RateSource::OverRange,
+            _ => RateSource::Unavailable,
+        };
         Knowledge {
             q_ib: out.q_ib,
-            // Before initialisation the raw gyro (for a failed gyro: its substitute) is the best rate.
-            omega_ib_b: if initialized {
-                out.omega_ib_b
-            } else {
-                gyro_b.unwrap_or_else(Vector3::zeros)
+            omega_ib_b: match (gyro_raw, rate_over_range) {
+                // Saturated: the sample scaled into the range (direction kept), a lower bound of |ω|.
+                (Some(g), true) => {
+                    saturate_box(&g, &Vector3::repeat(p.mekf.params().gyro_range_rad_s))
+                }
+                // Before initialisation the raw gyro (for a failed gyro: its substitute) is the best rate.
+                _ if initialized => out.omega_ib_b,
+                _ => gyro_b.unwrap_or_else(Vector3::zeros),
             },
             bias_b: out.bias_b,
             sigma_att_rad: out.sigma_att_rad,
             attitude_valid: initialized && !out.status.initialized_now,
             rate_valid: gyro_b.is_some(),
+            rate_source,
         }
     };
+    let rate_over_range = knowledge.rate_source == RateSource::OverRange;
 
     // Sun in body axes: the sensor, else the model through the estimate (eclipse: seed B §B.6 keeps the
     // laws running on an ephemeris Sun).
@@ -621,6 +695,7 @@ pub fn step<T: Real>(
         &ModeInput {
             omega_ib_b: knowledge.omega_ib_b,
             rate_valid: knowledge.rate_valid,
+            rate_over_range,
             // The mode manager judges acquisition by what the sensor sees.
             sun_b: sun_meas_b.unwrap_or(sun_model_b),
             sun_valid: sun_meas_b.is_some(),
@@ -758,10 +833,10 @@ pub fn step<T: Real>(
             Vector3::zeros()
         },
         mode,
-        law_status: if gyro_fault == GyroFault::None {
-            cmd.status
-        } else {
-            cmd.status | Status::SENSOR_FAILED
+        law_status: match (gyro_fault == GyroFault::None, rate_over_range) {
+            (false, _) => cmd.status | Status::SENSOR_FAILED,
+            (true, true) => cmd.status | Status::RATE_OVER_RANGE,
+            (true, false) => cmd.status,
         },
         knowledge,
         mekf: mekf_status,
@@ -1236,6 +1311,79 @@ mod tests {
         assert_eq!(declared, None);
         // Calm for the 60 s of example_params (600 cycles) from the gyro's death at cycle 100.
         assert!(left.is_some_and(|k| (690..=710).contains(&k)), "{left:?}");
+    }
+
+    /// A gyro beyond its 5 rad/s range while tumbling at 300, 500 and 720 deg/s on x (the rest of the
+    /// shipped detumble-3u direction): for 100 s (beyond the 60 s calm time of `example_params`) the
+    /// cycle stays in DETUMBLE with B-dot acting, flags the rate, never declares the gyro failed, and
+    /// does not claim an attitude; once the gyro reads a low rate again, DETUMBLE ends 60 s later.
+    /// The gyro reads the truth (as the simulator's, which has no range), and, in a second pass, full
+    /// scale on the saturated axes (as a real one).
+    #[test]
+    fn saturated_gyro_keeps_detumble() {
+        let r = input::<f64>(Vector3::zeros(), Vector3::zeros())
+            .r_i_m
+            .unwrap();
+        let b_i = igrf::field_eci(epoch(), &r, 10).0;
+        let s_i = sun::sun_j2000::<f64>(epoch()).u;
+        let cfg = FswConfig::new(example_params::<f32>().unwrap()).unwrap();
+        for (x_deg_s, clamped) in [300.0, 500.0, 720.0]
+            .into_iter()
+            .flat_map(|x| [(x, false), (x, true)])
+        {
+            let w = Vector3::new(30.0, 28.0, 28.0) * (x_deg_s / 30.0_f64).to_radians();
+            let mut st = FswState::default();
+            let mut q = UnitQuaternion::identity();
+            let mut left_detumble = None;
+            let mut flagged = true;
+            for k in 0..2000 {
+                let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+                // 100 s saturated, then at rest (noise only) for 100 s.
+                let (w_k, gyro) = if k < 1000 {
+                    let g = if clamped {
+                        w.map(|x| x.clamp(-5.0, 5.0))
+                    } else {
+                        w
+                    };
+                    (w, g + Vector3::new(0.0, 1e-5 * s, 0.0))
+                } else {
+                    (Vector3::zeros(), Vector3::repeat(1e-5 * s))
+                };
+                q *= crate::math::propagate::exp_rotation(&(w_k * 0.1));
+                let mag = q.inverse() * b_i + Vector3::repeat(1e-9 * s);
+                let mut inp = input(mag.cast::<f32>(), gyro.cast::<f32>());
+                // The Sun seen too: TRIAD can initialise the estimator, whose held rate (zero) is
+                // what a "no information" reading of the saturated gyro would pass on as calm.
+                inp.sun_b = Some((q.inverse() * s_i).cast::<f32>());
+                let out = step(&cfg, &mut st, &inp);
+                let what = format!("{x_deg_s} deg/s clamped {clamped} cycle {k}");
+                assert_eq!(out.gyro_fault, GyroFault::None, "{what}");
+                if k < 1000 {
+                    if out.mode.mode != crate::modes::Mode::Detumble && left_detumble.is_none() {
+                        left_detumble = Some(k);
+                    }
+                    assert_eq!(out.mode.faults, 0, "{what}");
+                    flagged &= out.knowledge.rate_source == RateSource::OverRange
+                        && !out.knowledge.rate_valid
+                        && !out.knowledge.attitude_valid
+                        && out.law_status.contains(Status::RATE_OVER_RANGE);
+                    // B-dot acts from its second cycle (the first has no derivative).
+                    if k > 0 {
+                        assert!(out.dipole_b_am2.norm() > 0.0, "{what}");
+                    }
+                    if k == 999 {
+                        assert_eq!(left_detumble, None, "{x_deg_s} deg/s clamped {clamped}");
+                        assert!(flagged, "{x_deg_s} deg/s clamped {clamped}");
+                    }
+                } else {
+                    assert_eq!(out.knowledge.rate_source, RateSource::Gyro, "{what}");
+                    assert!(!out.law_status.contains(Status::RATE_OVER_RANGE));
+                    // 60 s of trustworthy low rate (600 cycles), counted from cycle 1000.
+                    let left = out.mode.mode != crate::modes::Mode::Detumble;
+                    assert_eq!(left, k >= 1599, "{what}");
+                }
+            }
+        }
     }
 
     /// The body-frame field after `n` cycles of 0.1 s at body rate `w` from the identity.

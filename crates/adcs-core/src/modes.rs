@@ -17,6 +17,12 @@
 //! needs: DETUMBLE the magnetometer; SUN_ACQ and SUN_POINTING the gyro and magnetometer (the Sun may be
 //! missing: eclipse, the seed B laws run on an ephemeris Sun, §B.6); TARGET_TRACKING attitude and gyro.
 //!
+//! **Rate knowledge.** Only a trustworthy rate (`rate_valid`, finite) below the exit threshold counts
+//! towards leaving DETUMBLE; a cycle without one restarts the count. A rate sensor beyond its range
+//! ([`ModeInput::rate_over_range`], a saturated gyro) means "unknown, large": it is a tumble in every
+//! mode (back to DETUMBLE after `T_tumble`, whose B-dot needs no gyro) and not a rate fault, which
+//! would take the spacecraft to SAFE instead.
+//!
 //! Every step returns a [`ModeStatus`] whose [`ModeStatus::word`] packs the mode, the previous mode, the
 //! reason of the last transition, whether one happened this step, a rejected command, and the fault flags:
 //! one `u32` a log can record.
@@ -299,8 +305,11 @@ impl<T: Real> ModeConfig<T> {
 pub struct ModeInput<T: nalgebra::Scalar> {
     /// Body rate (gyro, or a B-dot-derived estimate), rad/s.
     pub omega_ib_b: Vector3<T>,
-    /// Rate flag.
+    /// Rate flag: `omega_ib_b` is trustworthy.
     pub rate_valid: bool,
+    /// The rate sensor is at or beyond its range: the rate is unknown but at least the range (with
+    /// `rate_valid = false`). A tumble, never calm, and not a rate fault (module doc).
+    pub rate_over_range: bool,
     /// Unit Sun vector, body axes.
     pub sun_b: Vector3<T>,
     /// Sun flag (false in eclipse or without a sensor solution).
@@ -328,6 +337,7 @@ impl<T: Real> ModeInput<T> {
         Self {
             omega_ib_b,
             rate_valid: true,
+            rate_over_range: false,
             sun_b,
             sun_valid: true,
             attitude_valid: true,
@@ -468,7 +478,7 @@ fn faults_for<T: Real>(mode: Mode, input: &ModeInput<T>) -> u8 {
         Mode::SunAcquisition | Mode::SunPointing => (true, true, false),
         Mode::TargetTracking => (true, false, true),
     };
-    if need_rate && !rate_ok {
+    if need_rate && !rate_ok && !input.rate_over_range {
         f |= ModeStatus::FAULT_RATE;
     }
     if need_mag && !input.mag_valid {
@@ -589,8 +599,8 @@ fn automatic<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput
     let rate_ok = input.rate_valid && all_finite(&input.omega_ib_b);
     let w2 = input.omega_ib_b.norm_squared();
     // Comparisons with NaN are false: a NaN rate or Sun never meets a condition.
-    let calm = rate_ok && w2 < cfg.exit_rate2;
-    let tumbling = rate_ok && w2 > cfg.enter_rate2;
+    let calm = rate_ok && !input.rate_over_range && w2 < cfg.exit_rate2;
+    let tumbling = input.rate_over_range || (rate_ok && w2 > cfg.enter_rate2);
     let sun_ok = input.sun_valid && all_finite(&input.sun_b);
     let cos_sun = input.sun_b.dot(&cfg.pointing_axis_b);
     let acquired = sun_ok && cos_sun > cfg.cos_acquire;
@@ -790,6 +800,57 @@ mod tests {
         assert_eq!(st.fault_steps, 0);
     }
 
+    /// A saturated gyro (`rate_over_range`) with a held rate of zero: DETUMBLE is kept however long it
+    /// lasts, and the calm count restarts, so that only `calm_s` of trustworthy low rate afterwards ends
+    /// it; from SUN_POINTING it is a tumble (back to DETUMBLE after `tumble_s`), not a rate fault (SAFE).
+    #[test]
+    fn rate_beyond_range_is_a_tumble_never_calm() {
+        let c = cfg();
+        let mut st = ModeState::default();
+        let calm = ModeInput::nominal(Vector3::new(0.0, 0.0, 0.001), Vector3::x());
+        let saturated = ModeInput {
+            rate_valid: false,
+            rate_over_range: true,
+            omega_ib_b: Vector3::zeros(),
+            ..calm
+        };
+        // Four calm steps (one short of calm_s = 5 s), then a saturated one: the count restarts.
+        for _ in 0..4 {
+            assert_eq!(step(&c, &mut st, &calm).mode, Mode::Detumble);
+        }
+        for _ in 0..100 {
+            let out = step(&c, &mut st, &saturated);
+            assert_eq!(out.mode, Mode::Detumble);
+            assert_eq!(out.faults, 0);
+        }
+        for k in 0..5 {
+            let out = step(&c, &mut st, &calm);
+            assert_eq!(out.mode == Mode::SunAcquisition, k == 4, "calm step {k}");
+        }
+        // In SUN_POINTING: tumble_s = 3 steps, then DETUMBLE by RateHigh, never SAFE.
+        let mut st = ModeState {
+            mode: Mode::SunPointing,
+            previous: Mode::SunAcquisition,
+            ..ModeState::default()
+        };
+        let modes: Vec<(Mode, u8)> = (0..4)
+            .map(|_| {
+                let o = step(&c, &mut st, &saturated);
+                (o.mode, o.faults)
+            })
+            .collect();
+        assert_eq!(
+            modes,
+            [
+                (Mode::SunPointing, 0),
+                (Mode::SunPointing, 0),
+                (Mode::Detumble, 0),
+                (Mode::Detumble, 0)
+            ]
+        );
+        assert_eq!(st.reason, Reason::RateHigh);
+    }
+
     #[test]
     fn commanded_target_tracking() {
         let c = cfg();
@@ -864,13 +925,13 @@ mod tests {
         #[test]
         fn any_inputs_keep_a_consistent_machine(
             w in (any_f32(), any_f32(), any_f32()), s in (any_f32(), any_f32(), any_f32()),
-            flags in any::<[bool; 6]>(), cmd in command(), start in 0u8..5, counters in any::<(u32, u32, u32)>(),
+            flags in any::<[bool; 7]>(), cmd in command(), start in 0u8..5, counters in any::<(u32, u32, u32)>(),
         ) {
             let c = ModeConfig::new(0.1_f32, 0.01, 0.03, 1.0, 0.5, 0.2, 0.5, 1.0, 0.3, 2.0).unwrap();
             let mut st = ModeState { mode: Mode::from_u8(start).unwrap(), condition_steps: counters.0,
                 tumble_steps: counters.1, fault_steps: counters.2, ..ModeState::default() };
             let inp = ModeInput { omega_ib_b: Vector3::new(w.0, w.1, w.2), rate_valid: flags[0],
-                sun_b: Vector3::new(s.0, s.1, s.2), sun_valid: flags[1], attitude_valid: flags[2],
+                rate_over_range: flags[6], sun_b: Vector3::new(s.0, s.1, s.2), sun_valid: flags[1], attitude_valid: flags[2],
                 mag_valid: flags[3], sensor_fault: flags[4], actuator_fault: flags[5], command: cmd };
             let before = st.mode;
             let out = step(&c, &mut st, &inp);
@@ -888,6 +949,10 @@ mod tests {
                 prop_assert!(!(flags[4] || flags[5]));
             }
             if flags[5] && out.mode == Mode::Safe { prop_assert_eq!(out.law, ActiveLaw::Off); }
+            // A rate beyond the sensor's range never ends DETUMBLE by itself.
+            if flags[6] && before == Mode::Detumble && out.reason == Reason::RateLow {
+                prop_assert!(!out.transitioned);
+            }
         }
     }
 }

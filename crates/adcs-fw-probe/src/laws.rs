@@ -444,6 +444,7 @@ pub fn gyro_monitor<T: Scalar>() -> Stats {
             gyro_b_rad_s: Some(v3(gx, gy, gz)),
             mag_b_t: Some(v3(bx, by, bz)),
             mag_pending: false,
+            over_range: false,
         })
     };
     // Primed (untimed): the field turning at 0.05 rad/s about z for 109 cycles; the gyro reads that
@@ -470,6 +471,7 @@ pub fn gyro_monitor<T: Scalar>() -> Stats {
                         },
                         mag_b_t: Some(turn(k)),
                         mag_pending: false,
+                        over_range: false,
                     },
                 );
             }

@@ -84,6 +84,10 @@ impl Status {
     /// [`crate::estimation::gyro_monitor`]: in their statuses); its samples are no longer used. The
     /// flight cycle's law status carries it while the laws run on the gyro's substitute rate.
     pub const SENSOR_FAILED: Self = Self(1 << 18);
+    /// A rate sample was at or beyond the sensor's measurement range (a saturated gyro): the rate is
+    /// unknown but at least the range. The flight cycle's law status carries it; the mode manager
+    /// treats such a rate as a tumble, never as calm ([`crate::modes::ModeInput::rate_over_range`]).
+    pub const RATE_OVER_RANGE: Self = Self(1 << 19);
 
     /// The raw bits, for logs.
     ///

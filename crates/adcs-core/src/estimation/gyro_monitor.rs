@@ -26,6 +26,12 @@
 //! * **Silence**: `persistence_cycles` consecutive cycles without a usable gyro sample (missing,
 //!   non-finite: a hung bus) declare it failed, so that the substitute takes over.
 //!
+//! * **Beyond the range** ([`GyroMonitorInput::over_range`], a saturated gyro): the sample is not judged
+//!   at all. A saturated axis reads full scale whatever the true rate (inconsistent with the witness,
+//!   and bit-identical from cycle to cycle), yet the gyro is healthy and must be trusted again once the
+//!   rate is back in range; the sensor answers, so it is not silent either. The counts are held
+//!   (`STALE`) and the witness keeps running.
+//!
 //! A declared failure is **latched** until [`GyroMonitorState::clear`] (a ground command). A missing or
 //! non-finite gyro sample, or a cycle whose witness is not ready, changes no consistency count
 //! (`STALE`). The witness is ready after `⌈3/k⌉ + 1` consecutive usable field samples (the first gives no
@@ -237,7 +243,7 @@ impl<T: Real> GyroMonitorState<T> {
 /// use adcs_core::estimation::gyro_monitor::GyroMonitorInput;
 /// use nalgebra::Vector3;
 /// let i = GyroMonitorInput { gyro_b_rad_s: Some(Vector3::new(0.1_f32, 0.0, 0.0)),
-///     mag_b_t: Some(Vector3::new(2e-5, 0.0, 3e-5)), mag_pending: false };
+///     mag_b_t: Some(Vector3::new(2e-5, 0.0, 3e-5)), mag_pending: false, over_range: false };
 /// assert!(i.gyro_b_rad_s.is_some());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -250,6 +256,9 @@ pub struct GyroMonitorInput<T: nalgebra::Scalar> {
     /// The magnetometer's monitor has evidence pending against it (a count running): the consistency
     /// count is held (neither raised nor reset).
     pub mag_pending: bool,
+    /// The gyro sample is at or beyond the sensor's range (saturated): not judged, every count held
+    /// (module doc).
+    pub over_range: bool,
 }
 
 /// Verdict of one step.
@@ -286,7 +295,7 @@ pub struct GyroMonitorOutput<T: nalgebra::Scalar> {
 ///     q *= elementary_z(0.05);
 ///     let gyro = Vector3::new(1e-4 * k as f64, 0.0, 0.0);
 ///     out = Some(step(&cfg, &mut st, &GyroMonitorInput { gyro_b_rad_s: Some(gyro),
-///         mag_b_t: Some(q.inverse() * b_i), mag_pending: false }));
+///         mag_b_t: Some(q.inverse() * b_i), mag_pending: false, over_range: false }));
 /// }
 /// let out = out.unwrap();
 /// assert!(out.failed);
@@ -335,6 +344,10 @@ pub fn step<T: Real>(
         st.substitute_ok = false;
     }
     match input.gyro_b_rad_s {
+        Some(_) if input.over_range && !was_failed => {
+            st.silent = 0;
+            status |= Status::STALE;
+        }
         Some(g) if !was_failed && all_finite(&g) => {
             st.silent = 0;
             if st.frozen.update(&g) >= cfg.frozen_cycles {
@@ -440,6 +453,7 @@ mod tests {
                     gyro_b_rad_s: Some(g.map(T::lit)),
                     mag_b_t: Some(b.map(T::lit)),
                     mag_pending: false,
+                    over_range: false,
                 },
             );
             if out.newly_failed {
@@ -496,6 +510,55 @@ mod tests {
         assert!(!st.failed());
     }
 
+    /// A gyro saturated on every axis (reading full scale, 5 rad/s, bit for bit) while the body turns at
+    /// 9.8 rad/s: flagged beyond its range it is never declared failed, and it is judged again (and
+    /// found healthy) once the rate is back in range. Unflagged, the same samples are a frozen output.
+    #[test]
+    fn saturated_gyro_is_not_judged() {
+        let c = cfg::<f64>();
+        let b_i = Vector3::new(2.4e-5, -1.6e-5, 2.7e-5);
+        for flagged in [true, false] {
+            let mut st = GyroMonitorState::<f64>::default();
+            let mut q = UnitQuaternion::identity();
+            let mut declared = None;
+            for k in 0..400u32 {
+                let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+                // 20 s saturated, then 20 s at a rate the gyro reads (with noise).
+                let (w, g, over) = if k < 200 {
+                    let w = Vector3::new(6.0, 5.5, -5.5);
+                    (w, Vector3::new(5.0, 5.0, -5.0), flagged)
+                } else {
+                    let w = Vector3::new(0.5, 0.55, -0.4);
+                    (w, w + Vector3::new(1e-4 * s, 0.0, -1e-4 * s), false)
+                };
+                q *= exp_rotation(&(w * 0.1));
+                let b = q.inverse() * b_i + Vector3::new(1e-7 * s, -1e-7 * s, 0.5e-7);
+                let out = step(
+                    &c,
+                    &mut st,
+                    &GyroMonitorInput {
+                        gyro_b_rad_s: Some(g),
+                        mag_b_t: Some(b),
+                        mag_pending: false,
+                        over_range: over,
+                    },
+                );
+                if over {
+                    assert!(out.status.contains(Status::STALE), "cycle {k}");
+                }
+                if out.newly_failed {
+                    declared = Some((k, out.fault));
+                }
+            }
+            if flagged {
+                assert_eq!(declared, None);
+            } else {
+                // The 50th identical sample (cycle 49) declares it frozen.
+                assert_eq!(declared, Some((49, GyroFault::Frozen)));
+            }
+        }
+    }
+
     #[test]
     fn frozen_gyro_fails_after_frozen_cycles() {
         let mut st = GyroMonitorState::<f32>::default();
@@ -517,6 +580,7 @@ mod tests {
                     gyro_b_rad_s: Some(g.map(|x| x as f32)),
                     mag_b_t: None,
                     mag_pending: false,
+                    over_range: false,
                 },
             );
             if out.newly_failed {
@@ -558,6 +622,7 @@ mod tests {
                     gyro_b_rad_s: None,
                     mag_b_t: Some(b),
                     mag_pending: false,
+                    over_range: false,
                 },
                 49,
             ),
@@ -566,6 +631,7 @@ mod tests {
                     gyro_b_rad_s: Some(Vector3::new(f64::NAN, 0.0, 0.0)),
                     mag_b_t: Some(b),
                     mag_pending: false,
+                    over_range: false,
                 },
                 49,
             ),
@@ -575,6 +641,7 @@ mod tests {
                     gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
                     mag_b_t: Some(Vector3::new(f64::INFINITY, 0.0, 0.0)),
                     mag_pending: false,
+                    over_range: false,
                 },
                 20,
             ),
@@ -583,6 +650,7 @@ mod tests {
                     gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
                     mag_b_t: None,
                     mag_pending: false,
+                    over_range: false,
                 },
                 20,
             ),
@@ -592,6 +660,7 @@ mod tests {
                     gyro_b_rad_s: Some(Vector3::new(1.0, 0.0, 0.0)),
                     mag_b_t: Some(b),
                     mag_pending: true,
+                    over_range: false,
                 },
                 20,
             ),
@@ -626,6 +695,7 @@ mod tests {
                     gyro_b_rad_s: None,
                     mag_b_t: None,
                     mag_pending: false,
+                    over_range: false,
                 },
             );
             if out.newly_failed {
@@ -656,6 +726,7 @@ mod tests {
                     gyro_b_rad_s: Some(Vector3::new(0.0, 0.0, 0.5 + 1e-9 * f64::from(k))),
                     mag_b_t: mag,
                     mag_pending: false,
+                    over_range: false,
                 },
             );
             if let (Some(s), true) = (out.substitute_rate_b_rad_s, mag.is_some()) {
@@ -707,6 +778,7 @@ mod tests {
                     gyro_b_rad_s: Some(Vector3::from(g)),
                     mag_b_t: Some(Vector3::from(b)),
                     mag_pending: false,
+                    over_range: false,
                 });
                 prop_assert!(out.failed || !prior);
                 if let Some(s) = out.substitute_rate_b_rad_s {

@@ -73,9 +73,13 @@
 //! (Markley 2003), as Crassidis & Junkins do; it is negligible for the small corrections of a converged
 //! filter.
 //!
-//! NOTE: an invalid gyro sample (absent, non-finite or beyond `gyro_range_rad_s`) is replaced by the last
-//! valid estimated rate (zero-order hold) with the normal process noise, and flagged. A long gap is a mode
-//! change, not a filter matter: without a gyro use [`gyroless_rate`](super::gyroless_rate) for detumbling.
+//! NOTE: an invalid gyro sample (absent, non-finite, or at or beyond `gyro_range_rad_s`: see
+//! [`gyro_in_range`]) is replaced by the last valid estimated rate (zero-order hold) with the normal
+//! process noise, and flagged. That hold suits a missing sample or two, not a saturated gyro: the held
+//! rate is then known to be wrong by more than the range, so the attitude it propagates is meaningless.
+//! A saturated gyro and a long gap are mode matters, not filter matters: the flight cycle
+//! ([`crate::app`]) restarts the filter from TRIAD while the gyro is beyond its range and the mode
+//! manager keeps DETUMBLE, whose B-dot needs no gyro.
 
 use crate::Real;
 use crate::error::{ConfigError, check};
@@ -330,9 +334,23 @@ pub enum PropagateStatus {
     NotInitialized,
 }
 
-fn gyro_ok<T: Real>(cfg: &MekfConfig<T>, g: &Vector3<T>) -> bool {
+/// `g` is finite and every axis strictly inside `±gyro_range_rad_s`. A reading at full scale is what a
+/// saturated gyro outputs whatever the true rate beyond it, so it is outside the range too.
+///
+/// ```
+/// use adcs_core::estimation::mekf::{gyro_in_range, MekfConfig, MekfParams};
+/// use nalgebra::Vector3;
+/// # let p = MekfParams { dt_s: 0.1_f32, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// assert!(gyro_in_range(&cfg, &Vector3::new(4.99, -4.99, 0.0)));
+/// assert!(!gyro_in_range(&cfg, &Vector3::new(5.0, 0.0, 0.0)));
+/// assert!(!gyro_in_range(&cfg, &Vector3::new(0.0, f32::NAN, 0.0)));
+/// ```
+pub fn gyro_in_range<T: Real>(cfg: &MekfConfig<T>, g: &Vector3<T>) -> bool {
     let r = cfg.p.gyro_range_rad_s;
-    all_finite(g) && g.x.abs() <= r && g.y.abs() <= r && g.z.abs() <= r
+    all_finite(g) && g.x.abs() < r && g.y.abs() < r && g.z.abs() < r
 }
 
 /// Propagates attitude and covariance over `dt_s` with the gyro sample `omega_meas_b` (rad/s, body).
@@ -359,7 +377,7 @@ pub fn propagate<T: Real>(
         return PropagateStatus::NotInitialized;
     }
     let status = match omega_meas_b {
-        Some(g) if gyro_ok(cfg, g) => {
+        Some(g) if gyro_in_range(cfg, g) => {
             state.omega_ib_b = sub(g, &state.bias_b);
             PropagateStatus::Ok
         }
