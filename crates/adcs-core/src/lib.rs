@@ -41,6 +41,7 @@
 //!
 //! * [`math`]: the attitude math every law shares (quaternions, propagation, angle sets, DCMs, Φ).
 //! * [`app`]: the whole flight cycle (determination, modes, law, allocation) an OBC task calls.
+//! * [`sample`]: the status word and the sensor samples every step shares.
 //! * [`control`], [`actuation`], [`guidance`], [`estimation`], [`models`], [`modes`]: the laws.
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 
@@ -53,6 +54,7 @@ pub mod guidance;
 pub mod math;
 pub mod models;
 pub mod modes;
+pub mod sample;
 
 pub use error::ConfigError;
 pub use math::scalar::Real;

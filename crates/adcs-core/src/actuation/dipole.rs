@@ -10,11 +10,12 @@
 //! Cost: one cross product, one `|B|²`, one division, the box saturation (no square root).
 
 use crate::Real;
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
+use crate::actuation::DipoleCommand;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::{all_finite, saturate_box};
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated allocation parameters.
@@ -271,7 +272,7 @@ pub fn allocate<T: Real>(
 /// * **Limits**: unsaturated, `m*` is returned (it is the optimum). Saturated, scaling `m*` shrinks the
 ///   whole torque, which is poor when `B` lies near the healthy plane: `m*` then spends `|L_k/B_k|·|b|` of
 ///   dipole along `b` (the healthy-plane part of `B`) for a torque that shrinks with `B_k`. NOTE: so the
-///   zeroing allocation `m₀` (eq. (5) with `L_k` dropped, the former behaviour) is also limited, and the
+///   zeroing allocation `m₀` (eq. (5) with `L_k` dropped) is also limited, and the
 ///   candidate with the smaller realized torque error `|m×B − u|` is returned (compared in closed form).
 ///   The result is never worse than zeroing the failed rod (property test
 ///   `reallocation_never_worse_than_zeroing`), and strictly better whenever `m*` fits. It is not the
@@ -693,9 +694,10 @@ pub(crate) mod tests {
         }
     }
 
-    // ---- re-allocation with failed rods (issue 3) ----------------------------------------------------
+    // ---- re-allocation with failed rods --------------------------------------------------------------
 
-    /// The old behaviour, for comparison: allocate with three rods, zero the failed components, then limit.
+    /// The naive allocation, the baseline the re-allocation must never be worse than: three rods, the
+    /// failed components zeroed, then limited (`m₀` of the `allocate_with_failed` doc).
     fn zeroing(
         cfg: &DipoleConfig<f64>,
         u: &Vector3<f64>,

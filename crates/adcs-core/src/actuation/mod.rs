@@ -5,7 +5,7 @@
 //! * [`rod_drive`]: dipole → per-rod current and PWM duty, with a failed-rod mask.
 //! * [`rod_monitor`]: FDIR, a rod declared failed when its sensed coil current disagrees with its drive.
 
-use crate::control::Status;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 pub mod dipole;
@@ -45,17 +45,4 @@ impl<T: crate::Real> DipoleCommand<T> {
     }
 }
 
-/// A magnetometer sample as a law sees it.
-///
-/// ```
-/// use adcs_core::actuation::MagSample;
-/// let s = MagSample { b_field_b_t: nalgebra::Vector3::new(2e-5_f32, 0.0, -3e-5), valid: true };
-/// assert!(s.valid);
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MagSample<T: nalgebra::Scalar> {
-    /// Measured geomagnetic field in body axes, T.
-    pub b_field_b_t: Vector3<T>,
-    /// Sensor flag: `false` for a missing, stale or corrupted sample.
-    pub valid: bool,
-}
+pub use crate::sample::MagSample;

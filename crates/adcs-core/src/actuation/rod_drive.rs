@@ -16,10 +16,10 @@
 
 use crate::Real;
 use crate::actuation::dipole::{Boxed, clamp_sym, fit_box};
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::all_finite;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated rod model.

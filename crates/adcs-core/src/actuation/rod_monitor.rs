@@ -27,9 +27,9 @@
 //! instructions per step on the Cortex-M4F in f32, 227 for the step that declares (firmware probe).
 
 use crate::Real;
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::vector::all_finite;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated monitor configuration.

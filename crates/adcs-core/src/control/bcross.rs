@@ -8,11 +8,12 @@
 //! Cost: a cross product, `|B|²`, one division, the saturation. Stateless.
 
 use crate::Real;
+use crate::actuation::DipoleCommand;
 use crate::actuation::dipole::{DipoleConfig, field_norm2, limit};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::vector::all_finite;
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated B-cross configuration.

@@ -21,12 +21,13 @@
 //! `dt_s` is the sampling interval of the clean samples.
 
 use crate::Real;
+use crate::actuation::DipoleCommand;
 use crate::actuation::dipole::{DipoleConfig, field_norm2, limit};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::all_finite;
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Avanzini & Giulietti (2012) detumbling gain `k = 2 ω_orb (1 + sin ξ_m) J_min` (N·m·s = kg·m²/s).
@@ -336,6 +337,20 @@ impl<T: Real> BdotConfig<T> {
     /// ```
     pub fn gain_nms(&self) -> T {
         self.gain_nms
+    }
+
+    /// The differentiator's sample interval, s (the step period).
+    ///
+    /// ```
+    /// # use adcs_core::control::bdot::{BdotConfig, DifferentiatorConfig};
+    /// # use adcs_core::actuation::dipole::DipoleConfig;
+    /// # use nalgebra::Vector3;
+    /// let c = BdotConfig::new(2.0_f64, DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
+    ///     DifferentiatorConfig::new(0.25, 0.0, 0).unwrap()).unwrap();
+    /// assert_eq!(c.dt_s(), 0.25);
+    /// ```
+    pub fn dt_s(&self) -> T {
+        self.diff.dt_s()
     }
 }
 

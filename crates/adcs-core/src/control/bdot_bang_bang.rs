@@ -14,11 +14,12 @@
 //! construction. Invalid, weak or stale field: all rods off and every switch reset.
 
 use crate::Real;
+use crate::actuation::DipoleCommand;
 use crate::actuation::dipole::{DipoleConfig, field_norm2};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
 use crate::control::bdot::{DifferentiatorConfig, DifferentiatorState, differentiate_in_step};
 use crate::error::{ConfigError, check};
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated configuration.

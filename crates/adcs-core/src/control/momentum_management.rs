@@ -11,12 +11,13 @@
 //! Cost: 3 multiply-adds, then the allocation.
 
 use crate::Real;
+use crate::actuation::DipoleCommand;
 use crate::actuation::dipole::{DipoleConfig, allocate, realized_torque};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::all_finite;
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated configuration.

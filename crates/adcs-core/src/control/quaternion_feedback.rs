@@ -40,10 +40,11 @@
 
 use crate::Real;
 use crate::actuation::dipole::{Boxed, clamp_sym, fit_box};
-use crate::control::{Status, TorqueCommand};
+use crate::control::TorqueCommand;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::all_finite;
+use crate::sample::Status;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Proportional and derivative gains per body axis: `k_p` in N·m (per unit of error-quaternion vector
@@ -719,9 +720,10 @@ mod tests {
     fn tracking_with_feedforward_and_transport_term() {
         // With gyroscopic and feedforward terms the continuous-time error dynamics are exactly the PD loop,
         // so the only tracking error left is the zero-order hold of the torque: it must shrink linearly
-        // with the step (measured 2.1e-4 rad at 0.05 s, 5.4e-5 at 0.0125 s; bounds 3e-4 and good/3).
-        // Without the feedforward or gyroscopic term the same gains leave errors above 1e-2 rad (measured
-        // 4.8e-2 and 3.5e-2), so a wrong sign or frame in either term fails the first bound.
+        // with the step: a quarter of the step must give at most a third of the error (linear: a quarter),
+        // and the 0.05 s error stays below 3e-4 rad. Without the feedforward or gyroscopic term the same
+        // gains leave errors of order 1e-2 rad (the unmodelled torque over the loop's stiffness), so a
+        // wrong sign or frame in either term fails the first bound.
         let good = track(true, true, 0.05);
         let fine = track(true, true, 0.0125);
         let no_ff = track(false, true, 0.05);

@@ -55,12 +55,13 @@
 //! the status reports `SUN_INVALID`. Invalid rate or field: zero.
 
 use crate::Real;
+use crate::actuation::DipoleCommand;
 use crate::actuation::dipole::{DipoleConfig, allocate};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::all_finite;
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// A body axis.
@@ -365,8 +366,8 @@ mod tests {
         assert!(ang < 1.0, "axis–Sun angle {ang}°");
         assert!((spin - 0.05).abs() < 0.01 * 0.05, "spin {spin}");
         assert!(trans < 5e-4, "transverse {trans}");
-        // With 35 % eclipse per orbit the mode still converges (slower): within 2° after 8 orbits
-        // (measured 0.11°).
+        // With 35 % eclipse per orbit the mode still converges (slower, the law acts only while lit): within
+        // 2° after 8 orbits, twice the sunlit bound.
         let (ang_e, spin_e, _) = run(8.0, true);
         eprintln!("safe spin with eclipses: axis-Sun {ang_e:.3} deg, spin {spin_e:.5}");
         assert!(ang_e < 2.0 && (spin_e - 0.05).abs() < 0.01 * 0.05);

@@ -29,11 +29,12 @@
 //! Cost: ~12 multiply-adds for `m`, three for `u`, then the allocation (one division); no square root.
 
 use crate::Real;
+use crate::actuation::DipoleCommand;
 use crate::actuation::dipole::{DipoleConfig, allocate};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::vector::all_finite;
+use crate::sample::MagSample;
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Which of the two laws of seed B §B.5.

@@ -16,8 +16,8 @@
 
 use crate::Real;
 use crate::actuation::DipoleCommand;
-use crate::control::Status;
 use crate::error::{ConfigError, check};
+use crate::sample::Status;
 
 /// Validated cycle.
 ///
@@ -148,10 +148,10 @@ pub fn gate<T: Real>(phase: &Phase, cmd: &DipoleCommand<T>) -> DipoleCommand<T> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actuation::MagSample;
     use crate::actuation::dipole::DipoleConfig;
     use crate::actuation::dipole::tests::v3;
     use crate::control::bdot::{self, BdotConfig, BdotState, DifferentiatorConfig};
+    use crate::sample::MagSample;
     use nalgebra::Vector3;
     use proptest::prelude::*;
 

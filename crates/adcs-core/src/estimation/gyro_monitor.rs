@@ -45,11 +45,11 @@
 //! act along the field either, and a lower bound of `|ω|` for the mode manager's rate tests.
 
 use crate::Real;
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::estimation::fdir::{RepeatCount, check_cycles, persist};
 use crate::estimation::gyroless_rate::{self, GyrolessConfig, GyrolessState, GyrolessStatus};
 use crate::math::{lin3, vector::all_finite, vector::norm};
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated monitor configuration.
@@ -128,6 +128,18 @@ impl<T: Real> GyroMonitorConfig<T> {
             half_dt_s: dt_s * T::lit(0.5),
             turn_limit_s2: dt_s * dt_s,
         })
+    }
+
+    /// The cycle period, s.
+    ///
+    /// ```
+    /// use adcs_core::estimation::gyro_monitor::GyroMonitorConfig;
+    /// let c = GyroMonitorConfig::new(0.1_f32, 1e-6, 0.05, 0.06, 0.25, 50, 50).unwrap();
+    /// assert_eq!(c.dt_s(), 0.1);
+    /// ```
+    pub fn dt_s(&self) -> T {
+        // Halving and doubling are exact in binary floating point.
+        self.half_dt_s + self.half_dt_s
     }
 }
 

@@ -25,10 +25,10 @@
 //! is held (`REFERENCE_INVALID`) and only the frozen test runs.
 
 use crate::Real;
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::estimation::fdir::{RepeatCount, check_cycles, persist};
 use crate::math::vector::{all_finite, norm};
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated monitor configuration.

@@ -43,26 +43,25 @@
 //! covariance then calls known to 0.2°, so every later vector would be rejected and the filter would
 //! stay wrong. [`step`] therefore counts consecutive rejections per vector slot; after
 //! `max_consecutive_rejections` the filter is re-initialized at its current attitude: bias estimate back
-//! to the prior mean (zero) and `P ← P₀`, flagged `reinflated` and counted. (Keeping the bias estimate
-//! with `P₀` was tried and fails: the bias estimate is what the early nonlinear updates corrupt, and a bias
-//! error of 0.5 °/s with a covariance claiming 0.1 °/s keeps every later vector outside the gate — measured
-//! as runs with over a hundred re-inflations in the 200-run Monte Carlo.) Each re-inflation shrinks the
+//! to the prior mean (zero) and `P ← P₀`, flagged `reinflated` and counted. (The bias estimate is reset
+//! too, not kept with `P₀`: it is what the early nonlinear updates corrupt, and a bias error several times
+//! the `P₀` bias sigma keeps every later vector outside the gate, so re-inflation would repeat without
+//! end.) Each re-inflation shrinks the
 //! attitude error quadratically (30° → ~5° → ~0.2°). A sensor that keeps failing therefore costs periodic
 //! re-inflations, visible in `reinflations_total`; isolating it is the caller's FDIR decision.
 //!
 //! **Keeping P symmetric and positive in f32.** Every step forms only the upper triangle of its result and
-//! stores it mirrored, so `P` is exactly symmetric (the former explicit `P ← ½(P + Pᵀ)` is then the
-//! identity) and each step reads the upper triangle; after every update and propagation the
+//! stores it mirrored, so `P` is exactly symmetric (an explicit `P ← ½(P + Pᵀ)` would be the identity)
+//! and each step reads the upper triangle; after every update and propagation the
 //! diagonal is clamped below at `VAR_FLOOR_ATT_RAD2` / `VAR_FLOOR_BIAS` (a negative or zero variance
 //! from f32 cancellation would make the next `S` or gain meaningless); each off-diagonal is clamped to
 //! `|P_ij| ≤ ρ_max √(P_ii P_jj)`, `ρ_max = 0.99999`, so every 2×2 principal minor stays positive. With the
 //! Joseph form (a sum of positive semi-definite terms) these keep the f32 filter consistent; the
 //! Monte Carlo in `tests/tests/estimation_mekf.rs` runs it in f32 and f64.
 //!
-//! NOTE: a caller that writes an asymmetric `MekfState::p` itself gets its upper triangle used (earlier
-//! versions used `½(P + Pᵀ)`); the filter's own states are symmetric, for which the two are the same.
-//! Reading one triangle saves a pass of 15 additions per step (and about 700 bytes of the soft-float `f64`
-//! code in the firmware probe).
+//! NOTE: a caller that writes an asymmetric `MekfState::p` itself gets its upper triangle used, not
+//! `½(P + Pᵀ)`; the filter's own states are symmetric, for which the two are the same. Reading one
+//! triangle saves a pass of 15 additions per step.
 //!
 //! **Divergence and reset.** [`check_divergence`] (run by [`step`]) declares divergence when the attitude,
 //! bias or covariance is non-finite or `trace P > max_cov_trace`, and re-initializes from a supplied

@@ -14,10 +14,10 @@
 //!   saturated command. Outside `[0, t_k]` the command is zero and the status is `finished`.
 
 use crate::Real;
-use crate::control::Status;
 use crate::error::{ConfigError, check};
 use crate::math::lin3;
 use crate::math::vector::{all_finite, norm};
+use crate::sample::Status;
 use nalgebra::Vector3;
 
 /// Validated Fourier programme with `M` harmonics.
@@ -286,8 +286,8 @@ mod tests {
         // The flight configuration's size: M = 6 unit-amplitude harmonics, f32 recurrence vs the direct
         // f64 sum of cos(πnt/t_k + ãₙ). Bound 4e-6 per axis: harmonic n carries about (n + 2) ε from
         // the recurrence (sin_cos_fast of θ, n − 1 rotations, the Aₙ, Bₙ products) and n·π ε from the f32
-        // rounding of θ = πt/t_k itself, about 100 ε ≈ 6e-6 over n = 1..6 if every error aligned;
-        // measured 1.8e-6 (the f32 rounding of t and of the phases is in the reference too).
+        // rounding of θ = πt/t_k itself, about 100 ε ≈ 6e-6 over n = 1..6 if every error aligned; the
+        // errors do not all align (the f32 rounding of t and of the phases is in the reference too).
         let amp: [Vector3<f64>; 6] = [Vector3::repeat(1.0); 6];
         let ph: [Vector3<f64>; 6] =
             core::array::from_fn(|n| Vector3::new(0.1 * n as f64, -1.0, 2.5 - 0.3 * n as f64));

@@ -38,7 +38,6 @@
 //! step ([`Status::GEOMETRY_DEGENERATE`]).
 
 use crate::Real;
-use crate::control::Status;
 use crate::control::quaternion_feedback::{
     self as qf, TrackingConfig, TrackingInput, TrackingState,
 };
@@ -50,6 +49,7 @@ use crate::guidance::quintic::{BoundaryState, Quintic};
 use crate::math::lin3;
 use crate::math::quat::{is_valid, normalize};
 use crate::math::vector::all_finite;
+use crate::sample::Status;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// How the program polynomial is written at a re-plan.

@@ -581,7 +581,8 @@ mod tests {
 
     #[test]
     fn f32_within_1nt_of_f64_at_degree_13() {
-        // Stated f32 tolerance: 10 nT (the issue's); measured far below, so assert 1 nT here.
+        // f32 tolerance 1 nT: the field's ~5e4 nT carries 6e-8 relative rounding (3e-3 nT) per
+        // operation, and the degree-13 sum has a few hundred terms of alternating sign.
         for (x, y, z) in [
             (6.9e6, 0.0, 0.0),
             (1.0e6, -4.0e6, 5.5e6),

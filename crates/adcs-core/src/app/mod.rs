@@ -1,33 +1,20 @@
 //! The flight application: one fixed-rate ADCS cycle, as an on-board computer's ADCS task runs it.
 //!
-//! Each [`step`] chains, in this order:
+//! [`step`] is a sequence of named steps, each in the module of its job:
 //!
-//! 1. **Reference models** — IGRF-14 in the inertial frame at the spacecraft position, evaluated once per
-//!    `igrf_period_steps` cycles and extrapolated linearly in between (the field turns about 0.13°/s along
-//!    a LEO orbit, so holding it for 1 s would cost up to 0.13° of reference error; the linear
-//!    extrapolation leaves about 1e-3°), and the Sun direction (J2000) at the same rate (it moves about
-//!    1°/day, so holding it for 1 s costs 1e-5°).
-//! 2. **Determination** — the magnetometer health monitor ([`crate::estimation::mag_monitor`]: its
-//!    magnitude against the model's, a frozen output; a failed magnetometer is no longer used and is a
-//!    sensor fault for the mode manager, hence SAFE with the rods off), the gyro health monitor
-//!    ([`crate::estimation::gyro_monitor`]: its rate against the magnetometer-derived one, a frozen
-//!    output; a failed gyro is replaced, for the estimator and the laws, by the magnetometer-derived rate
-//!    perpendicular to the field, whose missing part along the field the MEKF's bias state absorbs),
-//!    then the MEKF ([`crate::estimation::mekf`]) propagated with the gyro and updated with
-//!    the magnetometer and the Sun sensor against those models; initialised (and re-initialised on
-//!    divergence) from TRIAD ([`crate::estimation::triad`]). In *perfect-knowledge* mode the caller's truth
-//!    replaces the estimate (analysis only, e.g. seed B's study).
-//! 3. **Mode management** ([`crate::modes`]) — which law runs.
-//! 4. **The active law** — B-dot for detumbling, the major-axis Sun spin for Sun acquisition and safe mode,
-//!    seed B's law (9) or (10) (or the spin again) for Sun pointing, quaternion feedback for target tracking.
-//! 5. **Allocation** — the dipole law of seed B eq. (5) with per-axis limits (inside each law) or, for
-//!    quaternion feedback, torque to dipole by [`crate::actuation::dipole::allocate`]; the torque demand is
-//!    also returned for a wheel-equipped spacecraft. With a rod failed — declared by the on-board rod
-//!    monitor ([`crate::actuation::rod_monitor`], coil currents against the previous cycle's drive) or
-//!    reported from outside ([`FswInput::rods_failed`], e.g. a ground command) — the torque of the law's
-//!    dipole is re-allocated to the healthy rods ([`crate::actuation::dipole::allocate_with_failed`]) and
-//!    the law status carries `DEGRADED`; with all three failed the mode manager sees an actuator fault
-//!    (SAFE, rods off).
+//! 1. **Screening** ([`fdir`]`::screen`) — which samples of the cycle are usable.
+//! 2. **Reference models** ([`references`]) — IGRF-14 in the inertial frame at the spacecraft position,
+//!    evaluated every `igrf_period_steps` cycles and extrapolated linearly in between, and the Sun
+//!    direction (J2000) at the same rate.
+//! 3. **Sensor FDIR** ([`fdir`]) — the magnetometer and gyro health monitors: a failed magnetometer is
+//!    no longer used (a sensor fault for the mode manager, hence SAFE with the rods off); a failed gyro
+//!    is replaced by the magnetometer-derived rate perpendicular to the field.
+//! 4. **Determination** ([`determination`]) — the MEKF with the gyro, the magnetometer and the Sun
+//!    sensor against the models, initialised from TRIAD; or the caller's truth (analysis only).
+//! 5. **Rod FDIR** ([`fdir`]`::rods`) — the rod monitor's verdicts and the rods reported failed.
+//! 6. **Mode, law and allocation** ([`laws`]) — the mode manager's choice, the active law, and its dipole
+//!    re-allocated to the healthy rods when one is failed (all three failed: an actuator fault, SAFE,
+//!    rods off). The torque demand is also returned for a wheel-equipped spacecraft.
 //!
 //! **Invalid and out-of-range samples.** No invalid sample may read as "calm":
 //!
@@ -51,32 +38,35 @@
 //! the configured limits for any input.
 
 use crate::Real;
-use crate::actuation::dipole::{self, DipoleConfig};
-use crate::actuation::rod_monitor::{self, RodMonitorConfig, RodMonitorInput, RodMonitorState};
-use crate::actuation::{DipoleCommand, MagSample};
-use crate::control::quaternion_feedback::{self, TrackingConfig, TrackingInput, TrackingState};
-use crate::control::safe_sun_spin::{self, SafeSunSpinConfig, SafeSunSpinInput};
-use crate::control::sun_pointing_seed_b::{self, SunPointingConfig, SunPointingInput};
-use crate::control::{Status, bdot};
+use crate::actuation::MagSample;
+use crate::actuation::dipole::DipoleConfig;
+use crate::actuation::rod_monitor::{RodMonitorConfig, RodMonitorState};
+use crate::control::Status;
+use crate::control::bdot;
+use crate::control::quaternion_feedback::{TrackingConfig, TrackingState};
+use crate::control::safe_sun_spin::SafeSunSpinConfig;
+use crate::control::sun_pointing_seed_b::SunPointingConfig;
 use crate::error::ConfigError;
-use crate::estimation::gyro_monitor::{
-    self, GyroFault, GyroMonitorConfig, GyroMonitorInput, GyroMonitorState,
-};
-use crate::estimation::mag_monitor::{
-    self, MagFault, MagMonitorConfig, MagMonitorInput, MagMonitorState,
-};
-use crate::estimation::mekf::{
-    self, MEKF_MAX_VECTORS, MekfConfig, MekfInput, MekfState, MekfStatus,
-};
-use crate::estimation::observation::VectorObservation;
-use crate::estimation::triad::{self, TriadConfig};
-use crate::guidance::inverse_dynamics::NoDisturbance;
-use crate::guidance::replan::{self, ReplanConfig, ReplanInput, ReplanState};
-use crate::math::vector::{all_finite, normalize, saturate_box};
-use crate::models::igrf::{self, IgrfCoeffs};
-use crate::models::{frames, sun, time::Epoch};
-use crate::modes::{self, ActiveLaw, ModeCommand, ModeConfig, ModeInput, ModeState, ModeStatus};
+use crate::estimation::gyro_monitor::{GyroFault, GyroMonitorConfig, GyroMonitorState};
+use crate::estimation::mag_monitor::{MagFault, MagMonitorConfig, MagMonitorState};
+use crate::estimation::mekf::{MekfConfig, MekfState, MekfStatus};
+use crate::estimation::triad::TriadConfig;
+use crate::guidance::replan::{ReplanConfig, ReplanState};
+use crate::math::vector::all_finite;
+use crate::models::igrf::IgrfCoeffs;
+use crate::models::time::Epoch;
+use crate::modes::{ModeCommand, ModeConfig, ModeState, ModeStatus};
 use nalgebra::{UnitQuaternion, Vector3};
+
+mod determination;
+mod example;
+mod fdir;
+mod laws;
+mod references;
+
+pub use example::example_params;
+pub use laws::trajectory_frame;
+pub use references::IGRF_COEFFS_PERIOD;
 
 /// What the Sun-pointing mode runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -140,7 +130,11 @@ pub struct FswConfig<T: Real> {
 }
 
 impl<T: Real> FswConfig<T> {
-    /// Checks the parameters that are not already checked by the sub-configurations.
+    /// Checks the parameters that are not already checked by the sub-configurations, and that every
+    /// sub-configuration with a step period of its own (estimator, B-dot differentiator, tracking law,
+    /// re-planning guidance, gyro monitor) runs at the cycle period `dt_s` (to 1e-6 relative): a law
+    /// stepped at another rate than it was designed for differentiates, integrates and propagates
+    /// with the wrong interval.
     ///
     /// ```
     /// # use adcs_core::app::*;
@@ -148,9 +142,30 @@ impl<T: Real> FswConfig<T> {
     /// assert!(FswConfig::new(p).is_ok());
     /// assert!(FswConfig::new(FswParams { igrf_period_steps: 0, ..p }).is_err());
     /// assert!(FswConfig::new(FswParams { sun_pointing_law: SunPointingLaw::SeedB, seed_b: None, ..p }).is_err());
+    /// // The laws of example_params run at 10 Hz: a 5 Hz cycle is refused.
+    /// assert!(FswConfig::new(FswParams { dt_s: 0.2, ..p }).is_err());
     /// ```
     pub fn new(p: FswParams<T>) -> Result<Self, ConfigError> {
         crate::error::check::positive(p.dt_s, "dt_s")?;
+        let same = |dt: T| (dt - p.dt_s).abs() <= p.dt_s * T::lit(1e-6);
+        let periods = [
+            (p.mekf.params().dt_s, "mekf.dt_s must equal dt_s"),
+            (p.bdot.dt_s(), "bdot.dt_s must equal dt_s"),
+            (p.tracking.dt_s(), "tracking.dt_s must equal dt_s"),
+        ];
+        for (dt, msg) in periods {
+            if !same(dt) {
+                return Err(ConfigError::Inconsistent(msg));
+            }
+        }
+        if p.replan.is_some_and(|r| !same(r.params().dt_s)) {
+            return Err(ConfigError::Inconsistent("replan.dt_s must equal dt_s"));
+        }
+        if p.gyro_monitor.is_some_and(|m| !same(m.dt_s())) {
+            return Err(ConfigError::Inconsistent(
+                "gyro_monitor.dt_s must equal dt_s",
+            ));
+        }
         crate::error::check::in_range(
             p.mag_sigma_rad,
             T::lit(1e-7),
@@ -400,64 +415,6 @@ pub struct FswOutput<T: Real> {
     pub gyro_fault: GyroFault,
 }
 
-/// `|r|` between 100 km above the IGRF reference sphere (6 471.2 km) and 100 000 km: where a spacecraft can
-/// be; the magnetometer monitor's magnitude test runs only there.
-fn orbital_radius<T: Real>(r_i_m: &Vector3<T>) -> bool {
-    let r2 = crate::math::lin3::norm_sq(r_i_m);
-    r2 >= T::lit(6.4712e6 * 6.4712e6) && r2 <= T::lit(1e8 * 1e8)
-}
-
-fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
-    v.filter(all_finite)
-}
-
-/// Field evaluations between two refreshes of the IGRF coefficients (60: once a minute at the 1 Hz of
-/// `example_params`).
-pub const IGRF_COEFFS_PERIOD: u32 = 60;
-
-/// Updates the IGRF reference (every `igrf_period_steps`, extrapolated in between); `None` without a
-/// position. Out of line: its ~1 KiB of locals (the coefficient set) then do not add to the stack frame
-/// of the estimator and laws in [`step`] (measured by the firmware probe's stack analysis).
-#[inline(never)]
-fn field_reference<T: Real>(
-    cfg: &FswParams<T>,
-    st: &mut FswState<T>,
-    epoch: Epoch,
-    r_i_m: Option<Vector3<T>>,
-) -> Option<Vector3<T>> {
-    let r = r_i_m?;
-    if st.igrf_countdown == 0 || !st.b_ref_valid {
-        if st.igrf_coeffs_countdown == 0 {
-            st.igrf_coeffs.update_at(epoch);
-            st.igrf_coeffs_countdown = IGRF_COEFFS_PERIOD;
-        }
-        st.igrf_coeffs_countdown -= 1;
-        let rot_ie = frames::rot_i_e::<T>(epoch);
-        let r_e = rot_ie.transpose() * r;
-        let (b_e, status) = igrf::field_ecef_with(&st.igrf_coeffs, &r_e, cfg.igrf_degree);
-        if !status.position_valid {
-            st.b_ref_valid = false;
-            return None;
-        }
-        let b_i = rot_ie * b_e;
-        st.b_ref_have_two = st.b_ref_valid;
-        st.b_ref_prev_i = st.b_ref_last_i;
-        st.b_ref_last_i = b_i;
-        st.b_ref_valid = true;
-        st.igrf_countdown = cfg.igrf_period_steps;
-        st.igrf_age = 0;
-    }
-    st.igrf_countdown = st.igrf_countdown.saturating_sub(1);
-    let b = if st.b_ref_have_two {
-        let f = T::lit(f64::from(st.igrf_age)) / T::lit(f64::from(cfg.igrf_period_steps));
-        st.b_ref_last_i + (st.b_ref_last_i - st.b_ref_prev_i) * f
-    } else {
-        st.b_ref_last_i
-    };
-    st.igrf_age = st.igrf_age.saturating_add(1);
-    Some(b)
-}
-
 /// One flight-software cycle.
 ///
 /// ```
@@ -482,361 +439,57 @@ pub fn step<T: Real>(
 ) -> FswOutput<T> {
     let p = &cfg.p;
     st.cycles = st.cycles.saturating_add(1);
-    let mut mag_b = finite_or_none(input.mag_b_t);
-    // A finite gyro sample at or beyond the range (a saturated gyro) says the rate is large, not what it
-    // is: it is not a rate (`gyro_b`), and it must not read as "no information" either (module doc).
-    let gyro_raw = finite_or_none(input.gyro_b_rad_s);
-    let gyro_beyond_range = gyro_raw.is_some_and(|g| !mekf::gyro_in_range(&p.mekf, &g));
-    let mut gyro_b = gyro_raw.filter(|_| !gyro_beyond_range);
-    let sun_meas_b = finite_or_none(input.sun_b).and_then(|s| normalize(&s, T::lit(1e-3)));
-    let r_i = finite_or_none(input.r_i_m);
-    let v_i = finite_or_none(input.v_i_m_s);
-
-    // 1. Reference models.
-    let b_ref_i = field_reference(p, st, input.epoch, r_i);
-    // Magnetometer health (its magnitude against the model's, a frozen output): a failed magnetometer
-    // feeds neither the estimator nor the laws.
-    let mag_fault = match &p.mag_monitor {
-        Some(m) => {
-            let out = mag_monitor::step(
-                m,
-                &mut st.mag_monitor,
-                &MagMonitorInput {
-                    mag_b_t: mag_b,
-                    // Only at an orbital radius ([`orbital_radius`]): a position fault inside the
-                    // Earth would otherwise blame the magnetometer for the model's field there.
-                    b_ref_norm_t: b_ref_i
-                        .filter(|_| r_i.is_some_and(|r| orbital_radius(&r)))
-                        .map(|b| crate::math::vector::norm(&b)),
-                },
-            );
-            if out.failed {
-                mag_b = None;
-            }
-            out.fault
-        }
-        None => MagFault::None,
-    };
-    // Gyro health against the rate the (trusted) magnetometer sees; a failed gyro is replaced by that
-    // rate (the part perpendicular to the field), for the estimator too. The MEKF's bias state can then
-    // absorb the part it lacks (the rate along the field) only where that part varies slowly and stays
-    // under `max_bias_rad_s`, as in a slow Sun spin, not in a tumble; and the filter keeps the real
-    // gyro's noise model, so its covariance is optimistic. NOTE: measured on detumble-3u
-    // with the gyro dead at 1000 s, Sun pointing reached at 12 646 s (Sun angle mean 16.5°, max 32.7°);
-    // with the estimator run without rates and the substitute given to the laws directly, 24 147 s
-    // (mean 28.1°, max 78.3°) and lost again.
-    let gyro_fault = match &p.gyro_monitor {
-        Some(m) => {
-            let out = gyro_monitor::step(
-                m,
-                &mut st.gyro_monitor,
-                &GyroMonitorInput {
-                    gyro_b_rad_s: gyro_raw,
-                    mag_b_t: mag_b,
-                    // Without a magnetometer monitor nothing vouches for the field: held as well.
-                    mag_pending: p.mag_monitor.is_none() || st.mag_monitor.pending(),
-                    // Saturated is not failed: such a sample is not judged.
-                    over_range: gyro_beyond_range,
-                },
-            );
-            if out.failed {
-                gyro_b = out.substitute_rate_b_rad_s;
-            }
-            // The bias the filter estimated belongs to the failed gyro: restart it (and the
-            // covariance) for the substitute.
-            if out.newly_failed && st.mekf.initialized {
-                mekf::reinflate(&p.mekf, &mut st.mekf);
-            }
-            out.fault
-        }
-        None => GyroFault::None,
-    };
-    // The raw gyro is what the cycle would use (not replaced by a substitute) and it is saturated.
-    let rate_over_range = gyro_beyond_range && gyro_fault == GyroFault::None;
-    // The Sun moves ~1°/day in J2000: evaluated with the IGRF (every `igrf_period_steps`), held between.
-    if st.sun_countdown == 0 || !st.sun_valid {
-        st.sun_i = sun::sun_j2000::<T>(input.epoch).u;
-        st.sun_valid = all_finite(&st.sun_i);
-        st.sun_countdown = p.igrf_period_steps;
-    }
-    st.sun_countdown = st.sun_countdown.saturating_sub(1);
-    let sun_i = st.sun_i;
-
-    // 2. Determination.
-    let mag_obs = match (mag_b, b_ref_i) {
-        (Some(b), Some(r)) => Some(VectorObservation {
-            body_b: b,
-            reference_i: r,
-            sigma_rad: p.mag_sigma_rad,
-        }),
-        _ => None,
-    };
-    // NOTE: a per-sample sigma (e.g. a CSS fit with only one or two faces lit) replaces the configured
-    // one only upwards: with a fixed 1° sigma the MEKF took the CSS dead zone near a face normal (errors up
-    // to ~4°, strongly correlated while Sun pointing) as exact and became overconfident (0.03° claimed,
-    // 2° true) until gating and re-inflation let it converge on a wrong attitude (detumble-3u).
-    let sun_sigma = match input.sun_sigma_rad {
-        Some(s) if s.is_finite() && s > p.sun_sigma_rad => s,
-        _ => p.sun_sigma_rad,
-    };
-    let sun_obs = sun_meas_b.map(|s| VectorObservation {
-        body_b: s,
-        reference_i: sun_i,
-        sigma_rad: sun_sigma,
-    });
-    let mut mekf_status = MekfStatus::default();
-    let knowledge = if let Some((q, w)) = input.truth {
-        let rate_valid = all_finite(&w);
-        Knowledge {
-            q_ib: q,
-            omega_ib_b: w,
-            bias_b: Vector3::zeros(),
-            sigma_att_rad: Vector3::zeros(),
-            attitude_valid: crate::math::quat::is_valid(&q),
-            rate_valid,
-            rate_source: if rate_valid {
-                RateSource::Truth
-            } else {
-                RateSource::Unavailable
-            },
-        }
-    } else {
-        // Beyond the gyro's range the filter has no rate to propagate with (holding the last one would
-        // propagate an attitude known to be wrong): it restarts from TRIAD every such cycle, so the
-        // attitude is TRIAD's snapshot, flagged not valid, and the filter starts afresh (P0, zero bias)
-        // from the last one when the gyro is back in range.
-        if rate_over_range {
-            st.mekf.initialized = false;
-        }
-        let fallback = if st.mekf.initialized && st.mekf.p.iter().all(|x| x.is_finite()) {
-            None
-        } else {
-            triad::step(&p.triad, &mag_obs, &sun_obs)
-                .solution
-                .map(|s| s.q_ib)
-        };
-        let mut vectors = [None; MEKF_MAX_VECTORS];
-        if let Some(slot) = vectors.get_mut(0) {
-            *slot = mag_obs;
-        }
-        if let Some(slot) = vectors.get_mut(1) {
-            *slot = sun_obs;
-        }
-        let out = mekf::step(
-            &p.mekf,
-            &mut st.mekf,
-            &MekfInput {
-                gyro_b,
-                vectors,
-                fallback_q_ib: fallback,
-            },
-        );
-        mekf_status = out.status;
-        let initialized = out.status.initialized;
-        let rate_source = match (gyro_b.is_some(), gyro_fault != GyroFault::None) {
-            (true, false) => RateSource::Gyro,
-            (true, true) => RateSource::Substitute,
-            _ if rate_over_range => RateSource::OverRange,
-            _ => RateSource::Unavailable,
-        };
-        Knowledge {
-            q_ib: out.q_ib,
-            omega_ib_b: match (gyro_raw, rate_over_range) {
-                // Saturated: the sample scaled into the range (direction kept), a lower bound of |ω|.
-                (Some(g), true) => {
-                    saturate_box(&g, &Vector3::repeat(p.mekf.params().gyro_range_rad_s))
-                }
-                // Before initialisation the raw gyro (for a failed gyro: its substitute) is the best rate.
-                _ if initialized => out.omega_ib_b,
-                _ => gyro_b.unwrap_or_else(Vector3::zeros),
-            },
-            bias_b: out.bias_b,
-            sigma_att_rad: out.sigma_att_rad,
-            attitude_valid: initialized && !out.status.initialized_now,
-            rate_valid: gyro_b.is_some(),
-            rate_source,
-        }
-    };
-    let rate_over_range = knowledge.rate_source == RateSource::OverRange;
-
-    // Sun in body axes: the sensor, else the model through the estimate (eclipse: seed B §B.6 keeps the
-    // laws running on an ephemeris Sun).
+    let mut samples = fdir::screen(p, input);
+    let b_ref_i = references::field(p, st, input.epoch, samples.r_i);
+    let mag_fault = fdir::magnetometer(p, st, &mut samples, b_ref_i);
+    let gyro_fault = fdir::gyro(p, st, &mut samples);
+    let sun_i = references::sun_direction(p, st, input.epoch);
+    let (knowledge, mekf_status) =
+        determination::knowledge(p, st, input, &samples, gyro_fault, b_ref_i, sun_i);
+    // Sun in body axes: the sensor, else the model through the estimate.
     let sun_model_b = knowledge.q_ib.inverse() * sun_i;
-    let (sun_b, sun_valid) = match sun_meas_b {
+    let (sun_b, sun_valid) = match samples.sun_b {
         Some(s) => (s, true),
         None => (sun_model_b, knowledge.attitude_valid),
     };
-    let mag = MagSample {
-        b_field_b_t: mag_b.unwrap_or_else(Vector3::zeros),
-        valid: mag_b.is_some(),
-    };
-
-    // Rod health: the monitor's latched verdicts (on the currents of the previous cycle's drive) and what
-    // the caller reports.
-    let mut rods_failed = input.rods_failed;
-    if let Some(m) = &p.rod_monitor {
-        let out = rod_monitor::step(
-            m,
-            &mut st.rod_monitor,
-            &RodMonitorInput {
-                driven_dipole_b_am2: st.last_dipole_b_am2,
-                sensed_current_a: input.rod_current_a,
-            },
-        );
-        for (f, m) in rods_failed.iter_mut().zip(out.failed) {
-            *f |= m;
-        }
-    }
-
-    // 3. Mode.
-    let mode = modes::step(
-        &p.modes,
-        &mut st.modes,
-        &ModeInput {
-            omega_ib_b: knowledge.omega_ib_b,
-            rate_valid: knowledge.rate_valid,
-            rate_over_range,
-            // The mode manager judges acquisition by what the sensor sees.
-            sun_b: sun_meas_b.unwrap_or(sun_model_b),
-            sun_valid: sun_meas_b.is_some(),
-            attitude_valid: knowledge.attitude_valid,
-            mag_valid: mag.valid,
-            sensor_fault: mag_fault != MagFault::None,
-            // One or two failed rods are handled by re-allocation; none left is an actuator fault.
-            actuator_fault: rods_failed == [true; 3],
-            command: input.command,
-        },
+    let mag = MagSample::from_option(samples.mag_b);
+    let rods_failed = fdir::rods(p, st, input);
+    let mode = laws::select_mode(
+        p,
+        st,
+        &knowledge,
+        samples.sun_b,
+        sun_model_b,
+        mag.valid,
+        mag_fault != MagFault::None,
+        rods_failed,
+        input.command,
     );
-
-    // 4–5. Law and allocation.
-    let spin = |m: &MagSample<T>| {
-        safe_sun_spin::step(
-            &p.spin,
-            &SafeSunSpinInput {
-                omega_ib_b: knowledge.omega_ib_b,
-                rate_valid: knowledge.rate_valid,
-                sun_b,
-                sun_valid,
-                mag: *m,
-            },
-        )
+    let law_input = laws::LawInput {
+        knowledge,
+        mag,
+        sun_b,
+        sun_valid,
+        r_i: samples.r_i,
+        v_i: samples.v_i,
+        target_q_ir: input.target_q_ir,
+        rods_failed,
     };
-    let (cmd, torque): (DipoleCommand<T>, Vector3<T>) = match mode.law {
-        ActiveLaw::Off => (DipoleCommand::zero(Status::ZEROED), Vector3::zeros()),
-        ActiveLaw::Detumble => (bdot::step(&p.bdot, &mut st.bdot, &mag), Vector3::zeros()),
-        ActiveLaw::SafeSunSpin => {
-            let c = spin(&mag);
-            (
-                c,
-                dipole::realized_torque(&c.dipole_b_am2, &mag.b_field_b_t),
-            )
-        }
-        ActiveLaw::SunPointing => match (p.sun_pointing_law, &p.seed_b) {
-            (SunPointingLaw::SeedB, Some(sb)) => {
-                // s⊥: in the orbit plane, ⟂ s, with the sign that makes law (10) stable (DIGEST B.5).
-                let n_b = match (r_i, v_i) {
-                    (Some(r), Some(v)) => {
-                        normalize(&r.cross(&v), T::lit(1.0)).map(|n| knowledge.q_ib.inverse() * n)
-                    }
-                    _ => None,
-                };
-                let perp =
-                    n_b.and_then(|n| sun_pointing_seed_b::sun_perp_b(&n, &sun_b, T::lit(1e-4)));
-                let out = sun_pointing_seed_b::step(
-                    sb,
-                    &SunPointingInput {
-                        sun_b,
-                        sun_valid,
-                        sun_perp_b: perp.unwrap_or_else(Vector3::zeros),
-                        sun_perp_valid: perp.is_some() && knowledge.attitude_valid,
-                        omega_ib_b: knowledge.omega_ib_b,
-                        rate_valid: knowledge.rate_valid,
-                        mag,
-                    },
-                );
-                (out.command, out.torque_demand_b_nm)
-            }
-            _ => {
-                let c = spin(&mag);
-                (
-                    c,
-                    dipole::realized_torque(&c.dipole_b_am2, &mag.b_field_b_t),
-                )
-            }
-        },
-        ActiveLaw::QuaternionFeedback if p.replan.is_some() => {
-            // Seed A guidance in the trajectory frame (X along v, Z along r, Y along the orbit normal).
-            let q_io = match (r_i, v_i) {
-                (Some(r), Some(v)) => trajectory_frame(&r, &v),
-                _ => None,
-            };
-            match (&p.replan, q_io) {
-                (Some(rc), Some(q_io)) => {
-                    let out = replan::step(
-                        rc,
-                        &mut st.replan,
-                        &ReplanInput {
-                            q_ob: q_io.inverse() * knowledge.q_ib,
-                            omega_ib_b: knowledge.omega_ib_b,
-                            attitude_valid: knowledge.attitude_valid,
-                            rate_valid: knowledge.rate_valid,
-                        },
-                        &NoDisturbance,
-                    );
-                    (DipoleCommand::zero(out.status), out.torque_b_nm)
-                }
-                _ => (
-                    DipoleCommand::zero(Status::REFERENCE_INVALID | Status::ZEROED),
-                    Vector3::zeros(),
-                ),
-            }
-        }
-        ActiveLaw::QuaternionFeedback => {
-            let q_ir = input.target_q_ir.unwrap_or(knowledge.q_ib);
-            let out = quaternion_feedback::step(
-                &p.tracking,
-                &mut st.tracking,
-                &TrackingInput::regulate(knowledge.q_ib, knowledge.omega_ib_b, q_ir),
-            );
-            // The torque demand itself goes to the healthy rods; `allocate_with_failed` is `allocate`
-            // when all are healthy.
-            let c = dipole::allocate_with_failed(&p.dipole, &out.torque_b_nm, &mag, rods_failed);
-            let status = c.status | out.status;
-            (
-                DipoleCommand {
-                    dipole_b_am2: c.dipole_b_am2,
-                    status,
-                },
-                out.torque_b_nm,
-            )
-        }
-    };
-    // Quaternion feedback through the rods allocated its demand to the healthy rods above; the
-    // re-planning guidance commands a torque actuator, not the rods (its zero dipole gets `DEGRADED`).
-    let allocated = mode.law == ActiveLaw::QuaternionFeedback && p.replan.is_none();
-    let cmd = if rods_failed.contains(&true) && !allocated {
-        reallocate(&p.dipole, &cmd, &mag, rods_failed)
-    } else {
-        cmd
-    };
-    let dipole_b_am2 = if all_finite(&cmd.dipole_b_am2) {
-        cmd.dipole_b_am2
-    } else {
-        Vector3::zeros()
-    };
-    st.last_dipole_b_am2 = dipole_b_am2;
+    let (cmd, torque) = laws::command(p, st, mode.law, &law_input);
+    let cmd = laws::healthy_rods(p, mode.law, cmd, &mag, rods_failed);
+    st.last_dipole_b_am2 = cmd.dipole_b_am2;
     FswOutput {
-        dipole_b_am2,
+        dipole_b_am2: cmd.dipole_b_am2,
         torque_demand_b_nm: if all_finite(&torque) {
             torque
         } else {
             Vector3::zeros()
         },
         mode,
-        law_status: match (gyro_fault == GyroFault::None, rate_over_range) {
+        law_status: match (gyro_fault == GyroFault::None, knowledge.rate_source) {
             (false, _) => cmd.status | Status::SENSOR_FAILED,
-            (true, true) => cmd.status | Status::RATE_OVER_RANGE,
-            (true, false) => cmd.status,
+            (true, RateSource::OverRange) => cmd.status | Status::RATE_OVER_RANGE,
+            (true, _) => cmd.status,
         },
         knowledge,
         mekf: mekf_status,
@@ -848,139 +501,14 @@ pub fn step<T: Real>(
     }
 }
 
-/// The law's command `cmd` made with the healthy rods only: the torque its dipole would realize with the
-/// measured field, `m × B`, re-allocated by [`dipole::allocate_with_failed`] within the limits of
-/// `FswParams::dipole`. The law's status bits are kept and the allocation's (`DEGRADED`, saturation,
-/// degenerate geometry) added. Out of line: the nominal cycle does not carry its frame.
-///
-/// NOTE: B-dot, the Sun spin and seed B's law (5) make a dipole directly, so re-allocating its realized
-/// torque serves them all (quaternion feedback, which makes a torque demand, allocates the demand itself
-/// with [`dipole::allocate_with_failed`] and does not come here); a law's own per-axis dipole limits give way to
-/// the allocation's, which are the rods' (the same in `example_params` and in the simulator).
-#[inline(never)]
-fn reallocate<T: Real>(
-    cfg: &DipoleConfig<T>,
-    cmd: &DipoleCommand<T>,
-    mag: &MagSample<T>,
-    failed: [bool; 3],
-) -> DipoleCommand<T> {
-    let u = dipole::realized_torque(&cmd.dipole_b_am2, &mag.b_field_b_t);
-    let c = dipole::allocate_with_failed(cfg, &u, mag, failed);
-    DipoleCommand {
-        dipole_b_am2: c.dipole_b_am2,
-        status: cmd.status | c.status,
-    }
-}
-
-/// Seed A's trajectory frame `q_io` (DIGEST A.3): `X` along the velocity, `Y = r̂ × v̂` along the orbit
-/// normal, `Z = X × Y` (radial, up, on a circular orbit); `None` for a degenerate `r`, `v`.
-///
-/// ```
-/// use nalgebra::Vector3;
-/// let q = adcs_core::app::trajectory_frame(&Vector3::new(7e6_f64, 0.0, 0.0), &Vector3::new(0.0, 7.5e3, 0.0)).unwrap();
-/// assert!((q * Vector3::x() - Vector3::y()).norm() < 1e-12);   // X along v
-/// assert!((q * Vector3::z() - Vector3::x()).norm() < 1e-12);   // Z along r
-/// ```
-pub fn trajectory_frame<T: Real>(r_i: &Vector3<T>, v_i: &Vector3<T>) -> Option<UnitQuaternion<T>> {
-    let x = normalize(v_i, T::lit(1e-9))?;
-    let y = normalize(&r_i.cross(v_i), T::lit(1e-9))?;
-    let z = x.cross(&y);
-    crate::math::dcm::to_quat(&nalgebra::Matrix3::from_columns(&[x, y, z]))
-}
-
-/// A complete, valid parameter set for a 3U CubeSat (3 kg, 0.1×0.1×0.3 m, J = diag(0.005, 0.025,
-/// 0.025) kg·m², 0.2 A·m² rods, 10 Hz), used by doctests, the firmware probe and as a starting point.
-///
-/// ```
-/// let p = adcs_core::app::example_params::<f64>().unwrap();
-/// assert!(adcs_core::app::FswConfig::new(p).is_ok());
-/// ```
-pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
-    let l = T::lit;
-    let dt = l(0.1);
-    let j = Vector3::new(l(0.005), l(0.025), l(0.025));
-    let alloc = DipoleConfig::new(Vector3::new(l(0.2), l(0.2), l(0.2)), l(1e-6))?;
-    let mekf = MekfConfig::new(mekf::MekfParams {
-        dt_s: dt,
-        arw_rad_sqrt_s: l(4.4e-5),
-        rrw_rad_s_sqrt_s: l(1e-6),
-        p0_att_rad: l(0.5),
-        p0_bias_rad_s: l(0.01),
-        gate_nis: l(13.8),
-        max_cov_trace: l(10.0),
-        max_bias_rad_s: l(0.05),
-        gyro_range_rad_s: l(5.0),
-        max_consecutive_rejections: 5,
-    })?;
-    let orbit_rate = l(1.1e-3);
-    let gain = bdot::avanzini_giulietti_gain(orbit_rate, l(1.0), l(0.005))?;
-    let bdot_cfg =
-        bdot::BdotConfig::new(gain, alloc, bdot::DifferentiatorConfig::new(dt, l(1.0), 3)?)?;
-    let spin =
-        SafeSunSpinConfig::new(j, safe_sun_spin::Axis::Z, l(0.035), l(5e-3), l(2e-3), alloc)?;
-    let modes = ModeConfig::new(
-        dt,
-        l(0.0175),
-        l(0.05),
-        l(60.0),
-        l(30.0),
-        l(0.35),
-        l(0.6),
-        l(60.0),
-        l(5.0),
-        l(600.0),
-    )?
-    .with_pointing_axis(Vector3::z())?;
-    let inertia = nalgebra::Matrix3::from_diagonal(&j);
-    let gains = quaternion_feedback::PdGains::design(
-        &j,
-        &Vector3::repeat(l(0.05)),
-        &Vector3::repeat(l(0.9)),
-    )?;
-    let tracking =
-        TrackingConfig::new(inertia, gains, Vector3::new(l(1e-5), l(1e-5), l(1e-5)), dt)?;
-    Ok(FswParams {
-        dt_s: dt,
-        mekf,
-        triad: TriadConfig::new(l(0.1), l(1e-12))?,
-        mag_sigma_rad: l(0.01),
-        sun_sigma_rad: l(0.02),
-        modes,
-        bdot: bdot_cfg,
-        spin,
-        sun_pointing_law: SunPointingLaw::Spin,
-        seed_b: None,
-        tracking,
-        dipole: alloc,
-        replan: None,
-        igrf_degree: 10,
-        igrf_period_steps: 10,
-        // 2 A·m² per A rods (0.1 A at the 0.2 A·m² limit): a 5 mA floor, 10 % gain tolerance, 1 s.
-        rod_monitor: Some(RodMonitorConfig::new(
-            Vector3::new(l(2.0), l(2.0), l(2.0)),
-            l(5e-3),
-            l(0.1),
-            10,
-        )?),
-        // 2 µT + 10 % of |B| (noise, IGRF degree 10, calibration scale), 3 s; frozen for 5 s.
-        mag_monitor: Some(MagMonitorConfig::new(l(2e-6), l(0.1), 30, 50)?),
-        // Witness low-passed at 0.05 (2 s), 0.06 rad/s + 25 %, 5 s; frozen for 5 s.
-        gyro_monitor: Some(GyroMonitorConfig::new(
-            dt,
-            l(1e-6),
-            l(0.05),
-            l(0.06),
-            l(0.25),
-            50,
-            50,
-        )?),
-    })
-}
-
 #[cfg(test)]
 mod tests {
+    use super::references::orbital_radius;
     use super::*;
+    use crate::actuation::dipole;
+    use crate::estimation::mekf;
     use crate::math::quat::phi;
+    use crate::models::{igrf, sun};
 
     fn epoch() -> Epoch {
         Epoch::from_seconds_since_j2000_utc(7.5e8).unwrap()
@@ -993,6 +521,49 @@ mod tests {
             r_i_m: Some(Vector3::new(T::lit(6.8e6), T::zero(), T::zero())),
             v_i_m_s: Some(Vector3::new(T::zero(), T::lit(7.6e3), T::zero())),
             ..FswInput::empty(epoch())
+        }
+    }
+
+    /// Each sub-configuration with its own step period, built at 5 Hz into the 10 Hz example, is refused
+    /// by name.
+    #[test]
+    fn config_refuses_a_law_at_another_period() {
+        let p = example_params::<f64>().unwrap();
+        assert!(FswConfig::new(p).is_ok());
+        let m = p.mekf.params();
+        let mekf = MekfConfig::new(mekf::MekfParams { dt_s: 0.2, ..*m }).unwrap();
+        let bdot = bdot::BdotConfig::new(
+            p.bdot.gain_nms(),
+            p.dipole,
+            bdot::DifferentiatorConfig::new(0.2, 1.0, 3).unwrap(),
+        )
+        .unwrap();
+        let t = &p.tracking;
+        let tracking = TrackingConfig::new(
+            nalgebra::Matrix3::from_diagonal(&Vector3::new(0.005, 0.025, 0.025)),
+            t.gains(),
+            t.max_torque_b_nm(),
+            0.2,
+        )
+        .unwrap();
+        let gyro = GyroMonitorConfig::new(0.2, 1e-6, 0.05, 0.06, 0.25, 50, 50).unwrap();
+        let cases = [
+            (FswParams { mekf, ..p }, "mekf.dt_s must equal dt_s"),
+            (FswParams { bdot, ..p }, "bdot.dt_s must equal dt_s"),
+            (FswParams { tracking, ..p }, "tracking.dt_s must equal dt_s"),
+            (
+                FswParams {
+                    gyro_monitor: Some(gyro),
+                    ..p
+                },
+                "gyro_monitor.dt_s must equal dt_s",
+            ),
+        ];
+        for (bad, msg) in cases {
+            assert_eq!(
+                FswConfig::new(bad).err(),
+                Some(ConfigError::Inconsistent(msg))
+            );
         }
     }
 
