@@ -463,7 +463,9 @@ impl ModeStatus {
     }
 }
 
-fn faults_for<T: Real>(mode: Mode, input: &ModeInput<T>) -> u8 {
+/// The fault flags of `mode` for `input`; `rate_known` is the rate part, computed once per step: a
+/// trustworthy finite rate, or one known to be beyond the sensor's range.
+fn faults_for<T: Real>(mode: Mode, input: &ModeInput<T>, rate_known: bool) -> u8 {
     let mut f = 0;
     if input.sensor_fault {
         f |= ModeStatus::FAULT_SENSOR;
@@ -471,14 +473,13 @@ fn faults_for<T: Real>(mode: Mode, input: &ModeInput<T>) -> u8 {
     if input.actuator_fault {
         f |= ModeStatus::FAULT_ACTUATOR;
     }
-    let rate_ok = input.rate_valid && all_finite(&input.omega_ib_b);
     let (need_rate, need_mag, need_att) = match mode {
         Mode::Safe => (false, false, false),
         Mode::Detumble => (false, true, false),
         Mode::SunAcquisition | Mode::SunPointing => (true, true, false),
         Mode::TargetTracking => (true, false, true),
     };
-    if need_rate && !rate_ok && !input.rate_over_range {
+    if need_rate && !rate_known {
         f |= ModeStatus::FAULT_RATE;
     }
     if need_mag && !input.mag_valid {
@@ -522,7 +523,9 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
     let mut rejected = false;
 
     // 1. Commands. GoSafe always wins; others only where allowed and with no fault present.
-    let faults_now = faults_for(st.mode, input);
+    let rate_ok = input.rate_valid && all_finite(&input.omega_ib_b);
+    let rate_known = rate_ok || input.rate_over_range;
+    let faults_now = faults_for(st.mode, input, rate_known);
     match input.command {
         ModeCommand::None => {}
         ModeCommand::GoSafe => {
@@ -534,7 +537,7 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
             }
         }
         ModeCommand::ClearSafe => {
-            if st.mode == Mode::Safe && faults_for(Mode::Detumble, input) == 0 {
+            if st.mode == Mode::Safe && faults_for(Mode::Detumble, input, rate_known) == 0 {
                 enter(st, Mode::Detumble, Reason::Commanded);
             } else {
                 rejected = true;
@@ -549,7 +552,7 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
         }
         ModeCommand::GoTargetTracking => {
             if st.mode == Mode::SunPointing
-                && faults_for(Mode::TargetTracking, input) == 0
+                && faults_for(Mode::TargetTracking, input, rate_known) == 0
                 && faults_now == 0
             {
                 enter(st, Mode::TargetTracking, Reason::Commanded);
@@ -558,7 +561,9 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
             }
         }
         ModeCommand::GoSunPointing => {
-            if st.mode == Mode::TargetTracking && faults_for(Mode::SunPointing, input) == 0 {
+            if st.mode == Mode::TargetTracking
+                && faults_for(Mode::SunPointing, input, rate_known) == 0
+            {
                 enter(st, Mode::SunPointing, Reason::Commanded);
             } else {
                 rejected = st.mode != Mode::SunPointing;
@@ -566,11 +571,11 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
         }
     }
 
-    let faults = faults_for(st.mode, input);
+    let faults = faults_for(st.mode, input, rate_known);
     if st.mode == start && input.command != ModeCommand::GoSafe {
         // 2. Faults (persistent) → SAFE; in SAFE, a fault-free interval may recover.
         if st.mode == Mode::Safe {
-            let clean = faults_for(Mode::Detumble, input) == 0;
+            let clean = faults_for(Mode::Detumble, input, rate_known) == 0;
             if count(&mut st.fault_steps, clean) >= cfg.recover_steps.max(1)
                 && cfg.recover_steps > 0
             {
@@ -580,7 +585,7 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
             enter(st, Mode::Safe, Reason::Fault);
         } else if faults == 0 {
             // 3. Automatic transitions, only without a fault present.
-            automatic(cfg, st, input);
+            automatic(cfg, st, input, rate_ok);
         }
     }
 
@@ -595,8 +600,13 @@ pub fn step<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<
     }
 }
 
-fn automatic<T: Real>(cfg: &ModeConfig<T>, st: &mut ModeState, input: &ModeInput<T>) {
-    let rate_ok = input.rate_valid && all_finite(&input.omega_ib_b);
+/// `rate_ok`: the rate is flagged valid and finite.
+fn automatic<T: Real>(
+    cfg: &ModeConfig<T>,
+    st: &mut ModeState,
+    input: &ModeInput<T>,
+    rate_ok: bool,
+) {
     let w2 = input.omega_ib_b.norm_squared();
     // Comparisons with NaN are false: a NaN rate or Sun never meets a condition.
     let calm = rate_ok && !input.rate_over_range && w2 < cfg.exit_rate2;

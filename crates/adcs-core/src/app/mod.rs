@@ -1,34 +1,35 @@
 //! The flight application: one fixed-rate ADCS cycle, as an on-board computer's ADCS task runs it.
 //!
-//! [`step`] is a sequence of named steps, each in the module of its job:
+//! [`step`] is a sequence of named steps, each a function in the (private) module of its job:
 //!
-//! 1. **Screening** ([`fdir`]`::screen`) — which samples of the cycle are usable.
-//! 2. **Reference models** ([`references`]) — IGRF-14 in the inertial frame at the spacecraft position,
+//! 1. **Screening** (`fdir::screen`) — which samples of the cycle are usable.
+//! 2. **Reference models** (`references`) — IGRF-14 in the inertial frame at the spacecraft position,
 //!    evaluated every `igrf_period_steps` cycles and extrapolated linearly in between, and the Sun
 //!    direction (J2000) at the same rate.
-//! 3. **Sensor FDIR** ([`fdir`]) — the magnetometer and gyro health monitors: a failed magnetometer is
+//! 3. **Sensor FDIR** (`fdir`) — the magnetometer and gyro health monitors: a failed magnetometer is
 //!    no longer used (a sensor fault for the mode manager, hence SAFE with the rods off); a failed gyro
 //!    is replaced by the magnetometer-derived rate perpendicular to the field.
-//! 4. **Determination** ([`determination`]) — the MEKF with the gyro, the magnetometer and the Sun
+//! 4. **Determination** (`determination`) — the MEKF with the gyro, the magnetometer and the Sun
 //!    sensor against the models, initialised from TRIAD; or the caller's truth (analysis only).
-//! 5. **Rod FDIR** ([`fdir`]`::rods`) — the rod monitor's verdicts and the rods reported failed.
-//! 6. **Mode, law and allocation** ([`laws`]) — the mode manager's choice, the active law, and its dipole
+//! 5. **Rod FDIR** (`fdir::rods`) — the rod monitor's verdicts and the rods reported failed.
+//! 6. **Mode, law and allocation** (`laws`) — the mode manager's choice, the active law, and its dipole
 //!    re-allocated to the healthy rods when one is failed (all three failed: an actuator fault, SAFE,
 //!    rods off). The torque demand is also returned for a wheel-equipped spacecraft.
 //!
 //! **Invalid and out-of-range samples.** No invalid sample may read as "calm":
 //!
 //! * A gyro sample at or beyond the range (`MekfParams::gyro_range_rad_s`, a saturated gyro) means "rate
-//!   unknown, large" ([`RateSource::OverRange`]): not a rate (`rate_valid` false), a tumble for the mode
-//!   manager ([`ModeInput::rate_over_range`]: DETUMBLE is kept or re-entered, never left on it, and
-//!   its B-dot runs on the magnetometer alone), `RATE_OVER_RANGE` in the law status, not judged by the
-//!   gyro monitor (saturated is not failed), and the estimator restarted from TRIAD each such cycle
-//!   (its held rate would propagate a wrong attitude; the attitude is then flagged not valid).
+//!   unknown, large" ([`RateSource::OverRange`]): not a rate (`rate_valid` false), a tumble for the
+//!   mode manager ([`crate::modes::ModeInput::rate_over_range`]: DETUMBLE is kept or re-entered, never
+//!   left on it, and its B-dot runs on the magnetometer alone), `RATE_OVER_RANGE` in the law status,
+//!   not judged by the gyro monitor (saturated is not failed), and the estimator restarted from TRIAD
+//!   each such cycle (its held rate would propagate a wrong attitude; the attitude is then flagged not
+//!   valid).
 //! * A missing or non-finite sample (any sensor) is "no sample": the flag of what needs it is off
 //!   (rate, field, Sun, position), which the mode manager reads as a fault of the mode that needs it,
 //!   never as a condition met; the gyro monitor declares a gyro silent after its persistence time.
 //! * The substitute for a failed gyro is the rate perpendicular to the field, a lower bound of `|ω|`:
-//!   a spin hidden along the field cannot stay hidden for the 60 s calm time at a tumble rate, since
+//!   a spin hidden along the field cannot stay hidden for a calm time of a minute at a tumble rate, since
 //!   the field direction turns along the orbit (about 0.13°/s) while the spin axis stays inertially
 //!   fixed, so the perpendicular part grows with the tumble rate.
 //! * The estimator's bias estimate is limited to `max_bias_rad_s` and the witness chord to `3/dt_s`:
