@@ -43,26 +43,25 @@
 //! covariance then calls known to 0.2°, so every later vector would be rejected and the filter would
 //! stay wrong. [`step`] therefore counts consecutive rejections per vector slot; after
 //! `max_consecutive_rejections` the filter is re-initialized at its current attitude: bias estimate back
-//! to the prior mean (zero) and `P ← P₀`, flagged `reinflated` and counted. (Keeping the bias estimate
-//! with `P₀` was tried and fails: the bias estimate is what the early nonlinear updates corrupt, and a bias
-//! error of 0.5 °/s with a covariance claiming 0.1 °/s keeps every later vector outside the gate — measured
-//! as runs with over a hundred re-inflations in the 200-run Monte Carlo.) Each re-inflation shrinks the
+//! to the prior mean (zero) and `P ← P₀`, flagged `reinflated` and counted. (The bias estimate is reset
+//! too, not kept with `P₀`: it is what the early nonlinear updates corrupt, and a bias error several times
+//! the `P₀` bias sigma keeps every later vector outside the gate, so re-inflation would repeat without
+//! end.) Each re-inflation shrinks the
 //! attitude error quadratically (30° → ~5° → ~0.2°). A sensor that keeps failing therefore costs periodic
 //! re-inflations, visible in `reinflations_total`; isolating it is the caller's FDIR decision.
 //!
 //! **Keeping P symmetric and positive in f32.** Every step forms only the upper triangle of its result and
-//! stores it mirrored, so `P` is exactly symmetric (the former explicit `P ← ½(P + Pᵀ)` is then the
-//! identity) and each step reads the upper triangle; after every update and propagation the
+//! stores it mirrored, so `P` is exactly symmetric (an explicit `P ← ½(P + Pᵀ)` would be the identity)
+//! and each step reads the upper triangle; after every update and propagation the
 //! diagonal is clamped below at `VAR_FLOOR_ATT_RAD2` / `VAR_FLOOR_BIAS` (a negative or zero variance
 //! from f32 cancellation would make the next `S` or gain meaningless); each off-diagonal is clamped to
 //! `|P_ij| ≤ ρ_max √(P_ii P_jj)`, `ρ_max = 0.99999`, so every 2×2 principal minor stays positive. With the
 //! Joseph form (a sum of positive semi-definite terms) these keep the f32 filter consistent; the
 //! Monte Carlo in `tests/tests/estimation_mekf.rs` runs it in f32 and f64.
 //!
-//! NOTE: a caller that writes an asymmetric `MekfState::p` itself gets its upper triangle used (earlier
-//! versions used `½(P + Pᵀ)`); the filter's own states are symmetric, for which the two are the same.
-//! Reading one triangle saves a pass of 15 additions per step (and about 700 bytes of the soft-float `f64`
-//! code in the firmware probe).
+//! NOTE: a caller that writes an asymmetric `MekfState::p` itself gets its upper triangle used, not
+//! `½(P + Pᵀ)`; the filter's own states are symmetric, for which the two are the same. Reading one
+//! triangle saves a pass of 15 additions per step.
 //!
 //! **Divergence and reset.** [`check_divergence`] (run by [`step`]) declares divergence when the attitude,
 //! bias or covariance is non-finite or `trace P > max_cov_trace`, and re-initializes from a supplied
@@ -73,9 +72,13 @@
 //! (Markley 2003), as Crassidis & Junkins do; it is negligible for the small corrections of a converged
 //! filter.
 //!
-//! NOTE: an invalid gyro sample (absent, non-finite or beyond `gyro_range_rad_s`) is replaced by the last
-//! valid estimated rate (zero-order hold) with the normal process noise, and flagged. A long gap is a mode
-//! change, not a filter matter: without a gyro use [`gyroless_rate`](super::gyroless_rate) for detumbling.
+//! NOTE: an invalid gyro sample (absent, non-finite, or at or beyond `gyro_range_rad_s`: see
+//! [`gyro_in_range`]) is replaced by the last valid estimated rate (zero-order hold) with the normal
+//! process noise, and flagged. That hold suits a missing sample or two, not a saturated gyro: the held
+//! rate is then known to be wrong by more than the range, so the attitude it propagates is meaningless.
+//! A saturated gyro and a long gap are mode matters, not filter matters: the flight cycle
+//! ([`crate::app`]) restarts the filter from TRIAD while the gyro is beyond its range and the mode
+//! manager keeps DETUMBLE, whose B-dot needs no gyro.
 
 use crate::Real;
 use crate::error::{ConfigError, check};
@@ -330,9 +333,23 @@ pub enum PropagateStatus {
     NotInitialized,
 }
 
-fn gyro_ok<T: Real>(cfg: &MekfConfig<T>, g: &Vector3<T>) -> bool {
+/// `g` is finite and every axis strictly inside `±gyro_range_rad_s`. A reading at full scale is what a
+/// saturated gyro outputs whatever the true rate beyond it, so it is outside the range too.
+///
+/// ```
+/// use adcs_core::estimation::mekf::{gyro_in_range, MekfConfig, MekfParams};
+/// use nalgebra::Vector3;
+/// # let p = MekfParams { dt_s: 0.1_f32, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
+/// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
+/// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
+/// let cfg = MekfConfig::new(p).unwrap();
+/// assert!(gyro_in_range(&cfg, &Vector3::new(4.99, -4.99, 0.0)));
+/// assert!(!gyro_in_range(&cfg, &Vector3::new(5.0, 0.0, 0.0)));
+/// assert!(!gyro_in_range(&cfg, &Vector3::new(0.0, f32::NAN, 0.0)));
+/// ```
+pub fn gyro_in_range<T: Real>(cfg: &MekfConfig<T>, g: &Vector3<T>) -> bool {
     let r = cfg.p.gyro_range_rad_s;
-    all_finite(g) && g.x.abs() <= r && g.y.abs() <= r && g.z.abs() <= r
+    all_finite(g) && g.x.abs() < r && g.y.abs() < r && g.z.abs() < r
 }
 
 /// Propagates attitude and covariance over `dt_s` with the gyro sample `omega_meas_b` (rad/s, body).
@@ -359,7 +376,7 @@ pub fn propagate<T: Real>(
         return PropagateStatus::NotInitialized;
     }
     let status = match omega_meas_b {
-        Some(g) if gyro_ok(cfg, g) => {
+        Some(g) if gyro_in_range(cfg, g) => {
             state.omega_ib_b = sub(g, &state.bias_b);
             PropagateStatus::Ok
         }
