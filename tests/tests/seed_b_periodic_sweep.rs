@@ -44,7 +44,7 @@ fn six_day_run_revolutions_are_approximated_by_stable_periodic_solutions() {
     let mut mean_sigma = Vec::new();
     let mut worst = Vec::new();
     for (law_name, law) in [("seed_b_9", SeedBLaw::Law9), ("seed_b_10", SeedBLaw::Law10)] {
-        sc.fsw.sun_pointing_law = law_name.into();
+        sc.fsw.sun_pointing_law = law_name.parse().unwrap();
         let res = run(
             &sc,
             &RunOptions {
