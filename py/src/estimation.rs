@@ -1,15 +1,17 @@
-//! Wrappers of `adcs_core::estimation` (branch `python2`): TRIAD and QUEST as functions over vector
-//! observations, and the MEKF as a stateful class (`Mekf`) following the `propagator.rs` template: the
-//! parameters are validated once (→ `adcs.ConfigError` naming the field), the filter state is owned by the
-//! object, `step` never fails on values (NaN goes to the flight code, which counts the observation as
-//! invalid), `precision="f32"` runs the flight scalar type.
+//! Wrappers of `adcs_core::estimation` (Python `adcs.estimation`): TRIAD and QUEST as functions over
+//! vector observations; the MEKF and the magnetometer and gyro monitors as stateful classes. Parameters
+//! are validated once (→ `adcs.ConfigError` naming the field), the state is owned by the object, `step`
+//! never fails on values (NaN goes to the flight code, which counts the observation as invalid),
+//! `precision="f32"` runs the flight scalar type.
 //!
 //! A vector observation is a tuple `(body_b, reference_i, sigma_rad)`: the measured direction in the body
 //! frame, the modelled direction in the inertial frame (any common unit; they are normalised), and its 1σ
 //! angular error (rad).
 
-use crate::arrays::{to_f64_array, vec3_any};
+use crate::arrays::vec3_any;
+use crate::convert::{opt_q4, opt_vec3, q_wxyz, to_f64, v3};
 use crate::errors::{ConfigResultExt, input_error};
+use crate::precision::{Prec, Precision, prec, prec_new};
 use adcs_core::Real;
 use adcs_core::estimation::gyro_monitor::{
     self, GyroFault, GyroMonitorConfig, GyroMonitorInput, GyroMonitorState,
@@ -22,24 +24,15 @@ use adcs_core::estimation::observation::{AttitudeSolution, VectorObservation};
 use adcs_core::estimation::quest::{self, QuestConfig, QuestStatus};
 use adcs_core::estimation::triad::{self, TriadConfig, TriadStatus};
 use adcs_core::math::quat;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::UnitQuaternion;
+use numpy::IntoPyArray;
 use numpy::PyArray1;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// One observation in f64 as read from Python.
 type Obs = ([f64; 3], [f64; 3], f64);
-
-fn v3<T: Real>(v: [f64; 3]) -> Vector3<T> {
-    let [x, y, z] = v;
-    Vector3::new(T::lit(x), T::lit(y), T::lit(z))
-}
-
-fn to_f64<T: Real>(v: &Vector3<T>) -> [f64; 3] {
-    [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
-}
 
 fn obs_of<T: Real>(o: &Obs) -> VectorObservation<T> {
     VectorObservation {
@@ -87,27 +80,9 @@ fn parse_obs_list<const N: usize>(
     Ok(out)
 }
 
-fn parse_q4(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 4]> {
-    let arr = to_f64_array(obj, name)?;
-    let ro = arr.try_readonly()?;
-    let v = ro.as_array();
-    let mut it = v.iter().copied();
-    match (v.shape(), it.next(), it.next(), it.next(), it.next()) {
-        ([4], Some(w), Some(x), Some(y), Some(z)) => Ok([w, x, y, z]),
-        _ => Err(input_error(
-            py,
-            format!("`{name}` must have shape (4,); got {:?}", v.shape()),
-        )),
-    }
-}
-
 fn q_of<T: Real>(q: [f64; 4]) -> Option<UnitQuaternion<T>> {
     let [w, x, y, z] = q;
     quat::from_wxyz(T::lit(w), T::lit(x), T::lit(y), T::lit(z))
-}
-
-fn q_wxyz<T: Real>(q: &UnitQuaternion<T>) -> [f64; 4] {
-    quat::to_wxyz(q).map(|c| c.to_f64())
 }
 
 fn mat3<'py, T: Real>(py: Python<'py>, m: &nalgebra::Matrix3<T>) -> Bound<'py, PyAny> {
@@ -134,13 +109,6 @@ fn put_solution<T: Real>(
         }
     }
     Ok(())
-}
-
-fn precision_error(py: Python<'_>, other: &str) -> PyErr {
-    input_error(
-        py,
-        format!("`precision` must be \"f64\" or \"f32\"; got {other:?}"),
-    )
 }
 
 fn triad_status_name(s: TriadStatus) -> &'static str {
@@ -185,10 +153,9 @@ pub fn estimation_triad<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let a = parse_obs(py, first, "first")?;
     let b = parse_obs(py, second, "second")?;
-    match precision {
-        "f64" => triad_run::<f64>(py, &a, &b, min_separation_rad, min_norm),
-        "f32" => triad_run::<f32>(py, &a, &b, min_separation_rad, min_norm),
-        other => Err(precision_error(py, other)),
+    match Precision::parse(py, precision)? {
+        Precision::F64 => triad_run::<f64>(py, &a, &b, min_separation_rad, min_norm),
+        Precision::F32 => triad_run::<f32>(py, &a, &b, min_separation_rad, min_norm),
     }
 }
 
@@ -241,10 +208,9 @@ pub fn estimation_quest<'py>(
     precision: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let obs = parse_obs_list::<QUEST_MAX>(py, vectors)?;
-    match precision {
-        "f64" => quest_run::<f64>(py, &obs, max_iterations, min_separation_rad, min_norm),
-        "f32" => quest_run::<f32>(py, &obs, max_iterations, min_separation_rad, min_norm),
-        other => Err(precision_error(py, other)),
+    match Precision::parse(py, precision)? {
+        Precision::F64 => quest_run::<f64>(py, &obs, max_iterations, min_separation_rad, min_norm),
+        Precision::F32 => quest_run::<f32>(py, &obs, max_iterations, min_separation_rad, min_norm),
     }
 }
 
@@ -252,14 +218,6 @@ pub fn estimation_quest<'py>(
 struct MekfCore<T: Real> {
     cfg: MekfConfig<T>,
     state: MekfState<T>,
-}
-
-// One filter per Python object: the size difference of the variants costs nothing worth a Box.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy)]
-enum MekfInner {
-    F32(MekfCore<f32>),
-    F64(MekfCore<f64>),
 }
 
 /// The MEKF parameters in f64, in the order of `MekfParams`.
@@ -333,9 +291,9 @@ fn mekf_step<T: Real>(
 /// of `MekfParams` (validated once → `ConfigError` naming the field). `step(gyro_b, vectors=(),
 /// fallback_q_ib=None)` runs one cycle every `dt_s`: the filter initialises from the first valid
 /// `fallback_q_ib` (e.g. TRIAD/QUEST of the same vectors) and re-initialises from it after a divergence.
-#[pyclass(module = "adcs", name = "Mekf")]
+#[pyclass(module = "adcs.estimation", name = "Mekf")]
 pub struct Mekf {
-    inner: MekfInner,
+    inner: Prec<MekfCore<f32>, MekfCore<f64>>,
 }
 
 #[pymethods]
@@ -369,11 +327,7 @@ impl Mekf {
             gyro_range: gyro_range_rad_s,
             max_rej: max_consecutive_rejections,
         };
-        let inner = match precision {
-            "f64" => MekfInner::F64(mekf_core(py, &p)?),
-            "f32" => MekfInner::F32(mekf_core(py, &p)?),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| mekf_core::<T>(py, &p)?);
         Ok(Self { inner })
     }
 
@@ -389,22 +343,13 @@ impl Mekf {
         vectors: Option<&Bound<'py, PyAny>>,
         fallback_q_ib: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let gyro = match gyro_b {
-            Some(g) if !g.is_none() => Some(vec3_any(g, "gyro_b")?),
-            _ => None,
-        };
+        let gyro = opt_vec3(gyro_b, "gyro_b")?;
         let obs = match vectors {
             Some(v) if !v.is_none() => parse_obs_list::<MEKF_MAX_VECTORS>(py, v)?,
             _ => [None; MEKF_MAX_VECTORS],
         };
-        let fb = match fallback_q_ib {
-            Some(q) if !q.is_none() => Some(parse_q4(py, q, "fallback_q_ib")?),
-            _ => None,
-        };
-        let out = match &mut self.inner {
-            MekfInner::F32(c) => mekf_step(c, gyro, &obs, fb),
-            MekfInner::F64(c) => mekf_step(c, gyro, &obs, fb),
-        };
+        let fb = opt_q4(py, fallback_q_ib, "fallback_q_ib")?;
+        let out = prec!(&mut self.inner, |c| mekf_step(c, gyro, &obs, fb));
         let d = PyDict::new(py);
         d.set_item("q_ib", PyArray1::from_slice(py, &out.q_ib))?;
         d.set_item("omega_ib_b", PyArray1::from_slice(py, &out.omega))?;
@@ -426,48 +371,35 @@ impl Mekf {
 
     /// Forgets the estimate (the next step needs a `fallback_q_ib` again).
     fn reset(&mut self) {
-        match &mut self.inner {
-            MekfInner::F32(c) => c.state = MekfState::default(),
-            MekfInner::F64(c) => c.state = MekfState::default(),
-        }
+        prec!(&mut self.inner, |c| c.state = MekfState::default());
     }
 
     /// `True` once the filter holds an estimate.
     #[getter]
     fn initialized(&self) -> bool {
-        match &self.inner {
-            MekfInner::F32(c) => c.state.initialized,
-            MekfInner::F64(c) => c.state.initialized,
-        }
+        prec!(&self.inner, |c| c.state.initialized)
     }
 
     /// Error covariance of `(δθ_b, δb)`, shape (6, 6).
     #[getter]
     fn covariance<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        let a = match &self.inner {
-            MekfInner::F32(c) => Array2::from_shape_fn((6, 6), |ij| {
-                c.state.p.get(ij).map_or(f64::NAN, |x| x.to_f64())
-            }),
-            MekfInner::F64(c) => {
-                Array2::from_shape_fn((6, 6), |ij| c.state.p.get(ij).copied().unwrap_or(f64::NAN))
-            }
-        };
+        let a = prec!(&self.inner, |c| Array2::from_shape_fn((6, 6), |ij| {
+            c.state.p.get(ij).map_or(f64::NAN, |x| x.to_f64())
+        }));
         a.into_pyarray(py).into_any()
     }
 
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            MekfInner::F32(_) => "f32",
-            MekfInner::F64(_) => "f64",
-        }
+        self.inner.precision()
     }
 }
 
-enum MagMonInner {
-    F32(MagMonitorConfig<f32>, MagMonitorState<f32>),
-    F64(MagMonitorConfig<f64>, MagMonitorState<f64>),
+#[derive(Clone, Copy)]
+struct MagMonCore<T: Real> {
+    cfg: MagMonitorConfig<T>,
+    state: MagMonitorState<T>,
 }
 
 fn fault_name(f: MagFault) -> &'static str {
@@ -483,9 +415,9 @@ fn fault_name(f: MagFault) -> &'static str {
 /// consecutive steps, or after `frozen_cycles` bit-identical samples. `step(mag_b_t, b_ref_norm_t)`
 /// returns `{"failed", "newly_failed", "fault", "status"}` (`fault`: `"none"`, `"magnitude"` or
 /// `"frozen"`); `clear()` is the ground command that resets it.
-#[pyclass(module = "adcs", name = "MagMonitor")]
+#[pyclass(module = "adcs.estimation", name = "MagMonitor")]
 pub struct MagMonitor {
-    inner: MagMonInner,
+    inner: Prec<MagMonCore<f32>, MagMonCore<f64>>,
 }
 
 #[pymethods]
@@ -500,24 +432,16 @@ impl MagMonitor {
         frozen_cycles: u16,
         precision: &str,
     ) -> PyResult<Self> {
-        let inner = match precision {
-            "f64" => MagMonInner::F64(
-                MagMonitorConfig::new(abs_tol_t, rel_tol, persistence_cycles, frozen_cycles)
-                    .cfg(py, "MagMonitorConfig")?,
-                MagMonitorState::default(),
-            ),
-            "f32" => MagMonInner::F32(
-                MagMonitorConfig::new(
-                    abs_tol_t as f32,
-                    rel_tol as f32,
-                    persistence_cycles,
-                    frozen_cycles,
-                )
-                .cfg(py, "MagMonitorConfig")?,
-                MagMonitorState::default(),
-            ),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| MagMonCore::<T> {
+            cfg: MagMonitorConfig::new(
+                T::lit(abs_tol_t),
+                T::lit(rel_tol),
+                persistence_cycles,
+                frozen_cycles
+            )
+            .cfg(py, "MagMonitorConfig")?,
+            state: MagMonitorState::default(),
+        });
         Ok(Self { inner })
     }
 
@@ -532,24 +456,14 @@ impl MagMonitor {
         b_ref_norm_t: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let b = mag_b_t.map(|v| vec3_any(v, "mag_b_t")).transpose()?;
-        let out = match &mut self.inner {
-            MagMonInner::F32(c, st) => mag_monitor::step(
-                c,
-                st,
-                &MagMonitorInput {
-                    mag_b_t: b.map(v3),
-                    b_ref_norm_t: b_ref_norm_t.map(|r| r as f32),
-                },
-            ),
-            MagMonInner::F64(c, st) => mag_monitor::step(
-                c,
-                st,
-                &MagMonitorInput {
-                    mag_b_t: b.map(v3),
-                    b_ref_norm_t,
-                },
-            ),
-        };
+        let out = prec!(&mut self.inner, |c, T| mag_monitor::step(
+            &c.cfg,
+            &mut c.state,
+            &MagMonitorInput {
+                mag_b_t: b.map(v3),
+                b_ref_norm_t: b_ref_norm_t.map(T::lit),
+            },
+        ));
         let d = PyDict::new(py);
         d.set_item("failed", out.failed)?;
         d.set_item("newly_failed", out.newly_failed)?;
@@ -561,42 +475,31 @@ impl MagMonitor {
     /// The latched verdict.
     #[getter]
     fn failed(&self) -> bool {
-        match &self.inner {
-            MagMonInner::F32(_, st) => st.failed(),
-            MagMonInner::F64(_, st) => st.failed(),
-        }
+        prec!(&self.inner, |c| c.state.failed())
     }
 
     /// Its cause: `"none"`, `"magnitude"` or `"frozen"`.
     #[getter]
     fn fault(&self) -> &'static str {
-        fault_name(match &self.inner {
-            MagMonInner::F32(_, st) => st.fault(),
-            MagMonInner::F64(_, st) => st.fault(),
-        })
+        fault_name(prec!(&self.inner, |c| c.state.fault()))
     }
 
     /// Clears the verdict and the counts (ground command).
     fn clear(&mut self) {
-        match &mut self.inner {
-            MagMonInner::F32(_, st) => st.clear(),
-            MagMonInner::F64(_, st) => st.clear(),
-        }
+        prec!(&mut self.inner, |c| c.state.clear());
     }
 
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            MagMonInner::F32(..) => "f32",
-            MagMonInner::F64(..) => "f64",
-        }
+        self.inner.precision()
     }
 }
 
-enum GyroMonInner {
-    F32(GyroMonitorConfig<f32>, GyroMonitorState<f32>),
-    F64(GyroMonitorConfig<f64>, GyroMonitorState<f64>),
+#[derive(Clone, Copy)]
+struct GyroMonCore<T: Real> {
+    cfg: GyroMonitorConfig<T>,
+    state: GyroMonitorState<T>,
 }
 
 fn gyro_fault_name(f: GyroFault) -> &'static str {
@@ -615,9 +518,9 @@ fn gyro_fault_name(f: GyroFault) -> &'static str {
 /// `step(gyro_b_rad_s, mag_b_t, mag_pending=False)` returns `{"failed",
 /// "newly_failed", "fault", "substitute_rate_b_rad_s", "status"}` (`fault`: `"none"`, `"inconsistent"`,
 /// `"frozen"` or `"silent"`; the substitute is `None` while the witness warms up); `clear()` is the ground command.
-#[pyclass(module = "adcs", name = "GyroMonitor")]
+#[pyclass(module = "adcs.estimation", name = "GyroMonitor")]
 pub struct GyroMonitor {
-    inner: GyroMonInner,
+    inner: Prec<GyroMonCore<f32>, GyroMonCore<f64>>,
 }
 
 #[pymethods]
@@ -637,35 +540,19 @@ impl GyroMonitor {
         frozen_cycles: u16,
         precision: &str,
     ) -> PyResult<Self> {
-        let inner = match precision {
-            "f64" => GyroMonInner::F64(
-                GyroMonitorConfig::new(
-                    dt_s,
-                    min_field_t,
-                    smoothing,
-                    abs_tol_rad_s,
-                    rel_tol,
-                    persistence_cycles,
-                    frozen_cycles,
-                )
-                .cfg(py, "GyroMonitorConfig")?,
-                GyroMonitorState::default(),
-            ),
-            "f32" => GyroMonInner::F32(
-                GyroMonitorConfig::new(
-                    dt_s as f32,
-                    min_field_t as f32,
-                    smoothing as f32,
-                    abs_tol_rad_s as f32,
-                    rel_tol as f32,
-                    persistence_cycles,
-                    frozen_cycles,
-                )
-                .cfg(py, "GyroMonitorConfig")?,
-                GyroMonitorState::default(),
-            ),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| GyroMonCore::<T> {
+            cfg: GyroMonitorConfig::new(
+                T::lit(dt_s),
+                T::lit(min_field_t),
+                T::lit(smoothing),
+                T::lit(abs_tol_rad_s),
+                T::lit(rel_tol),
+                persistence_cycles,
+                frozen_cycles,
+            )
+            .cfg(py, "GyroMonitorConfig")?,
+            state: GyroMonitorState::default(),
+        });
         Ok(Self { inner })
     }
 
@@ -684,34 +571,19 @@ impl GyroMonitor {
             .map(|v| vec3_any(v, "gyro_b_rad_s"))
             .transpose()?;
         let b = mag_b_t.map(|v| vec3_any(v, "mag_b_t")).transpose()?;
-        let (failed, newly, fault, sub, status) = match &mut self.inner {
-            GyroMonInner::F32(c, st) => {
-                let o = gyro_monitor::step(
-                    c,
-                    st,
-                    &GyroMonitorInput {
-                        gyro_b_rad_s: g.map(v3),
-                        mag_b_t: b.map(v3),
-                        mag_pending,
-                    },
-                );
-                let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
-                (o.failed, o.newly_failed, o.fault, sub, o.status)
-            }
-            GyroMonInner::F64(c, st) => {
-                let o = gyro_monitor::step(
-                    c,
-                    st,
-                    &GyroMonitorInput {
-                        gyro_b_rad_s: g.map(v3),
-                        mag_b_t: b.map(v3),
-                        mag_pending,
-                    },
-                );
-                let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
-                (o.failed, o.newly_failed, o.fault, sub, o.status)
-            }
-        };
+        let (failed, newly, fault, sub, status) = prec!(&mut self.inner, |c| {
+            let o = gyro_monitor::step(
+                &c.cfg,
+                &mut c.state,
+                &GyroMonitorInput {
+                    gyro_b_rad_s: g.map(v3),
+                    mag_b_t: b.map(v3),
+                    mag_pending,
+                },
+            );
+            let sub = o.substitute_rate_b_rad_s.map(|v| to_f64(&v));
+            (o.failed, o.newly_failed, o.fault, sub, o.status)
+        });
         let d = PyDict::new(py);
         d.set_item("failed", failed)?;
         d.set_item("newly_failed", newly)?;
@@ -727,36 +599,24 @@ impl GyroMonitor {
     /// The latched verdict.
     #[getter]
     fn failed(&self) -> bool {
-        match &self.inner {
-            GyroMonInner::F32(_, st) => st.failed(),
-            GyroMonInner::F64(_, st) => st.failed(),
-        }
+        prec!(&self.inner, |c| c.state.failed())
     }
 
     /// Its cause: `"none"`, `"inconsistent"`, `"frozen"` or `"silent"`.
     #[getter]
     fn fault(&self) -> &'static str {
-        gyro_fault_name(match &self.inner {
-            GyroMonInner::F32(_, st) => st.fault(),
-            GyroMonInner::F64(_, st) => st.fault(),
-        })
+        gyro_fault_name(prec!(&self.inner, |c| c.state.fault()))
     }
 
     /// Clears the verdict and the counts, keeping the witness warm (ground command).
     fn clear(&mut self) {
-        match &mut self.inner {
-            GyroMonInner::F32(_, st) => st.clear(),
-            GyroMonInner::F64(_, st) => st.clear(),
-        }
+        prec!(&mut self.inner, |c| c.state.clear());
     }
 
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            GyroMonInner::F32(..) => "f32",
-            GyroMonInner::F64(..) => "f64",
-        }
+        self.inner.precision()
     }
 }
 

@@ -1,17 +1,17 @@
-//! Wrappers of `adcs_core::guidance` (branch `py3`): seed A's quintic quaternion program (`Quintic`, plan and
+//! Wrappers of `adcs_core::guidance` (Python `adcs.guidance`): seed A's quintic quaternion program (`Quintic`, plan and
 //! evaluate, vectorised over times), the inverse-dynamics torque of seed A eq. (9) (`InverseDynamics`, with
 //! the onboard `GgAeroModel` or no disturbance), duty-cycle re-planning (`Replan`, variants 1/2 with the
 //! terminal hold), and the Fourier torque programme with its energy (`FourierProgram`).
 //!
 //! Quaternions are `q_ob` (body → orbital, scalar first); rates relative to the orbital frame are
 //! `omega_rel_b`. Planning returns `None` where Rust returns `None` (non-finite input, non-positive
-//! duration); evaluation reports an unusable point with `valid = False` (NaN values) rather than raising,
-//! as the flight code reports it in its status.
+//! duration); vectorised evaluation reports an unusable point with `valid = False` (NaN values) in that
+//! row rather than raising, as the flight code reports it in its status.
 
 use crate::arrays::{Col, arg, arg_nonfinite, fixed, map, scalar, split, to_f64_array, vec3_any};
+use crate::convert::{flagged, opt_q4, opt_vec3, put, q_of, q4_any, to_f64, v3, vec3_or_zero};
 use crate::errors::{ConfigResultExt, config_error, input_error};
-use crate::laws::{q_of, q4_any};
-use crate::magnetic_laws::{precision_error, to_f64, v3};
+use crate::precision::{Prec, prec, prec_map, prec_new};
 use adcs_core::ConfigError;
 use adcs_core::Real;
 use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
@@ -34,23 +34,11 @@ fn q4<T: Real>(q: &Quaternion<T>) -> [f64; 4] {
     [q.w.to_f64(), q.i.to_f64(), q.j.to_f64(), q.k.to_f64()]
 }
 
-fn put(out: &mut [f64], vals: impl IntoIterator<Item = f64>) {
-    for (o, x) in out.iter_mut().zip(vals) {
-        *o = x;
-    }
-}
-
 /// A finite row quaternion, normalised, or `Err` (for the model functions, which reject bad input).
 fn unit_row<T: Real>(row: &[f64]) -> Result<UnitQuaternion<T>, String> {
     let [w, x, y, z] = fixed::<4>(row)?;
     quat::from_wxyz(T::lit(w), T::lit(x), T::lit(y), T::lit(z))
         .ok_or_else(|| "not a rotation: quaternion norm below 1e-6".to_owned())
-}
-
-fn opt_vec3(o: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<[f64; 3]> {
-    o.map(|v| vec3_any(v, name))
-        .transpose()
-        .map(|v| v.unwrap_or([0.0; 3]))
 }
 
 fn boundary<T: Real>(q: [f64; 4], w: [f64; 3], wd: [f64; 3]) -> BoundaryState<T> {
@@ -63,11 +51,8 @@ fn boundary<T: Real>(q: [f64; 4], w: [f64; 3], wd: [f64; 3]) -> BoundaryState<T>
 
 // --- quintic ------------------------------------------------------------------------------------------
 
-#[derive(Clone, Copy)]
-enum QInner {
-    F32(CoreQuintic<f32>),
-    F64(CoreQuintic<f64>),
-}
+/// A quintic program in either precision.
+type QInner = Prec<CoreQuintic<f32>, CoreQuintic<f64>>;
 
 /// Columns of a program point: `q_ob, qdot, qddot (4)`, `omega_rel_b, omega_dot_rel_b (3)`, `valid`.
 const POINT_COLS: &[(&str, Col)] = &[
@@ -100,17 +85,14 @@ fn point_row<T: Real>(p: Option<ProgramPoint<T>>, out: &mut [f64]) {
 /// Seed A's quintic quaternion program (`adcs_core::guidance::quintic::Quintic`), eqs. (7)–(8): a quintic
 /// per component with closed-form coefficients from `q, q̇, q̈` at both ends, normalised on evaluation. Build
 /// one with `Quintic.plan(...)` or `Quintic.plan_from_derivatives(...)`.
-#[pyclass(module = "adcs", name = "Quintic", frozen)]
+#[pyclass(module = "adcs.guidance", name = "Quintic", frozen)]
 pub struct Quintic {
     inner: QInner,
 }
 
 impl Quintic {
     fn precision_str(&self) -> &'static str {
-        match self.inner {
-            QInner::F32(_) => "f32",
-            QInner::F64(_) => "f64",
-        }
+        self.inner.precision()
     }
 }
 
@@ -137,26 +119,19 @@ impl Quintic {
     ) -> PyResult<Option<Self>> {
         let q0 = q4_any(py, q_start_ob, "q_start_ob")?;
         let qk = q4_any(py, q_end_ob, "q_end_ob")?;
-        let w0 = opt_vec3(omega_rel_start_b, "omega_rel_start_b")?;
-        let wd0 = opt_vec3(omega_dot_rel_start_b, "omega_dot_rel_start_b")?;
-        let wk = opt_vec3(omega_rel_end_b, "omega_rel_end_b")?;
-        let wdk = opt_vec3(omega_dot_rel_end_b, "omega_dot_rel_end_b")?;
-        let inner = match precision {
-            "f64" => CoreQuintic::plan(
-                &boundary::<f64>(q0, w0, wd0),
-                &boundary(qk, wk, wdk),
-                t_start_s,
-                duration_s,
-            )
-            .map(QInner::F64),
-            "f32" => CoreQuintic::plan(
-                &boundary::<f32>(q0, w0, wd0),
-                &boundary(qk, wk, wdk),
-                t_start_s as f32,
-                duration_s as f32,
-            )
-            .map(QInner::F32),
-            other => return Err(precision_error(py, other)),
+        let w0 = vec3_or_zero(omega_rel_start_b, "omega_rel_start_b")?;
+        let wd0 = vec3_or_zero(omega_dot_rel_start_b, "omega_dot_rel_start_b")?;
+        let wk = vec3_or_zero(omega_rel_end_b, "omega_rel_end_b")?;
+        let wdk = vec3_or_zero(omega_dot_rel_end_b, "omega_dot_rel_end_b")?;
+        let inner: Prec<_, _> = prec_new!(py, precision, |T| CoreQuintic::plan(
+            &boundary::<T>(q0, w0, wd0),
+            &boundary(qk, wk, wdk),
+            T::lit(t_start_s),
+            T::lit(duration_s),
+        ));
+        let inner = match inner {
+            Prec::F32(p) => p.map(Prec::F32),
+            Prec::F64(p) => p.map(Prec::F64),
         };
         Ok(inner.map(|inner| Self { inner }))
     }
@@ -194,17 +169,17 @@ impl Quintic {
         fn qs<T: Real>(r: [[f64; 4]; 3]) -> [Quaternion<T>; 3] {
             r.map(|[w, x, y, z]| Quaternion::new(T::lit(w), T::lit(x), T::lit(y), T::lit(z)))
         }
-        let inner = match precision {
-            "f64" => CoreQuintic::plan_from_derivatives(qs::<f64>(s), qs(e), t_start_s, duration_s)
-                .map(QInner::F64),
-            "f32" => CoreQuintic::plan_from_derivatives(
-                qs::<f32>(s),
+        let inner: Prec<_, _> = prec_new!(py, precision, |T| {
+            CoreQuintic::plan_from_derivatives(
+                qs::<T>(s),
                 qs(e),
-                t_start_s as f32,
-                duration_s as f32,
+                T::lit(t_start_s),
+                T::lit(duration_s),
             )
-            .map(QInner::F32),
-            other => return Err(precision_error(py, other)),
+        });
+        let inner = match inner {
+            Prec::F32(p) => p.map(Prec::F32),
+            Prec::F64(p) => p.map(Prec::F64),
         };
         Ok(inner.map(|inner| Self { inner }))
     }
@@ -226,10 +201,7 @@ impl Quintic {
             &[19],
             |[t], out: &mut [f64]| {
                 let t = scalar(t)?;
-                match &inner {
-                    QInner::F32(p) => point_row(p.evaluate(t as f32), out),
-                    QInner::F64(p) => point_row(p.evaluate(t), out),
-                }
+                prec!(&inner, |p, T| point_row(p.evaluate(T::lit(t)), out));
                 Ok(())
             },
         )?;
@@ -250,10 +222,11 @@ impl Quintic {
             &[3, 4],
             |[t], out: &mut [f64]| {
                 let t = scalar(t)?;
-                let v: Vec<f64> = match &inner {
-                    QInner::F32(p) => p.evaluate_raw(t as f32).iter().flat_map(q4).collect(),
-                    QInner::F64(p) => p.evaluate_raw(t).iter().flat_map(q4).collect(),
-                };
+                let v: Vec<f64> = prec!(&inner, |p, T| p
+                    .evaluate_raw(T::lit(t))
+                    .iter()
+                    .flat_map(q4)
+                    .collect());
                 put(out, v);
                 Ok(())
             },
@@ -264,20 +237,14 @@ impl Quintic {
     /// The same polynomial in powers of absolute time (seed A variant 1, eqs. (13)–(14)).
     fn to_absolute_time(&self) -> Self {
         Self {
-            inner: match self.inner {
-                QInner::F32(p) => QInner::F32(p.to_absolute_time()),
-                QInner::F64(p) => QInner::F64(p.to_absolute_time()),
-            },
+            inner: prec_map!(self.inner, |p| p.to_absolute_time()),
         }
     }
 
     /// Coefficients `c₀..c₅` (6, 4), scalar part first.
     #[getter]
     fn coeff<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let v: Vec<f64> = match &self.inner {
-            QInner::F32(p) => p.coeff.iter().flat_map(q4).collect(),
-            QInner::F64(p) => p.coeff.iter().flat_map(q4).collect(),
-        };
+        let v: Vec<f64> = prec!(&self.inner, |p| p.coeff.iter().flat_map(q4).collect());
         let a = numpy::ndarray::ArrayD::from_shape_vec(numpy::ndarray::IxDyn(&[6, 4]), v)
             .map_err(|e| input_error(py, format!("internal shape error: {e}")))?;
         Ok(numpy::IntoPyArray::into_pyarray(a, py))
@@ -286,37 +253,25 @@ impl Quintic {
     /// Origin of the power basis (s).
     #[getter]
     fn t_origin_s(&self) -> f64 {
-        match &self.inner {
-            QInner::F32(p) => p.t_origin_s.to_f64(),
-            QInner::F64(p) => p.t_origin_s,
-        }
+        prec!(&self.inner, |p| p.t_origin_s.to_f64())
     }
 
     /// Start of validity (s).
     #[getter]
     fn t_start_s(&self) -> f64 {
-        match &self.inner {
-            QInner::F32(p) => p.t_start_s.to_f64(),
-            QInner::F64(p) => p.t_start_s,
-        }
+        prec!(&self.inner, |p| p.t_start_s.to_f64())
     }
 
     /// End of validity (s).
     #[getter]
     fn t_end_s(&self) -> f64 {
-        match &self.inner {
-            QInner::F32(p) => p.t_end_s.to_f64(),
-            QInner::F64(p) => p.t_end_s,
-        }
+        prec!(&self.inner, |p| p.t_end_s.to_f64())
     }
 
     /// `t_end_s − t_start_s` (s).
     #[getter]
     fn duration_s(&self) -> f64 {
-        match &self.inner {
-            QInner::F32(p) => p.duration_s().to_f64(),
-            QInner::F64(p) => p.duration_s(),
-        }
+        prec!(&self.inner, |p| p.duration_s().to_f64())
     }
 
     /// `"f32"` or `"f64"`.
@@ -338,16 +293,13 @@ impl Quintic {
 
 // --- disturbance model and inverse dynamics -----------------------------------------------------------
 
-#[derive(Clone, Copy)]
-enum GgInner {
-    F32(CoreGgAero<f32>),
-    F64(CoreGgAero<f64>),
-}
+/// The disturbance model in either precision.
+type GgInner = Prec<CoreGgAero<f32>, CoreGgAero<f64>>;
 
 /// Onboard gravity-gradient (A-u2) + box aerodynamic (A-u3) torque model of seed A on a circular orbit
 /// (`adcs_core::guidance::inverse_dynamics::GgAeroModel`): `M_gr = 3ω₀² ê_r × (J ê_r)`,
 /// `M_a = −drag_force_n · S̃ · (r_d × v̂)`. The torque methods are vectorised over attitudes `q_ob` (..., 4).
-#[pyclass(module = "adcs", name = "GgAeroModel", frozen)]
+#[pyclass(module = "adcs.guidance", name = "GgAeroModel", frozen)]
 pub struct GgAeroModel {
     inner: GgInner,
 }
@@ -382,11 +334,7 @@ impl GgAeroModel {
                 .cfg(py, "GgAeroModel")
         }
         let (w0, f, a, b) = (orbit_rate_rad_s, drag_force_n, lx_over_ly, lx_over_lz);
-        let inner = match precision {
-            "f64" => GgInner::F64(mk(py, j, w0, f, a, b, r)?),
-            "f32" => GgInner::F32(mk(py, j, w0, f, a, b, r)?),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| mk::<T>(py, j, w0, f, a, b, r)?);
         Ok(Self { inner })
     }
 
@@ -420,10 +368,7 @@ impl GgAeroModel {
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            GgInner::F32(_) => "f32",
-            GgInner::F64(_) => "f64",
-        }
+        self.inner.precision()
     }
 }
 
@@ -448,10 +393,7 @@ impl GgAeroModel {
             [arg(q_ob, "q_ob", &[4])],
             &[3],
             |[q], out: &mut [f64]| {
-                let v = match &inner {
-                    GgInner::F32(m) => one(m, &unit_row::<f32>(q)?, which),
-                    GgInner::F64(m) => one(m, &unit_row::<f64>(q)?, which),
-                };
+                let v = prec!(&inner, |m, T| one(m, &unit_row::<T>(q)?, which));
                 put(out, v);
                 Ok(())
             },
@@ -464,12 +406,6 @@ impl GgAeroModel {
 struct IdCore<T: Real> {
     cfg: InverseDynamicsConfig<T>,
     model: Option<CoreGgAero<T>>,
-}
-
-#[derive(Clone, Copy)]
-enum IdInner {
-    F32(IdCore<f32>),
-    F64(IdCore<f64>),
 }
 
 const ID_COLS: &[(&str, Col)] = &[
@@ -496,6 +432,48 @@ fn id_row<T: Real>(c: &IdCore<T>, p: &ProgramPoint<T>, t: T, out: &mut [f64]) {
     );
 }
 
+/// A wrapper core that compensates an onboard disturbance model.
+trait Compensates<T: Real> {
+    fn set_model(&mut self, m: CoreGgAero<T>);
+}
+
+impl<T: Real> Compensates<T> for IdCore<T> {
+    fn set_model(&mut self, m: CoreGgAero<T>) {
+        self.model = Some(m);
+    }
+}
+
+impl<T: Real> Compensates<T> for Box<RpCore<T>> {
+    fn set_model(&mut self, m: CoreGgAero<T>) {
+        self.model = Some(m);
+    }
+}
+
+/// `inner` compensating `model` (if given), which must have the same precision.
+fn with_model<A: Compensates<f32>, B: Compensates<f64>>(
+    py: Python<'_>,
+    inner: Prec<A, B>,
+    model: Option<&GgAeroModel>,
+) -> PyResult<Prec<A, B>> {
+    let Some(m) = model else {
+        return Ok(inner);
+    };
+    match inner.zip(m.inner) {
+        Some(Prec::F32((mut c, m))) => {
+            c.set_model(m);
+            Ok(Prec::F32(c))
+        }
+        Some(Prec::F64((mut c, m))) => {
+            c.set_model(m);
+            Ok(Prec::F64(c))
+        }
+        None => Err(input_error(
+            py,
+            "`model` must have the same precision as the law",
+        )),
+    }
+}
+
 fn point_of<T: Real>(q: [f64; 4], w: [f64; 3], wd: [f64; 3]) -> ProgramPoint<T> {
     let b = boundary::<T>(q, w, wd);
     let [_, qdot, qddot] = b.derivatives(false);
@@ -515,9 +493,9 @@ fn invalid_id_row(out: &mut [f64]) {
 /// Inverse-dynamics control torque of seed A eq. (9) in the (A-d3) form
 /// (`adcs_core::guidance::inverse_dynamics::torque`): `M = J (ω̇_rel + ω_orb × ω_rel) + ω × Jω − M_dist`,
 /// with `ω_orb = A(q_ob)(0, ω₀, 0)`, compensating `model` (a `GgAeroModel`) or nothing.
-#[pyclass(module = "adcs", name = "InverseDynamics", frozen)]
+#[pyclass(module = "adcs.guidance", name = "InverseDynamics", frozen)]
 pub struct InverseDynamics {
-    inner: IdInner,
+    inner: Prec<IdCore<f32>, IdCore<f64>>,
 }
 
 #[pymethods]
@@ -532,28 +510,12 @@ impl InverseDynamics {
         precision: &str,
     ) -> PyResult<Self> {
         let j = vec3_any(inertia_kgm2, "inertia_kgm2")?;
-        let mismatch = || input_error(py, "`model` must have the same precision as the law");
-        let inner = match precision {
-            "f64" => IdInner::F64(IdCore {
-                cfg: InverseDynamicsConfig::new(v3(j), orbit_rate_rad_s)
-                    .cfg(py, "InverseDynamicsConfig")?,
-                model: match model.map(|m| m.inner) {
-                    None => None,
-                    Some(GgInner::F64(m)) => Some(m),
-                    Some(GgInner::F32(_)) => return Err(mismatch()),
-                },
-            }),
-            "f32" => IdInner::F32(IdCore {
-                cfg: InverseDynamicsConfig::new(v3(j), orbit_rate_rad_s as f32)
-                    .cfg(py, "InverseDynamicsConfig")?,
-                model: match model.map(|m| m.inner) {
-                    None => None,
-                    Some(GgInner::F32(m)) => Some(m),
-                    Some(GgInner::F64(_)) => return Err(mismatch()),
-                },
-            }),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| IdCore::<T> {
+            cfg: InverseDynamicsConfig::new(v3(j), T::lit(orbit_rate_rad_s))
+                .cfg(py, "InverseDynamicsConfig")?,
+            model: None,
+        });
+        let inner = with_model(py, inner, model)?;
         Ok(Self { inner })
     }
 
@@ -583,10 +545,12 @@ impl InverseDynamics {
             &[13],
             |[q, w, wd, t], out: &mut [f64]| {
                 let (q, w, wd, t) = (fixed::<4>(q)?, fixed::<3>(w)?, fixed::<3>(wd)?, scalar(t)?);
-                match &inner {
-                    IdInner::F32(c) => id_row(c, &point_of(q, w, wd), t as f32, out),
-                    IdInner::F64(c) => id_row(c, &point_of(q, w, wd), t, out),
-                }
+                prec!(&inner, |c, T| id_row(
+                    c,
+                    &point_of(q, w, wd),
+                    T::lit(t),
+                    out
+                ));
                 Ok(())
             },
         )?;
@@ -603,33 +567,20 @@ impl InverseDynamics {
         program: &Quintic,
         t_s: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (inner, prog) = (self.inner, program.inner);
-        if !matches!(
-            (&inner, &prog),
-            (IdInner::F32(_), QInner::F32(_)) | (IdInner::F64(_), QInner::F64(_))
-        ) {
-            return Err(input_error(
-                py,
-                "`program` must have the same precision as the law",
-            ));
-        }
+        let pair = self
+            .inner
+            .zip(program.inner)
+            .ok_or_else(|| input_error(py, "`program` must have the same precision as the law"))?;
         let m = map(
             py,
             [arg_nonfinite(t_s, "t_s", &[])],
             &[13],
             |[t], out: &mut [f64]| {
                 let t = scalar(t)?;
-                match (&inner, &prog) {
-                    (IdInner::F32(c), QInner::F32(p)) => match p.evaluate(t as f32) {
-                        Some(pt) => id_row(c, &pt, t as f32, out),
-                        None => invalid_id_row(out),
-                    },
-                    (IdInner::F64(c), QInner::F64(p)) => match p.evaluate(t) {
-                        Some(pt) => id_row(c, &pt, t, out),
-                        None => invalid_id_row(out),
-                    },
-                    _ => invalid_id_row(out),
-                }
+                prec!(&pair, |(c, p), T| match p.evaluate(T::lit(t)) {
+                    Some(pt) => id_row(c, &pt, T::lit(t), out),
+                    None => invalid_id_row(out),
+                });
                 Ok(())
             },
         )?;
@@ -639,10 +590,7 @@ impl InverseDynamics {
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            IdInner::F32(_) => "f32",
-            IdInner::F64(_) => "f64",
-        }
+        self.inner.precision()
     }
 }
 
@@ -680,11 +628,6 @@ struct RpCore<T: Real> {
     model: Option<CoreGgAero<T>>,
 }
 
-enum RpInner {
-    F32(Box<RpCore<f32>>),
-    F64(Box<RpCore<f64>>),
-}
-
 /// Config arguments of `Replan` in f64.
 struct RpArgs {
     variant: ReplanVariant,
@@ -704,11 +647,7 @@ struct RpArgs {
     max_torque: [f64; 3],
 }
 
-fn rp_core<T: Real>(
-    py: Python<'_>,
-    a: &RpArgs,
-    model: Option<CoreGgAero<T>>,
-) -> PyResult<RpCore<T>> {
+fn rp_core<T: Real>(py: Python<'_>, a: &RpArgs) -> PyResult<RpCore<T>> {
     let j = v3::<T>(a.inertia);
     let mut hold = TrackingConfig::new(
         Matrix3::from_diagonal(&j),
@@ -741,7 +680,7 @@ fn rp_core<T: Real>(
     Ok(RpCore {
         cfg: ReplanConfig::new(&params).cfg(py, "ReplanConfig")?,
         state: ReplanState::default(),
-        model,
+        model: None,
     })
 }
 
@@ -754,12 +693,13 @@ struct RpOut {
     status: u32,
 }
 
-fn rp_step<T: Real>(c: &mut RpCore<T>, q: [f64; 4], w: [f64; 3], av: bool, rv: bool) -> RpOut {
+fn rp_step<T: Real>(c: &mut RpCore<T>, q: Option<[f64; 4]>, w: Option<[f64; 3]>) -> RpOut {
+    let (omega_ib_b, rate_valid) = flagged(w);
     let input = ReplanInput {
-        q_ob: q_of(q),
-        omega_ib_b: v3(w),
-        attitude_valid: av,
-        rate_valid: rv,
+        q_ob: q.map_or_else(UnitQuaternion::identity, q_of),
+        omega_ib_b,
+        attitude_valid: q.is_some(),
+        rate_valid,
     };
     let o = match &c.model {
         Some(m) => rp::step(&c.cfg, &mut c.state, &input, m),
@@ -782,9 +722,9 @@ fn rp_step<T: Real>(c: &mut RpCore<T>, q: [f64; 4], w: [f64; 3], av: bool, rv: b
 /// torque is commanded; once the remaining time is ≤ `handover_remaining_s` (and from `duration_s` on) a
 /// quaternion-feedback hold (`hold_kp`, `hold_kd`, optional `hold_ki`) regulates to the target.
 /// `step(q_ob, omega_ib_b, ...)` is called every `dt_s`.
-#[pyclass(module = "adcs", name = "Replan")]
+#[pyclass(module = "adcs.guidance", name = "Replan")]
 pub struct Replan {
-    inner: RpInner,
+    inner: Prec<Box<RpCore<f32>>, Box<RpCore<f64>>>,
 }
 
 #[pymethods]
@@ -853,8 +793,8 @@ impl Replan {
             duration_s,
             dt_s,
             q_target: q4_any(py, q_target_ob, "q_target_ob")?,
-            w_target: opt_vec3(omega_rel_target_b, "omega_rel_target_b")?,
-            wd_target: opt_vec3(omega_dot_rel_target_b, "omega_dot_rel_target_b")?,
+            w_target: vec3_or_zero(omega_rel_target_b, "omega_rel_target_b")?,
+            wd_target: vec3_or_zero(omega_dot_rel_target_b, "omega_dot_rel_target_b")?,
             handover_remaining_s,
             inertia: vec3_any(inertia_kgm2, "inertia_kgm2")?,
             orbit_rate: orbit_rate_rad_s,
@@ -863,50 +803,26 @@ impl Replan {
             integral,
             max_torque: vec3_any(max_torque_b_nm, "max_torque_b_nm")?,
         };
-        let mismatch = || input_error(py, "`model` must have the same precision as the law");
-        let inner = match precision {
-            "f64" => RpInner::F64(Box::new(rp_core(
-                py,
-                &a,
-                match model.map(|m| m.inner) {
-                    None => None,
-                    Some(GgInner::F64(m)) => Some(m),
-                    Some(GgInner::F32(_)) => return Err(mismatch()),
-                },
-            )?)),
-            "f32" => RpInner::F32(Box::new(rp_core(
-                py,
-                &a,
-                match model.map(|m| m.inner) {
-                    None => None,
-                    Some(GgInner::F32(m)) => Some(m),
-                    Some(GgInner::F64(_)) => return Err(mismatch()),
-                },
-            )?)),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| Box::new(rp_core::<T>(py, &a)?));
+        let inner = with_model(py, inner, model)?;
         Ok(Self { inner })
     }
 
     /// One guidance step on the estimates `q_ob` (body → orbital) and `omega_ib_b` (absolute rate, rad/s);
-    /// never fails on values (NaN → the status names the input; no re-plan; the current program goes on).
+    /// either `None` when unavailable. Never fails on values (NaN or `None` → the status names the input;
+    /// no re-plan; the current program goes on).
     /// Returns `torque_b_nm`, `phase` (`"program"` or `"hold"`), `replanned`, `q_ob_program`,
     /// `omega_rel_b_program`, `status`.
-    #[pyo3(signature = (q_ob, omega_ib_b, attitude_valid = true, rate_valid = true))]
+    #[pyo3(signature = (q_ob, omega_ib_b))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        q_ob: &Bound<'py, PyAny>,
-        omega_ib_b: &Bound<'py, PyAny>,
-        attitude_valid: bool,
-        rate_valid: bool,
+        q_ob: Option<&Bound<'py, PyAny>>,
+        omega_ib_b: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let q = q4_any(py, q_ob, "q_ob")?;
-        let w = vec3_any(omega_ib_b, "omega_ib_b")?;
-        let o = match &mut self.inner {
-            RpInner::F32(c) => rp_step(c, q, w, attitude_valid, rate_valid),
-            RpInner::F64(c) => rp_step(c, q, w, attitude_valid, rate_valid),
-        };
+        let q = opt_q4(py, q_ob, "q_ob")?;
+        let w = opt_vec3(omega_ib_b, "omega_ib_b")?;
+        let o = prec!(&mut self.inner, |c| rp_step(c, q, w));
         let d = PyDict::new(py);
         d.set_item("torque_b_nm", PyArray1::from_slice(py, &o.torque))?;
         d.set_item("phase", if o.hold { "hold" } else { "program" })?;
@@ -919,21 +835,18 @@ impl Replan {
 
     /// Back to the manoeuvre start (no program, hold integrator zeroed).
     fn reset(&mut self) {
-        match &mut self.inner {
-            RpInner::F32(c) => c.state = ReplanState::default(),
-            RpInner::F64(c) => c.state = ReplanState::default(),
-        }
+        prec!(&mut self.inner, |c| c.state = ReplanState::default())
     }
 
     /// The program being executed (`None` before the first plan).
     #[getter]
     fn program(&self) -> Option<Quintic> {
         match &self.inner {
-            RpInner::F32(c) => c.state.program.map(|p| Quintic {
-                inner: QInner::F32(p),
+            Prec::F32(c) => c.state.program.map(|p| Quintic {
+                inner: Prec::F32(p),
             }),
-            RpInner::F64(c) => c.state.program.map(|p| Quintic {
-                inner: QInner::F64(p),
+            Prec::F64(c) => c.state.program.map(|p| Quintic {
+                inner: Prec::F64(p),
             }),
         }
     }
@@ -941,37 +854,25 @@ impl Replan {
     /// Steps taken since the manoeuvre start.
     #[getter]
     fn steps(&self) -> u32 {
-        match &self.inner {
-            RpInner::F32(c) => c.state.step,
-            RpInner::F64(c) => c.state.step,
-        }
+        prec!(&self.inner, |c| c.state.step)
     }
 
     /// Number of segment starts handled.
     #[getter]
     fn segment(&self) -> u32 {
-        match &self.inner {
-            RpInner::F32(c) => c.state.segment,
-            RpInner::F64(c) => c.state.segment,
-        }
+        prec!(&self.inner, |c| c.state.segment)
     }
 
     /// Segment length `duration_s / n_skv` (s).
     #[getter]
     fn segment_s(&self) -> f64 {
-        match &self.inner {
-            RpInner::F32(c) => c.cfg.segment_s().to_f64(),
-            RpInner::F64(c) => c.cfg.segment_s(),
-        }
+        prec!(&self.inner, |c| c.cfg.segment_s().to_f64())
     }
 
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            RpInner::F32(_) => "f32",
-            RpInner::F64(_) => "f64",
-        }
+        self.inner.precision()
     }
 }
 
@@ -988,11 +889,6 @@ const MAX_RUN_STEPS: f64 = 1e7;
 struct FpCore<T: Real> {
     cfg: FourierConfig<T, MAX_HARMONICS>,
     state: FourierState<T>,
-}
-
-enum FpInner {
-    F32(Box<FpCore<f32>>),
-    F64(Box<FpCore<f64>>),
 }
 
 fn fp_core<T: Real>(
@@ -1076,9 +972,9 @@ fn fp_step<T: Real>(c: &mut FpCore<T>) -> FpOut {
 /// `M_j(t) = a₀ⱼ/2 + Σₙ aₙⱼ cos(π n t / t_k + ãₙⱼ)` on `[0, duration_s]`, with the energy of eq. (16),
 /// `E = ∫|M| dt`, accumulated per step of `dt_s` (rectangle rule on the held command). `amplitude_b_nm`
 /// and `phase_b_rad` are (m, 3), m ≤ 16; `max_torque_b_nm` an optional per-axis limit.
-#[pyclass(module = "adcs", name = "FourierProgram")]
+#[pyclass(module = "adcs.guidance", name = "FourierProgram")]
 pub struct FourierProgram {
-    inner: FpInner,
+    inner: Prec<Box<FpCore<f32>>, Box<FpCore<f64>>>,
     harmonics: usize,
     dt: f64,
 }
@@ -1114,11 +1010,9 @@ impl FourierProgram {
         let lim = max_torque_b_nm
             .map(|v| vec3_any(v, "max_torque_b_nm"))
             .transpose()?;
-        let inner = match precision {
-            "f64" => FpInner::F64(Box::new(fp_core(py, a0, &amp, &ph, duration_s, dt_s, lim)?)),
-            "f32" => FpInner::F32(Box::new(fp_core(py, a0, &amp, &ph, duration_s, dt_s, lim)?)),
-            other => return Err(precision_error(py, other)),
-        };
+        let inner = prec_new!(py, precision, |T| Box::new(fp_core::<T>(
+            py, a0, &amp, &ph, duration_s, dt_s, lim
+        )?));
         Ok(Self {
             inner,
             harmonics: amp.len(),
@@ -1129,10 +1023,7 @@ impl FourierProgram {
     /// One step: the series at `t = steps·dt_s`, saturated, energy accumulated. Returns `torque_b_nm`,
     /// `energy_nms`, `finished` (from `t ≥ duration_s` on: zero torque, energy frozen), `status`.
     fn step<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let o = match &mut self.inner {
-            FpInner::F32(c) => fp_step(c),
-            FpInner::F64(c) => fp_step(c),
-        };
+        let o = prec!(&mut self.inner, |c| fp_step(c));
         let d = PyDict::new(py);
         d.set_item("torque_b_nm", PyArray1::from_slice(py, &o.torque))?;
         d.set_item("energy_nms", o.energy)?;
@@ -1159,10 +1050,7 @@ impl FourierProgram {
         let limit = total as usize + 2;
         for _ in 0..limit {
             let k = self.steps();
-            let o = match &mut self.inner {
-                FpInner::F32(c) => fp_step(c),
-                FpInner::F64(c) => fp_step(c),
-            };
+            let o = prec!(&mut self.inner, |c| fp_step(c));
             if o.finished {
                 break;
             }
@@ -1197,13 +1085,7 @@ impl FourierProgram {
             &[3],
             |[t], out: &mut [f64]| {
                 let t = scalar(t)?;
-                put(
-                    out,
-                    match inner {
-                        FpInner::F32(c) => to_f64(&c.cfg.series(t as f32)),
-                        FpInner::F64(c) => to_f64(&c.cfg.series(t)),
-                    },
-                );
+                put(out, prec!(&inner, |c, T| to_f64(&c.cfg.series(T::lit(t)))));
                 Ok(())
             },
         )?
@@ -1212,37 +1094,25 @@ impl FourierProgram {
 
     /// Back to `t = 0`, energy zero.
     fn reset(&mut self) {
-        match &mut self.inner {
-            FpInner::F32(c) => c.state = FourierState::default(),
-            FpInner::F64(c) => c.state = FourierState::default(),
-        }
+        prec!(&mut self.inner, |c| c.state = FourierState::default())
     }
 
     /// Energy so far (N·m·s).
     #[getter]
     fn energy_nms(&self) -> f64 {
-        match &self.inner {
-            FpInner::F32(c) => c.state.energy_nms.to_f64(),
-            FpInner::F64(c) => c.state.energy_nms,
-        }
+        prec!(&self.inner, |c| c.state.energy_nms.to_f64())
     }
 
     /// Steps taken.
     #[getter]
     fn steps(&self) -> u32 {
-        match &self.inner {
-            FpInner::F32(c) => c.state.step,
-            FpInner::F64(c) => c.state.step,
-        }
+        prec!(&self.inner, |c| c.state.step)
     }
 
     /// `t_k` (s).
     #[getter]
     fn duration_s(&self) -> f64 {
-        match &self.inner {
-            FpInner::F32(c) => c.cfg.duration_s().to_f64(),
-            FpInner::F64(c) => c.cfg.duration_s(),
-        }
+        prec!(&self.inner, |c| c.cfg.duration_s().to_f64())
     }
 
     /// Step (s).
@@ -1260,10 +1130,7 @@ impl FourierProgram {
     /// `"f32"` or `"f64"`.
     #[getter]
     fn precision(&self) -> &'static str {
-        match self.inner {
-            FpInner::F32(_) => "f32",
-            FpInner::F64(_) => "f64",
-        }
+        self.inner.precision()
     }
 }
 

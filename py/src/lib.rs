@@ -1,40 +1,46 @@
 //! `adcs._adcs`: the Rust half of the `adcs` Python package (pyo3 + rust-numpy, abi3).
 //!
 //! Thin wrappers of the flight code. The Python package (`py/python/adcs/`) re-exports these under the Rust
-//! module names (`adcs.quat.multiply` is `quat_multiply` here) and adds the plotting helpers.
+//! module names (`adcs.math.quat.multiply` is `quat_multiply` here) and adds the plotting helpers; every
+//! class reports as its `__module__` the public module it is imported from.
 //!
-//! Layout: one Rust file per wrapped area, each with a `register(m)` called below.
-//! * `errors`: exception hierarchy (`AdcsError`, `ConfigError`, `InputError`, ...), Rust error conversion.
-//! * `arrays`: numpy conversion, shape checks, broadcasting and the row loop of vectorised functions.
-//! * `math`: `adcs_core::math` (quaternions, Φ, propagation, DCMs, seed A/B angles, saturation).
-//! * `propagator`: `AttitudePropagator`, the template of every stateful (law/estimator) wrapper.
-//! * `control`: `control::Status` bits, `DipoleCommand`, `Bdot`, the A&G gain, dipole allocation.
-//! * `estimation`: TRIAD and QUEST (functions over observation tuples), `Mekf` (stateful class).
-//! * `laws`: `QuaternionFeedback`, `Bcross`, `SunPointingSeedB`, `SafeSunSpin`, PD gain design, seed B `s⊥`.
-//! * `models`: IGRF-14 field (ECEF) and Sun direction (J2000), vectorised over epochs and points.
-//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo (GIL released while running; series as numpy).
-//! * `magnetic_laws`: `BdotBangBang`, `TimeSharing` (+ `Phase`, gate), `MomentumManagement`, `RodDrive`.
-//! * `guidance`: `Quintic`, `GgAeroModel`, `InverseDynamics`, `Replan`, `FourierProgram`, `orbit_rate_b`.
-//! * `env_models`: atmosphere densities (exponential, US-1976, NRLMSISE-00), `Sgp4`, environment torques
-//!   (gravity gradient, `BoxAero`, magnetic).
+//! Layout: one file per wrapped module of the flight crate, each with a `register(m)` called below, and
+//! the shared helpers in their own files.
+//! * `math`: `adcs_core::math` (quaternions, Φ, propagation and `AttitudePropagator`, DCMs, seed A/B
+//!   angles, saturation) → `adcs.math.*`.
+//! * `control`: `adcs_core::control` (the `Status` bits, every control law) → `adcs.control`.
+//! * `actuation`: `adcs_core::actuation` (`DipoleCommand`, allocation, rod drive and monitor) →
+//!   `adcs.actuation`.
+//! * `guidance`: `adcs_core::guidance` (quintic programs, inverse dynamics, re-planning, Fourier) →
+//!   `adcs.guidance`.
+//! * `estimation`: `adcs_core::estimation` (TRIAD, QUEST, MEKF, sensor monitors) → `adcs.estimation`.
+//! * `models`: `adcs_core::models` (IGRF-14, Sun, the flight SGP4) → `adcs.models`.
+//! * `sim_models`: the simulator's truth models (atmospheres, environment torques) → `adcs.models`.
+//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo → `adcs.sim`.
+//! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
+//!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
+//!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
 //!
-//! To add a wrapper: write it in a new file here with a `register`, call it from `_adcs` below, declare it
-//! in `python/adcs/_adcs.pyi`, re-export it in the Python facade, and test it in `py/tests/` (the stub
-//! test fails until the `.pyi` matches). No panic may cross the boundary: the crate denies `unwrap`,
-//! `expect`, `panic!` and indexing, as the flight crate does.
+//! To add a law: a generic `Core<T: Real>` and a class holding `Prec<Core<f32>, Core<f64>>` (see
+//! `precision`) in the file of its flight module, declared in `python/adcs/_adcs.pyi`, re-exported in the
+//! Python module of the same name with `#[pyclass(module = ...)]` naming it, and tested in `py/tests/`
+//! (the stub test fails until the `.pyi` matches, the module test until `__module__` does). No panic may
+//! cross the boundary: the crate denies `unwrap`, `expect`, `panic!` and indexing, as the flight crate
+//! does.
 
 mod arrays;
-mod control;
-mod env_models;
+mod convert;
 mod errors;
+mod precision;
+
+mod actuation;
+mod control;
 mod estimation;
 mod guidance;
-mod laws;
-mod magnetic_laws;
 mod math;
 mod models;
-mod propagator;
 mod sim;
+mod sim_models;
 
 use pyo3::prelude::*;
 
@@ -44,14 +50,12 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     math::register(m)?;
-    propagator::register(m)?;
     control::register(m)?;
-    estimation::register(m)?;
-    laws::register(m)?;
-    models::register(m)?;
-    sim::register(m)?;
-    magnetic_laws::register(m)?;
+    actuation::register(m)?;
     guidance::register(m)?;
-    env_models::register(m)?;
+    estimation::register(m)?;
+    models::register(m)?;
+    sim_models::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

@@ -1,10 +1,14 @@
-//! Wrappers of `adcs_core::math`: quaternions and Φ, propagation, DCMs, the seeds' angle sets, vector
-//! saturation. Every function is vectorised over leading axes (see `arrays`), takes and returns SI units
-//! and radians, and keeps the Rust name (with the Rust module as prefix; `adcs.quat` etc. re-export them
-//! without it).
+//! Wrappers of `adcs_core::math` (Python `adcs.math.*`): quaternions and Φ, propagation (functions and
+//! the sample-by-sample `AttitudePropagator`), DCMs, the seeds' angle sets, vector saturation. Every
+//! function is vectorised over leading axes (see `arrays`), takes and returns SI units and radians, and
+//! keeps the Rust name (with the Rust module as prefix; `adcs.math.quat` etc. re-export them without it).
 
-use crate::arrays::{Mapped, arg, arg_nonfinite, fixed, map, scalar, scalar_or_array};
-use crate::errors::input_error;
+use crate::arrays::{Mapped, arg, arg_nonfinite, fixed, map, scalar, scalar_or_array, vec3_any};
+use crate::convert::{opt_q4, q_wxyz, v3 as cv3};
+use crate::errors::{ConfigResultExt, input_error};
+use crate::precision::{Prec, prec, prec_new};
+use adcs_core::Real;
+use adcs_core::error::check;
 use adcs_core::math::angles_seed_a::{SeedAAngles, SeedASingularity, wrap_pi};
 use adcs_core::math::angles_seed_b::SeedBAngles;
 use adcs_core::math::{dcm, propagate, quat, vector};
@@ -699,6 +703,110 @@ pub fn vector_saturate_norm<'py>(
     .into_array(py)
 }
 
+// ----- AttitudePropagator ----------------------------------------------------------------------------
+
+/// Config + state of the sample-by-sample propagator in one scalar type.
+#[derive(Clone, Copy)]
+struct PropagatorCore<T: Real> {
+    dt_s: T,
+    q: UnitQuaternion<T>,
+    q0: UnitQuaternion<T>,
+}
+
+fn propagator_core<T: Real>(dt_s: f64, q0: [f64; 4]) -> Option<PropagatorCore<T>> {
+    let [w, x, y, z] = q0;
+    let q = quat::from_wxyz(T::lit(w), T::lit(x), T::lit(y), T::lit(z))?;
+    Some(PropagatorCore {
+        dt_s: T::lit(dt_s),
+        q,
+        q0: q,
+    })
+}
+
+/// Fixed-step attitude propagator: `q_ib ← q_ib ⊗ exp(½ ω_b dt)` per `step(omega_b)` (the Rust
+/// `math::propagate::propagate`), holding `dt_s` and the attitude. `precision` is `"f64"` or `"f32"`
+/// (the flight scalar type). The constructor validates with the core's checks (→ `adcs.ConfigError`
+/// naming the field); `step` cannot fail on values (the flight function reports a non-finite rate by
+/// returning `False`), only on a wrong shape.
+#[pyclass(module = "adcs.math.propagate", name = "AttitudePropagator")]
+pub struct AttitudePropagator {
+    inner: Prec<PropagatorCore<f32>, PropagatorCore<f64>>,
+    steps: u64,
+}
+
+#[pymethods]
+impl AttitudePropagator {
+    #[new]
+    #[pyo3(signature = (dt_s, q0 = None, *, precision = "f64"))]
+    fn new(
+        py: Python<'_>,
+        dt_s: f64,
+        q0: Option<&Bound<'_, PyAny>>,
+        precision: &str,
+    ) -> PyResult<Self> {
+        check::positive(dt_s, "dt_s").cfg(py, "AttitudePropagator")?;
+        let q = opt_q4(py, q0, "q0")?.unwrap_or([1.0, 0.0, 0.0, 0.0]);
+        let bad_q = || input_error(py, "`q0` is not a finite quaternion of nonzero norm");
+        let inner = prec_new!(py, precision, |T| propagator_core::<T>(dt_s, q)
+            .ok_or_else(bad_q)?);
+        Ok(Self { inner, steps: 0 })
+    }
+
+    /// Advances one step with body rate `omega_b` (rad/s, 3 floats). Returns False (state unchanged) for
+    /// a non-finite rate, as the Rust function does.
+    #[pyo3(signature = (omega_b))]
+    fn step(&mut self, omega_b: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let w = vec3_any(omega_b, "omega_b")?;
+        let ok = prec!(&mut self.inner, |c| propagate::propagate(
+            &mut c.q,
+            &cv3(w),
+            c.dt_s
+        ));
+        self.steps += u64::from(ok);
+        Ok(ok)
+    }
+
+    /// Restores the initial attitude and the step count.
+    fn reset(&mut self) {
+        prec!(&mut self.inner, |c| c.q = c.q0);
+        self.steps = 0;
+    }
+
+    /// Current attitude `q_ib`, scalar first, shape (4,).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        let q = prec!(&self.inner, |c| q_wxyz(&c.q));
+        numpy::PyArray1::from_slice(py, &q)
+    }
+
+    /// Fixed step (s).
+    #[getter]
+    fn dt_s(&self) -> f64 {
+        prec!(&self.inner, |c| c.dt_s.to_f64())
+    }
+
+    /// `"f32"` or `"f64"`.
+    #[getter]
+    fn precision(&self) -> &'static str {
+        self.inner.precision()
+    }
+
+    /// Number of successful steps since construction or `reset()`.
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "AttitudePropagator(dt_s={}, precision='{}', steps={})",
+            self.dt_s(),
+            self.precision(),
+            self.steps
+        )
+    }
+}
+
 /// Adds every function of this file to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(quat_from_wxyz, m)?)?;
@@ -732,5 +840,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(seed_b_a_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(vector_saturate_box, m)?)?;
     m.add_function(wrap_pyfunction!(vector_saturate_norm, m)?)?;
+    m.add_class::<AttitudePropagator>()?;
     Ok(())
 }

@@ -1,15 +1,20 @@
-//! Wrappers of `adcs_core::models` (branch `python2`), vectorised over times and points in f64 with the
-//! `arrays::map` row loop: the IGRF-14 field in ECEF and the Sun direction in J2000. Epochs are UTC
-//! seconds since 2000-01-01 12:00:00 UTC (`Epoch::from_seconds_since_j2000_utc`).
+//! Wrappers of `adcs_core::models` (Python `adcs.models`), vectorised over times and points in f64 with
+//! the `arrays::map` row loop: the IGRF-14 field in ECEF, the Sun direction in J2000, and the flight SGP4
+//! (`sgp4_near_earth`) with TEME, J2000 and ECEF states. Epochs are UTC seconds since
+//! 2000-01-01 12:00:00 UTC (`Epoch::from_seconds_since_j2000_utc`).
 
-use crate::arrays::{arg, map};
-use crate::errors::input_error;
+use crate::arrays::{Col, arg, arg_nonfinite, map, scalar, split};
+use crate::convert::put;
+use crate::errors::{ConfigResultExt, input_error};
 use adcs_core::models::igrf::{self, EpochValidity};
+use adcs_core::models::orbit_source::{OrbitState, Tle};
+use adcs_core::models::sgp4_near_earth::Sgp4 as FlightSgp4;
 use adcs_core::models::sun;
 use adcs_core::models::time::Epoch;
 use nalgebra::Vector3;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// Highest IGRF degree of the coefficient table.
 const IGRF_MAX_DEGREE: usize = 13;
@@ -114,8 +119,154 @@ pub fn models_sun_distance_m<'py>(
     .into_scalar_or_array(py)
 }
 
-/// Adds the functions to the module.
+// --- SGP4 ---------------------------------------------------------------------------------------------
+
+const STATE_COLS: &[(&str, Col)] = &[("r_m", Col::F(3)), ("v_mps", Col::F(3)), ("valid", Col::B)];
+
+fn state_row(s: &OrbitState, out: &mut [f64]) {
+    put(
+        out,
+        s.r_m
+            .iter()
+            .chain(s.v_mps.iter())
+            .copied()
+            .chain([if s.valid { 1.0 } else { 0.0 }]),
+    );
+}
+
+fn invalid_state() -> OrbitState {
+    OrbitState {
+        r_m: Vector3::zeros(),
+        v_mps: Vector3::zeros(),
+        valid: false,
+    }
+}
+
+/// The flight SGP4 (`adcs_core::models::sgp4_near_earth::Sgp4`: near-Earth SGP4 of Vallado et al. 2006,
+/// WGS-72, panic-free) from a two-line element set parsed by the flight parser (`orbit_source::Tle`). A
+/// TLE that does not parse, that SGP4 rejects, or whose period is 225 min or more (deep space, not
+/// implemented in flight) raises `adcs.ConfigError` naming the field (`line1.epoch`,
+/// `line2.eccentricity`, ...). State queries are vectorised over times and return `r_m`, `v_mps` (..., 3)
+/// and `valid` (False with a zero state where the propagation failed or the time is NaN).
+#[pyclass(module = "adcs.models", name = "Sgp4", frozen)]
+pub struct Sgp4 {
+    tle: Tle,
+    src: FlightSgp4,
+}
+
+impl Sgp4 {
+    fn states<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        name: &'static str,
+        f: impl Fn(&FlightSgp4, f64) -> OrbitState,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let m = map(
+            py,
+            [arg_nonfinite(t, name, &[])],
+            &[7],
+            |[x], out: &mut [f64]| {
+                state_row(&f(&self.src, scalar(x)?), out);
+                Ok(())
+            },
+        )?;
+        split(py, m, STATE_COLS)
+    }
+}
+
+fn at_epoch(src: &FlightSgp4, s: f64, f: impl Fn(&FlightSgp4, Epoch) -> OrbitState) -> OrbitState {
+    match Epoch::from_seconds_since_j2000_utc(s) {
+        Ok(e) => f(src, e),
+        Err(_) => invalid_state(),
+    }
+}
+
+#[pymethods]
+impl Sgp4 {
+    #[new]
+    #[pyo3(signature = (line1, line2))]
+    fn new(py: Python<'_>, line1: &str, line2: &str) -> PyResult<Self> {
+        let tle =
+            Tle::parse(line1.trim_end().as_bytes(), line2.trim_end().as_bytes()).cfg(py, "Tle")?;
+        let src = FlightSgp4::new(&tle).cfg(py, "Sgp4")?;
+        Ok(Self { tle, src })
+    }
+
+    /// TEME state `minutes` after the element epoch (float or array).
+    #[pyo3(signature = (minutes))]
+    fn state_teme_minutes<'py>(
+        &self,
+        py: Python<'py>,
+        minutes: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.states(py, minutes, "minutes", |s, m| s.state_teme_minutes(m))
+    }
+
+    /// TEME state at `epoch_utc_s` (UTC seconds since J2000; float or array).
+    #[pyo3(signature = (epoch_utc_s))]
+    fn state_teme<'py>(
+        &self,
+        py: Python<'py>,
+        epoch_utc_s: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.states(py, epoch_utc_s, "epoch_utc_s", |s, t| {
+            at_epoch(s, t, |s, e| s.state_teme(e))
+        })
+    }
+
+    /// J2000 state at `epoch_utc_s` (TEME → J2000 with IAU-76/80 precession-nutation).
+    #[pyo3(signature = (epoch_utc_s))]
+    fn state_j2000<'py>(
+        &self,
+        py: Python<'py>,
+        epoch_utc_s: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.states(py, epoch_utc_s, "epoch_utc_s", |s, t| {
+            at_epoch(s, t, |s, e| s.state_j2000(e))
+        })
+    }
+
+    /// ECEF state at `epoch_utc_s` (velocity relative to the rotating Earth).
+    #[pyo3(signature = (epoch_utc_s))]
+    fn state_ecef<'py>(
+        &self,
+        py: Python<'py>,
+        epoch_utc_s: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.states(py, epoch_utc_s, "epoch_utc_s", |s, t| {
+            at_epoch(s, t, |s, e| s.state_ecef(e))
+        })
+    }
+
+    /// Epoch of the elements, UTC seconds since J2000.
+    #[getter]
+    fn epoch_utc_s(&self) -> f64 {
+        self.tle.epoch.seconds_since_j2000_utc()
+    }
+
+    /// The parsed mean elements: `norad_id`, `bstar`, `inclination_rad`, `raan_rad`, `eccentricity`,
+    /// `arg_perigee_rad`, `mean_anomaly_rad`, `mean_motion_rev_per_day`, `epoch_utc_s`.
+    #[getter]
+    fn elements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = &self.tle;
+        let d = PyDict::new(py);
+        d.set_item("norad_id", t.norad_id)?;
+        d.set_item("bstar", t.bstar)?;
+        d.set_item("inclination_rad", t.inclination_rad)?;
+        d.set_item("raan_rad", t.raan_rad)?;
+        d.set_item("eccentricity", t.eccentricity)?;
+        d.set_item("arg_perigee_rad", t.arg_perigee_rad)?;
+        d.set_item("mean_anomaly_rad", t.mean_anomaly_rad)?;
+        d.set_item("mean_motion_rev_per_day", t.mean_motion_rev_per_day)?;
+        d.set_item("epoch_utc_s", self.epoch_utc_s())?;
+        Ok(d)
+    }
+}
+
+/// Adds the functions and classes to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Sgp4>()?;
     m.add_function(wrap_pyfunction!(models_igrf_field_ecef, m)?)?;
     m.add_function(wrap_pyfunction!(models_sun_j2000, m)?)?;
     m.add_function(wrap_pyfunction!(models_sun_distance_m, m)?)?;

@@ -48,11 +48,11 @@ def test_bdot_saturates_within_limits():
     assert np.all(np.abs(c.dipole_b_am2) <= np.array(LIM) * (1 + 1e-12))
 
 
-@pytest.mark.parametrize("sample, valid", [([np.nan, 0.0, 0.0], True), ([2e-5, 0.0, 0.0], False)])
-def test_bdot_invalid_sample_gives_zero_and_status(sample, valid):
+@pytest.mark.parametrize("sample", [[np.nan, 0.0, 0.0], None])
+def test_bdot_invalid_sample_gives_zero_and_status(sample):
     law = make()
     law.step([2e-5, 1e-5, 0.0])
-    c = law.step(sample, valid=valid)
+    c = law.step(sample)
     np.testing.assert_array_equal(c.dipole_b_am2, 0.0)
     assert Status(c.status) & Status.FIELD_INVALID or Status(c.status) & Status.STALE
 

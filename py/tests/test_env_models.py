@@ -190,6 +190,25 @@ def test_sgp4_invalid_time_and_bad_tle():
         Sgp4("", "")
 
 
+def _checksum(line):
+    s = sum(int(c) if c.isdigit() else (1 if c == "-" else 0) for c in line[:68])
+    return line[:68] + str(s % 10)
+
+
+def test_sgp4_is_the_flight_near_earth_propagator():
+    # The flight SGP4 (core `sgp4_near_earth`) implements the near-Earth theory only: a 12 h (GPS-like)
+    # orbit, which a full SGP4/SDP4 would propagate with the deep-space terms, is refused with the field
+    # and the 225 min limit named (Vallado et al. 2006 switch to SDP4 at a 225 min period).
+    l1, l2 = _tles()[0]
+    l2_12h = _checksum(l2[:52] + " 2.00563000" + l2[63:])
+    with pytest.raises(adcs.ConfigError) as e:
+        Sgp4(l1, l2_12h)
+    assert e.value.field == "tle.mean_motion_rev_per_day" and "225 min" in e.value.allowed
+    # Just below the limit (6.5 rev/day: 221.5 min) is accepted and propagates.
+    ok = Sgp4(l1, _checksum(l2[:52] + " 6.50000000" + l2[63:]))
+    assert ok.state_teme_minutes(0.0)["valid"] is True
+
+
 # --- torques ----------------------------------------------------------------------------------------
 J_FULL = np.array([[0.03, 0.001, -0.002], [0.001, 0.04, 0.0015], [-0.002, 0.0015, 0.05]])
 

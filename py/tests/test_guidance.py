@@ -309,7 +309,7 @@ def test_replan_invalid_estimates_and_config_errors():
     assert Status(out["status"]) & Status.RATE_INVALID and not out["replanned"]
     out = law.step(Q0, [0, 0, 0])
     assert out["replanned"] and out["status"] == 0
-    out = law.step(Q0, [0, 0, 0], attitude_valid=False)  # program continues, no re-plan
+    out = law.step(None, [0, 0, 0])  # program continues, no re-plan
     assert out["phase"] == "program" and Status(out["status"]) & Status.ATTITUDE_INVALID
     law.reset()
     assert law.program is None and law.steps == 0

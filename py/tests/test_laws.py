@@ -100,7 +100,8 @@ def test_quaternion_feedback_invalid_inputs_zero_the_torque():
         (dict(q_ib=[np.nan, 0, 0, 0], omega_ib_b=[0, 0, 0]), Status.ATTITUDE_INVALID),
         (dict(q_ib=[0, 0, 0, 0], omega_ib_b=[0, 0, 0]), Status.ATTITUDE_INVALID),
         (dict(q_ib=[1, 0, 0, 0], omega_ib_b=[np.inf, 0, 0]), Status.RATE_INVALID),
-        (dict(q_ib=[1, 0, 0, 0], omega_ib_b=[0, 0, 0], rate_valid=False), Status.RATE_INVALID),
+        (dict(q_ib=[1, 0, 0, 0], omega_ib_b=None), Status.RATE_INVALID),
+        (dict(q_ib=None, omega_ib_b=[0, 0, 0]), Status.ATTITUDE_INVALID),
         (dict(q_ib=[1, 0, 0, 0], omega_ib_b=[0, 0, 0], q_ir=[np.nan] * 4), Status.REFERENCE_INVALID),
     ]
     for kw, bit in cases:
@@ -169,7 +170,7 @@ def test_bcross_torque_is_minus_k_omega_perp(precision, tol):
 def test_bcross_invalid_and_config():
     law = Bcross(2e-4, BIG, 1e-7)
     assert Status(law.step([np.nan, 0, 0], [2e-5, 0, 0]).status) & Status.RATE_INVALID
-    c = law.step([0.1, 0, 0], [2e-5, 0, 0], mag_valid=False)
+    c = law.step([0.1, 0, 0], None)
     assert Status(c.status) & Status.FIELD_INVALID and np.all(c.dipole_b_am2 == 0)
     c = law.step([0.1, 0, 0], [1e-9, 0, 0])
     assert Status(c.status) & Status.FIELD_WEAK
@@ -233,7 +234,7 @@ def test_sun_pointing_invalid_and_config():
     ctl = SunPointingSeedB(LAM, MU, XI, I1, 9, np.full(3, 1e4), 1e-7)
     c, u = ctl.step([np.nan, 1, 0], [0, 0, 0], [1e-5, 0, 0])
     assert Status(c.status) & Status.SUN_INVALID and np.all(u == 0)
-    c, u = ctl.step([0, 1, 0], [0, 0, 0], [1e-5, 0, 0], rate_valid=False)
+    c, u = ctl.step([0, 1, 0], None, [1e-5, 0, 0])
     assert Status(c.status) & Status.RATE_INVALID
     with pytest.raises(adcs.ConfigError) as e:
         SunPointingSeedB(-1.0, MU, XI, I1, 9, np.full(3, 1e4), 1e-7)
@@ -272,7 +273,7 @@ def test_safe_sun_spin_matches_momentum_law(precision, rtol):
     assert c.status == 0
     np.testing.assert_allclose(c.dipole_b_am2, dipole(tau), rtol=rtol)
     # Eclipse: spin term only, SUN_INVALID reported.
-    c = ctl.step(w, s, b, sun_valid=False)
+    c = ctl.step(w, None, b)
     assert Status(c.status) & Status.SUN_INVALID
     tau = -kn * jd[2] * (w - rate * a)
     np.testing.assert_allclose(c.dipole_b_am2, dipole(tau), rtol=rtol)

@@ -65,7 +65,7 @@ def test_bang_bang_nan_and_invalid_give_status():
     assert np.all(c.dipole_b_am2 == 0.0) and Status(c.status) & Status.ZEROED
     assert Status(c.status) & (Status.FIELD_INVALID | Status.STALE | Status.NOT_READY)
     assert law.switch == (0, 0, 0)  # every switch reset
-    c = law.step([1e-5, 0, 0], valid=False)
+    c = law.step(None)
     assert np.all(c.dipole_b_am2 == 0.0) and c.status != 0
     law.reset()
     assert Status(law.step([1e-5, 0, 0]).status) & Status.NOT_READY
@@ -174,7 +174,7 @@ def test_momentum_management_saturates_and_flags_bad_input():
     assert np.all(np.abs(cmd.dipole_b_am2) <= LIM * (1 + 1e-12))
     cmd, t = law.step([np.nan, 0, 0], [2e-5, 0, 0])
     assert Status(cmd.status) & Status.MOMENTUM_INVALID and np.all(t == 0) and np.all(cmd.dipole_b_am2 == 0)
-    cmd, t = law.step([1e-3, 0, 0], [2e-5, 0, 0], momentum_valid=False)
+    cmd, t = law.step(None, [2e-5, 0, 0])
     assert Status(cmd.status) & Status.MOMENTUM_INVALID
     cmd, t = law.step([1e-3, 0, 0], [np.inf, 0, 0])
     assert Status(cmd.status) & Status.FIELD_INVALID and np.all(t == 0)

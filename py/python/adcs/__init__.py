@@ -6,14 +6,19 @@ The functions and classes here call the Rust code that flies (``adcs-core``) thr
 
 * :mod:`adcs.math` (also as ``adcs.quat``, ``adcs.dcm``, ...): quaternions, Φ, propagation, DCMs, the
   seeds' angle sets, vectorised over leading axes.
-* :class:`AttitudePropagator`: fixed-step propagation sample by sample (the shape every law wrapper has:
-  validated config + state + ``step``).
+* :class:`~adcs.math.propagate.AttitudePropagator`: fixed-step propagation sample by sample (the shape
+  every law wrapper has: validated config + state + ``step``).
 * :mod:`adcs.control` (:class:`Bdot`, ``Status``), :mod:`adcs.actuation` (dipole allocation): the flight
   laws, each a class with ``step``.
 * :mod:`adcs.guidance`: seed A's quintic programs, inverse dynamics, re-planning, Fourier programmes.
 * :mod:`adcs.estimation` (:func:`~adcs.estimation.triad`, :func:`~adcs.estimation.quest`,
   :class:`Mekf`): the attitude estimators; :mod:`adcs.models`: IGRF field and Sun, vectorised.
-* :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``).
+* :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``); :mod:`adcs.types`: the
+  ``precision`` literal and the ``TypedDict`` of every dict returned.
+
+Every class reports as ``__module__`` the module it is documented in (``adcs.control.Bdot``); the
+top-level names are re-exports. A measurement passed as ``None`` to a ``step`` is absent or untrusted:
+the flight code sees it as invalid and says so in the output's status.
 
 Errors: :class:`AdcsError` is the base; :class:`ConfigError` and :class:`InputError` are ``ValueError``
 subclasses whose message names the field, :class:`SimulationError` a ``RuntimeError``.
@@ -28,7 +33,7 @@ from adcs._adcs import (
     SimulationError,
     __version__,
 )
-from adcs import actuation, control, estimation, guidance, models
+from adcs import actuation, control, estimation, guidance, models, types
 from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 from adcs.sim import SimulationResult, monte_carlo, simulate
@@ -58,6 +63,7 @@ __all__ = [
     "plot",
     "propagate",
     "quat",
+    "types",
     "vector",
 ]
 

@@ -13,6 +13,9 @@
 * :class:`MomentumManagement`: reaction-wheel momentum unloading with magnetorquers.
 * :func:`avanzini_giulietti_gain`: the B-dot gain ``2 ω_orb (1 + sin ξ_m) J_min``.
 * :class:`Status`: the status bits every output carries (``Status(cmd.status)`` names them).
+
+A measurement passed as ``None`` (not read, or not trusted) reaches the law as invalid: zero command and
+the matching status bit. :class:`DipoleCommand` is :class:`adcs.actuation.DipoleCommand`.
 """
 
 from enum import IntFlag

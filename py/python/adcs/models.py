@@ -7,7 +7,8 @@ Flight models (``adcs_core::models``):
 
 * :func:`igrf_field_ecef`: IGRF-14 main field (tesla) in ECEF at ECEF positions (m), degree 1–13.
 * :func:`sun_j2000`: apparent Sun direction (unit vector) in the J2000 frame; :func:`sun_distance_m`.
-* :class:`Sgp4`: SGP4 from a TLE (``models::orbit_source``): TEME, J2000 and ECEF states over times.
+* :class:`Sgp4`: the flight SGP4 (``models::sgp4_near_earth``, near-Earth: period below 225 min) from a
+  TLE parsed by ``models::orbit_source::Tle``: TEME, J2000 and ECEF states over times.
 
 Truth models of the simulator (``adcs_sim``):
 

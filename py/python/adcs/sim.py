@@ -17,6 +17,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from adcs import _adcs
+from adcs.types import MonteCarloStats
+
+__all__ = ["ScenarioLike", "SimulationResult", "monte_carlo", "simulate"]
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
@@ -120,7 +123,7 @@ def monte_carlo(
     csv: Union[str, "os.PathLike[str]"] = "out/mc.csv",
     seed: Optional[int] = None,
     duration_s: Optional[float] = None,
-) -> Dict[str, Any]:
+) -> MonteCarloStats:
     """Monte Carlo over the scenario's ``[dispersions]`` (parallel, deterministic per seed); one CSV line per
     run in ``csv``; returns the campaign statistics."""
     kind, text = _kind(scenario)

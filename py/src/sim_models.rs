@@ -1,21 +1,16 @@
-//! More environment models (branch `py3`), f64, vectorised with the `arrays::map` row loop:
-//! * atmosphere densities of the simulator (`adcs_sim::environment::atmosphere`): piecewise exponential
-//!   (Vallado Table 8-4), US Standard Atmosphere 1976, NRLMSISE-00; by altitude / geodetic coordinates and
-//!   at ECEF positions;
-//! * SGP4 from a TLE with the flight crate's `models::orbit_source` (`Tle::parse`, `Sgp4Source`, feature
-//!   `sgp4`): TEME, J2000 and ECEF states;
-//! * environment torques of the simulator (`adcs_sim::torques`): gravity gradient, seed A's box
-//!   aerodynamics (`BoxAero`), magnetic `L × B`.
+//! Truth models of the simulator (`adcs_sim::environment::atmosphere`, `adcs_sim::torques`), re-exported
+//! in Python by `adcs.models` next to the flight models; f64, vectorised with the `arrays::map` row loop:
+//! * atmosphere densities: piecewise exponential (Vallado Table 8-4), US Standard Atmosphere 1976,
+//!   NRLMSISE-00; by altitude / geodetic coordinates and at ECEF positions;
+//! * environment torques: gravity gradient, seed A's box aerodynamics (`BoxAero`), magnetic `L × B`.
 //!
-//! Epochs are UTC seconds since 2000-01-01 12:00:00 UTC, as in `models.rs`. The model functions reject
-//! NaN/Inf input (`InputError` naming the argument and row); `Sgp4` state queries report a failed
-//! propagation (or a NaN time) as `valid = False` with zero state, as the flight code does.
+//! Epochs are UTC seconds since 2000-01-01 12:00:00 UTC, as in `models.rs`. The functions reject NaN/Inf
+//! input (`InputError` naming the argument and row).
 
-use crate::arrays::{Col, arg, arg_nonfinite, fixed, map, scalar, split, vec3_any};
+use crate::arrays::{arg, fixed, map, scalar, vec3_any};
+use crate::convert::put;
 use crate::errors::{ConfigResultExt, config_error, input_error};
 use adcs_core::error::check;
-use adcs_core::models::orbit_source::{OrbitState, Sgp4Source, Tle};
-use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_sim::environment::atmosphere::Atmosphere;
 use adcs_sim::environment::atmosphere::exponential::Exponential;
 use adcs_sim::environment::atmosphere::msis::{Nrlmsise00, SpaceWeather};
@@ -26,13 +21,6 @@ use adcs_sim::torques::{aero_box, gravity_gradient, magnetic};
 use nalgebra::{Matrix3, Vector3};
 use numpy::{PyArray1, PyArrayDyn};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-
-fn put(out: &mut [f64], vals: impl IntoIterator<Item = f64>) {
-    for (o, x) in out.iter_mut().zip(vals) {
-        *o = x;
-    }
-}
 
 fn put1(out: &mut [f64], x: f64) {
     if let Some(o) = out.first_mut() {
@@ -182,153 +170,6 @@ pub fn models_atmosphere_density_ecef<'py>(
     .into_scalar_or_array(py)
 }
 
-// --- SGP4 ---------------------------------------------------------------------------------------------
-
-const STATE_COLS: &[(&str, Col)] = &[("r_m", Col::F(3)), ("v_mps", Col::F(3)), ("valid", Col::B)];
-
-fn state_row(s: &OrbitState, out: &mut [f64]) {
-    put(
-        out,
-        s.r_m
-            .iter()
-            .chain(s.v_mps.iter())
-            .copied()
-            .chain([if s.valid { 1.0 } else { 0.0 }]),
-    );
-}
-
-fn invalid_state() -> OrbitState {
-    OrbitState {
-        r_m: Vector3::zeros(),
-        v_mps: Vector3::zeros(),
-        valid: false,
-    }
-}
-
-/// SGP4 propagation of a two-line element set with the flight crate's orbit source
-/// (`adcs_core::models::orbit_source`: `Tle::parse`, `Sgp4Source`, WGS-72). A TLE that does not parse or
-/// that SGP4 rejects raises `adcs.ConfigError` naming the field (`line1.epoch`, `line2.eccentricity`, ...).
-/// State queries are vectorised over times and return `r_m`, `v_mps` (..., 3) and `valid`.
-#[pyclass(module = "adcs", name = "Sgp4", frozen)]
-pub struct Sgp4 {
-    tle: Tle,
-    src: Sgp4Source,
-}
-
-impl Sgp4 {
-    fn states<'py>(
-        &self,
-        py: Python<'py>,
-        t: &Bound<'py, PyAny>,
-        name: &'static str,
-        f: impl Fn(&Sgp4Source, f64) -> OrbitState,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let m = map(
-            py,
-            [arg_nonfinite(t, name, &[])],
-            &[7],
-            |[x], out: &mut [f64]| {
-                state_row(&f(&self.src, scalar(x)?), out);
-                Ok(())
-            },
-        )?;
-        split(py, m, STATE_COLS)
-    }
-}
-
-fn at_epoch(
-    src: &Sgp4Source,
-    s: f64,
-    f: impl Fn(&Sgp4Source, CoreEpoch) -> OrbitState,
-) -> OrbitState {
-    match CoreEpoch::from_seconds_since_j2000_utc(s) {
-        Ok(e) => f(src, e),
-        Err(_) => invalid_state(),
-    }
-}
-
-#[pymethods]
-impl Sgp4 {
-    #[new]
-    #[pyo3(signature = (line1, line2))]
-    fn new(py: Python<'_>, line1: &str, line2: &str) -> PyResult<Self> {
-        let tle =
-            Tle::parse(line1.trim_end().as_bytes(), line2.trim_end().as_bytes()).cfg(py, "Tle")?;
-        let src = Sgp4Source::new(&tle).cfg(py, "Sgp4Source")?;
-        Ok(Self { tle, src })
-    }
-
-    /// TEME state `minutes` after the element epoch (float or array).
-    #[pyo3(signature = (minutes))]
-    fn state_teme_minutes<'py>(
-        &self,
-        py: Python<'py>,
-        minutes: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        self.states(py, minutes, "minutes", |s, m| s.state_teme_minutes(m))
-    }
-
-    /// TEME state at `epoch_utc_s` (UTC seconds since J2000; float or array).
-    #[pyo3(signature = (epoch_utc_s))]
-    fn state_teme<'py>(
-        &self,
-        py: Python<'py>,
-        epoch_utc_s: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        self.states(py, epoch_utc_s, "epoch_utc_s", |s, t| {
-            at_epoch(s, t, |s, e| s.state_teme(e))
-        })
-    }
-
-    /// J2000 state at `epoch_utc_s` (TEME → J2000 with IAU-76/80 precession-nutation).
-    #[pyo3(signature = (epoch_utc_s))]
-    fn state_j2000<'py>(
-        &self,
-        py: Python<'py>,
-        epoch_utc_s: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        self.states(py, epoch_utc_s, "epoch_utc_s", |s, t| {
-            at_epoch(s, t, |s, e| s.state_j2000(e))
-        })
-    }
-
-    /// ECEF state at `epoch_utc_s` (velocity relative to the rotating Earth).
-    #[pyo3(signature = (epoch_utc_s))]
-    fn state_ecef<'py>(
-        &self,
-        py: Python<'py>,
-        epoch_utc_s: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        self.states(py, epoch_utc_s, "epoch_utc_s", |s, t| {
-            at_epoch(s, t, |s, e| s.state_ecef(e))
-        })
-    }
-
-    /// Epoch of the elements, UTC seconds since J2000.
-    #[getter]
-    fn epoch_utc_s(&self) -> f64 {
-        self.tle.epoch.seconds_since_j2000_utc()
-    }
-
-    /// The parsed mean elements: `norad_id`, `bstar`, `inclination_rad`, `raan_rad`, `eccentricity`,
-    /// `arg_perigee_rad`, `mean_anomaly_rad`, `mean_motion_rev_per_day`, `epoch_utc_s`.
-    #[getter]
-    fn elements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let t = &self.tle;
-        let d = PyDict::new(py);
-        d.set_item("norad_id", t.norad_id)?;
-        d.set_item("bstar", t.bstar)?;
-        d.set_item("inclination_rad", t.inclination_rad)?;
-        d.set_item("raan_rad", t.raan_rad)?;
-        d.set_item("eccentricity", t.eccentricity)?;
-        d.set_item("arg_perigee_rad", t.arg_perigee_rad)?;
-        d.set_item("mean_anomaly_rad", t.mean_anomaly_rad)?;
-        d.set_item("mean_motion_rev_per_day", t.mean_motion_rev_per_day)?;
-        d.set_item("epoch_utc_s", self.epoch_utc_s())?;
-        Ok(d)
-    }
-}
-
 // --- torques ------------------------------------------------------------------------------------------
 
 /// Gravity-gradient torque (N·m, body) `3μ/r³ · r̂ × (J r̂)` (`adcs_sim::torques::gravity_gradient`) from
@@ -394,7 +235,7 @@ pub fn models_magnetic_torque_b<'py>(
 /// Aerodynamics of a box CubeSat in free-molecular, inelastic flow, seed A eq. (1), (A-u1), (A-u3)
 /// (`adcs_sim::torques::aero_box::BoxAero`): drag `F = −c₀ ½ρV² S_x S̃ v̂` at the centre of pressure
 /// `r_cp_b_m`, `S_x = l_y l_z`, `S̃ = |v̂_x| + (l_x/l_y)|v̂_y| + (l_x/l_z)|v̂_z|`. Vectorised over flows.
-#[pyclass(module = "adcs", name = "BoxAero", frozen)]
+#[pyclass(module = "adcs.models", name = "BoxAero", frozen)]
 pub struct BoxAero {
     inner: aero_box::BoxAero,
 }
@@ -553,7 +394,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(models_atmosphere_density_ecef, m)?)?;
     m.add_function(wrap_pyfunction!(models_gravity_gradient_torque_b, m)?)?;
     m.add_function(wrap_pyfunction!(models_magnetic_torque_b, m)?)?;
-    m.add_class::<Sgp4>()?;
     m.add_class::<BoxAero>()?;
     Ok(())
 }

@@ -1,0 +1,226 @@
+"""Types of the ``adcs`` API: the ``precision`` literal and the ``TypedDict`` of every dict a step or query
+returns (the keys are checked against the built extension by ``tests/test_types.py``).
+
+Arrays are float64 unless stated; a vectorised query (``Quintic.evaluate``, ``Sgp4.state_*``,
+``RodDrive.step``, ``InverseDynamics.torque``) returns arrays of the batch shape, or Python scalars / (k,)
+arrays for one sample.
+"""
+
+from __future__ import annotations
+
+import pathlib
+from typing import Literal, Optional, Tuple, TypedDict, Union
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "FloatArray",
+    "FourierRun",
+    "FourierStep",
+    "GyroMonitorOutput",
+    "InverseDynamicsOutput",
+    "MagMonitorOutput",
+    "MekfOutput",
+    "MekfStatus",
+    "MonteCarloStats",
+    "OrbitStates",
+    "Precision",
+    "ProgramPoints",
+    "QuestResult",
+    "ReplanOutput",
+    "RodDriveOutput",
+    "RodMonitorOutput",
+    "TleElements",
+    "TrackingOutput",
+    "TriadResult",
+]
+
+FloatArray = NDArray[np.float64]
+BoolOrArray = Union[bool, NDArray[np.bool_]]
+
+#: The scalar type a wrapper runs: ``"f32"`` (the flight build's) or ``"f64"``.
+Precision = Literal["f32", "f64"]
+
+
+# --- adcs.control -------------------------------------------------------------------------------------
+class TrackingOutput(TypedDict):
+    """``QuaternionFeedback.step``: torque demand (N·m), attitude and rate errors (body), status bits."""
+
+    torque_b_nm: FloatArray
+    error_vec_b: FloatArray
+    rate_error_b: FloatArray
+    status: int
+
+
+# --- adcs.actuation -----------------------------------------------------------------------------------
+class RodDriveOutput(TypedDict):
+    """``RodDrive.step``: per-rod current (A) and PWM duty in [−1, 1]; status bits (an int, or per row)."""
+
+    current_a: FloatArray
+    duty: FloatArray
+    status: Union[int, NDArray[np.uint32]]
+
+
+class RodMonitorOutput(TypedDict):
+    """``RodMonitor.step``: latched and new verdicts per rod ``(x, y, z)``, status bits."""
+
+    failed: Tuple[bool, bool, bool]
+    newly_failed: Tuple[bool, bool, bool]
+    status: int
+
+
+# --- adcs.estimation ----------------------------------------------------------------------------------
+class TriadResult(TypedDict):
+    """``estimation.triad``: ``q_ib`` (4,) and ``cov_att_b`` (3, 3) rad², both ``None`` without a
+    solution; ``status`` ``"ok"``, ``"missing_vector"``, ``"invalid_vector"`` or ``"near_parallel"``."""
+
+    q_ib: Optional[FloatArray]
+    cov_att_b: Optional[FloatArray]
+    status: str
+    first_is_primary: bool
+
+
+class QuestResult(TypedDict):
+    """``estimation.quest``: as :class:`TriadResult`, with the counts of used and invalid observations,
+    the Newton iterations and the normalised Wahba loss ``1 − λ``."""
+
+    q_ib: Optional[FloatArray]
+    cov_att_b: Optional[FloatArray]
+    status: str
+    used: int
+    invalid: int
+    iterations: int
+    loss: float
+
+
+class MekfStatus(TypedDict):
+    """The fields of ``MekfStatus`` for one cycle."""
+
+    initialized: bool
+    initialized_now: bool
+    gyro_invalid: bool
+    used: int
+    rejected: int
+    invalid: int
+    reset: bool
+    reinflated: bool
+
+
+class MekfOutput(TypedDict):
+    """``Mekf.step``: estimate ``q_ib`` (4,), rate, gyro bias, 1σ attitude error (rad) and status."""
+
+    q_ib: FloatArray
+    omega_ib_b: FloatArray
+    bias_b: FloatArray
+    sigma_att_rad: FloatArray
+    status: MekfStatus
+
+
+class MagMonitorOutput(TypedDict):
+    """``MagMonitor.step``; ``fault`` is ``"none"``, ``"magnitude"`` or ``"frozen"``."""
+
+    failed: bool
+    newly_failed: bool
+    fault: str
+    status: int
+
+
+class GyroMonitorOutput(TypedDict):
+    """``GyroMonitor.step``; ``fault`` is ``"none"``, ``"inconsistent"``, ``"frozen"`` or ``"silent"``;
+    the substitute rate is ``None`` while the witness warms up."""
+
+    failed: bool
+    newly_failed: bool
+    fault: str
+    substitute_rate_b_rad_s: Optional[FloatArray]
+    status: int
+
+
+# --- adcs.guidance ------------------------------------------------------------------------------------
+class ProgramPoints(TypedDict):
+    """``Quintic.evaluate``: ``q_ob``, ``qdot``, ``qddot`` (..., 4), rates (..., 3); ``valid`` False
+    (values NaN) where the flight code returns no point."""
+
+    q_ob: FloatArray
+    qdot: FloatArray
+    qddot: FloatArray
+    omega_rel_b: FloatArray
+    omega_dot_rel_b: FloatArray
+    valid: BoolOrArray
+
+
+class InverseDynamicsOutput(TypedDict):
+    """``InverseDynamics.torque`` / ``torque_along``: (..., 3) each; ``valid`` False (zeros) where the
+    flight code rejects the point."""
+
+    torque_b_nm: FloatArray
+    disturbance_b_nm: FloatArray
+    omega_ib_b: FloatArray
+    omega_dot_ib_b: FloatArray
+    valid: BoolOrArray
+
+
+class ReplanOutput(TypedDict):
+    """``Replan.step``: torque (N·m), ``phase`` ``"program"`` or ``"hold"``, the program point, status."""
+
+    torque_b_nm: FloatArray
+    phase: Literal["program", "hold"]
+    replanned: bool
+    q_ob_program: FloatArray
+    omega_rel_b_program: FloatArray
+    status: int
+
+
+class FourierStep(TypedDict):
+    """``FourierProgram.step``: torque (N·m), energy so far (N·m·s), ``finished``, status bits."""
+
+    torque_b_nm: FloatArray
+    energy_nms: float
+    finished: bool
+    status: int
+
+
+class FourierRun(TypedDict):
+    """``FourierProgram.run``: ``t_s`` (n,), ``torque_b_nm`` (n, 3), ``energy_nms`` (n,), ``status`` (n,)."""
+
+    t_s: FloatArray
+    torque_b_nm: FloatArray
+    energy_nms: FloatArray
+    status: NDArray[np.uint32]
+
+
+# --- adcs.models --------------------------------------------------------------------------------------
+class OrbitStates(TypedDict):
+    """``Sgp4.state_*``: ``r_m``, ``v_mps`` (..., 3); ``valid`` False (zero state) where SGP4 failed."""
+
+    r_m: FloatArray
+    v_mps: FloatArray
+    valid: BoolOrArray
+
+
+class TleElements(TypedDict):
+    """``Sgp4.elements``: the parsed mean elements (radians, rev/day) and epoch (UTC s since J2000)."""
+
+    norad_id: int
+    bstar: float
+    inclination_rad: float
+    raan_rad: float
+    eccentricity: float
+    arg_perigee_rad: float
+    mean_anomaly_rad: float
+    mean_motion_rev_per_day: float
+    epoch_utc_s: float
+
+
+# --- adcs.sim -----------------------------------------------------------------------------------------
+class MonteCarloStats(TypedDict):
+    """``adcs.monte_carlo``: campaign statistics (times ``None`` when no run detumbled)."""
+
+    runs: int
+    detumbled: int
+    median_time_to_1deg_s: Optional[float]
+    p95_time_to_1deg_s: Optional[float]
+    median_final_rate_deg_s: float
+    wall_s: float
+    csv: pathlib.Path
