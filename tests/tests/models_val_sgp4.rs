@@ -1,13 +1,14 @@
 //! SGP4 against python-sgp4 (tests/data/sgp4_python.csv, written by scripts/gen_sgp4_reference.py):
-//! the flight propagator (core `sgp4_near_earth`) and the host one (core `orbit_source`, feature `sgp4`)
-//! on three TLEs (ISS-like, seed-B-like 546.8 × 575.2 km at 64.87°,
-//! 700 km sun-synchronous), TEME states every 10 min over one day.
+//! the core propagator (`sgp4_near_earth`, the one flight and the Python `adcs.models.Sgp4` use) on three
+//! TLEs (ISS-like, seed-B-like 546.8 × 575.2 km at 64.87°, 700 km sun-synchronous), TEME states every
+//! 10 min over one day.
 //!
-//! Tolerance: position within 1 m, velocity within 1 mm/s of the reference in TEME (issue 4 asks ≤ 1 m).
-//! Both implement the same Vallado (2006) SGP4 with WGS-72; the CSV prints 1e-9 km, so its rounding is
-//! negligible.
+//! Tolerance: position within 1 m, velocity within 1 mm/s of the reference in TEME (the orbit-source
+//! requirement is ≤ 1 m). Both implement the same Vallado (2006) SGP4 with WGS-72; the CSV prints
+//! 1e-9 km, so its rounding is negligible.
 
-use adcs_core::models::orbit_source::{Sgp4Source, Tle};
+use adcs_core::models::orbit_source::Tle;
+use adcs_core::models::sgp4_near_earth::{Sgp4, Sgp4Status};
 use nalgebra::Vector3;
 
 fn data(name: &str) -> String {
@@ -40,13 +41,14 @@ fn reference() -> Vec<(usize, f64, Vector3<f64>, Vector3<f64>)> {
 
 #[test]
 fn sgp4_matches_python_sgp4_within_1_m() {
-    let sources: Vec<Sgp4Source> = tles().iter().map(|t| Sgp4Source::new(t).unwrap()).collect();
+    let sources: Vec<Sgp4> = tles().iter().map(|t| Sgp4::new(t).unwrap()).collect();
     assert_eq!(sources.len(), 3);
     let mut worst_r = [0.0_f64; 3];
     let mut worst_v = [0.0_f64; 3];
     let mut n = 0;
     for (k, minutes, r_ref, v_ref) in reference() {
-        let s = sources[k].state_teme_minutes(minutes);
+        let (s, status) = sources[k].propagate_minutes(minutes);
+        assert_eq!(status, Sgp4Status::Ok);
         assert!(s.valid);
         worst_r[k] = worst_r[k].max((s.r_m - r_ref).norm());
         worst_v[k] = worst_v[k].max((s.v_mps - v_ref).norm());
@@ -68,7 +70,7 @@ fn seed_b_like_tle_has_the_stated_orbit() {
     // mean elements differ from osculating ones by J2 short-period terms of a few km).
     let tle = tles()[1];
     assert!((tle.inclination_rad.to_degrees() - 64.87).abs() < 1e-9);
-    let src = Sgp4Source::new(&tle).unwrap();
+    let src = Sgp4::new(&tle).unwrap();
     let (mut lo, mut hi) = (f64::MAX, f64::MIN);
     for i in 0..1440 {
         let r = src.state_teme_minutes(i as f64).r_m.norm() / 1e3 - 6378.135;
@@ -80,36 +82,4 @@ fn seed_b_like_tle_has_the_stated_orbit() {
         lo > 530.0 && lo < 560.0 && hi > 560.0 && hi < 590.0,
         "{lo} {hi}"
     );
-}
-
-#[test]
-fn flight_sgp4_matches_python_sgp4_within_1_m() {
-    // The flight propagator (core `sgp4_near_earth`, panic-free, no feature needed) against the same
-    // python-sgp4 reference. Tolerance as above: 1 m, 1 mm/s (issue 4). The same Vallado formulas in
-    // f64, so agreement should be far better than the tolerance; the worst case is printed.
-    use adcs_core::models::sgp4_near_earth::{Sgp4, Sgp4Status};
-    let flight: Vec<Sgp4> = tles().iter().map(|t| Sgp4::new(t).unwrap()).collect();
-    let crate_src: Vec<Sgp4Source> = tles().iter().map(|t| Sgp4Source::new(t).unwrap()).collect();
-    let mut worst_r = [0.0_f64; 3];
-    let mut worst_v = [0.0_f64; 3];
-    let mut worst_vs_crate = 0.0_f64;
-    let mut n = 0;
-    for (k, minutes, r_ref, v_ref) in reference() {
-        let (s, status) = flight[k].propagate_minutes(minutes);
-        assert_eq!(status, Sgp4Status::Ok);
-        assert!(s.valid);
-        worst_r[k] = worst_r[k].max((s.r_m - r_ref).norm());
-        worst_v[k] = worst_v[k].max((s.v_mps - v_ref).norm());
-        let crate_r = crate_src[k].state_teme_minutes(minutes).r_m;
-        worst_vs_crate = worst_vs_crate.max((s.r_m - crate_r).norm());
-        n += 1;
-    }
-    assert_eq!(n, 3 * 145);
-    println!(
-        "flight SGP4 vs python-sgp4, max |dr| m per TLE: {worst_r:?}, max |dv| m/s: {worst_v:?}; \
-         vs the sgp4 crate: {worst_vs_crate:.3e} m"
-    );
-    for (r, v) in worst_r.iter().zip(worst_v) {
-        assert!(*r < 1.0 && v < 1e-3, "{worst_r:?} {worst_v:?}");
-    }
 }

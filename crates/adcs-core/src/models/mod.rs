@@ -4,8 +4,8 @@
 //! * [`frames`]: GMST/GAST, precession, nutation; ECEF, TEME, true/mean of date and J2000 rotations.
 //! * [`igrf`] (+ generated [`igrf_coeffs`]): IGRF-14 with secular variation, degree ≤ 13 at run time.
 //! * [`sun`]: low-precision apparent Sun direction (of date and J2000); [`eclipse`]: shadow tests.
-//! * [`orbit_source`]: TLE parsing and the TEME rotations (always), SGP4 through the `sgp4` crate
-//!   (feature `sgp4`, host builds); [`sgp4_near_earth`]: the flight SGP4 (near-Earth, panic-free).
+//! * [`orbit_source`]: TLE parsing and the TEME rotations; [`sgp4_near_earth`]: the SGP4 propagator
+//!   (near-Earth, panic-free).
 
 pub mod eclipse;
 pub mod frames;

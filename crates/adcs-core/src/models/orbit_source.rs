@@ -1,16 +1,8 @@
-//! Implements the onboard orbit source: a two-line element set (TLE) parser (fixed columns of the
-//! NORAD format as documented by CelesTrak / Vallado et al. 2006, "Revisiting Spacetrack Report #3",
-//! AIAA 2006-6753) and, with the feature `sgp4`, SGP4 propagation through the `sgp4` crate
-//! (WGS-72 constants and the IAU sidereal-time expression: the same model as python-sgp4's default
-//! `Satrec.twoline2rv`), with the output rotated from TEME to J2000 and ECEF by [`frames`].
-//!
-//! NOTE: the `sgp4` crate (2.4) builds for `thumbv7em-none-eabihf` with `default-features = false,
-//! features = ["libm"]` (no std, no alloc), but its deep-space branch keeps reachable panics
-//! (`panic!`/`assert!` in the resonance integrator) and its TLE parser indexes slices, so a firmware
-//! that links `Constants::propagate` fails the no-panic link check. The propagator is therefore behind
-//! the core feature `sgp4`, for host builds (simulator, analysis); the parser here is always available
-//! and panic-free. The flight build propagates with [`super::sgp4_near_earth`] (near-Earth SGP4 written
-//! for the target, panic-free), which agrees with this host path to 1.5e-7 m.
+//! Implements the onboard orbit source's input and frames: a two-line element set (TLE) parser (fixed
+//! columns of the NORAD format as documented by CelesTrak / Vallado et al. 2006, "Revisiting Spacetrack
+//! Report #3", AIAA 2006-6753), the state type, and the rotations of an SGP4 (TEME) state to J2000 and
+//! ECEF by [`frames`]. The propagator is [`super::sgp4_near_earth`] (near-Earth SGP4, panic-free), for
+//! flight and host alike; the simulator's truth orbit has its own SGP4 (`adcs_sim::orbit::tle`).
 //!
 //! ## Frames and approximations
 //!
@@ -296,17 +288,6 @@ pub struct OrbitState {
     pub valid: bool,
 }
 
-impl OrbitState {
-    #[cfg(feature = "sgp4")]
-    fn invalid() -> Self {
-        Self {
-            r_m: Vector3::zeros(),
-            v_mps: Vector3::zeros(),
-            valid: false,
-        }
-    }
-}
-
 /// Earth rotation rate used with GMST (IAU 1982 sidereal rate), rad/s.
 pub const EARTH_ROTATION_RAD_S: f64 = 7.292_115_146_706_979e-5;
 
@@ -348,155 +329,6 @@ pub fn teme_to_ecef(s: &OrbitState, epoch: Epoch) -> OrbitState {
         r_m: r,
         v_mps: m * s.v_mps - w.cross(&r),
         valid: s.valid,
-    }
-}
-
-#[cfg(feature = "sgp4")]
-pub use propagator::Sgp4Source;
-
-#[cfg(feature = "sgp4")]
-mod propagator {
-    use super::{OrbitState, Tle, teme_to_ecef, teme_to_j2000};
-    use crate::error::ConfigError;
-    use crate::models::time::Epoch;
-    use nalgebra::Vector3;
-
-    /// SGP4 (through the `sgp4` crate, WGS-72) initialised from a [`Tle`]. Feature `sgp4`.
-    #[derive(Debug, Clone)]
-    pub struct Sgp4Source {
-        constants: sgp4::Constants,
-        epoch: Epoch,
-    }
-
-    impl Sgp4Source {
-        /// Initialises SGP4 from parsed elements; rejects elements SGP4 cannot use.
-        ///
-        /// ```
-        /// use adcs_core::models::orbit_source::{Sgp4Source, Tle};
-        /// let l1 = b"1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999";
-        /// let l2 = b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607";
-        /// let src = Sgp4Source::new(&Tle::parse(l1, l2).unwrap()).unwrap();
-        /// let s = src.state_teme_minutes(0.0);
-        /// assert!(s.valid && (s.r_m.norm() - 6.78e6).abs() < 3e4);
-        /// ```
-        pub fn new(tle: &Tle) -> Result<Self, ConfigError> {
-            let geo = sgp4::WGS72;
-            let orbit = sgp4::Orbit::from_kozai_elements(
-                &geo,
-                tle.inclination_rad,
-                tle.raan_rad,
-                tle.eccentricity,
-                tle.arg_perigee_rad,
-                tle.mean_anomaly_rad,
-                tle.mean_motion_rev_per_day * core::f64::consts::TAU / 1440.0,
-            )
-            .map_err(|_| ConfigError::OutOfRange {
-                field: "line2.mean_motion",
-                allowed: "positive Brouwer mean motion",
-            })?;
-            // Years since 2000-01-01 12:00 UTC (used by SGP4 only for deep-space sidereal time).
-            let years = tle.epoch.seconds_since_j2000_utc() / (365.25 * 86_400.0);
-            let constants = sgp4::Constants::new(
-                geo,
-                sgp4::iau_epoch_to_sidereal_time,
-                years,
-                tle.bstar,
-                orbit,
-            )
-            .map_err(|_| ConfigError::OutOfRange {
-                field: "line2.eccentricity",
-                allowed: "[0, 1)",
-            })?;
-            Ok(Self {
-                constants,
-                epoch: tle.epoch,
-            })
-        }
-
-        /// Epoch of the elements.
-        ///
-        /// ```
-        /// # use adcs_core::models::orbit_source::{Sgp4Source, Tle};
-        /// # let l1 = b"1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999";
-        /// # let l2 = b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607";
-        /// let tle = Tle::parse(l1, l2).unwrap();
-        /// assert_eq!(Sgp4Source::new(&tle).unwrap().epoch(), tle.epoch);
-        /// ```
-        pub fn epoch(&self) -> Epoch {
-            self.epoch
-        }
-
-        /// TEME state `minutes` after the element epoch.
-        ///
-        /// ```
-        /// # use adcs_core::models::orbit_source::{Sgp4Source, Tle};
-        /// # let l1 = b"1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999";
-        /// # let l2 = b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607";
-        /// let src = Sgp4Source::new(&Tle::parse(l1, l2).unwrap()).unwrap();
-        /// assert!(!src.state_teme_minutes(f64::NAN).valid);
-        /// ```
-        pub fn state_teme_minutes(&self, minutes: f64) -> OrbitState {
-            if !minutes.is_finite() {
-                return OrbitState::invalid();
-            }
-            match self.constants.propagate(sgp4::MinutesSinceEpoch(minutes)) {
-                Ok(p) => {
-                    let r = Vector3::from(p.position) * 1e3;
-                    let v = Vector3::from(p.velocity) * 1e3;
-                    if r.iter().chain(v.iter()).all(|x| x.is_finite()) {
-                        OrbitState {
-                            r_m: r,
-                            v_mps: v,
-                            valid: true,
-                        }
-                    } else {
-                        OrbitState::invalid()
-                    }
-                }
-                Err(_) => OrbitState::invalid(),
-            }
-        }
-
-        /// TEME state at `epoch`.
-        ///
-        /// ```
-        /// # use adcs_core::models::orbit_source::{Sgp4Source, Tle};
-        /// # let l1 = b"1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999";
-        /// # let l2 = b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607";
-        /// let src = Sgp4Source::new(&Tle::parse(l1, l2).unwrap()).unwrap();
-        /// assert_eq!(src.state_teme(src.epoch().add_seconds(60.0)), src.state_teme_minutes(1.0));
-        /// ```
-        pub fn state_teme(&self, epoch: Epoch) -> OrbitState {
-            self.state_teme_minutes(epoch.seconds_since(self.epoch) / 60.0)
-        }
-
-        /// J2000 state at `epoch` (TEME → J2000 by [`teme_to_j2000`]).
-        ///
-        /// ```
-        /// # use adcs_core::models::orbit_source::{Sgp4Source, Tle};
-        /// # let l1 = b"1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999";
-        /// # let l2 = b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607";
-        /// let src = Sgp4Source::new(&Tle::parse(l1, l2).unwrap()).unwrap();
-        /// let (a, b) = (src.state_teme(src.epoch()), src.state_j2000(src.epoch()));
-        /// assert!((a.r_m.norm() - b.r_m.norm()).abs() < 1e-6);
-        /// ```
-        pub fn state_j2000(&self, epoch: Epoch) -> OrbitState {
-            teme_to_j2000(&self.state_teme(epoch), epoch)
-        }
-
-        /// ECEF state at `epoch` (TEME → ECEF by [`teme_to_ecef`]).
-        ///
-        /// ```
-        /// # use adcs_core::models::orbit_source::{Sgp4Source, Tle};
-        /// # let l1 = b"1 25544U 98067A   24001.50000000  .00016717  00000-0  30306-3 0  9999";
-        /// # let l2 = b"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815361432607";
-        /// let src = Sgp4Source::new(&Tle::parse(l1, l2).unwrap()).unwrap();
-        /// let e = src.state_ecef(src.epoch());
-        /// assert!(e.valid && e.v_mps.norm() < 7.7e3); // Earth-relative speed below inertial
-        /// ```
-        pub fn state_ecef(&self, epoch: Epoch) -> OrbitState {
-            teme_to_ecef(&self.state_teme(epoch), epoch)
-        }
     }
 }
 
