@@ -17,3 +17,4 @@ pub mod scenario;
 pub mod sensors;
 pub mod time;
 pub mod torques;
+pub mod truth;

@@ -28,10 +28,8 @@
 //! The truth stays f64 whatever the flight scalar is.
 
 use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
-use crate::dynamics::{self, Inputs, Loads, Spacecraft, State};
-use crate::environment::atmosphere::{self, Atmosphere};
-use crate::environment::{eclipse, sun as truth_sun};
-use crate::frames::{EarthFrame, EarthRotationModel};
+use crate::dynamics::{self, Inputs, Spacecraft, State};
+use crate::environment::sun as truth_sun;
 use crate::fsw::{self, FlightIn, FlightSoftware};
 use crate::log::{
     Channel, FrameTransform, LogError, McapLog, frame_transform_schema, object_schema,
@@ -44,7 +42,7 @@ use crate::sensors::gyro::{Gyro, GyroConfig};
 use crate::sensors::magnetometer::{Magnetometer, MagnetometerConfig};
 use crate::sensors::rod_current::RodCurrentSense;
 use crate::time::Epoch as SimEpoch;
-use crate::torques::{aero_box::BoxAero, aero_cylinder::CylinderPanels, gravity_gradient};
+use crate::truth::TruthEnvironment;
 use adcs_core::ConfigError;
 use adcs_core::Real;
 use adcs_core::estimation::gyro_monitor::GyroFault;
@@ -59,8 +57,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use crate::fsw::fsw_params;
 
-/// Period of the truth IGRF evaluation, s (extrapolated linearly in between).
-pub const FIELD_PERIOD_S: f64 = 1.0;
+pub use crate::truth::FIELD_PERIOD_S;
 
 /// How long |ω| must stay below 1°/s to count as detumbled, s.
 pub const DETUMBLED_HOLD_S: f64 = 60.0;
@@ -467,83 +464,6 @@ fn seed_b_sun_attitude(
     adcs_core::math::dcm::to_quat(&m).unwrap_or_else(|| UnitQuaternion::from_matrix(&m))
 }
 
-/// The inertia of the gravity-gradient torque.
-#[derive(Clone, Copy)]
-enum GgInertia {
-    /// No gravity-gradient torque.
-    Off,
-    /// Principal axes (every off-diagonal entry exactly zero): the diagonal.
-    Diagonal(Vector3<f64>),
-    /// A general inertia.
-    Full(Matrix3<f64>),
-}
-
-/// The truth loads at an RK4 stage: `L × B` of rods and residual dipole on the extrapolated field, gravity
-/// gradient, aerodynamic torque, and the point-mass (+ J2) orbit acceleration. The values constant over a
-/// tick are fields, so that the integrator inlines the whole stage (see `docs/sim-speed.md`).
-struct TruthLoads<'a> {
-    /// Inertial field at `field_t`, T, and its rate, T/s (linear extrapolation).
-    field_b: Vector3<f64>,
-    field_rate: Vector3<f64>,
-    field_t: f64,
-    /// Residual dipole, A·m².
-    residual: Vector3<f64>,
-    /// Inertia for the gravity-gradient torque.
-    gg: GgInertia,
-    /// Atmospheric density, kg/m³ (no aerodynamic torque unless > 0).
-    rho: f64,
-    aero_box: Option<&'a BoxAero>,
-    aero_cyl: Option<&'a CylinderPanels>,
-    /// Point mass + J2 (else point mass).
-    j2: bool,
-}
-
-impl dynamics::Environment<0> for TruthLoads<'_> {
-    #[inline(always)]
-    fn loads(&mut self, t_stage: f64, s: &State<0>, u: &Inputs<0>) -> Loads {
-        // The stage attitude, once as a matrix for the three vectors below.
-        let rot_bi = s.body_from_inertial();
-        let b_stage_b = rot_bi * (self.field_b + self.field_rate * (t_stage - self.field_t));
-        let mut torque = (u.dipole_b_am2 + self.residual).cross(&b_stage_b) + u.torque_b_nm;
-        match &self.gg {
-            GgInertia::Off => {}
-            GgInertia::Diagonal(d) => {
-                let r_b = rot_bi * s.r_i_m;
-                torque += gravity_gradient::torque_b_diag(orbit::MU_EARTH_M3_S2, &r_b, d);
-            }
-            GgInertia::Full(inertia) => {
-                let r_b = rot_bi * s.r_i_m;
-                torque += gravity_gradient::torque_b(orbit::MU_EARTH_M3_S2, &r_b, inertia);
-            }
-        }
-        if self.rho > 0.0 {
-            let v_rel_i =
-                s.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
-            let v_rel_b = rot_bi * v_rel_i;
-            if let Some(a) = self.aero_box {
-                torque += a.torque_b(self.rho, &v_rel_b);
-            }
-            if let Some(c) = self.aero_cyl {
-                torque += c.torque_b(self.rho, &v_rel_b);
-            }
-        }
-        let accel = if self.j2 {
-            orbit::gravity::accel_point_mass_j2(
-                &s.r_i_m,
-                orbit::MU_EARTH_M3_S2,
-                orbit::R_EARTH_M,
-                orbit::J2,
-            )
-        } else {
-            dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
-        };
-        Loads {
-            torque_b_nm: torque,
-            accel_i_m_s2: accel,
-        }
-    }
-}
-
 struct Channels {
     truth: Channel,
     est: Channel,
@@ -719,41 +639,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         .with_attitude(q0)
         .with_rate(omega0);
 
-    let aero_box = match (sc.spacecraft.aero.as_str(), sc.spacecraft.box_dims_m) {
-        ("box", Some(dm)) => Some(
-            BoxAero::new(
-                dm[0],
-                dm[1],
-                dm[2],
-                sc.spacecraft.drag_coefficient,
-                v3(sc.spacecraft.cop_offset_b_m),
-            )
-            .map_err(cfg_err("spacecraft.box_dims_m / cop_offset_b_m"))?,
-        ),
-        _ => None,
-    };
-    let aero_cyl = (sc.spacecraft.aero == "seed_b_cylinder").then(CylinderPanels::seed_b);
-    let atmosphere: Option<Box<dyn Atmosphere>> = match sc.environment.atmosphere.as_str() {
-        "exponential" => Some(Box::new(atmosphere::exponential::Exponential)),
-        "us1976" => Some(Box::new(atmosphere::us1976::Us1976)),
-        "nrlmsise00" => Some(Box::new(atmosphere::msis::Nrlmsise00::new(
-            atmosphere::msis::SpaceWeather {
-                f107_sfu: sc.environment.f107,
-                f107a_sfu: sc.environment.f107a,
-                ap: sc.environment.ap,
-            },
-        ))),
-        _ => None,
-    };
-    let residual = v3(sc.spacecraft.residual_dipole_b_am2);
-    let j2 = sc.orbit.gravity == "j2";
-    let gg_inertia = if !sc.environment.gravity_gradient {
-        GgInertia::Off
-    } else if inertia == Matrix3::from_diagonal(&inertia.diagonal()) {
-        GgInertia::Diagonal(inertia.diagonal())
-    } else {
-        GgInertia::Full(inertia)
-    };
+    let mut truth = TruthEnvironment::new(sc, &epoch0, core_epoch0, &inertia)?;
 
     // Sensors and actuators (each with its own random stream of the seed).
     let se = &sc.sensors;
@@ -808,14 +694,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         pb
     });
 
-    let mut earth = EarthFrame::new(&epoch0, EarthRotationModel::PrecessionNutation);
-    let mut earth_t0 = 0.0;
-    let mut field_coeffs_epoch = f64::NEG_INFINITY;
-    let mut coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch0).0;
     let mut currents = Vec::with_capacity(6);
-    let (mut sun_pos, mut rho) = (Vector3::x(), 0.0);
-    let (mut field_b, mut field_rate, mut field_t, mut field_next_t) =
-        (Vector3::zeros(), Vector3::zeros(), f64::NAN, 0.0);
     let mut omega_prev_mean = omega0;
     let mut timeline: Vec<(f64, String)> = Vec::new();
     let mut last_mode: Option<Mode> = None;
@@ -859,51 +738,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let rods_dead = failed_any && t >= sc.actuators.rod_failure_time_s;
             let epoch = epoch0.add_seconds(t);
             let core_epoch = core_epoch0.add_seconds(t);
-            if t - earth_t0 > orbit::propagator::EARTH_FRAME_REFRESH_S {
-                earth = EarthFrame::new(&epoch, EarthRotationModel::PrecessionNutation);
-                earth_t0 = t;
-            }
-            if t - field_coeffs_epoch > 86_400.0 {
-                coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch).0;
-                field_coeffs_epoch = t;
-            }
             let q_true = x.attitude();
-            // The Earth-fixed frame is needed at the field refresh and for the series only.
-            let refresh = t >= field_next_t;
-            let rot_ei = if refresh || opts.keep_series {
-                earth.ecef_from_gcrf(t - earth_t0)
-            } else {
-                Matrix3::identity()
-            };
-            // Truth field every FIELD_PERIOD_S, linearly extrapolated in between (the field along the
-            // orbit is smooth: the second-order term over 1 s is ~1e-5 of |B|; measured by sim_dyn's
-            // env-sampling test as 3e-5 deg of attitude over an orbit).
-            if refresh {
-                let r_e = rot_ei * x.r_i_m;
-                let (b_e, _) = adcs_core::models::igrf::field_ecef_with(
-                    &coeffs,
-                    &r_e,
-                    sc.environment.igrf_degree,
-                );
-                let b_new = rot_ei.transpose() * b_e;
-                field_rate = if field_t.is_finite() {
-                    (b_new - field_b) / (t - field_t)
-                } else {
-                    Vector3::zeros()
-                };
-                field_b = b_new;
-                field_t = t;
-                field_next_t = t + FIELD_PERIOD_S - 1e-9;
-                // The Sun (≈1°/day) and the density (scale height ≥ 50 km against ≤ 10 m/s of radial
-                // speed on these orbits) are refreshed at the same 1 s period and held.
-                sun_pos = truth_sun::sun_position_gcrf_m(&epoch);
-                rho = atmosphere
-                    .as_ref()
-                    .map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
-            }
-            let b_i = field_b + field_rate * (t - field_t);
-            let sun_i = sun_pos.normalize();
-            let lit = eclipse::sunlit_fraction(&x.r_i_m, &sun_pos);
+            let env = truth.sample(t, &epoch, core_epoch, &x.r_i_m, opts.keep_series);
+            let (b_i, sun_i, lit, rho, rot_ei) =
+                (env.b_i_t, env.sun_i, env.sunlit, env.rho_kg_m3, env.rot_ei);
             let b_b = q_true.inverse() * b_i;
             let sun_b_true = q_true.inverse() * sun_i;
 
@@ -1164,17 +1002,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             for seg in schedule.segments() {
                 let i_a = seg.dipole_b_am2 / rod_k;
                 rod_energy += i_a.norm_squared() * rod_r * seg.duration_s;
-                let mut env = TruthLoads {
-                    field_b,
-                    field_rate,
-                    field_t,
-                    residual,
-                    gg: gg_inertia,
-                    rho,
-                    aero_box: aero_box.as_ref(),
-                    aero_cyl: aero_cyl.as_ref(),
-                    j2,
-                };
+                let mut env = truth.loads();
                 let u = Inputs {
                     dipole_b_am2: seg.dipole_b_am2,
                     torque_b_nm: torque_cmd,
