@@ -15,6 +15,7 @@ pub mod orbit;
 pub mod run;
 pub mod scenario;
 pub mod sensors;
+pub mod summary;
 pub mod time;
 pub mod torques;
 pub mod truth;

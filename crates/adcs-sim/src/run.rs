@@ -45,8 +45,6 @@ use crate::time::Epoch as SimEpoch;
 use crate::truth::TruthEnvironment;
 use adcs_core::ConfigError;
 use adcs_core::Real;
-use adcs_core::estimation::gyro_monitor::GyroFault;
-use adcs_core::estimation::mag_monitor::MagFault;
 use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_core::modes::Mode;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -57,10 +55,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use crate::fsw::fsw_params;
 
+pub use crate::summary::{DETUMBLED_HOLD_S, FLIGHT_TIMING_EVERY, Summary};
+use crate::summary::{RunEnd, SummaryAccumulator, Tick, mode_name, thread_cpu_s};
 pub use crate::truth::FIELD_PERIOD_S;
-
-/// How long |ω| must stay below 1°/s to count as detumbled, s.
-pub const DETUMBLED_HOLD_S: f64 = 60.0;
 
 /// Options of a run (command-line overrides).
 #[derive(Debug, Clone, Default)]
@@ -106,173 +103,6 @@ pub enum RunError {
 
 pub(crate) fn cfg_err(context: &'static str) -> impl Fn(ConfigError) -> RunError {
     move |source| RunError::Config { context, source }
-}
-
-/// End-of-run figures.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct Summary {
-    /// Scenario name.
-    pub scenario: String,
-    /// Flight scalar.
-    pub scalar: String,
-    /// Simulated time, s.
-    pub simulated_s: f64,
-    /// The run stopped before its duration (Ctrl-C or divergence).
-    pub stopped_early: bool,
-    /// Initial |ω|, deg/s.
-    pub initial_rate_deg_s: f64,
-    /// Final |ω|, deg/s.
-    pub final_rate_deg_s: f64,
-    /// First time |ω| fell below 1°/s and stayed below it for [`DETUMBLED_HOLD_S`], s (None if never).
-    pub time_to_1deg_s: Option<f64>,
-    /// The same in orbits.
-    pub orbits_to_1deg: Option<f64>,
-    /// Orbital period, s.
-    pub orbit_period_s: f64,
-    /// Final mode.
-    pub final_mode: String,
-    /// Mode transitions `(t_s, mode)`.
-    pub mode_timeline: Vec<(f64, String)>,
-    /// Angle between the Sun-pointing axis and the Sun in sunlight after the first entry into Sun
-    /// pointing, deg: mean, max.
-    pub sun_angle_mean_deg: Option<f64>,
-    /// Maximum of the same.
-    pub sun_angle_max_deg: Option<f64>,
-    /// Maximum |ω_i| of any axis in Sun pointing (after 1 orbit in it), deg/s.
-    pub sun_pointing_max_axis_rate_deg_s: Option<f64>,
-    /// Attitude knowledge error (estimate vs truth) after initialisation, deg: RMS.
-    pub knowledge_error_rms_deg: Option<f64>,
-    /// Ohmic energy in the rods, J.
-    pub rod_energy_j: f64,
-    /// First time the flight cycle treated each rod (x, y, z) as failed (its rod monitor's verdict or a
-    /// report), s; `None` for a rod it never did.
-    pub rods_declared_failed_s: [Option<f64>; 3],
-    /// First time the flight cycle's magnetometer monitor declared the magnetometer failed, s, and why
-    /// (`"magnitude"` or `"frozen"`); `None` if it never did.
-    pub mag_declared_failed: Option<(f64, String)>,
-    /// The same for the gyro monitor (`"inconsistent"`, `"frozen"` or `"silent"`).
-    pub gyro_declared_failed: Option<(f64, String)>,
-    /// Seed A eq. (12) Φ between the achieved and the target attitude in the trajectory frame at the end, deg.
-    pub reorientation_error_deg: Option<f64>,
-    /// Largest spatial angle of attack (body x against the flow) over the second half of the run, deg.
-    pub attack_angle_max_late_deg: f64,
-    /// Messages in the MCAP (0 without a log).
-    pub log_messages: u64,
-    /// Wall-clock time of the run, s.
-    pub wall_s: f64,
-    /// Simulated seconds per wall second.
-    pub speed: f64,
-    /// CPU time of the run's thread, s (Linux `/proc/thread-self/schedstat`; `None` elsewhere). On a
-    /// shared machine the wall time includes other processes' turns; this does not.
-    pub cpu_s: Option<f64>,
-    /// Simulated seconds per CPU second.
-    pub speed_cpu: Option<f64>,
-    /// Host time of one flight cycle (`adcs_core::app::step` with the coarse-sun-sensor processing), µs:
-    /// mean wall time of every [`FLIGHT_TIMING_EVERY`]-th cycle, the slowest 1 % of the samples (the
-    /// cycles in which the OS preempted the run) left out.
-    pub flight_cycle_us: f64,
-}
-
-/// CPU time of the calling thread, s (Linux only).
-fn thread_cpu_s() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
-}
-
-/// One flight cycle in this many is timed for [`Summary::flight_cycle_us`] (reading the clock costs
-/// ~25 ns, ~1 % of a tick; sampling makes it negligible). Prime, so that the samples do not lock onto the
-/// flight code's own periods (IGRF and Sun every 10th cycle at 10 Hz).
-pub const FLIGHT_TIMING_EVERY: u64 = 17;
-
-impl std::fmt::Display for Summary {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let opt =
-            |x: Option<f64>, unit: &str| x.map_or("—".to_owned(), |v| format!("{v:.3} {unit}"));
-        writeln!(
-            f,
-            "scenario            {} ({} flight code)",
-            self.scenario, self.scalar
-        )?;
-        writeln!(
-            f,
-            "simulated           {:.0} s ({:.2} orbits){}",
-            self.simulated_s,
-            self.simulated_s / self.orbit_period_s,
-            if self.stopped_early {
-                " — stopped early"
-            } else {
-                ""
-            }
-        )?;
-        writeln!(
-            f,
-            "body rate           {:.3} deg/s -> {:.4} deg/s",
-            self.initial_rate_deg_s, self.final_rate_deg_s
-        )?;
-        writeln!(
-            f,
-            "below 1 deg/s from  {} ({})",
-            opt(self.time_to_1deg_s, "s"),
-            opt(self.orbits_to_1deg, "orbits")
-        )?;
-        let modes: Vec<String> = self
-            .mode_timeline
-            .iter()
-            .map(|(t, m)| format!("{m}@{t:.0}s"))
-            .collect();
-        writeln!(f, "modes               {}", modes.join(" -> "))?;
-        writeln!(
-            f,
-            "sun angle (lit)     mean {} max {}",
-            opt(self.sun_angle_mean_deg, "deg"),
-            opt(self.sun_angle_max_deg, "deg")
-        )?;
-        writeln!(
-            f,
-            "max axis rate (SP)  {}",
-            opt(self.sun_pointing_max_axis_rate_deg_s, "deg/s")
-        )?;
-        writeln!(
-            f,
-            "knowledge error     {}",
-            opt(self.knowledge_error_rms_deg, "deg RMS")
-        )?;
-        writeln!(f, "rod energy          {:.3} J", self.rod_energy_j)?;
-        let declared: Vec<String> = ["x", "y", "z"]
-            .iter()
-            .zip(self.rods_declared_failed_s)
-            .filter_map(|(a, t)| t.map(|t| format!("{a}@{t:.1}s")))
-            .collect();
-        if !declared.is_empty() {
-            writeln!(f, "rods failed (FSW)   {}", declared.join(", "))?;
-        }
-        if let Some((t, why)) = &self.mag_declared_failed {
-            writeln!(f, "magnetometer failed {why}@{t:.1}s (FSW)")?;
-        }
-        if let Some((t, why)) = &self.gyro_declared_failed {
-            writeln!(f, "gyro failed         {why}@{t:.1}s (FSW)")?;
-        }
-        writeln!(
-            f,
-            "angle of attack     max {:.2} deg over the second half",
-            self.attack_angle_max_late_deg
-        )?;
-        writeln!(
-            f,
-            "reorientation Φ     {}",
-            opt(self.reorientation_error_deg, "deg")
-        )?;
-        write!(
-            f,
-            "speed               {:.0} simulated s per wall s ({:.2} s wall), {} per CPU s, {} log messages; flight cycle {:.2} µs",
-            self.speed,
-            self.wall_s,
-            self.speed_cpu.map_or("—".to_owned(), |v| format!("{v:.0}")),
-            self.log_messages,
-            self.flight_cycle_us
-        )
-    }
 }
 
 /// Time series at the log rate (kept when [`RunOptions::keep_series`]).
@@ -572,16 +402,6 @@ fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Chan
     Ok((log, ch))
 }
 
-fn mode_name(m: Mode) -> &'static str {
-    match m {
-        Mode::Safe => "safe",
-        Mode::Detumble => "detumble",
-        Mode::SunAcquisition => "sun_acquisition",
-        Mode::SunPointing => "sun_pointing",
-        Mode::TargetTracking => "target_tracking",
-    }
-}
-
 /// Runs a scenario end to end.
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let wall0 = std::time::Instant::now();
@@ -696,23 +516,13 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
 
     let mut currents = Vec::with_capacity(6);
     let mut omega_prev_mean = omega0;
-    let mut timeline: Vec<(f64, String)> = Vec::new();
-    let mut last_mode: Option<Mode> = None;
-    let mut first_sp: Option<f64> = None;
-    let (mut sa_sum, mut sa_n, mut sa_max) = (0.0, 0u64, 0.0f64);
-    let mut sp_axis_max: Option<f64> = None;
-    let (mut ke_sum, mut ke_n) = (0.0, 0u64);
-    let mut rod_energy = 0.0;
-    let mut rods_declared_failed_s: [Option<f64>; 3] = [None; 3];
-    let mut mag_declared_failed: Option<(f64, String)> = None;
+    let mut stats = SummaryAccumulator::new(
+        period,
+        duration,
+        (n_ticks / FLIGHT_TIMING_EVERY + 1) as usize,
+    );
     let mut mag_frozen_sample: Option<Vector3<f64>> = None;
-    let mut gyro_declared_failed: Option<(f64, String)> = None;
     let mut gyro_frozen_sample: Option<Vector3<f64>> = None;
-    let mut attack_cos_min_late = 1.0f64;
-    let mut fsw_samples: Vec<f64> =
-        Vec::with_capacity((n_ticks / FLIGHT_TIMING_EVERY + 1) as usize);
-    let mut below_since: Option<f64> = None;
-    let mut detumbled_at: Option<f64> = None;
     let mut series = Series::default();
     let mut stopped = false;
     let mut rod_sense = RodCurrentSense::new(se.rod_current_noise_a, seed, 5)
@@ -788,44 +598,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 sun_true_b: (perfect && lit > 0.0).then_some(sun_b_true),
             });
             if let Some(t0) = t_fsw {
-                fsw_samples.push(t0.elapsed().as_secs_f64());
+                stats.flight_cycle(t0.elapsed().as_secs_f64());
             }
 
             // Statistics and log at the tick start.
-            let rate = x.omega_ib_b.norm();
-            if rate < 1f64.to_radians() {
-                let since = *below_since.get_or_insert(t);
-                if t - since >= DETUMBLED_HOLD_S && detumbled_at.is_none() {
-                    detumbled_at = Some(since);
-                }
-            } else {
-                below_since = None;
-            }
-            for (d, failed) in rods_declared_failed_s.iter_mut().zip(fo.rods_failed) {
-                if failed && d.is_none() {
-                    *d = Some(t);
-                }
-            }
-            if fo.mag_fault != MagFault::None && mag_declared_failed.is_none() {
-                let why = if fo.mag_fault == MagFault::Frozen {
-                    "frozen"
-                } else {
-                    "magnitude"
-                };
-                mag_declared_failed = Some((t, why.to_owned()));
-            }
-            if fo.gyro_fault != GyroFault::None && gyro_declared_failed.is_none() {
-                let why = match fo.gyro_fault {
-                    GyroFault::Frozen => "frozen",
-                    GyroFault::Silent => "silent",
-                    _ => "inconsistent",
-                };
-                gyro_declared_failed = Some((t, why.to_owned()));
-            }
-            if last_mode != Some(fo.mode) {
-                timeline.push((t, mode_name(fo.mode).to_owned()));
-                last_mode = Some(fo.mode);
-            }
             let logging = k % log_every == 0;
             let sun_angle = if logging || fo.mode == Mode::SunPointing {
                 (q_true * pointing_axis_b)
@@ -836,34 +612,23 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             } else {
                 f64::NAN
             };
-            if t >= 0.5 * duration {
-                // Spatial angle of attack α_n (seed A): body x against the flow (velocity relative to
-                // the co-rotating atmosphere); the largest angle is the smallest cosine.
-                let v_rel_i =
-                    x.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&x.r_i_m);
-                attack_cos_min_late =
-                    attack_cos_min_late.min((q_true * Vector3::x()).dot(&v_rel_i.normalize()));
-            }
-            if fo.mode == Mode::SunPointing {
-                let t_sp = *first_sp.get_or_insert(t);
-                if lit > 0.99 {
-                    sa_sum += sun_angle;
-                    sa_n += 1;
-                    sa_max = sa_max.max(sun_angle);
-                }
-                if t - t_sp > period {
-                    let m = x.omega_ib_b.abs().max().to_degrees();
-                    sp_axis_max = Some(sp_axis_max.map_or(m, |p: f64| p.max(m)));
-                }
-            }
-            let err = if fo.attitude_valid && !perfect {
-                let e = adcs_core::math::quat::phi(&fo.q_est, &q_true);
-                ke_sum += e * e;
-                ke_n += 1;
-                e.to_degrees()
-            } else {
-                f64::NAN
-            };
+            let knowledge_error_rad = (fo.attitude_valid && !perfect)
+                .then(|| adcs_core::math::quat::phi(&fo.q_est, &q_true));
+            let err = knowledge_error_rad.map_or(f64::NAN, f64::to_degrees);
+            stats.tick(&Tick {
+                t_s: t,
+                q_ib: q_true,
+                omega_ib_b: x.omega_ib_b,
+                r_i_m: x.r_i_m,
+                v_i_m_s: x.v_i_m_s,
+                sunlit: lit,
+                sun_angle_deg: sun_angle,
+                mode: fo.mode,
+                rods_failed: fo.rods_failed,
+                mag_fault: fo.mag_fault,
+                gyro_fault: fo.gyro_fault,
+                knowledge_error_rad,
+            });
             let torque_log = fo.torque_b_nm;
             if logging {
                 let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
@@ -875,7 +640,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                             t_s: t,
                             q_ib_wxyz: wxyz(&q_true),
                             omega_ib_b_rad_s: arr3(&x.omega_ib_b),
-                            rate_deg_s: rate.to_degrees(),
+                            rate_deg_s: x.omega_ib_b.norm().to_degrees(),
                             r_i_m: arr3(&x.r_i_m),
                             sun_angle_deg: sun_angle,
                         },
@@ -1001,7 +766,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let mut ts = t;
             for seg in schedule.segments() {
                 let i_a = seg.dipole_b_am2 / rod_k;
-                rod_energy += i_a.norm_squared() * rod_r * seg.duration_s;
+                stats.rod_segment(&i_a, rod_r, seg.duration_s);
                 let mut env = truth.loads();
                 let u = Inputs {
                     dipole_b_am2: seg.dipole_b_am2,
@@ -1038,50 +803,25 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let diverged = result.is_err();
     result?;
 
-    let wall = wall0.elapsed().as_secs_f64();
-    let cpu = cpu0.and_then(|c0| Some(thread_cpu_s()? - c0));
-    let time_to_1deg = detumbled_at;
-    let summary = Summary {
+    let summary = stats.finish(RunEnd {
         scenario: sc.name.clone(),
         scalar: sc.fsw.scalar.clone(),
         simulated_s: t,
         stopped_early: stopped || diverged,
-        initial_rate_deg_s: omega0.norm().to_degrees(),
-        final_rate_deg_s: x.omega_ib_b.norm().to_degrees(),
-        time_to_1deg_s: time_to_1deg,
-        orbits_to_1deg: time_to_1deg.map(|t| t / period),
-        orbit_period_s: period,
-        final_mode: last_mode.map_or("none", mode_name).to_owned(),
-        mode_timeline: timeline,
-        sun_angle_mean_deg: (sa_n > 0).then(|| sa_sum / sa_n as f64),
-        sun_angle_max_deg: (sa_n > 0).then_some(sa_max),
-        sun_pointing_max_axis_rate_deg_s: sp_axis_max,
-        knowledge_error_rms_deg: (ke_n > 0).then(|| (ke_sum / ke_n as f64).sqrt().to_degrees()),
-        rod_energy_j: rod_energy,
-        rods_declared_failed_s,
-        mag_declared_failed,
-        gyro_declared_failed,
-        attack_angle_max_late_deg: attack_cos_min_late.clamp(-1.0, 1.0).acos().to_degrees(),
-        reorientation_error_deg: sc.fsw.target_q_ob_wxyz.and_then(|q| {
+        initial_omega_ib_b: omega0,
+        final_omega_ib_b: x.omega_ib_b,
+        reorientation_error_rad: sc.fsw.target_q_ob_wxyz.and_then(|q| {
             let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;
             let q_io = adcs_core::app::trajectory_frame(&x.r_i_m, &x.v_i_m_s)?;
-            Some(adcs_core::math::quat::phi(&target, &(q_io.inverse() * x.attitude())).to_degrees())
+            Some(adcs_core::math::quat::phi(
+                &target,
+                &(q_io.inverse() * x.attitude()),
+            ))
         }),
         log_messages,
-        wall_s: wall,
-        speed: if wall > 0.0 { t / wall } else { 0.0 },
-        cpu_s: cpu,
-        speed_cpu: cpu.filter(|c| *c > 0.0).map(|c| t / c),
-        flight_cycle_us: {
-            fsw_samples.sort_by(f64::total_cmp);
-            let keep = &fsw_samples[..(fsw_samples.len() * 99).div_ceil(100)];
-            if keep.is_empty() {
-                0.0
-            } else {
-                1e6 * keep.iter().sum::<f64>() / keep.len() as f64
-            }
-        },
-    };
+        wall_s: wall0.elapsed().as_secs_f64(),
+        cpu_s: cpu0.and_then(|c0| Some(thread_cpu_s()? - c0)),
+    });
     Ok(RunResult {
         summary,
         series,
