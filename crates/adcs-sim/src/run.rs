@@ -31,9 +31,8 @@ use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
 use crate::dynamics::{self, Inputs, Spacecraft, State};
 use crate::environment::sun as truth_sun;
 use crate::fsw::{self, FlightIn, FlightSoftware};
-use crate::log::{
-    Channel, FrameTransform, LogError, McapLog, frame_transform_schema, object_schema,
-};
+use crate::log::LogError;
+use crate::log::channels::{LogRecord, RunLog};
 use crate::orbit::{self, kepler::KeplerElements};
 use crate::scenario::{Scenario, ScenarioError, parse_epoch};
 use crate::sensors::coarse_sun::CoarseSunSensors;
@@ -56,7 +55,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub use crate::fsw::fsw_params;
 
 pub use crate::summary::{DETUMBLED_HOLD_S, FLIGHT_TIMING_EVERY, Summary};
-use crate::summary::{RunEnd, SummaryAccumulator, Tick, mode_name, thread_cpu_s};
+use crate::summary::{RunEnd, SummaryAccumulator, Tick, thread_cpu_s};
 pub use crate::truth::FIELD_PERIOD_S;
 
 /// Options of a run (command-line overrides).
@@ -153,81 +152,6 @@ fn arr3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
     [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
 }
 
-fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
-    [v.x as f32, v.y as f32, v.z as f32]
-}
-
-/// Typed MCAP messages (serialised straight to JSON, no intermediate `serde_json::Value`).
-mod msg {
-    use serde::Serialize;
-
-    #[derive(Serialize)]
-    pub(super) struct Truth {
-        pub t_s: f64,
-        pub q_ib_wxyz: [f64; 4],
-        pub omega_ib_b_rad_s: [f64; 3],
-        pub rate_deg_s: f64,
-        pub r_i_m: [f64; 3],
-        pub sun_angle_deg: f64,
-    }
-
-    #[derive(Serialize)]
-    pub(super) struct Estimate {
-        pub t_s: f64,
-        pub q_ib_wxyz: [f32; 4],
-        pub omega_ib_b_rad_s: [f32; 3],
-        pub bias_b_rad_s: [f32; 3],
-        pub sigma_att_deg: [f32; 3],
-        pub attitude_valid: bool,
-        pub error_deg: f32,
-    }
-
-    #[derive(Serialize)]
-    pub(super) struct Sensors {
-        pub t_s: f64,
-        pub mag_b_t: [f32; 3],
-        pub gyro_b_rad_s: [f32; 3],
-        pub sun_b: [f32; 3],
-        pub sun_valid: bool,
-    }
-
-    #[derive(Serialize)]
-    pub(super) struct Command {
-        pub t_s: f64,
-        pub dipole_b_am2: [f32; 3],
-        pub torque_b_nm: [f32; 3],
-        pub law_status: u32,
-        /// Coil currents sensed over the previous tick's drive (what the rod monitor read), A.
-        pub rod_current_a: [f32; 3],
-        /// Rods the flight cycle treated as failed (its rod monitor's verdicts or a report).
-        pub rods_failed: [bool; 3],
-    }
-
-    #[derive(Serialize)]
-    pub(super) struct Environment {
-        pub t_s: f64,
-        pub b_field_i_t: [f32; 3],
-        pub b_field_b_t: [f32; 3],
-        pub sun_i: [f32; 3],
-        pub sunlit_fraction: f32,
-        pub density_kg_m3: f32,
-    }
-
-    #[derive(Serialize)]
-    pub(super) struct ModeMsg {
-        pub t_s: f64,
-        pub mode: u8,
-        pub mode_name: &'static str,
-        pub status_word: u32,
-        /// The magnetometer monitor's verdict (`adcs_core::estimation::mag_monitor::MagFault`: 0 healthy,
-        /// 1 magnitude, 2 frozen).
-        pub mag_fault: u8,
-        /// The gyro monitor's verdict (`adcs_core::estimation::gyro_monitor::GyroFault`: 0 healthy,
-        /// 1 inconsistent with the magnetometer-derived rate, 2 frozen, 3 silent).
-        pub gyro_fault: u8,
-    }
-}
-
 /// Initial orbit state (GCRF) from the scenario.
 pub fn initial_orbit(
     sc: &Scenario,
@@ -292,114 +216,6 @@ fn seed_b_sun_attitude(
     let z = x.cross(&y);
     let m = Matrix3::from_columns(&[x, y, z]);
     adcs_core::math::dcm::to_quat(&m).unwrap_or_else(|| UnitQuaternion::from_matrix(&m))
-}
-
-struct Channels {
-    truth: Channel,
-    est: Channel,
-    sens: Channel,
-    cmd: Channel,
-    env: Channel,
-    mode: Channel,
-    tf: Channel,
-}
-
-fn open_log(path: &std::path::Path, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError> {
-    let mut log = McapLog::create(path, epoch_unix_ns, 1.0)?;
-    let ch = Channels {
-        truth: log.add_channel(
-            "/truth/attitude",
-            "adcs.TruthAttitude",
-            &object_schema(
-                "adcs.TruthAttitude",
-                &[
-                    ("t_s", "number"),
-                    ("q_ib_wxyz", "array<4>"),
-                    ("omega_ib_b_rad_s", "array<3>"),
-                    ("rate_deg_s", "number"),
-                    ("r_i_m", "array<3>"),
-                    ("sun_angle_deg", "number"),
-                ],
-            ),
-        )?,
-        est: log.add_channel(
-            "/fsw/estimate",
-            "adcs.Estimate",
-            &object_schema(
-                "adcs.Estimate",
-                &[
-                    ("t_s", "number"),
-                    ("q_ib_wxyz", "array<4>"),
-                    ("omega_ib_b_rad_s", "array<3>"),
-                    ("bias_b_rad_s", "array<3>"),
-                    ("sigma_att_deg", "array<3>"),
-                    ("attitude_valid", "boolean"),
-                    ("error_deg", "number"),
-                ],
-            ),
-        )?,
-        sens: log.add_channel(
-            "/sensors",
-            "adcs.Sensors",
-            &object_schema(
-                "adcs.Sensors",
-                &[
-                    ("t_s", "number"),
-                    ("mag_b_t", "array<3>"),
-                    ("gyro_b_rad_s", "array<3>"),
-                    ("sun_b", "array<3>"),
-                    ("sun_valid", "boolean"),
-                ],
-            ),
-        )?,
-        cmd: log.add_channel(
-            "/fsw/command",
-            "adcs.Command",
-            &object_schema(
-                "adcs.Command",
-                &[
-                    ("t_s", "number"),
-                    ("dipole_b_am2", "array<3>"),
-                    ("law_status", "integer"),
-                    ("torque_b_nm", "array<3>"),
-                    ("rod_current_a", "array<3>"),
-                    ("rods_failed", "array<3, boolean>"),
-                ],
-            ),
-        )?,
-        env: log.add_channel(
-            "/environment",
-            "adcs.Environment",
-            &object_schema(
-                "adcs.Environment",
-                &[
-                    ("t_s", "number"),
-                    ("b_field_i_t", "array<3>"),
-                    ("b_field_b_t", "array<3>"),
-                    ("sun_i", "array<3>"),
-                    ("sunlit_fraction", "number"),
-                    ("density_kg_m3", "number"),
-                ],
-            ),
-        )?,
-        mode: log.add_channel(
-            "/fsw/mode",
-            "adcs.Mode",
-            &object_schema(
-                "adcs.Mode",
-                &[
-                    ("t_s", "number"),
-                    ("mode", "integer"),
-                    ("mode_name", "string"),
-                    ("status_word", "integer"),
-                    ("mag_fault", "integer"),
-                    ("gyro_fault", "integer"),
-                ],
-            ),
-        )?,
-        tf: log.add_channel("/tf", "foxglove.FrameTransform", &frame_transform_schema())?,
-    };
-    Ok((log, ch))
 }
 
 /// Runs a scenario end to end.
@@ -500,7 +316,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let pointing_axis_b = fsw::pointing_axis_b(sc);
 
     let mut log = match &opts.out {
-        Some(p) => Some(open_log(p, unix_ns)?),
+        Some(p) => Some(RunLog::create(p, unix_ns)?),
         None => None,
     };
     let log_every = ((sc.fsw.rate_hz / sc.log.rate_hz).round() as u64).max(1);
@@ -629,88 +445,26 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 gyro_fault: fo.gyro_fault,
                 knowledge_error_rad,
             });
-            let torque_log = fo.torque_b_nm;
             if logging {
                 let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
-                if let Some((log, ch)) = log.as_mut() {
-                    log.write(
-                        ch.truth,
-                        t,
-                        &msg::Truth {
-                            t_s: t,
-                            q_ib_wxyz: wxyz(&q_true),
-                            omega_ib_b_rad_s: arr3(&x.omega_ib_b),
-                            rate_deg_s: x.omega_ib_b.norm().to_degrees(),
-                            r_i_m: arr3(&x.r_i_m),
-                            sun_angle_deg: sun_angle,
-                        },
-                    )?;
-                    log.write(
-                        ch.est,
-                        t,
-                        &msg::Estimate {
-                            t_s: t,
-                            q_ib_wxyz: wxyz(&fo.q_est).map(|x| x as f32),
-                            omega_ib_b_rad_s: f32x3(&fo.omega_est),
-                            bias_b_rad_s: f32x3(&fo.bias_est),
-                            sigma_att_deg: f32x3(&fo.sigma_att.map(f64::to_degrees)),
-                            attitude_valid: fo.attitude_valid,
-                            error_deg: if err.is_finite() { err as f32 } else { -1.0 },
-                        },
-                    )?;
-                    let sun_meas = fo.sun_b_meas.unwrap_or_else(Vector3::zeros);
-                    log.write(
-                        ch.sens,
-                        t,
-                        &msg::Sensors {
-                            t_s: t,
-                            mag_b_t: f32x3(&mag_meas),
-                            gyro_b_rad_s: f32x3(&gyro_meas),
-                            sun_b: f32x3(&sun_meas),
-                            sun_valid: fo.sun_b_meas.is_some(),
-                        },
-                    )?;
-                    log.write(
-                        ch.cmd,
-                        t,
-                        &msg::Command {
-                            t_s: t,
-                            dipole_b_am2: f32x3(&fo.dipole_b_am2),
-                            torque_b_nm: f32x3(&torque_log),
-                            law_status: fo.law_status,
-                            rod_current_a: f32x3(&sensed_current_a.unwrap_or_else(Vector3::zeros)),
-                            rods_failed: fo.rods_failed,
-                        },
-                    )?;
-                    log.write(
-                        ch.env,
-                        t,
-                        &msg::Environment {
-                            t_s: t,
-                            b_field_i_t: f32x3(&b_i),
-                            b_field_b_t: f32x3(&b_b),
-                            sun_i: f32x3(&sun_i),
-                            sunlit_fraction: lit as f32,
-                            density_kg_m3: rho as f32,
-                        },
-                    )?;
-                    log.write(
-                        ch.mode,
-                        t,
-                        &msg::ModeMsg {
-                            t_s: t,
-                            mode: fo.mode as u8,
-                            mode_name: mode_name(fo.mode),
-                            status_word: fo.mode_word,
-                            mag_fault: fo.mag_fault as u8,
-                            gyro_fault: fo.gyro_fault as u8,
-                        },
-                    )?;
-                    log.write(
-                        ch.tf,
-                        t,
-                        &FrameTransform::new(unix_ns, t, "eci", "body", [0.0; 3], wxyz(&q_true)),
-                    )?;
+                if let Some(log) = log.as_mut() {
+                    log.write(&LogRecord {
+                        t_s: t,
+                        q_ib: &q_true,
+                        omega_ib_b: &x.omega_ib_b,
+                        r_i_m: &x.r_i_m,
+                        sun_angle_deg: sun_angle,
+                        flight: &fo,
+                        knowledge_error_deg: err,
+                        mag_b_t: &mag_meas,
+                        gyro_b_rad_s: &gyro_meas,
+                        rod_current_a: sensed_current_a,
+                        b_i_t: &b_i,
+                        b_b_t: &b_b,
+                        sun_i: &sun_i,
+                        sunlit: lit,
+                        rho_kg_m3: rho,
+                    })?;
                 }
                 if opts.keep_series {
                     series.t_s.push(t);
@@ -793,12 +547,13 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     }
     // Finish the log on every path, error included.
     let mut log_messages = 0;
-    let mcap = if let Some((mut l, _)) = log {
-        let path = l.path().to_path_buf();
-        log_messages = l.finish()?.messages;
-        Some(path)
-    } else {
-        None
+    let mcap = match log {
+        Some(l) => {
+            let (path, messages) = l.finish()?;
+            log_messages = messages;
+            Some(path)
+        }
+        None => None,
     };
     let diverged = result.is_err();
     result?;

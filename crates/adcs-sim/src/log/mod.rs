@@ -9,6 +9,8 @@
 //! [`McapLog::finish`], and `Drop` finishes as a last resort (the `mcap` writer's own drop ignores write
 //! errors, so nothing panics).
 
+pub(crate) mod channels;
+
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fs::File;
