@@ -7,6 +7,7 @@
 pub mod actuators;
 pub mod dynamics;
 pub mod environment;
+pub mod failures;
 pub mod frames;
 pub mod fsw;
 pub mod log;

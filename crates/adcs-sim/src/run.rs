@@ -30,6 +30,7 @@
 use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
 use crate::dynamics::{self, Inputs, Spacecraft, State};
 use crate::environment::sun as truth_sun;
+use crate::failures::Failures;
 use crate::fsw::{self, FlightIn, FlightSoftware};
 use crate::log::LogError;
 use crate::log::channels::{LogRecord, RunLog};
@@ -337,15 +338,12 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         duration,
         (n_ticks / FLIGHT_TIMING_EVERY + 1) as usize,
     );
-    let mut mag_frozen_sample: Option<Vector3<f64>> = None;
-    let mut gyro_frozen_sample: Option<Vector3<f64>> = None;
     let mut series = Series::default();
     let mut stopped = false;
     let mut rod_sense = RodCurrentSense::new(se.rod_current_noise_a, seed, 5)
         .map_err(cfg_err("sensors.rod_current_noise_a"))?;
     let mut sensed_current_a: Option<Vector3<f64>> = None;
-    let failed_mask = sc.actuators.failed_mask();
-    let failed_any = failed_mask.contains(&true);
+    let mut failures = Failures::from_scenario(sc);
     let rod_k = sc.actuators.rod_am2_per_a;
     let rod_r = sc.actuators.rod_resistance_ohm;
     let mut t = 0.0;
@@ -361,7 +359,6 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 break;
             }
             t = k as f64 * dt;
-            let rods_dead = failed_any && t >= sc.actuators.rod_failure_time_s;
             let epoch = epoch0.add_seconds(t);
             let core_epoch = core_epoch0.add_seconds(t);
             let q_true = x.attitude();
@@ -372,25 +369,12 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let sun_b_true = q_true.inverse() * sun_i;
 
             // Sensors.
-            // An injected failure keeps the noise draws (the other sensors' streams are unchanged).
-            let mag_meas = match se.mag_failure.as_str() {
-                "dead" if t >= se.mag_failure_time_s => {
-                    mag.measure(&Vector3::zeros(), &Vector3::zeros())
-                }
-                "frozen" if t >= se.mag_failure_time_s => {
-                    let m = mag.measure(&b_b, &Vector3::zeros());
-                    *mag_frozen_sample.get_or_insert(m)
-                }
-                _ => mag.measure(&b_b, &Vector3::zeros()),
-            };
-            let gyro_meas = match se.gyro_failure.as_str() {
-                "dead" if t >= se.gyro_failure_time_s => gyro.measure(&Vector3::zeros()),
-                "frozen" if t >= se.gyro_failure_time_s => {
-                    let m = gyro.measure(&omega_prev_mean);
-                    *gyro_frozen_sample.get_or_insert(m)
-                }
-                _ => gyro.measure(&omega_prev_mean),
-            };
+            let mag_meas = failures
+                .mag
+                .sample(t, &b_b, |b| mag.measure(b, &Vector3::zeros()));
+            let gyro_meas = failures
+                .gyro
+                .sample(t, &omega_prev_mean, |w| gyro.measure(w));
             css_sensors.measure(&sun_b_true, lit, None, &mut currents);
             let (r_meas, v_meas) = gnss.measure(&x.r_i_m, &x.v_i_m_s);
 
@@ -405,11 +389,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 r_i: r_meas,
                 v_i: v_meas,
                 truth: perfect.then_some((q_true, x.omega_ib_b)),
-                rods_failed: if rods_dead && sc.actuators.rod_failure_reported {
-                    failed_mask
-                } else {
-                    [false; 3]
-                },
+                rods_failed: failures.rods_reported_at(t),
                 rod_current_a: sensed_current_a,
                 sun_true_b: (perfect && lit > 0.0).then_some(sun_b_true),
             });
@@ -493,14 +473,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             } else {
                 Vector3::zeros()
             };
-            // A failed rod is open: no current, no dipole, whatever the command.
-            if rods_dead {
-                for (m, dead) in command.iter_mut().zip(failed_mask) {
-                    if dead {
-                        *m = 0.0;
-                    }
-                }
-            }
+            failures.apply_to_rods(t, &mut command);
             let schedule = rods.schedule(&command);
             // What the coils carry while driven (the last segment: after the magnetometer window).
             let driven = schedule
