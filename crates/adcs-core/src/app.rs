@@ -245,6 +245,17 @@ impl<T: Real> Default for FswState<T> {
     }
 }
 
+impl<T: Real> FswState<T> {
+    /// The state of a flight cycle that starts in `mode` ([`ModeState::starting_in`]); everything else
+    /// as [`FswState::default`] (which starts in DETUMBLE).
+    pub fn starting_in(mode: modes::Mode) -> Self {
+        Self {
+            modes: ModeState::starting_in(mode),
+            ..Self::default()
+        }
+    }
+}
+
 /// Sensor samples and commands of one cycle. `None` = no valid sample.
 #[derive(Debug, Clone, Copy)]
 pub struct FswInput<T: Real> {

@@ -363,9 +363,24 @@ pub struct ModeState {
 
 impl Default for ModeState {
     fn default() -> Self {
+        Self::starting_in(Mode::Detumble)
+    }
+}
+
+impl ModeState {
+    /// A manager that starts in `mode` (no transition yet, every persistence counter at zero): the state
+    /// after separation is DETUMBLE ([`ModeState::default`]); a spacecraft handed over already pointing
+    /// starts in SUN_POINTING or TARGET_TRACKING.
+    ///
+    /// ```
+    /// use adcs_core::modes::{Mode, ModeState, Reason};
+    /// let s = ModeState::starting_in(Mode::SunPointing);
+    /// assert_eq!((s.mode, s.previous, s.reason), (Mode::SunPointing, Mode::SunPointing, Reason::Init));
+    /// ```
+    pub fn starting_in(mode: Mode) -> Self {
         Self {
-            mode: Mode::Detumble,
-            previous: Mode::Detumble,
+            mode,
+            previous: mode,
             reason: Reason::Init,
             condition_steps: 0,
             tumble_steps: 0,

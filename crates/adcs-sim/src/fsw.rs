@@ -334,16 +334,12 @@ impl<T: Real> Flight<T> {
     fn new(sc: &Scenario, orbit_rate: f64) -> Result<Self, RunError> {
         let cfg =
             FswConfig::new(fsw_params::<T>(sc, orbit_rate)?).map_err(cfg_err("flight cycle"))?;
-        let mut st = FswState::default();
-        let initial = match sc.fsw.initial_mode.as_str() {
-            "sun_pointing" => Some(Mode::SunPointing),
-            "target_tracking" => Some(Mode::TargetTracking),
-            _ => None,
+        // The scenario validated `fsw.initial_mode`; DETUMBLE is the state after separation.
+        let st = match sc.fsw.initial_mode.as_str() {
+            "sun_pointing" => FswState::starting_in(Mode::SunPointing),
+            "target_tracking" => FswState::starting_in(Mode::TargetTracking),
+            _ => FswState::default(),
         };
-        if let Some(m) = initial {
-            st.modes.mode = m;
-            st.modes.previous = m;
-        }
         Ok(Flight::Cycle {
             cfg,
             st,
