@@ -347,6 +347,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let rod_k = sc.actuators.rod_am2_per_a;
     let rod_r = sc.actuators.rod_resistance_ohm;
     let mut t = 0.0;
+    // Ticks integrated to their end: what the summary reports as simulated.
+    let mut ticks_run: u64 = 0;
 
     let result: Result<(), RunError> = (|| {
         for k in 0..n_ticks {
@@ -504,6 +506,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     .ok_or(RunError::Diverged { t_s: ts })?;
             }
             omega_prev_mean = 0.5 * (w_before + x.omega_ib_b);
+            ticks_run = k + 1;
             if let Some(pb) = &progress
                 && k % 1000 == 0
             {
@@ -511,7 +514,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 pb.set_message(format!("{t:.0} s"));
             }
         }
-        t = n_ticks as f64 * dt;
+        t = ticks_run as f64 * dt;
         Ok(())
     })();
 
@@ -555,4 +558,67 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         series,
         mcap,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Source;
+
+    fn detumble_3u(duration_s: f64) -> Scenario {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/detumble-3u.toml"
+        );
+        let mut sc = Scenario::load(&Source::from_path(path.as_ref()).unwrap()).unwrap();
+        sc.duration_s = duration_s;
+        sc
+    }
+
+    #[test]
+    fn a_run_stopped_before_it_starts_simulated_nothing() {
+        let sc = detumble_3u(600.0);
+        let opts = RunOptions {
+            stop: Some(Arc::new(AtomicBool::new(true))),
+            ..RunOptions::default()
+        };
+        let s = run(&sc, &opts).unwrap().summary;
+        assert_eq!(s.simulated_s, 0.0);
+        assert!(s.stopped_early);
+        assert!(s.to_string().contains("interrupted"), "{s}");
+    }
+
+    #[test]
+    fn an_interrupted_run_reports_the_time_it_ran() {
+        // Stop from another thread while the run is under way (a run of 1e6 s does not finish first:
+        // this many ticks take minutes even in release).
+        let sc = detumble_3u(1e6);
+        let stop = Arc::new(AtomicBool::new(false));
+        let opts = RunOptions {
+            stop: Some(stop.clone()),
+            keep_series: true,
+            ..RunOptions::default()
+        };
+        let setter = std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_millis(300));
+            stop.store(true, Ordering::Relaxed);
+        });
+        let r = run(&sc, &opts).unwrap();
+        setter.join().unwrap();
+        let s = &r.summary;
+        let dt = 1.0 / sc.fsw.rate_hz;
+        let log_dt = 1.0 / sc.log.rate_hz;
+        let last_logged = *r.series.t_s.last().unwrap();
+        assert!(s.stopped_early);
+        assert!(s.simulated_s < sc.duration_s, "{}", s.simulated_s);
+        // Whole ticks, ending after the last logged tick start and before the next log instant.
+        let ticks = s.simulated_s / dt;
+        assert!((ticks - ticks.round()).abs() < 1e-6, "{ticks}");
+        assert!(
+            s.simulated_s > last_logged && s.simulated_s <= last_logged + log_dt + 1e-9,
+            "simulated {} s, last logged {last_logged} s",
+            s.simulated_s
+        );
+        assert!(s.to_string().contains("interrupted"), "{s}");
+    }
 }

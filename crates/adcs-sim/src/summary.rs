@@ -25,7 +25,8 @@ pub struct Summary {
     pub scalar: String,
     /// Simulated time, s.
     pub simulated_s: f64,
-    /// The run stopped before its duration (Ctrl-C or divergence).
+    /// The run was interrupted ([`crate::run::RunOptions::stop`]) before its duration; `simulated_s` is
+    /// the time it ran.
     pub stopped_early: bool,
     /// Initial |ω|, deg/s.
     pub initial_rate_deg_s: f64,
@@ -108,7 +109,7 @@ impl std::fmt::Display for Summary {
             self.simulated_s,
             self.simulated_s / self.orbit_period_s,
             if self.stopped_early {
-                " — stopped early"
+                " — interrupted before the end of the scenario"
             } else {
                 ""
             }
