@@ -57,7 +57,9 @@ use crate::guidance::replan::{self, ReplanConfig, ReplanInput, ReplanState};
 use crate::math::vector::{all_finite, normalize};
 use crate::models::igrf::{self, IgrfCoeffs};
 use crate::models::{frames, sun, time::Epoch};
-use crate::modes::{self, ActiveLaw, ModeCommand, ModeConfig, ModeInput, ModeState, ModeStatus};
+use crate::modes::{
+    self, ActiveLaw, ModeCommand, ModeConfig, ModeInput, ModeParams, ModeState, ModeStatus,
+};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// What the Sun-pointing mode runs.
@@ -854,18 +856,18 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
         bdot::BdotConfig::new(gain, alloc, bdot::DifferentiatorConfig::new(dt, l(1.0), 3)?)?;
     let spin =
         SafeSunSpinConfig::new(j, safe_sun_spin::Axis::Z, l(0.035), l(5e-3), l(2e-3), alloc)?;
-    let modes = ModeConfig::new(
-        dt,
-        l(0.0175),
-        l(0.05),
-        l(60.0),
-        l(30.0),
-        l(0.35),
-        l(0.6),
-        l(60.0),
-        l(5.0),
-        l(600.0),
-    )?
+    let modes = ModeConfig::new(&ModeParams {
+        dt_s: dt,
+        exit_rate_rad_s: l(0.0175),
+        enter_rate_rad_s: l(0.05),
+        calm_s: l(60.0),
+        tumble_s: l(30.0),
+        acquire_angle_rad: l(0.35),
+        lost_angle_rad: l(0.6),
+        acquire_s: l(60.0),
+        fault_s: l(5.0),
+        recover_s: l(600.0),
+    })?
     .with_pointing_axis(Vector3::z())?;
     let inertia = nalgebra::Matrix3::from_diagonal(&j);
     let gains = quaternion_feedback::PdGains::design(

@@ -49,6 +49,7 @@ pub mod app;
 pub mod control;
 pub mod error;
 pub mod estimation;
+pub mod fsw_spec;
 pub mod guidance;
 pub mod math;
 pub mod models;

@@ -152,12 +152,36 @@ pub enum Reason {
     Recovered = 7,
 }
 
+/// The named parameters of a [`ModeConfig`]; all times in s, `≥ 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeParams<T> {
+    /// Step of the mode manager, `> 0`.
+    pub dt_s: T,
+    /// Rate below which DETUMBLE may end, rad/s, `0 < exit < enter`.
+    pub exit_rate_rad_s: T,
+    /// Rate above which the pointing modes re-enter DETUMBLE, rad/s (hysteresis above the exit rate).
+    pub enter_rate_rad_s: T,
+    /// Persistence of a low rate to leave DETUMBLE.
+    pub calm_s: T,
+    /// Persistence of a high rate to re-enter DETUMBLE.
+    pub tumble_s: T,
+    /// Sun acquired within this angle of the pointing axis, rad, `0 < acquire < lost ≤ π`.
+    pub acquire_angle_rad: T,
+    /// Sun lost beyond this angle of the pointing axis, rad.
+    pub lost_angle_rad: T,
+    /// Persistence of both the acquisition and the loss of the Sun.
+    pub acquire_s: T,
+    /// Persistence of a fault before SAFE.
+    pub fault_s: T,
+    /// Automatic recovery from SAFE after this long without a fault (`0`: only by command).
+    pub recover_s: T,
+}
+
 /// Validated thresholds and persistence times (converted to steps of `dt_s`).
 ///
 /// ```
-/// use adcs_core::modes::ModeConfig;
-/// let cfg = ModeConfig::new(0.1_f32, 0.01, 0.03, 30.0, 5.0, 10f32.to_radians(), 30f32.to_radians(),
-///     60.0, 2.0, 0.0).unwrap();
+/// use adcs_core::modes::{ModeConfig, ModeParams};
+/// let cfg = ModeConfig::new(&ModeParams { dt_s: 0.1_f32, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 10f32.to_radians(), lost_angle_rad: 30f32.to_radians(), acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
 /// assert_eq!(cfg.calm_steps(), 300);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -188,31 +212,28 @@ fn steps<T: Real>(seconds: T, dt_s: T, field: &'static str) -> Result<u32, Confi
 }
 
 impl<T: Real> ModeConfig<T> {
-    /// Step `dt_s > 0`; detumble exit/entry rates `0 < exit < enter` (rad/s); persistence to leave
-    /// DETUMBLE (`calm_s`) and to re-enter it (`tumble_s`); Sun acquisition and lost angles
-    /// `0 < acquire < lost ≤ π` (rad, between the pointing axis and the Sun), with persistence
-    /// `acquire_s` for both; fault persistence `fault_s`; automatic recovery from SAFE after `recover_s`
-    /// without fault (`0` = only by command). All times `≥ 0`, s. The pointing axis is body `+y`
-    /// (seed B `Ox2`); change it with [`ModeConfig::with_pointing_axis`].
+    /// Validates the thresholds and persistence times of [`ModeParams`] (each field documents its
+    /// range; a violated one is named in the error). The pointing axis is body `+y` (seed B `Ox2`);
+    /// change it with [`ModeConfig::with_pointing_axis`].
     ///
     /// ```
-    /// use adcs_core::modes::ModeConfig;
+    /// use adcs_core::modes::{ModeConfig, ModeParams};
     /// // exit above enter: no hysteresis.
-    /// assert!(ModeConfig::new(0.1_f64, 0.03, 0.01, 30.0, 5.0, 0.2, 0.5, 60.0, 2.0, 0.0).is_err());
+    /// assert!(ModeConfig::new(&ModeParams { dt_s: 0.1_f64, exit_rate_rad_s: 0.03, enter_rate_rad_s: 0.01, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).is_err());
     /// ```
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        dt_s: T,
-        exit_rate_rad_s: T,
-        enter_rate_rad_s: T,
-        calm_s: T,
-        tumble_s: T,
-        acquire_angle_rad: T,
-        lost_angle_rad: T,
-        acquire_s: T,
-        fault_s: T,
-        recover_s: T,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(p: &ModeParams<T>) -> Result<Self, ConfigError> {
+        let &ModeParams {
+            dt_s,
+            exit_rate_rad_s,
+            enter_rate_rad_s,
+            calm_s,
+            tumble_s,
+            acquire_angle_rad,
+            lost_angle_rad,
+            acquire_s,
+            fault_s,
+            recover_s,
+        } = p;
         check::positive(dt_s, "dt_s")?;
         check::positive(exit_rate_rad_s, "exit_rate_rad_s")?;
         check::positive(enter_rate_rad_s, "enter_rate_rad_s")?;
@@ -257,8 +278,8 @@ impl<T: Real> ModeConfig<T> {
     /// Sets the body axis that must point at the Sun (unit within 1e-3).
     ///
     /// ```
-    /// # use adcs_core::modes::ModeConfig;
-    /// let cfg = ModeConfig::new(0.1_f64, 0.01, 0.03, 30.0, 5.0, 0.2, 0.5, 60.0, 2.0, 0.0).unwrap();
+    /// # use adcs_core::modes::{ModeConfig, ModeParams};
+    /// let cfg = ModeConfig::new(&ModeParams { dt_s: 0.1_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
     /// assert!(cfg.with_pointing_axis(nalgebra::Vector3::z()).is_ok());
     /// assert!(cfg.with_pointing_axis(nalgebra::Vector3::new(0.0, 0.0, 2.0)).is_err());
     /// ```
@@ -279,8 +300,8 @@ impl<T: Real> ModeConfig<T> {
     /// Persistence to leave DETUMBLE, steps.
     ///
     /// ```
-    /// # use adcs_core::modes::ModeConfig;
-    /// let cfg = ModeConfig::new(0.5_f64, 0.01, 0.03, 30.0, 5.0, 0.2, 0.5, 60.0, 2.0, 0.0).unwrap();
+    /// # use adcs_core::modes::{ModeConfig, ModeParams};
+    /// let cfg = ModeConfig::new(&ModeParams { dt_s: 0.5_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
     /// assert_eq!(cfg.calm_steps(), 60);
     /// ```
     pub fn calm_steps(&self) -> u32 {
@@ -514,9 +535,9 @@ fn count(c: &mut u32, cond: bool) -> u32 {
 /// rate fault where the mode needs the rate).
 ///
 /// ```
-/// use adcs_core::modes::{step, Mode, ModeConfig, ModeInput, ModeState};
+/// use adcs_core::modes::{step, Mode, ModeConfig, ModeInput, ModeParams, ModeState};
 /// use nalgebra::Vector3;
-/// let cfg = ModeConfig::new(1.0_f64, 0.01, 0.03, 3.0, 3.0, 0.2, 0.5, 3.0, 2.0, 0.0).unwrap();
+/// let cfg = ModeConfig::new(&ModeParams { dt_s: 1.0_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 3.0, tumble_s: 3.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 3.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
 /// let mut st = ModeState::default();
 /// let calm = ModeInput::nominal(Vector3::new(0.0, 0.0, 0.001), Vector3::x());
 /// let modes: Vec<Mode> = (0..4).map(|_| step(&cfg, &mut st, &calm).mode).collect();
@@ -640,18 +661,18 @@ mod tests {
 
     fn cfg() -> ModeConfig<f64> {
         // dt 1 s; rates 0.01/0.03 rad/s; calm 5 s, tumble 3 s; Sun 10°/30°, 4 s; fault 2 s; no auto-recovery.
-        ModeConfig::new(
-            1.0,
-            0.01,
-            0.03,
-            5.0,
-            3.0,
-            10f64.to_radians(),
-            30f64.to_radians(),
-            4.0,
-            2.0,
-            0.0,
-        )
+        ModeConfig::new(&ModeParams {
+            dt_s: 1.0,
+            exit_rate_rad_s: 0.01,
+            enter_rate_rad_s: 0.03,
+            calm_s: 5.0,
+            tumble_s: 3.0,
+            acquire_angle_rad: 10f64.to_radians(),
+            lost_angle_rad: 30f64.to_radians(),
+            acquire_s: 4.0,
+            fault_s: 2.0,
+            recover_s: 0.0,
+        })
         .unwrap()
     }
 
@@ -782,7 +803,19 @@ mod tests {
 
     #[test]
     fn auto_recovery_when_configured() {
-        let c = ModeConfig::new(1.0, 0.01, 0.03, 5.0, 3.0, 0.2, 0.5, 4.0, 2.0, 10.0).unwrap();
+        let c = ModeConfig::new(&ModeParams {
+            dt_s: 1.0,
+            exit_rate_rad_s: 0.01,
+            enter_rate_rad_s: 0.03,
+            calm_s: 5.0,
+            tumble_s: 3.0,
+            acquire_angle_rad: 0.2,
+            lost_angle_rad: 0.5,
+            acquire_s: 4.0,
+            fault_s: 2.0,
+            recover_s: 10.0,
+        })
+        .unwrap();
         let mut st = ModeState {
             mode: Mode::Safe,
             ..ModeState::default()
@@ -831,18 +864,18 @@ mod tests {
     fn f32_and_f64_agree_on_a_sequence() {
         // Thresholds in f32 and f64 give the same modes for inputs away from the thresholds.
         let c64 = cfg();
-        let c32 = ModeConfig::new(
-            1.0_f32,
-            0.01,
-            0.03,
-            5.0,
-            3.0,
-            10f32.to_radians(),
-            30f32.to_radians(),
-            4.0,
-            2.0,
-            0.0,
-        )
+        let c32 = ModeConfig::new(&ModeParams {
+            dt_s: 1.0_f32,
+            exit_rate_rad_s: 0.01,
+            enter_rate_rad_s: 0.03,
+            calm_s: 5.0,
+            tumble_s: 3.0,
+            acquire_angle_rad: 10f32.to_radians(),
+            lost_angle_rad: 30f32.to_radians(),
+            acquire_s: 4.0,
+            fault_s: 2.0,
+            recover_s: 0.0,
+        })
         .unwrap();
         let (mut a, mut b) = (ModeState::default(), ModeState::default());
         for k in 0..200 {
@@ -881,7 +914,7 @@ mod tests {
             w in (any_f32(), any_f32(), any_f32()), s in (any_f32(), any_f32(), any_f32()),
             flags in any::<[bool; 6]>(), cmd in command(), start in 0u8..5, counters in any::<(u32, u32, u32)>(),
         ) {
-            let c = ModeConfig::new(0.1_f32, 0.01, 0.03, 1.0, 0.5, 0.2, 0.5, 1.0, 0.3, 2.0).unwrap();
+            let c = ModeConfig::new(&ModeParams { dt_s: 0.1_f32, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 1.0, tumble_s: 0.5, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 1.0, fault_s: 0.3, recover_s: 2.0 }).unwrap();
             let mut st = ModeState { mode: Mode::from_u8(start).unwrap(), condition_steps: counters.0,
                 tumble_steps: counters.1, fault_steps: counters.2, ..ModeState::default() };
             let inp = ModeInput { omega_ib_b: Vector3::new(w.0, w.1, w.2), rate_valid: flags[0],

@@ -29,7 +29,7 @@ use adcs_core::guidance::{fourier, inverse_dynamics, replan};
 use adcs_core::models::orbit_source::Tle;
 use adcs_core::models::time::Epoch;
 use adcs_core::models::{eclipse, frames, igrf, sun};
-use adcs_core::modes::{self, Mode, ModeCommand, ModeConfig, ModeInput, ModeState};
+use adcs_core::modes::{self, Mode, ModeCommand, ModeConfig, ModeInput, ModeParams, ModeState};
 use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
 
 fn v3<T: Real>(x: T, y: T, z: T) -> Vector3<T> {
@@ -502,18 +502,18 @@ const MODE_COMMANDS: [ModeCommand; 3] = [
 
 /// `modes::step` (10 Hz; rates 0.01/0.03 rad/s, calm 5 s, tumble 3 s, Sun 10°/30° for 4 s, faults 2 s).
 pub fn modes<T: Scalar>() -> Stats {
-    let Ok(cfg) = ModeConfig::new(
-        T::lit(0.1),
-        T::lit(0.01),
-        T::lit(0.03),
-        T::lit(5.0),
-        T::lit(3.0),
-        T::lit(10f64.to_radians()),
-        T::lit(30f64.to_radians()),
-        T::lit(4.0),
-        T::lit(2.0),
-        T::zero(),
-    ) else {
+    let Ok(cfg) = ModeConfig::new(&ModeParams {
+        dt_s: T::lit(0.1),
+        exit_rate_rad_s: T::lit(0.01),
+        enter_rate_rad_s: T::lit(0.03),
+        calm_s: T::lit(5.0),
+        tumble_s: T::lit(3.0),
+        acquire_angle_rad: T::lit(10f64.to_radians()),
+        lost_angle_rad: T::lit(30f64.to_radians()),
+        acquire_s: T::lit(4.0),
+        fault_s: T::lit(2.0),
+        recover_s: T::zero(),
+    }) else {
         return Stats::default();
     };
     let rows = T::pick(&li::MODES);
