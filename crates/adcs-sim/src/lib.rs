@@ -10,6 +10,7 @@ pub mod environment;
 pub mod failures;
 pub mod frames;
 pub mod fsw;
+pub mod initial;
 pub mod log;
 pub mod mc;
 pub mod orbit;

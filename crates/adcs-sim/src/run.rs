@@ -1,53 +1,39 @@
-//! The closed loop: truth models, sensors, the flight software of `adcs-core`, actuators, MCAP log and
-//! summary.
+//! The closed loop: one run of a scenario, tick by tick, to its summary, series and MCAP log.
 //!
-//! Once per flight-software tick (`1 / fsw.rate_hz`):
+//! [`run`] sets up the initial conditions ([`crate::initial`]), the truth environment
+//! ([`crate::truth`]), the sensors and rods, the flight software ([`crate::fsw`]), the failures to inject
+//! ([`crate::failures`]), the log ([`crate::log::channels`]) and the statistics ([`crate::summary`]),
+//! then once per flight-software tick (`1 / fsw.rate_hz`):
 //!
-//! 1. truth environment at the tick start: IGRF-14 (degree `environment.igrf_degree`) in the inertial
-//!    frame through the IAU-76/80 Earth rotation, Sun and conical eclipse, atmospheric density;
-//! 2. sensors: magnetometer (sampled in the rods-off window), gyro (mean rate of the previous tick), six
+//! 1. samples the truth environment at the tick start;
+//! 2. measures: magnetometer (sampled in the rods-off window), gyro (mean rate of the previous tick), six
 //!    coarse sun sensors on the body faces, GNSS position and velocity;
-//! 3. the flight cycle [`adcs_core::app::step`] in `f32` or `f64` (coarse-sun-sensor processing by
-//!    [`adcs_core::estimation::css`] in the same scalar), exactly as the on-board task runs it;
-//! 4. magnetorquers: the dipole command becomes a rods-off window plus the driven segment (zero-order
-//!    hold); the truth state is integrated with RK4 over each segment with gravity gradient, aerodynamic
-//!    torque, `L × B` of rods and residual dipole, internal momentum, and point-mass + J2 orbit.
+//! 3. steps the flight cycle in `f32` or `f64`, exactly as the on-board task runs it;
+//! 4. records the tick in the statistics, the log and the series;
+//! 5. drives the magnetorquers (a rods-off window plus the driven segment, zero-order hold) and
+//!    integrates the truth state with RK4 over each segment.
 //!
-//! Rates of the truth environment (the slowly varying parts are not evaluated per RK4 stage):
-//!
-//! * IGRF in the inertial frame: evaluated every [`FIELD_PERIOD_S`] (1 s) at the tick start, linearly
-//!   extrapolated in time in between and at every RK4 stage (second-order term over 1 s ≈ 1e-5 |B|; the
-//!   env-sampling test of `sim_dyn` measures 3e-5° of attitude over an orbit);
-//! * Sun position and atmospheric density: every [`FIELD_PERIOD_S`], held (the Sun moves 1°/day; the
-//!   density scale height ≥ 50 km against ≤ 10 m/s of radial speed);
-//! * Earth rotation matrix: only where an Earth-fixed quantity is needed (field and density refresh,
-//!   series);
-//! * per RK4 stage, exactly: the attitude (one rotation matrix from the stage quaternion), and with it the
-//!   body-frame field for `L × B`, the gravity-gradient radius and the aerodynamic flow; the J2 orbit.
-//!
-//! The truth stays f64 whatever the flight scalar is.
+//! The truth stays f64 whatever the flight scalar is. A stop flag ([`RunOptions::stop`]) ends the run
+//! after the current tick; the log is finished on every path and the summary covers the ticks that ran.
 
 use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
-use crate::dynamics::{self, Inputs, Spacecraft, State};
-use crate::environment::sun as truth_sun;
+use crate::dynamics::{self, Inputs};
 use crate::failures::Failures;
 use crate::fsw::{self, FlightIn, FlightSoftware};
+use crate::initial::Initial;
 use crate::log::LogError;
 use crate::log::channels::{LogRecord, RunLog};
-use crate::orbit::{self, kepler::KeplerElements};
-use crate::scenario::{Scenario, ScenarioError, parse_epoch};
+use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::coarse_sun::CoarseSunSensors;
 use crate::sensors::gnss::Gnss;
 use crate::sensors::gyro::{Gyro, GyroConfig};
 use crate::sensors::magnetometer::{Magnetometer, MagnetometerConfig};
 use crate::sensors::rod_current::RodCurrentSense;
-use crate::time::Epoch as SimEpoch;
 use crate::truth::TruthEnvironment;
 use adcs_core::ConfigError;
 use adcs_core::Real;
-use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_core::modes::Mode;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -55,6 +41,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use crate::fsw::fsw_params;
 
+pub use crate::initial::initial_orbit;
 pub use crate::summary::{DETUMBLED_HOLD_S, FLIGHT_TIMING_EVERY, Summary};
 use crate::summary::{RunEnd, SummaryAccumulator, Tick, thread_cpu_s};
 pub use crate::truth::FIELD_PERIOD_S;
@@ -153,128 +140,23 @@ fn arr3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
     [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
 }
 
-/// Initial orbit state (GCRF) from the scenario.
-pub fn initial_orbit(
-    sc: &Scenario,
-    epoch: &SimEpoch,
-) -> Result<(Vector3<f64>, Vector3<f64>), RunError> {
-    let o = &sc.orbit;
-    if let (Some(l1), Some(l2)) = (&o.tle_line1, &o.tle_line2) {
-        let tle = orbit::tle::Tle::from_lines(l1, l2).map_err(|e| {
-            RunError::Scenario(ScenarioError {
-                file: String::new(),
-                line: 0,
-                field: "orbit.tle_line1".into(),
-                message: e.to_string(),
-            })
-        })?;
-        return tle.state_gcrf(epoch).map_err(|e| {
-            RunError::Scenario(ScenarioError {
-                file: String::new(),
-                line: 0,
-                field: "orbit.tle_line1".into(),
-                message: e.to_string(),
-            })
-        });
-    }
-    let hp = o.perigee_altitude_m.unwrap_or(500e3);
-    let ha = o.apogee_altitude_m.unwrap_or(hp);
-    let re = 6_378_137.0;
-    let (rp, ra) = (re + hp, re + ha);
-    let el = KeplerElements {
-        a_m: 0.5 * (rp + ra),
-        e: (ra - rp) / (ra + rp),
-        i_rad: o.inclination_deg.to_radians(),
-        raan_rad: o.raan_deg.to_radians(),
-        argp_rad: o.arg_perigee_deg.to_radians(),
-        nu_rad: o.true_anomaly_deg.to_radians(),
-    };
-    Ok(el.to_state(orbit::MU_EARTH_M3_S2))
-}
-
-/// Mean motion of the orbit through `r`, `v`, rad/s.
-fn n_orb_of(r: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
-    let e = v.norm_squared() / 2.0 - orbit::MU_EARTH_M3_S2 / r.norm();
-    let a = -orbit::MU_EARTH_M3_S2 / (2.0 * e);
-    (orbit::MU_EARTH_M3_S2 / a.powi(3)).sqrt()
-}
-
-/// Seed B's initial attitude (DIGEST B.6): body y along the Sun, body x in the orbit plane.
-fn seed_b_sun_attitude(
-    sun_i: &Vector3<f64>,
-    r_i: &Vector3<f64>,
-    v_i: &Vector3<f64>,
-) -> UnitQuaternion<f64> {
-    let y = sun_i.normalize();
-    let n = r_i.cross(v_i).normalize();
-    // x ⟂ y and in the orbit plane (⟂ n): x ∥ n × y.
-    let x = n.cross(&y);
-    let x = if x.norm() > 1e-6 {
-        x.normalize()
-    } else {
-        r_i.normalize()
-    };
-    let z = x.cross(&y);
-    let m = Matrix3::from_columns(&[x, y, z]);
-    adcs_core::math::dcm::to_quat(&m).unwrap_or_else(|| UnitQuaternion::from_matrix(&m))
-}
-
 /// Runs a scenario end to end.
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let wall0 = std::time::Instant::now();
     let cpu0 = thread_cpu_s();
     let duration = opts.duration_s.unwrap_or(sc.duration_s);
     let seed = opts.seed.unwrap_or(sc.seed);
-    let (y, mo, d, h, mi, s, ns) = parse_epoch(&sc.epoch_utc).ok_or_else(|| ScenarioError {
-        file: String::new(),
-        line: 0,
-        field: "epoch_utc".into(),
-        message: "unparsable".into(),
-    })?;
-    let epoch0 = SimEpoch::from_utc(y, mo, d, h, mi, f64::from(s) + f64::from(ns) * 1e-9);
-    let core_epoch0 = CoreEpoch::from_utc(y, mo, d, h, mi, s, ns).map_err(cfg_err("epoch_utc"))?;
-    let unix_ns = {
-        let days = adcs_core::models::time::days_from_civil(y, mo, d)
-            - adcs_core::models::time::days_from_civil(1970, 1, 1);
-        (days as i128 * 86_400_000_000_000
-            + (i128::from(h) * 3600 + i128::from(mi) * 60 + i128::from(s)) * 1_000_000_000
-            + i128::from(ns))
-        .max(0) as u64
-    };
-
-    // Truth spacecraft.
-    let j = sc
-        .spacecraft
-        .truth_inertia_kgm2
-        .unwrap_or(sc.spacecraft.inertia_kgm2);
-    let inertia = Matrix3::from_diagonal(&v3(j));
-    let body = Spacecraft::<0>::new(inertia, v3(sc.spacecraft.internal_momentum_b_nms), [], true)
-        .map_err(cfg_err("spacecraft.inertia_kgm2 / internal_momentum_b_nms"))?;
-    let (r0, v0) = initial_orbit(sc, &epoch0)?;
-    let n_orb = n_orb_of(&r0, &v0);
-    let period = 2.0 * std::f64::consts::PI / n_orb;
-    let sun0 = truth_sun::sun_unit_gcrf(&epoch0);
-    let q_io0 = adcs_core::app::trajectory_frame(&r0, &v0).unwrap_or_else(UnitQuaternion::identity);
-    let q0 = match sc.initial.attitude.as_str() {
-        "seed_b_sun" => seed_b_sun_attitude(&sun0, &r0, &v0),
-        "trajectory" => {
-            let w = sc.initial.q_ib_wxyz;
-            q_io0
-                * UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
-        }
-        _ => {
-            let w = sc.initial.q_ib_wxyz;
-            UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w[0], w[1], w[2], w[3]))
-        }
-    };
-    let mut omega0 = v3(sc.initial.omega_ib_b_deg_s).map(f64::to_radians);
-    if sc.initial.attitude == "trajectory" {
-        // Relative rate given: add the trajectory frame's own rate (n about its Y axis) in body axes.
-        omega0 += q0.inverse() * (q_io0 * Vector3::new(0.0, n_orb, 0.0));
-    }
-    let mut x = State::<0>::at_rest(r0, v0)
-        .with_attitude(q0)
-        .with_rate(omega0);
+    let Initial {
+        epoch0,
+        core_epoch0,
+        unix_ns,
+        inertia,
+        body,
+        state: mut x,
+        omega0,
+        n_orb,
+        period,
+    } = Initial::from_scenario(sc)?;
 
     let mut truth = TruthEnvironment::new(sc, &epoch0, core_epoch0, &inertia)?;
 
