@@ -1,1 +1,279 @@
-//! Flight-software harness: runs adcs-core in the loop.
+//! Flight-software harness: runs the `adcs-core` flight cycle in the loop, in `f32` or `f64`.
+//!
+//! The scenario becomes the flight configuration ([`fsw_params`]); [`FlightSoftware`] holds the
+//! configuration and state of the flight cycle in the scenario's scalar and steps it once per tick with
+//! the sensor samples of [`FlightIn`], exactly as the on-board task does (coarse-sun-sensor processing by
+//! [`adcs_core::estimation::css`], then [`adcs_core::app::step`]), returning [`FlightOut`] in `f64`.
+
+use crate::run::{RunError, cfg_err};
+use crate::scenario::{BodyAxis, FlightScalar, InitialMode, Scenario, SunPointingLawSpec};
+use adcs_core::Real;
+use adcs_core::app::{self, FswConfig, FswInput, FswParams, FswState};
+use adcs_core::control::{safe_sun_spin::Axis, sun_pointing_seed_b::SeedBLaw};
+use adcs_core::estimation::css::{self, CSS_MAX_SENSORS, CssConfig};
+use adcs_core::estimation::gyro_monitor::GyroFault;
+use adcs_core::estimation::mag_monitor::MagFault;
+use adcs_core::fsw_spec::{
+    self, FswPart, FswSpec, FswSpecError, ReorientationSpec, SunPointingSpec,
+};
+use adcs_core::guidance::replan::ReplanVariant;
+use adcs_core::models::time::Epoch as CoreEpoch;
+use adcs_core::modes::{Mode, ModeCommand};
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// The flight specification of a scenario (its spacecraft, sensors, actuators and `[fsw]` choices) for
+/// an orbit of mean motion `orbit_rate_rad_s`. The scenario validated every string it maps.
+pub fn fsw_spec(sc: &Scenario, orbit_rate_rad_s: f64) -> FswSpec {
+    let f = &sc.fsw;
+    let s = &sc.sensors;
+    let a = &sc.actuators;
+    let sun_pointing = match f.sun_pointing_law {
+        SunPointingLawSpec::SeedB9 => SunPointingSpec::SeedB {
+            law: SeedBLaw::Law9,
+            xi_per_s: f.xi_per_s,
+        },
+        SunPointingLawSpec::SeedB10 => SunPointingSpec::SeedB {
+            law: SeedBLaw::Law10,
+            xi_per_s: f.xi_per_s,
+        },
+        SunPointingLawSpec::Spin => SunPointingSpec::Spin,
+    };
+    FswSpec {
+        rate_hz: f.rate_hz,
+        inertia_kgm2: sc.spacecraft.inertia_kgm2,
+        orbit_rate_rad_s,
+        orbit_inclination_rad: sc.orbit.inclination_deg.to_radians(),
+        max_dipole_am2: a.max_dipole_am2,
+        rod_am2_per_a: a.rod_am2_per_a,
+        torque_limit_nm: a.torque_limit_nm,
+        gyro_arw_rad_sqrt_s: s.gyro_arw_rad_sqrt_s,
+        gyro_rrw_rad_s_sqrt_s: s.gyro_rrw_rad_s_sqrt_s,
+        gyro_bias_rad_s: s.gyro_bias_rad_s,
+        mag_noise_t: s.mag_noise_t,
+        mag_bias_t: s.mag_bias_t,
+        css_noise: s.css_noise,
+        bdot_gain_nms: (f.bdot_gain_nms > 0.0).then_some(f.bdot_gain_nms),
+        spin_axis: match f.spin_axis {
+            BodyAxis::X => Axis::X,
+            BodyAxis::Y => Axis::Y,
+            BodyAxis::Z => Axis::Z,
+        },
+        spin_rate_rad_s: f.spin_rate_deg_s.to_radians(),
+        sun_pointing,
+        detumble_exit_rad_s: f.detumble_exit_deg_s.to_radians(),
+        detumble_calm_s: f.detumble_calm_s,
+        igrf_degree: f.igrf_degree,
+        reorientation: f.target_q_ob_wxyz.map(|q| ReorientationSpec {
+            target_q_ob_wxyz: q,
+            variant: if f.replan_variant == 1 {
+                ReplanVariant::AbsoluteTime
+            } else {
+                ReplanVariant::LocalTime
+            },
+            n_skv: f.n_skv,
+            manoeuvre_s: f.manoeuvre_s,
+            handover_s: f.handover_s,
+        }),
+        rod_monitor: f.rod_monitor,
+        gyro_monitor: f.gyro_monitor,
+        mag_monitor: f.mag_monitor,
+    }
+}
+
+/// The scenario fields behind a part of the flight configuration (the context of its error).
+fn scenario_context(part: FswPart) -> &'static str {
+    match part {
+        FswPart::Dipole => "actuators.max_dipole_am2",
+        FswPart::Mekf => "MEKF from sensors.gyro_*",
+        FswPart::BdotGain => "B-dot gain",
+        FswPart::BdotFilter => "B-dot filter",
+        FswPart::Bdot => "B-dot",
+        FswPart::Spin => "Sun spin (fsw.spin_*)",
+        FswPart::SeedB => "seed B law (fsw.xi_per_s, spacecraft.inertia_kgm2)",
+        FswPart::Modes => "mode manager (fsw.detumble_*)",
+        FswPart::TrackingGains => "tracking gains",
+        FswPart::Tracking => "tracking",
+        FswPart::Target => "fsw.target_q_ob_wxyz",
+        FswPart::HoldGains => "terminal hold gains",
+        FswPart::Hold => "terminal hold",
+        FswPart::InverseDynamics => "inverse dynamics",
+        FswPart::Replan => "re-planning (fsw.manoeuvre_s, n_skv, handover_s)",
+        FswPart::Triad => "TRIAD",
+        FswPart::RodMonitor => "fsw.rod_monitor",
+        FswPart::GyroMonitor => "fsw.gyro_monitor",
+        FswPart::MagMonitor => "fsw.mag_monitor",
+        FswPart::Css => "coarse sun sensors",
+    }
+}
+
+fn spec_err(e: FswSpecError) -> RunError {
+    RunError::Config {
+        context: scenario_context(e.part),
+        source: e.source,
+    }
+}
+
+/// Flight-software parameters from a scenario, in the flight scalar `T` (the core's
+/// [`adcs_core::fsw_spec::fsw_params`] of [`fsw_spec`]).
+pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswParams<T>, RunError> {
+    fsw_spec::fsw_params(&fsw_spec(sc, orbit_rate_rad_s)).map_err(spec_err)
+}
+
+/// The flight software in its scalar.
+pub(crate) enum Flight<T: Real> {
+    Cycle {
+        cfg: FswConfig<T>,
+        st: FswState<T>,
+        css: CssConfig<T>,
+        css_dead_zone_sigma_rad: T,
+    },
+}
+
+/// One cycle's flight output in f64 for the harness.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FlightOut {
+    pub(crate) dipole_b_am2: Vector3<f64>,
+    pub(crate) torque_b_nm: Vector3<f64>,
+    pub(crate) mode: Mode,
+    pub(crate) mode_word: u32,
+    pub(crate) law_status: u32,
+    pub(crate) rods_failed: [bool; 3],
+    pub(crate) mag_fault: MagFault,
+    pub(crate) gyro_fault: GyroFault,
+    pub(crate) q_est: UnitQuaternion<f64>,
+    pub(crate) omega_est: Vector3<f64>,
+    pub(crate) bias_est: Vector3<f64>,
+    pub(crate) sigma_att: Vector3<f64>,
+    pub(crate) attitude_valid: bool,
+    pub(crate) sun_b_meas: Option<Vector3<f64>>,
+}
+
+/// One cycle's sensor samples (and what perfect knowledge gives) in f64 from the harness.
+pub(crate) struct FlightIn<'a> {
+    pub(crate) epoch: CoreEpoch,
+    pub(crate) mag_b_t: Vector3<f64>,
+    pub(crate) gyro_b: Vector3<f64>,
+    pub(crate) css_currents: &'a [f64],
+    pub(crate) r_i: Vector3<f64>,
+    pub(crate) v_i: Vector3<f64>,
+    pub(crate) truth: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
+    pub(crate) rods_failed: [bool; 3],
+    pub(crate) rod_current_a: Option<Vector3<f64>>,
+    /// Perfect knowledge: the true Sun direction in body axes while lit, given to the laws instead of
+    /// the coarse sun sensors' fit (whose 85° fields of view leave a ±5° dead zone around each face
+    /// normal: seed B's laws (9)/(10) act on exactly those small components).
+    pub(crate) sun_true_b: Option<Vector3<f64>>,
+}
+
+impl<T: Real> Flight<T> {
+    fn new(sc: &Scenario, orbit_rate: f64) -> Result<Self, RunError> {
+        let spec = fsw_spec(sc, orbit_rate);
+        let cfg = FswConfig::new(fsw_spec::fsw_params::<T>(&spec).map_err(spec_err)?)
+            .map_err(cfg_err("flight cycle"))?;
+        let css = fsw_spec::css_setup::<T>(&spec).map_err(spec_err)?;
+        // The scenario validated `fsw.initial_mode`; DETUMBLE is the state after separation.
+        let st = match sc.fsw.initial_mode {
+            InitialMode::SunPointing => FswState::starting_in(Mode::SunPointing),
+            InitialMode::TargetTracking => FswState::starting_in(Mode::TargetTracking),
+            InitialMode::Detumble => FswState::default(),
+        };
+        Ok(Flight::Cycle {
+            cfg,
+            st,
+            css: css.config,
+            css_dead_zone_sigma_rad: css.dead_zone_sigma_rad,
+        })
+    }
+
+    fn step(&mut self, i: &FlightIn<'_>) -> FlightOut {
+        let Flight::Cycle {
+            cfg,
+            st,
+            css,
+            css_dead_zone_sigma_rad,
+        } = self;
+        let c = |v: &Vector3<f64>| v.cast::<T>();
+        let mut currents = [T::zero(); CSS_MAX_SENSORS];
+        for (slot, x) in currents.iter_mut().zip(i.css_currents) {
+            *slot = T::lit(*x);
+        }
+        let css_out = css::step(css, &currents);
+        let (sun_b, sun_sigma_rad) = match i.sun_true_b {
+            Some(s) => (Some(c(&s)), None),
+            // A fit with fewer than three independent faces lit only bounds the unobserved components
+            // by the lit threshold: tell the estimator (see `fsw_spec::css_dead_zone_sigma_rad`).
+            None => (
+                css_out.sun_b,
+                css_out
+                    .status
+                    .underdetermined
+                    .then_some(*css_dead_zone_sigma_rad),
+            ),
+        };
+        let input = FswInput {
+            epoch: i.epoch,
+            mag_b_t: Some(c(&i.mag_b_t)),
+            gyro_b_rad_s: Some(c(&i.gyro_b)),
+            sun_b,
+            sun_sigma_rad,
+            r_i_m: Some(c(&i.r_i)),
+            v_i_m_s: Some(c(&i.v_i)),
+            command: ModeCommand::None,
+            target_q_ir: None,
+            truth: i.truth.map(|(q, w)| (q.cast::<T>(), c(&w))),
+            rods_failed: i.rods_failed,
+            rod_current_a: i.rod_current_a.map(|c| c.cast::<T>()),
+        };
+        let out = app::step(cfg, st, &input);
+        let k = &out.knowledge;
+        FlightOut {
+            dipole_b_am2: out.dipole_b_am2.map(|x| x.to_f64()),
+            torque_b_nm: out.torque_demand_b_nm.map(|x| x.to_f64()),
+            mode: out.mode.mode,
+            mode_word: out.mode.word(),
+            law_status: out.law_status.bits(),
+            rods_failed: out.rods_failed,
+            mag_fault: out.mag_fault,
+            gyro_fault: out.gyro_fault,
+            q_est: UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+                k.q_ib.w.to_f64(),
+                k.q_ib.i.to_f64(),
+                k.q_ib.j.to_f64(),
+                k.q_ib.k.to_f64(),
+            )),
+            omega_est: k.omega_ib_b.map(|x| x.to_f64()),
+            bias_est: k.bias_b.map(|x| x.to_f64()),
+            sigma_att: k.sigma_att_rad.map(|x| x.to_f64()),
+            attitude_valid: k.attitude_valid,
+            sun_b_meas: sun_b.map(|s| s.map(|x| x.to_f64())),
+        }
+    }
+}
+
+/// The flight cycle in the scenario's scalar (`fsw.scalar`: `"f64"`, else `f32`).
+pub(crate) enum FlightSoftware {
+    F32(Box<Flight<f32>>),
+    F64(Box<Flight<f64>>),
+}
+
+impl FlightSoftware {
+    /// The flight cycle configured from the scenario, for an orbit of mean motion `orbit_rate_rad_s`.
+    pub(crate) fn new(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<Self, RunError> {
+        Ok(match sc.fsw.scalar {
+            FlightScalar::F64 => Self::F64(Box::new(Flight::<f64>::new(sc, orbit_rate_rad_s)?)),
+            FlightScalar::F32 => Self::F32(Box::new(Flight::<f32>::new(sc, orbit_rate_rad_s)?)),
+        })
+    }
+
+    /// One flight cycle.
+    pub(crate) fn step(&mut self, i: &FlightIn<'_>) -> FlightOut {
+        match self {
+            Self::F32(f) => f.step(i),
+            Self::F64(f) => f.step(i),
+        }
+    }
+}
+/// The body axis whose angle to the Sun the summary reports (see [`fsw_spec::pointing_axis_b`]).
+pub(crate) fn pointing_axis_b(sc: &Scenario) -> Vector3<f64> {
+    fsw_spec::pointing_axis_b(&fsw_spec(sc, 0.0))
+}

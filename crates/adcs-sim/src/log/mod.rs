@@ -25,6 +25,8 @@ pub mod recover;
 
 pub use recover::{FileState, RecoverError, Recovered, file_state, recover};
 
+pub(crate) mod channels;
+
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fs::File;
