@@ -33,24 +33,26 @@ fn epoch_of(r: &[f64]) -> Epoch {
 
 #[test]
 fn sun_direction_matches_astropy() {
-    // Astronomical Almanac low-precision Sun vs astropy get_sun (GCRS, apparent): the AA states 0.01°
-    // for 1950–2050 (measured worst 0.0095° over 2000–2030); tolerance 0.015° in direction and 1e-4 au
-    // in distance.
-    let mut worst: f64 = 0.0;
-    for r in csv_rows(include_str!("../data/sim_sun_astropy.csv")) {
-        let s = sun_position_gcrf_m(&epoch_of(&r));
-        let u_ref = Vector3::new(r[6], r[7], r[8]);
-        let ang = s
-            .normalize()
-            .dot(&u_ref)
-            .clamp(-1.0, 1.0)
-            .acos()
-            .to_degrees();
-        let dd = (s.norm() / AU_M - r[9]).abs();
-        worst = worst.max(ang);
-        assert!(ang < 0.015 && dd < 1e-4, "{r:?}: {ang}° {dd} au");
+    // VSOP87A (full series) + aberration vs astropy get_sun (ERFA epv00 + ab, GCRS, apparent) at 200
+    // instants over 1950-2050. Budget: VSOP87 ≤ 0.005″, epv00's own fit to DE405 ≈ 0.05″ (its stated
+    // accuracy), heliocentric vs barycentric velocity in the aberration ≤ 0.01″, FK5 vs ICRS axes ≤ 0.03″:
+    // tolerance 1″ in direction (the requirement on the truth Sun) and 1e-7 au (15 km) in distance.
+    let mut worst_arcsec: f64 = 0.0;
+    let mut worst_au: f64 = 0.0;
+    let rows = csv_rows(include_str!("../data/sim_sun_astropy.csv"));
+    assert!(rows.len() >= 200);
+    for r in rows {
+        let s = sun_position_gcrf_m(&Epoch::from_tt_seconds_j2000(r[0]));
+        let u_ref = Vector3::new(r[1], r[2], r[3]);
+        let ang = s.normalize().cross(&u_ref).norm().asin().to_degrees() * 3600.0;
+        let dd = (s.norm() / AU_M - r[4]).abs();
+        worst_arcsec = worst_arcsec.max(ang);
+        worst_au = worst_au.max(dd);
+        assert!(ang < 1.0 && dd < 1e-7, "{r:?}: {ang}″ {dd} au");
     }
-    println!("Sun vs astropy: worst direction error {worst:.4}°");
+    println!(
+        "Sun vs astropy: worst direction error {worst_arcsec:.4}″, distance {worst_au:.2e} au"
+    );
 }
 
 #[test]

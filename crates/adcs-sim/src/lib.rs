@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod environment;
 pub mod frames;
 pub mod fsw;
+pub mod guard;
 pub mod log;
 pub mod mc;
 pub mod orbit;

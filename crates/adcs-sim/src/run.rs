@@ -11,7 +11,9 @@
 //!    [`adcs_core::estimation::css`] in the same scalar), exactly as the on-board task runs it;
 //! 4. magnetorquers: the dipole command becomes a rods-off window plus the driven segment (zero-order
 //!    hold); the truth state is integrated with RK4 over each segment with gravity gradient, aerodynamic
-//!    torque, `L × B` of rods and residual dipole, internal momentum, and point-mass + J2 orbit.
+//!    torque, `L × B` of rods and residual dipole, internal momentum, and point-mass + J2 orbit with the
+//!    aerodynamic force as drag (`orbit.drag`); after each tick [`crate::guard`] ends a re-entry or a
+//!    runaway with [`RunError::Health`].
 //!
 //! Rates of the truth environment (the slowly varying parts are not evaluated per RK4 stage):
 //!
@@ -32,6 +34,7 @@ use crate::dynamics::{self, Inputs, Loads, Spacecraft, State};
 use crate::environment::atmosphere::{self, Atmosphere};
 use crate::environment::{eclipse, sun as truth_sun};
 use crate::frames::{EarthFrame, EarthRotationModel};
+use crate::guard::{HealthError, RunGuard};
 use crate::log::{
     Channel, FrameTransform, LogError, McapLog, frame_transform_schema, object_schema,
 };
@@ -101,6 +104,9 @@ pub enum RunError {
     /// The log failed.
     #[error(transparent)]
     Log(#[from] LogError),
+    /// A run-health check ended the run (re-entry, runaway): see [`crate::guard`].
+    #[error(transparent)]
+    Health(#[from] HealthError),
     /// The truth integration produced a non-finite state.
     #[error("truth integration diverged at t = {t_s} s")]
     Diverged {
@@ -894,6 +900,8 @@ struct TruthLoads<'a> {
     rho: f64,
     aero_box: Option<&'a BoxAero>,
     aero_cyl: Option<&'a CylinderPanels>,
+    /// 1 / mass, 1/kg, for the aerodynamic force on the orbit (0: no drag on the orbit).
+    drag_per_kg: f64,
     /// Point mass + J2 (else point mass).
     j2: bool,
 }
@@ -905,6 +913,7 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
         let rot_bi = s.body_from_inertial();
         let b_stage_b = rot_bi * (self.field_b + self.field_rate * (t_stage - self.field_t));
         let mut torque = (u.dipole_b_am2 + self.residual).cross(&b_stage_b) + u.torque_b_nm;
+        let mut drag_b = Vector3::zeros();
         match &self.gg {
             GgInertia::Off => {}
             GgInertia::Diagonal(d) => {
@@ -921,13 +930,19 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
                 s.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
             let v_rel_b = rot_bi * v_rel_i;
             if let Some(a) = self.aero_box {
-                torque += a.torque_b(self.rho, &v_rel_b);
+                // `BoxAero::torque_b` is `r_cp × force_b`: the force is computed once for both.
+                let f_b = a.force_b(self.rho, &v_rel_b);
+                torque += a.r_cp_b_m.cross(&f_b);
+                drag_b += f_b;
             }
             if let Some(c) = self.aero_cyl {
                 torque += c.torque_b(self.rho, &v_rel_b);
+                if self.drag_per_kg > 0.0 {
+                    drag_b += c.force_b(self.rho, &v_rel_b);
+                }
             }
         }
-        let accel = if self.j2 {
+        let mut accel = if self.j2 {
             orbit::gravity::accel_point_mass_j2(
                 &s.r_i_m,
                 orbit::MU_EARTH_M3_S2,
@@ -937,6 +952,9 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
         } else {
             dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
         };
+        if self.drag_per_kg > 0.0 {
+            accel += orbit::drag::accel_from_body_force_i(&rot_bi, &drag_b, self.drag_per_kg);
+        }
         Loads {
             torque_b_nm: torque,
             accel_i_m_s2: accel,
@@ -1147,6 +1165,12 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     };
     let residual = v3(sc.spacecraft.residual_dipole_b_am2);
     let j2 = sc.orbit.gravity == "j2";
+    let drag_per_kg = if sc.orbit.drag && sc.spacecraft.mass_kg > 0.0 {
+        1.0 / sc.spacecraft.mass_kg
+    } else {
+        0.0
+    };
+    let mut guard = RunGuard::new(&r0, &v0, j2);
     let gg_inertia = if !sc.environment.gravity_gradient {
         GgInertia::Off
     } else if inertia == Matrix3::from_diagonal(&inertia.diagonal()) {
@@ -1308,6 +1332,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 rho = atmosphere
                     .as_ref()
                     .map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));
+                guard.check_altitude(t, &r_e)?;
             }
             let b_i = field_b + field_rate * (t - field_t);
             let sun_i = sun_pos.normalize();
@@ -1581,6 +1606,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     rho,
                     aero_box: aero_box.as_ref(),
                     aero_cyl: aero_cyl.as_ref(),
+                    drag_per_kg,
                     j2,
                 };
                 let u = Inputs {
@@ -1591,6 +1617,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, 0.1)
                     .ok_or(RunError::Diverged { t_s: ts })?;
             }
+            guard.check_state(ts, &x.q_ib, &x.omega_ib_b, &x.r_i_m, &x.v_i_m_s)?;
             omega_prev_mean = 0.5 * (w_before + x.omega_ib_b);
             if let Some(pb) = &progress
                 && k % 1000 == 0

@@ -317,6 +317,10 @@ pub struct OrbitSpec {
     /// Gravity model of the truth orbit: `point_mass` or `j2`.
     #[serde(default = "default_gravity")]
     pub gravity: String,
+    /// Atmospheric drag on the truth orbit, on by default (the aerodynamic force of `spacecraft.aero` over
+    /// `spacecraft.mass_kg`, in the `environment.atmosphere` density); `false` keeps only its torque.
+    #[serde(default = "default_true")]
+    pub drag: bool,
 }
 
 fn default_gravity() -> String {
@@ -332,7 +336,7 @@ pub struct SpacecraftSpec {
     /// True inertia when it differs from `inertia_kgm2` (Monte Carlo dispersions set it), kg·m².
     #[serde(default)]
     pub truth_inertia_kgm2: Option<[f64; 3]>,
-    /// Mass, kg (documentation and drag).
+    /// Mass, kg: > 0 when drag acts on the orbit (`orbit.drag` with an `aero` model and an atmosphere).
     #[serde(default)]
     pub mass_kg: f64,
     /// Aerodynamic model: `none`, `box` (seed A eq. (1)/[A-u3]) or `seed_b_cylinder` ((B-u4)/(B-u5)).
@@ -730,6 +734,9 @@ impl Scenario {
             c.range_all("spacecraft.truth_inertia_kgm2", &t, 1e-6, 1e7);
         }
         c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
+        if o.drag && s.aero != "none" && self.environment.atmosphere != "none" {
+            c.positive("spacecraft.mass_kg", s.mass_kg, 1e6);
+        }
         match s.aero.as_str() {
             "none" | "seed_b_cylinder" => {}
             "box" => match s.box_dims_m {

@@ -1,59 +1,112 @@
-//! Truth Sun ephemeris: the Astronomical Almanac's low-precision solar coordinates (AA 2013, p. C5;
-//! stated accuracy 0.01° in direction for 1950–2050), with the distance series, referred to the mean
-//! equator and equinox of date and rotated to GCRF with the IAU 1976 precession.
+//! Truth Sun ephemeris: the apparent geocentric Sun in GCRF from the full VSOP87A series of the Earth
+//! (Bretagnon & Francou 1988, *A&A* 202, 309), evaluated by the `vsop87` crate.
 //!
-//! With n = JD(TT) − 2451545.0: L = 280.460° + 0.9856474° n (mean longitude, aberration included),
-//! g = 357.528° + 0.9856003° n (mean anomaly), λ = L + 1.915° sin g + 0.020° sin 2g, β = 0,
-//! ε = 23.439° − 0.0000004° n, R = 1.00014 − 0.01671 cos g − 0.00014 cos 2g (au).
-//! The result is the apparent geocentric direction (annual aberration included through L), checked against
-//! astropy (tests/data/sim_sun_astropy.csv).
+//! Why the crate: it carries the complete published VSOP87 tables (every term, not a truncation), is pure
+//! Rust with no runtime data, and VSOP87's stated precision for the Earth over 1900–2100 is about 0.005″ in
+//! direction, far below the sensors this truth feeds (fine sun sensors and star trackers at 0.01° = 36″ and
+//! below). The on-board model (`adcs_core::models::sun`, Meeus low-precision) is a different formula, so an
+//! error in either does not cancel in the closed loop.
 //!
-//! NOTE: the truth deliberately does not reuse the onboard model (`adcs_core::models::sun`, Meeus with
-//! nutation, 0.0094° against astropy): an independent formula keeps an error in either from cancelling in
-//! the closed loop. Both are at the 0.01° level, 100× below the coarse sun sensors' noise (≈ 1°), so the
-//! truth's own error does not show in any closed-loop figure; a scenario that needs arcseconds (a star
-//! tracker) would need a higher-precision ephemeris here.
+//! The terms, in the order applied, matching astropy's `get_sun` (ERFA `epv00` + `ab`, GCRS axes):
+//! 1. Heliocentric Earth position `r⊕` from VSOP87A (rectangular, dynamical ecliptic and equinox J2000),
+//!    argument TT taken as TDB (|TDB − TT| < 1.7 ms, the Sun moves 0.04″/s: < 1e-4″).
+//! 2. Ecliptic J2000 → equatorial FK5 J2000 with the rotation published with VSOP87 (its README), which
+//!    includes the 0.0928″ dynamical-to-FK5 equinox offset. FK5 J2000 is taken as GCRF/ICRS (the frame bias,
+//!    ≤ 0.03″, is not applied).
+//! 3. Geometric Sun `−r⊕`, distance `|r⊕|` (astropy reports the same geometric distance).
+//! 4. Annual aberration with the Earth's velocity `V = v⊕/c` in the relativistic form
+//!    `u' = (√(1−V²) u + (1 + u·V / (1 + √(1−V²))) V) / (1 + u·V)` (Explanatory Supplement to the
+//!    Astronomical Almanac, 3rd ed., eq. 7.40); `v⊕` is the heliocentric velocity, the difference of two
+//!    VSOP87A positions [`VELOCITY_STEP_S`] apart (ERFA uses the barycentric one: they differ by the Sun's
+//!    barycentric speed, ≤ 15 m/s, i.e. ≤ 0.01″ of aberration; the difference error is ≤ ½ |a⊕| h ≈ 2 m/s).
+//! 5. No light-time (the Sun's barycentric motion over 8.3 min shifts it by < 0.01″; astropy omits it too),
+//!    no gravitational deflection (zero for the Sun itself), and no precession or nutation: GCRS axes are
+//!    the ICRS ones, so the apparent GCRS direction needs none.
+//!
+//! Checked against astropy over 1950–2050 by `tests/tests/sim_env_environment.rs` with the data of
+//! `scripts/gen_sim_sun.py`.
 
-use crate::frames::precession_iau76;
 use crate::time::Epoch;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Astronomical unit (m), IAU 2012.
 pub const AU_M: f64 = 149_597_870_700.0;
 /// Solar radius (m), IAU 2015 nominal.
 pub const R_SUN_M: f64 = 695_700_000.0;
+/// Speed of light (m/s), exact.
+pub const C_M_S: f64 = 299_792_458.0;
+/// Time between the two VSOP87 positions whose difference gives the Earth's velocity (s).
+pub const VELOCITY_STEP_S: f64 = 600.0;
 
-/// Sun position (m) in mean-of-date equatorial axes.
-///
-/// ```
-/// use adcs_sim::{environment::sun::{sun_position_mod_m, AU_M}, time::Epoch};
-/// let s = sun_position_mod_m(&Epoch::from_utc(2013, 3, 20, 11, 2, 0.0)); // March equinox 2013
-/// assert!(s.y.atan2(s.x).to_degrees().abs() < 0.02 && (s.norm() / AU_M - 0.996).abs() < 0.001);
-/// ```
-pub fn sun_position_mod_m(epoch: &Epoch) -> Vector3<f64> {
-    let n = epoch.jd_tt() - 2_451_545.0;
-    let l = (280.460 + 0.985_647_4 * n).rem_euclid(360.0).to_radians();
-    let g = (357.528 + 0.985_600_3 * n).rem_euclid(360.0).to_radians();
-    let lambda = l + (1.915 * g.sin() + 0.020 * (2.0 * g).sin()).to_radians();
-    let eps = (23.439 - 0.000_000_4 * n).to_radians();
-    let r_au = 1.000_14 - 0.016_71 * g.cos() - 0.000_14 * (2.0 * g).cos();
-    let (sl, cl) = lambda.sin_cos();
-    Vector3::new(cl, eps.cos() * sl, eps.sin() * sl) * (r_au * AU_M)
+const SECONDS_PER_DAY: f64 = 86_400.0;
+
+/// VSOP87 dynamical ecliptic and equinox J2000 → FK5 equatorial J2000 (the VSOP87 distribution's README).
+#[rustfmt::skip]
+const ECLIPTIC_J2000_TO_FK5: [f64; 9] = [
+    1.0,             0.000_000_440_360, -0.000_000_190_919,
+    -0.000_000_479_966, 0.917_482_137_087, -0.397_776_982_902,
+    0.0,             0.397_776_982_902,  0.917_482_137_087,
+];
+
+/// Heliocentric Earth position (m), GCRF axes, from VSOP87A at TT Julian date `jd_tt`.
+fn earth_heliocentric_gcrf_m(jd_tt: f64) -> Vector3<f64> {
+    let e = vsop87::vsop87a::earth(jd_tt);
+    let m = Matrix3::from_row_slice(&ECLIPTIC_J2000_TO_FK5);
+    m * Vector3::new(e.x, e.y, e.z) * AU_M
 }
 
-/// Sun position (m) in GCRF: `Pᵀ · r_mod`.
+/// Stellar aberration of the unit direction `u` for an observer moving at `v_over_c` (both in the same
+/// axes), relativistic form; returns a unit vector.
 ///
 /// ```
-/// use adcs_sim::{environment::sun::{sun_position_gcrf_m, sun_position_mod_m}, time::Epoch};
+/// use adcs_sim::environment::sun::aberrate;
+/// use nalgebra::Vector3;
+/// // Observer moving at 1e-4 c perpendicular to the line of sight: shift 1e-4 rad towards the motion.
+/// let u = aberrate(&Vector3::x(), &Vector3::new(0.0, 1e-4, 0.0));
+/// assert!((u.y - 1e-4).abs() < 1e-12 && (u.norm() - 1.0).abs() < 1e-15);
+/// ```
+pub fn aberrate(u: &Vector3<f64>, v_over_c: &Vector3<f64>) -> Vector3<f64> {
+    let inv_gamma = (1.0 - v_over_c.norm_squared()).sqrt();
+    let uv = u.dot(v_over_c);
+    ((u * inv_gamma + v_over_c * (1.0 + uv / (1.0 + inv_gamma))) / (1.0 + uv)).normalize()
+}
+
+/// Geometric Sun position (m) in GCRF: minus the VSOP87A heliocentric Earth, no aberration.
+///
+/// ```
+/// use adcs_sim::{environment::sun::{sun_geometric_gcrf_m, AU_M}, time::Epoch};
+/// // Perihelion 2013-01-02 ≈ 0.98329 au, aphelion 2013-07-05 ≈ 1.01671 au.
+/// let p = sun_geometric_gcrf_m(&Epoch::from_utc(2013, 1, 2, 5, 0, 0.0)).norm() / AU_M;
+/// let a = sun_geometric_gcrf_m(&Epoch::from_utc(2013, 7, 5, 15, 0, 0.0)).norm() / AU_M;
+/// assert!((p - 0.98329).abs() < 2e-5 && (a - 1.01671).abs() < 2e-5);
+/// ```
+pub fn sun_geometric_gcrf_m(epoch: &Epoch) -> Vector3<f64> {
+    -earth_heliocentric_gcrf_m(epoch.jd_tt())
+}
+
+/// Apparent Sun position (m) in GCRF: the apparent direction (annual aberration applied) at the geometric
+/// distance, as astropy's `get_sun` reports it.
+///
+/// ```
+/// use adcs_sim::{environment::sun::{sun_geometric_gcrf_m, sun_position_gcrf_m}, time::Epoch};
+/// // Annual aberration: 20.5″ ± 0.35″ (κ = 20.496″, eccentricity 0.0167).
 /// let e = Epoch::from_utc(2013, 5, 5, 7, 13, 7.0);
-/// let d = sun_position_gcrf_m(&e).normalize().dot(&sun_position_mod_m(&e).normalize()).acos();
-/// assert!(d.to_degrees() < 0.2); // precession 2000 → 2013 ≈ 0.19°
+/// let (a, g) = (sun_position_gcrf_m(&e), sun_geometric_gcrf_m(&e));
+/// let d = a.normalize().dot(&g.normalize()).acos().to_degrees() * 3600.0;
+/// assert!((d - 20.5).abs() < 0.4 && (a.norm() - g.norm()).abs() < 1e-3);
 /// ```
 pub fn sun_position_gcrf_m(epoch: &Epoch) -> Vector3<f64> {
-    precession_iau76(epoch).transpose() * sun_position_mod_m(epoch)
+    let jd = epoch.jd_tt();
+    let r_now = earth_heliocentric_gcrf_m(jd);
+    let r_before = earth_heliocentric_gcrf_m(jd - VELOCITY_STEP_S / SECONDS_PER_DAY);
+    // The backward difference is the velocity at t − h/2: off by ≤ |a⊕| h / 2 ≈ 1.8 m/s (0.001″).
+    let v_earth = (r_now - r_before) / VELOCITY_STEP_S;
+    let d = r_now.norm();
+    let u_geo = -r_now / d;
+    aberrate(&u_geo, &(v_earth / C_M_S)) * d
 }
 
-/// Unit vector Earth → Sun in GCRF.
+/// Unit vector Earth → Sun in GCRF (apparent).
 ///
 /// ```
 /// use adcs_sim::{environment::sun::sun_unit_gcrf, time::Epoch};
@@ -62,4 +115,39 @@ pub fn sun_position_gcrf_m(epoch: &Epoch) -> Vector3<f64> {
 /// ```
 pub fn sun_unit_gcrf(epoch: &Epoch) -> Vector3<f64> {
     sun_position_gcrf_m(epoch).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn aberration_is_first_order_v_sin_theta() {
+        // First-order aberration: the shift is V sin θ towards the velocity, θ the angle between u and V;
+        // the second-order remainder is ≤ V² = 1e-8 rad for V = 1e-4.
+        let v = Vector3::new(1e-4, 0.0, 0.0);
+        for deg in [10.0f64, 45.0, 90.0, 135.0, 170.0] {
+            let th = deg.to_radians();
+            let u = Vector3::new(th.cos(), th.sin(), 0.0);
+            let shift = aberrate(&u, &v).dot(&u).clamp(-1.0, 1.0).acos();
+            assert!((shift - 1e-4 * th.sin()).abs() < 1e-8, "{deg}: {shift}");
+        }
+    }
+
+    #[test]
+    fn earth_velocity_is_kepler_speed() {
+        // Vis-viva with the Sun's GM (1.32712440018e20 m³/s²) and a = 1.00000261 au: the VSOP87 difference
+        // speed agrees to the Earth–Moon barycentre wobble (12.5 m/s) and the Moon and planets'
+        // perturbations (≤ 10 m/s): tolerance 30 m/s.
+        let gm = 1.327_124_400_18e20;
+        let a = 1.000_002_61 * AU_M;
+        for k in 0..12 {
+            let jd = 2_451_545.0 + 30.4 * f64::from(k);
+            let r = earth_heliocentric_gcrf_m(jd);
+            let v = (r - earth_heliocentric_gcrf_m(jd - VELOCITY_STEP_S / SECONDS_PER_DAY)).norm()
+                / VELOCITY_STEP_S;
+            let v_kepler = (gm * (2.0 / r.norm() - 1.0 / a)).sqrt();
+            assert!((v - v_kepler).abs() < 30.0, "{k}: {v} vs {v_kepler}");
+        }
+    }
 }
