@@ -163,7 +163,8 @@ impl RunGuard {
         }
         let e = orbital_energy_j_kg(r_i_m, v_i_m_s, self.j2);
         let rise = e - self.energy_min_j_kg;
-        if !(rise <= ENERGY_RISE_TOL * self.energy_min_j_kg.abs()) {
+        // A NaN energy (not possible after the finiteness check) would also fail here.
+        if rise.is_nan() || rise > ENERGY_RISE_TOL * self.energy_min_j_kg.abs() {
             return Err(HealthError::Runaway {
                 t_s,
                 reason: format!(

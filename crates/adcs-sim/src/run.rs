@@ -1246,6 +1246,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut coeffs = adcs_core::models::igrf::IgrfCoeffs::<f64>::at(core_epoch0).0;
     let mut currents = Vec::with_capacity(6);
     let (mut sun_pos, mut rho) = (Vector3::x(), 0.0);
+    let mut sun_eph = truth_sun::SunEphemeris::default();
     let (mut field_b, mut field_rate, mut field_t, mut field_next_t) =
         (Vector3::zeros(), Vector3::zeros(), f64::NAN, 0.0);
     let mut omega_prev_mean = omega0;
@@ -1328,7 +1329,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 field_next_t = t + FIELD_PERIOD_S - 1e-9;
                 // The Sun (≈1°/day) and the density (scale height ≥ 50 km against ≤ 10 m/s of radial
                 // speed on these orbits) are refreshed at the same 1 s period and held.
-                sun_pos = truth_sun::sun_position_gcrf_m(&epoch);
+                sun_pos = sun_eph.position_gcrf_m(&epoch);
                 rho = atmosphere
                     .as_ref()
                     .map_or(0.0, |a| a.density_kg_m3(&epoch, &r_e));

@@ -23,6 +23,10 @@
 //!    no gravitational deflection (zero for the Sun itself), and no precession or nutation: GCRS axes are
 //!    the ICRS ones, so the apparent GCRS direction needs none.
 //!
+//! One evaluation costs two full VSOP87A series (thousands of terms), more than the rest of a simulated
+//! second of the closed loop, so the loop uses [`SunEphemeris`]: the apparent position at nodes every
+//! [`SUN_NODE_S`] of TT, linearly interpolated (error ≤ ⅛ |r̈| h² ≈ 270 m, 0.0004″).
+//!
 //! Checked against astropy over 1950–2050 by `tests/tests/sim_env_environment.rs` with the data of
 //! `scripts/gen_sim_sun.py`.
 
@@ -35,6 +39,8 @@ pub const AU_M: f64 = 149_597_870_700.0;
 pub const R_SUN_M: f64 = 695_700_000.0;
 /// Speed of light (m/s), exact.
 pub const C_M_S: f64 = 299_792_458.0;
+/// Spacing of the interpolation nodes of [`SunEphemeris`] (s of TT, aligned on J2000).
+pub const SUN_NODE_S: f64 = 600.0;
 /// Time between the two VSOP87 positions whose difference gives the Earth's velocity (s).
 pub const VELOCITY_STEP_S: f64 = 600.0;
 
@@ -117,9 +123,79 @@ pub fn sun_unit_gcrf(epoch: &Epoch) -> Vector3<f64> {
     sun_position_gcrf_m(epoch).normalize()
 }
 
+/// The apparent Sun of [`sun_position_gcrf_m`] at nodes `k ·` [`SUN_NODE_S`] (TT seconds since J2000),
+/// linearly interpolated; the nodes of the current interval are kept, so a run advancing in time
+/// evaluates the series once per node. The value depends on the epoch only, not on the call history.
+#[derive(Debug, Clone)]
+pub struct SunEphemeris {
+    /// Index k of the node starting the cached interval (NaN: none).
+    node: f64,
+    p0: Vector3<f64>,
+    p1: Vector3<f64>,
+}
+
+impl Default for SunEphemeris {
+    fn default() -> Self {
+        Self {
+            node: f64::NAN,
+            p0: Vector3::zeros(),
+            p1: Vector3::zeros(),
+        }
+    }
+}
+
+impl SunEphemeris {
+    /// Apparent Sun position (m) in GCRF at `epoch`, interpolated between nodes.
+    ///
+    /// ```
+    /// use adcs_sim::{environment::sun::{sun_position_gcrf_m, SunEphemeris}, time::Epoch};
+    /// let mut eph = SunEphemeris::default();
+    /// let e = Epoch::from_utc(2024, 3, 20, 12, 3, 17.0);
+    /// let d = eph.position_gcrf_m(&e).normalize().dot(&sun_position_gcrf_m(&e).normalize()).acos();
+    /// assert!(d < 1e-8); // 0.002″
+    /// ```
+    pub fn position_gcrf_m(&mut self, epoch: &Epoch) -> Vector3<f64> {
+        let t = epoch.tt_seconds_j2000();
+        let k = (t / SUN_NODE_S).floor();
+        let at = |k: f64| sun_position_gcrf_m(&Epoch::from_tt_seconds_j2000(k * SUN_NODE_S));
+        if k != self.node {
+            if k == self.node + 1.0 {
+                self.p0 = self.p1;
+            } else {
+                self.p0 = at(k);
+            }
+            self.p1 = at(k + 1.0);
+            self.node = k;
+        }
+        let s = t / SUN_NODE_S - k;
+        self.p0 + (self.p1 - self.p0) * s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interpolated_sun_matches_the_series() {
+        // Linear interpolation over 600 s: ≤ ⅛ |r̈| h² = ⅛ · 6e-3 m/s² · 600² s² ≈ 270 m of 1.5e11 m, i.e.
+        // 1.8e-9 rad; tolerance 5e-9 rad (0.001″) in direction and 300 m in distance, over a day sampled
+        // every 7 s (crossing 144 nodes), and the same values when the calls jump back and forth.
+        let e0 = Epoch::from_utc(2024, 3, 20, 12, 0, 0.0);
+        let mut eph = SunEphemeris::default();
+        let mut worst: f64 = 0.0;
+        for k in 0..(86_400 / 7) {
+            let e = e0.add_seconds(7.0 * f64::from(k));
+            let (a, b) = (eph.position_gcrf_m(&e), sun_position_gcrf_m(&e));
+            worst = worst.max(a.normalize().cross(&b.normalize()).norm());
+            assert!((a.norm() - b.norm()).abs() < 300.0);
+        }
+        assert!(worst < 5e-9, "{worst}");
+        let e = e0.add_seconds(1234.5);
+        let fresh = SunEphemeris::default().position_gcrf_m(&e);
+        eph.position_gcrf_m(&e0);
+        assert_eq!(eph.position_gcrf_m(&e), fresh);
+    }
 
     #[test]
     fn aberration_is_first_order_v_sin_theta() {
