@@ -151,8 +151,8 @@ impl SunEphemeris {
     /// use adcs_sim::{environment::sun::{sun_position_gcrf_m, SunEphemeris}, time::Epoch};
     /// let mut eph = SunEphemeris::default();
     /// let e = Epoch::from_utc(2024, 3, 20, 12, 3, 17.0);
-    /// let d = eph.position_gcrf_m(&e).normalize().dot(&sun_position_gcrf_m(&e).normalize()).acos();
-    /// assert!(d < 1e-8); // 0.002″
+    /// let d = eph.position_gcrf_m(&e).normalize().cross(&sun_position_gcrf_m(&e).normalize()).norm();
+    /// assert!(d < 5e-9); // 0.001″
     /// ```
     pub fn position_gcrf_m(&mut self, epoch: &Epoch) -> Vector3<f64> {
         let t = epoch.tt_seconds_j2000();

@@ -47,12 +47,12 @@ pub fn accel_drag(
 /// the attitude-dependent form of [`accel_drag`] with `B = m / (C_D A(q))`.
 ///
 /// ```
-/// use adcs_sim::orbit::drag::{accel_drag, accel_from_body_force_i};
+/// use adcs_sim::orbit::drag::accel_from_body_force_i;
 /// use nalgebra::{Matrix3, Vector3};
 /// // Body x along inertial y: a −x body force is a −y inertial acceleration.
 /// let rot_bi = Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
 /// let a = accel_from_body_force_i(&rot_bi, &Vector3::new(-2e-6, 0.0, 0.0), 0.5);
-/// assert!((a - Vector3::new(0.0, -4e-6, 0.0)).norm() < 1e-20);
+/// assert!((a - Vector3::new(0.0, -1e-6, 0.0)).norm() < 1e-20); // 2e-6 N on 2 kg
 /// ```
 #[inline]
 pub fn accel_from_body_force_i(
