@@ -167,22 +167,24 @@ fn drag_on_the_orbit_follows_the_attitude() {
     assert!((d_sim - d_ref).abs() < 0.01 * d_ref, "{d_sim} vs {d_ref}");
 }
 
-fn issue_scenario(mass_kg: f64, box_m: f64, drag: bool) -> Scenario {
-    // detumble-3u at a 100 km perigee with the given mass and box.
+fn issue_scenario(mass_kg: f64, box_m: Option<f64>, drag: bool) -> Scenario {
+    // detumble-3u at a 100 km perigee with the given mass and, if given, a cubic box of that edge.
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/detumble-3u.toml");
-    let text = std::fs::read_to_string(path)
+    let mut text = std::fs::read_to_string(path)
         .unwrap()
         .replace("perigee_altitude_m = 500e3", "perigee_altitude_m = 100e3")
         .replace("mass_kg = 3.0", &format!("mass_kg = {mass_kg}"))
         .replace(
-            "box_dims_m = [0.3, 0.1, 0.1]",
-            &format!("box_dims_m = [{box_m}, {box_m}, {box_m}]"),
-        )
-        .replace(
             "gravity = \"j2\"",
             &format!("gravity = \"j2\"\ndrag = {drag}"),
         );
+    if let Some(l) = box_m {
+        text = text.replace(
+            "box_dims_m = [0.3, 0.1, 0.1]",
+            &format!("box_dims_m = [{l}, {l}, {l}]"),
+        );
+    }
     Scenario::load(&Source::from_text(&text)).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -191,7 +193,7 @@ fn a_100_km_orbit_reenters() {
     // Seed A's 3U (3 kg, 0.3 × 0.1 × 0.1 m) on a circular 100 km orbit: at ρ ≈ 5e-7 kg/m³ the decay is
     // kilometres per minute, so it falls through the 80 km floor long before a day; the run ends with
     // the re-entry status and the time.
-    let sc = issue_scenario(3.0, 0.3, true);
+    let sc = issue_scenario(3.0, None, true);
     match run(
         &sc,
         &RunOptions {
@@ -216,7 +218,7 @@ fn unstable_integration_is_flagged_as_runaway() {
     // used to run to its end at 3e7 deg/s) the body rate passes the physical bound; with it the drag
     // deceleration (≈ 1e8 m/s²) makes the first substeps non-finite. Both end the run with an error
     // naming the time and the reason (exit 3 from the CLI), not a summary.
-    let sc = issue_scenario(0.001, 100.0, false);
+    let sc = issue_scenario(0.001, Some(100.0), false);
     match run(
         &sc,
         &RunOptions {
@@ -233,7 +235,7 @@ fn unstable_integration_is_flagged_as_runaway() {
             other.map(|r| r.summary)
         ),
     }
-    let sc = issue_scenario(0.001, 100.0, true);
+    let sc = issue_scenario(0.001, Some(100.0), true);
     match run(
         &sc,
         &RunOptions {
