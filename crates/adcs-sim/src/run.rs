@@ -11,7 +11,9 @@
 //! 3. steps the flight cycle in `f32` or `f64`, exactly as the on-board task runs it;
 //! 4. records the tick in the statistics, the log and the series;
 //! 5. drives the magnetorquers (a rods-off window plus the driven segment, zero-order hold) and
-//!    integrates the truth state with RK4 over each segment.
+//!    integrates the truth state with RK4 over each segment;
+//! 6. checks the run's health ([`crate::guard`]): a re-entry (checked at each field refresh) or a
+//!    runaway integration ends the run with [`RunError::Health`].
 //!
 //! The truth stays f64 whatever the flight scalar is. A stop flag ([`RunOptions::stop`]) ends the run
 //! after the current tick; the log is finished on every path and the summary covers the ticks that ran.
@@ -20,10 +22,11 @@ use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
 use crate::dynamics::{self, Inputs};
 use crate::failures::Failures;
 use crate::fsw::{self, FlightIn, FlightSoftware};
+use crate::guard::{HealthError, RunGuard};
 use crate::initial::Initial;
 use crate::log::LogError;
 use crate::log::channels::{LogRecord, RunLog};
-use crate::scenario::{Knowledge, Scenario, ScenarioError};
+use crate::scenario::{GravityModel, Knowledge, Scenario, ScenarioError};
 use crate::sensors::coarse_sun::CoarseSunSensors;
 use crate::sensors::gnss::Gnss;
 use crate::sensors::gyro::{Gyro, GyroConfig};
@@ -80,6 +83,9 @@ pub enum RunError {
     /// The log failed.
     #[error(transparent)]
     Log(#[from] LogError),
+    /// A run-health check ended the run (re-entry, runaway): see [`crate::guard`].
+    #[error(transparent)]
+    Health(#[from] HealthError),
     /// The truth integration produced a non-finite state.
     #[error("truth integration diverged at t = {t_s} s")]
     Diverged {
@@ -159,6 +165,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     } = Initial::from_scenario(sc)?;
 
     let mut truth = TruthEnvironment::new(sc, &epoch0, core_epoch0, &inertia)?;
+    let mut guard = RunGuard::new(&x.r_i_m, &x.v_i_m_s, sc.orbit.gravity == GravityModel::J2);
 
     // Sensors and actuators (each with its own random stream of the seed).
     let se = &sc.sensors;
@@ -247,6 +254,9 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let core_epoch = core_epoch0.add_seconds(t);
             let q_true = x.attitude();
             let env = truth.sample(t, &epoch, core_epoch, &x.r_i_m, opts.keep_series);
+            if let Some(r_e) = &env.refreshed_r_e_m {
+                guard.check_altitude(t, r_e)?;
+            }
             let (b_i, sun_i, lit, rho, rot_ei) =
                 (env.b_i_t, env.sun_i, env.sunlit, env.rho_kg_m3, env.rot_ei);
             let b_b = q_true.inverse() * b_i;
@@ -387,6 +397,7 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, 0.1)
                     .ok_or(RunError::Diverged { t_s: ts })?;
             }
+            guard.check_state(ts, &x.q_ib, &x.omega_ib_b, &x.r_i_m, &x.v_i_m_s)?;
             omega_prev_mean = 0.5 * (w_before + x.omega_ib_b);
             ticks_run = k + 1;
             if let Some(pb) = &progress

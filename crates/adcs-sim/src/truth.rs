@@ -14,8 +14,9 @@
 //! * the IGRF coefficients: once a day.
 //!
 //! [`TruthLoads`] is one RK4 stage's environment: `L × B` of rods and residual dipole on the extrapolated
-//! field, gravity gradient, aerodynamic torque, and the point-mass (+ J2) orbit acceleration. Everything is
-//! f64.
+//! field, gravity gradient, aerodynamic torque, and the point-mass (+ J2) orbit acceleration with the
+//! aerodynamic force as drag (`orbit.drag`, the same force whose moment is the aerodynamic torque).
+//! Everything is f64.
 
 use crate::dynamics::{self, Inputs, Loads, State};
 use crate::environment::atmosphere::{self, Atmosphere};
@@ -53,6 +54,9 @@ pub struct TruthSample {
     pub rho_kg_m3: f64,
     /// Earth-fixed from inertial rotation; the identity unless it was asked for or the field refreshed.
     pub rot_ei: Matrix3<f64>,
+    /// Earth-fixed position, m, when this sample refreshed the field (once per [`FIELD_PERIOD_S`]): the
+    /// run's re-entry check reads it.
+    pub refreshed_r_e_m: Option<Vector3<f64>>,
 }
 
 /// The slowly varying truth and the scenario's fixed load models.
@@ -63,8 +67,11 @@ pub struct TruthEnvironment {
     coeffs_t: f64,
     igrf_degree: usize,
     atmosphere: Option<Box<dyn Atmosphere>>,
+    sun_eph: truth_sun::SunEphemeris,
     sun_pos_i_m: Vector3<f64>,
     rho: f64,
+    /// 1 / mass, 1/kg, for the aerodynamic force on the orbit (0: no drag on the orbit).
+    drag_per_kg: f64,
     /// Inertial field at `field_t`, T, and its rate, T/s (from the last two refreshes).
     field_i: Vector3<f64>,
     field_rate: Vector3<f64>,
@@ -127,8 +134,14 @@ impl TruthEnvironment {
             coeffs_t: f64::NEG_INFINITY,
             igrf_degree: sc.environment.igrf_degree,
             atmosphere,
+            sun_eph: truth_sun::SunEphemeris::default(),
             sun_pos_i_m: Vector3::x(),
             rho: 0.0,
+            drag_per_kg: if sc.orbit.drag && sc.spacecraft.mass_kg > 0.0 {
+                1.0 / sc.spacecraft.mass_kg
+            } else {
+                0.0
+            },
             field_i: Vector3::zeros(),
             field_rate: Vector3::zeros(),
             field_t: f64::NAN,
@@ -166,8 +179,10 @@ impl TruthEnvironment {
         } else {
             Matrix3::identity()
         };
+        let mut refreshed_r_e_m = None;
         if refresh {
             let r_e = rot_ei * r_i_m;
+            refreshed_r_e_m = Some(r_e);
             let (b_e, _) = igrf::field_ecef_with(&self.coeffs, &r_e, self.igrf_degree);
             let b_new = rot_ei.transpose() * b_e;
             self.field_rate = if self.field_t.is_finite() {
@@ -178,7 +193,7 @@ impl TruthEnvironment {
             self.field_i = b_new;
             self.field_t = t;
             self.field_next_t = t + FIELD_PERIOD_S - 1e-9;
-            self.sun_pos_i_m = truth_sun::sun_position_gcrf_m(epoch);
+            self.sun_pos_i_m = self.sun_eph.position_gcrf_m(epoch);
             self.rho = self
                 .atmosphere
                 .as_ref()
@@ -190,6 +205,7 @@ impl TruthEnvironment {
             sunlit: eclipse::sunlit_fraction(r_i_m, &self.sun_pos_i_m),
             rho_kg_m3: self.rho,
             rot_ei,
+            refreshed_r_e_m,
         }
     }
 
@@ -205,6 +221,7 @@ impl TruthEnvironment {
             rho: self.rho,
             aero_box: self.aero_box.as_ref(),
             aero_cyl: self.aero_cyl.as_ref(),
+            drag_per_kg: self.drag_per_kg,
             j2: self.j2,
         }
     }
@@ -237,6 +254,8 @@ pub struct TruthLoads<'a> {
     rho: f64,
     aero_box: Option<&'a BoxAero>,
     aero_cyl: Option<&'a CylinderPanels>,
+    /// 1 / mass, 1/kg, for the aerodynamic force on the orbit (0: no drag on the orbit).
+    drag_per_kg: f64,
     /// Point mass + J2 (else point mass).
     j2: bool,
 }
@@ -248,6 +267,7 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
         let rot_bi = s.body_from_inertial();
         let b_stage_b = rot_bi * (self.field_b + self.field_rate * (t_stage - self.field_t));
         let mut torque = (u.dipole_b_am2 + self.residual).cross(&b_stage_b) + u.torque_b_nm;
+        let mut drag_b = Vector3::zeros();
         match &self.gg {
             GgInertia::Off => {}
             GgInertia::Diagonal(d) => {
@@ -264,13 +284,19 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
                 s.v_i_m_s - Vector3::new(0.0, 0.0, dynamics::EARTH_RATE_RAD_S).cross(&s.r_i_m);
             let v_rel_b = rot_bi * v_rel_i;
             if let Some(a) = self.aero_box {
-                torque += a.torque_b(self.rho, &v_rel_b);
+                // `BoxAero::torque_b` is `r_cp × force_b`: the force is computed once for both.
+                let f_b = a.force_b(self.rho, &v_rel_b);
+                torque += a.r_cp_b_m.cross(&f_b);
+                drag_b += f_b;
             }
             if let Some(c) = self.aero_cyl {
                 torque += c.torque_b(self.rho, &v_rel_b);
+                if self.drag_per_kg > 0.0 {
+                    drag_b += c.force_b(self.rho, &v_rel_b);
+                }
             }
         }
-        let accel = if self.j2 {
+        let mut accel = if self.j2 {
             orbit::gravity::accel_point_mass_j2(
                 &s.r_i_m,
                 orbit::MU_EARTH_M3_S2,
@@ -280,6 +306,9 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
         } else {
             dynamics::environment::point_mass_accel_i(orbit::MU_EARTH_M3_S2, &s.r_i_m)
         };
+        if self.drag_per_kg > 0.0 {
+            accel += orbit::drag::accel_from_body_force_i(&rot_bi, &drag_b, self.drag_per_kg);
+        }
         Loads {
             torque_b_nm: torque,
             accel_i_m_s2: accel,

@@ -6,7 +6,9 @@
 //! against the IGRF table); [`Strictness::Strict`] refuses those too.
 
 use super::load::{ScenarioError, Source};
-use super::schema::{AeroModel, BodyAxis, FlightScalar, Scenario, SensorFailure, parse_epoch};
+use super::schema::{
+    AeroModel, AtmosphereModel, BodyAxis, FlightScalar, Scenario, SensorFailure, parse_epoch,
+};
 use crate::run::{RunError, fsw_params, initial_orbit};
 use crate::time::Epoch as SimEpoch;
 use adcs_core::Real;
@@ -269,6 +271,12 @@ impl Scenario {
             c.inertia("spacecraft.truth_inertia_kgm2", &t);
         }
         c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
+        if self.orbit.drag
+            && s.aero != AeroModel::None
+            && self.environment.atmosphere != AtmosphereModel::None
+        {
+            c.positive("spacecraft.mass_kg", s.mass_kg, 1e6);
+        }
         if s.aero == AeroModel::Box {
             match s.box_dims_m {
                 Some(d) => c.range_all("spacecraft.box_dims_m", &d, 1e-3, 100.0),

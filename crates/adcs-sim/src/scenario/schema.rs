@@ -81,6 +81,10 @@ pub struct OrbitSpec {
     /// Gravity model of the truth orbit: `point_mass` or `j2`.
     #[serde(default)]
     pub gravity: GravityModel,
+    /// Atmospheric drag on the truth orbit, on by default (the aerodynamic force of `spacecraft.aero` over
+    /// `spacecraft.mass_kg`, in the `environment.atmosphere` density); `false` keeps only its torque.
+    #[serde(default = "default_true")]
+    pub drag: bool,
 }
 
 /// Mass properties, geometry and internal momentum.
@@ -94,7 +98,7 @@ pub struct SpacecraftSpec {
     #[serde(default)]
     #[serde(deserialize_with = "exact_opt")]
     pub truth_inertia_kgm2: Option<[f64; 3]>,
-    /// Mass, kg (documentation and drag).
+    /// Mass, kg: > 0 when drag acts on the orbit (`orbit.drag` with an `aero` model and an atmosphere).
     #[serde(default)]
     pub mass_kg: f64,
     /// Aerodynamic model: `none`, `box` (seed A eq. (1)/[A-u3]) or `seed_b_cylinder` ((B-u4)/(B-u5)).
