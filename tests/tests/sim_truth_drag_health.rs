@@ -214,8 +214,8 @@ fn a_100_km_orbit_reenters() {
 #[test]
 fn unstable_integration_is_flagged_as_runaway() {
     // 1 g with a 100 m box at 100 km: the aerodynamic torque on the 3U's inertia and the drag on 1 g
-    // are far too stiff for the 0.1 s RK4 substep. Without drag on the orbit (the configuration that
-    // used to run to its end at 3e7 deg/s) the body rate passes the physical bound; with it the drag
+    // are far too stiff for the 0.1 s RK4 substep. Without drag on the orbit (a run that, unguarded,
+    // integrates on to about 3e7 deg/s) the body rate passes the physical bound; with it the drag
     // deceleration (≈ 1e8 m/s²) makes the first substeps non-finite. Both end the run with an error
     // naming the time and the reason (exit 3 from the CLI), not a summary.
     let sc = issue_scenario(0.001, Some(100.0), false);

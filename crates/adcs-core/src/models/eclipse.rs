@@ -141,8 +141,8 @@ pub fn cylindrical_with<T: Real>(
 /// sine is the sign of the angle: sunlit iff `sin(c − s) ≥ 0`, umbra iff `sin(c − d) ≤ 0`, antumbra iff
 /// `sin(c + d) ≤ 0`. Unlike a comparison of cosines, this keeps full resolution when `c` is near 0 or
 /// π. Only the penumbra and the antumbra need the angles themselves, as `atan2(sin, cos)`
-/// ([`atan2_fast`]: an f32 kernel on the flight target). Against the former `asin`/`acos` form the
-/// results agree to rounding (f32: a few 1e-7 rad in the angles; a state can differ only that close to
+/// ([`atan2_fast`]: an f32 kernel on the flight target). Against the textbook `asin`/`acos` angle form
+/// (Montenbruck & Gill, *Satellite Orbits*, sec. 3.4.2) the results agree to rounding (f32: a few 1e-7 rad in the angles; a state can differ only that close to
 /// a boundary, where the fraction is continuous; test `same_as_angle_form_reference`).
 ///
 /// ```
@@ -181,7 +181,7 @@ pub fn conical_with<T: Real>(
     let to_sun = sub(r_sun_m, r_sat_m);
     let d_sun = norm_sq(&to_sun).sqrt_hw();
     let d_sat = norm_sq(r_sat_m).sqrt_hw();
-    // Sines (clamped to 1, as the former asin arguments) and cosines of the apparent radii.
+    // Sines (clamped to 1, as the textbook form's asin arguments) and cosines of the apparent radii.
     let sin_a = clamp(T::lit(SUN_RADIUS_M) / d_sun, T::zero(), one);
     let sin_b = clamp(r_earth_m / d_sat, T::zero(), one);
     let cos_a = ((one - sin_a) * (one + sin_a)).sqrt_hw();
@@ -330,8 +330,9 @@ mod tests {
         assert_eq!(cylindrical_with(&p, &sun, f64::NAN).shadow, Shadow::Invalid);
     }
 
-    /// The former angle form (asin, asin, acos, then angle comparisons), kept as the reference of
-    /// `same_as_angle_form_reference`.
+    /// The textbook angle form (Montenbruck & Gill, sec. 3.4.2: the apparent radii by asin, the
+    /// separation by acos, then angle comparisons and the lens area): an independent formulation of the
+    /// same geometry, the reference of `same_as_angle_form_reference`.
     fn reference<T: Real>(r_sat_m: &Vector3<T>, r_sun_m: &Vector3<T>) -> (Shadow, T) {
         let to_sun = r_sun_m - r_sat_m;
         let (d_sun, d_sat) = (to_sun.norm(), r_sat_m.norm());
@@ -357,12 +358,12 @@ mod tests {
     #[test]
     fn same_as_angle_form_reference() {
         // Walks through the shadow edges at 500 km, at GEO and at 1e9 m (near the umbra cone's tip),
-        // comparing the cosine form with the former angle form (f64 reference). Tolerances: f64 1e-9 in
+        // comparing the cosine form with the textbook angle form (f64 reference). Tolerances: f64 1e-9 in
         // the fraction (the two forms differ by a few ulps in the angles, amplified by 1/(2a) ≈ 100 in the
         // penumbra); f32 1e-4: measured 4.5e-5 at 500 km (the f32 rounding of the inputs themselves:
-        // 0.5 m on r, 8 km on r_sun, i.e. ~1e-7 rad, times 1/(2a)), 6e-6 near the cone's tip (the former
+        // 0.5 m on r, 8 km on r_sun, i.e. ~1e-7 rad, times 1/(2a)), 6e-6 near the cone's tip (the textbook
         // angle form in f32: 4.2e-5 at 500 km, 8e-3 near the tip, where acos of cos c ≈ 1 loses
-        // resolution; that the new worst is below the former one is asserted too). The state must agree
+        // resolution; that the cosine form is the more precise in f32 is asserted too). The state must agree
         // except where the fraction itself is within that tolerance of the boundary value.
         let sun = Vector3::new(AU, 0.0, 0.0);
         let mut counts = [0u32; 4];
@@ -404,7 +405,7 @@ mod tests {
         assert!(counts.iter().take(3).all(|&c| c > 100), "{counts:?}");
         assert!(
             worst32 < worst_old32,
-            "f32 {worst32} vs former f32 {worst_old32}"
+            "f32 {worst32} vs the textbook form in f32 {worst_old32}"
         );
         // Antumbra: on the axis beyond the cone's tip.
         for d in [2.0e9, 3.0e9, 1.0e10] {
@@ -422,7 +423,7 @@ mod tests {
 
     #[test]
     fn f32_matches_f64_in_penumbra() {
-        // f32 fraction within 1e-4 of f64 in the penumbra (tightened from 1e-3 with the cosine form): the
+        // f32 fraction within 1e-4 of f64 in the penumbra: the
         // separation c and the Earth radius b (≈ 1.1 rad) are resolved to ~1e-7 rad in f32, i.e. 2e-5 of
         // the solar radius a ≈ 4.6e-3 rad; the segment form avoids the cancellation of the textbook acos
         // expression.
