@@ -63,6 +63,10 @@ step "firmware probe: panic-never link, sizes, QEMU instruction counts, stack vs
 require_script scripts/embedded-report.sh
 env -u ADCS_BUDGET_ADVISORY bash scripts/embedded-report.sh
 
+step "README figures (scripts/gen_readme.py --check: main-job summary and firmware figures)"
+# The README's generated blocks must equal a fresh run of the main job and the firmware report just made.
+python3 scripts/gen_readme.py --check
+
 step "python package (clippy of the bindings, wheel build, pytest)"
 # Always a fresh wheel (ADCS_PY_SKIP_BUILD would test a stale one); -rs lists any skipped test's reason.
 require_script scripts/py-test.sh

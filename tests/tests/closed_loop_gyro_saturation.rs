@@ -91,3 +91,38 @@ fn saturated_gyro_keeps_detumble_and_bdot_acts() {
         assert!(e_on < e_off, "{x_deg_s} deg/s: {e_on} J vs {e_off} J");
     }
 }
+
+/// The truth integrator keeps a fast tumble: with every torque off (rods, gravity gradient,
+/// aerodynamics, residual dipole) the rigid body's kinetic energy and angular momentum are constants of
+/// the motion, and 120 s at the fastest rate a scenario accepts (720°/s per axis) must keep them. The
+/// truth steps shorten with the rate (`run::truth_step_s`, at most 0.1 rad of turn per step); at a
+/// fixed 0.1 s step this tumble turns 2 rad per step and loses over a third of its energy. Tolerance
+/// 1e-6 relative: RK4's error at 0.1 rad per step over 1.5e5 steps is below 1e-8.
+#[test]
+fn fast_tumble_keeps_its_energy_and_momentum_in_the_truth() {
+    let mut sc = shipped_scenario("detumble-3u");
+    sc.initial.omega_ib_b_deg_s = [720.0, 720.0, 720.0];
+    sc.duration_s = 120.0;
+    sc.actuators.magnetorquers_enabled = false;
+    sc.environment.gravity_gradient = false;
+    sc.spacecraft.aero = "none".parse().unwrap();
+    sc.spacecraft.residual_dipole_b_am2 = [0.0; 3];
+    let j = sc.spacecraft.inertia_kgm2;
+    let r = run(
+        &sc,
+        &RunOptions {
+            keep_series: true,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let w = &r.series.omega_ib_b;
+    let (first, last) = (w.first().unwrap(), w.last().unwrap());
+    let h = |w: &[f64; 3]| {
+        ((j[0] * w[0]).powi(2) + (j[1] * w[1]).powi(2) + (j[2] * w[2]).powi(2)).sqrt()
+    };
+    let de = (energy_j(&j, last) / energy_j(&j, first) - 1.0).abs();
+    let dh = (h(last) / h(first) - 1.0).abs();
+    println!("fast tumble, 120 s torque-free: energy {de:.3e}, |H| {dh:.3e} relative");
+    assert!(de < 1e-6 && dh < 1e-6, "energy {de:e}, momentum {dh:e}");
+}

@@ -210,11 +210,13 @@ fn failed_gyro_mid_detumble_is_found_and_replaced() {
             s.to_string()
                 .contains(&format!("gyro failed         {why}@"))
         );
-        // Measured (f32, seed 1): both 1.547 orbits to 1°/s; Sun pointing from 12 646 s (nominal
-        // 10 239 s), Sun angle mean 16.5°, max 32.7° (nominal 5.2°, 17.4°).
+        // Measured (f32, seed 1): both 1.695 orbits to 1°/s (nominal 1.573): on the substitute rate
+        // the mode manager leaves DETUMBLE at 8 038 s and the Sun spin takes the rate below 1°/s; Sun
+        // pointing from 12 360 s (nominal 10 239 s), Sun angle mean 13.6°, max 29.6° (nominal 5.2°,
+        // 17.4°). The time to 1°/s depends on the whole trajectory (a 30″ change of the truth Sun
+        // moved it by 0.15 orbits), so the bound is 0.2 orbits around the nominal figure.
         let orbits = s.orbits_to_1deg.expect("never below 1 deg/s");
-        println!("ORBITS {mode} {orbits}");
-        assert!((orbits - nominal_orbits).abs() < 10.0, "{mode}: {orbits}");
+        assert!((orbits - nominal_orbits).abs() < 0.2, "{mode}: {orbits}");
         assert_eq!(s.final_mode, "sun_pointing", "{mode}");
         assert!(s.sun_angle_max_deg.unwrap() < 45.0, "{mode}");
 

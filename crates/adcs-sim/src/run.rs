@@ -11,7 +11,8 @@
 //! 3. steps the flight cycle in `f32` or `f64`, exactly as the on-board task runs it;
 //! 4. records the tick in the statistics, the log and the series;
 //! 5. drives the magnetorquers (a rods-off window plus the driven segment, zero-order hold) and
-//!    integrates the truth state with RK4 over each segment;
+//!    integrates the truth state with RK4 over each segment (steps of at most [`TRUTH_STEP_S`], shorter
+//!    for a fast tumble: [`truth_step_s`]);
 //! 6. checks the run's health ([`crate::guard`]): a re-entry (checked at each field refresh) or a
 //!    runaway integration ends the run with [`RunError::Health`].
 //!
@@ -137,6 +138,26 @@ pub struct RunResult {
 }
 
 // ---------------------------------------------------------------------------------------------------
+
+/// The truth integrator's longest RK4 step, s.
+pub const TRUTH_STEP_S: f64 = 0.1;
+/// The most the body may turn in one truth RK4 step, rad: faster tumbles get shorter steps. RK4's
+/// local error in the attitude grows as (|ω| h)⁵; at 0.1 rad per step it is about 1e-7 of the step's
+/// turn, so a tumble at the fastest rate a scenario accepts keeps its kinetic energy over the run,
+/// while every rate below 0.1 rad / [`TRUTH_STEP_S`] = 57°/s keeps the 0.1 s step.
+pub const MAX_TURN_PER_STEP_RAD: f64 = 0.1;
+
+/// The truth RK4 step for a body turning at `omega_b_rad_s`: [`TRUTH_STEP_S`], or shorter so that one
+/// step turns the body by at most [`MAX_TURN_PER_STEP_RAD`] (a non-finite rate keeps the long step; the
+/// integrator reports the divergence).
+pub fn truth_step_s(omega_b_rad_s: &Vector3<f64>) -> f64 {
+    let w = omega_b_rad_s.norm();
+    if w * TRUTH_STEP_S > MAX_TURN_PER_STEP_RAD {
+        MAX_TURN_PER_STEP_RAD / w
+    } else {
+        TRUTH_STEP_S
+    }
+}
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
@@ -394,7 +415,8 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                     torque_b_nm: torque_cmd,
                     ..Inputs::default()
                 };
-                ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, 0.1)
+                let h = truth_step_s(&x.omega_ib_b);
+                ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, h)
                     .ok_or(RunError::Diverged { t_s: ts })?;
             }
             guard.check_state(ts, &x.q_ib, &x.omega_ib_b, &x.r_i_m, &x.v_i_m_s)?;

@@ -41,7 +41,10 @@ fn sigint_sigterm_and_sighup_stop_a_run_with_a_finished_log() {
         let out = child.wait_with_output().unwrap();
         let text = String::from_utf8_lossy(&out.stdout);
         assert_eq!(code(&out), Some(130), "SIG{sig}: {text}");
-        assert!(text.contains("stopped early"), "SIG{sig}: {text}");
+        assert!(
+            text.contains("interrupted before the end of the scenario"),
+            "SIG{sig}: {text}"
+        );
         let msgs = read_indexed(&log);
         assert!(
             !msgs.is_empty(),
