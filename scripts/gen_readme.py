@@ -42,12 +42,12 @@ def firmware() -> str:
     text = open(BUDGET, encoding="utf-8").read()
 
     def row(label: str) -> str:
-        m = re.search(r"^\| " + re.escape(label) + r"[^|]*\| ([0-9 ]+) \| ([0-9 ]+) \|", text, re.M)
+        m = re.search(r"^\| " + re.escape(label) + r"[^|]*\| ([0-9\u202f ]+) \| ([0-9\u202f ]+) \|", text, re.M)
         if not m:
             sys.exit(f"gen_readme: '{label}' not found in docs/embedded-budget.md")
         return f"{m.group(1).strip()} B (budget {m.group(2).strip()} B)"
 
-    m = re.search(r"^\| `cycle\.app_step` \| f32 \|[^|]*\|[^|]*\|[^|]*\| ([0-9 ]+) \| ([0-9 ]+) \|", text,
+    m = re.search(r"^\| `cycle\.app_step` \| f32 \|[^|]*\|[^|]*\|[^|]*\| ([0-9\u202f ]+) \| ([0-9\u202f ]+) \|", text,
                   re.M)
     if not m:
         sys.exit("gen_readme: cycle.app_step f32 not found in docs/embedded-budget.md")
