@@ -407,3 +407,70 @@ fn rand_id(c: &Case) -> u64 {
     format!("{c:?}").hash(&mut h);
     h.finish()
 }
+
+#[test]
+fn the_epoch_warning_judges_the_duration_given_on_the_command_line() {
+    let d = scratch("epoch-duration");
+    let text = std::fs::read_to_string(scenario()).unwrap();
+    let at = |epoch: &str| {
+        let p = d.join(format!("{}.toml", epoch.replace(':', "")));
+        let t: String = text
+            .lines()
+            .map(|l| {
+                if l.starts_with("epoch_utc =") {
+                    format!("epoch_utc = \"{epoch}\"")
+                } else {
+                    l.to_owned()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        std::fs::write(&p, t + "\n").unwrap();
+        p
+    };
+    // Runs into 2030 (outside the table) only because of the longer `--duration`.
+    let late = at("2029-12-31T23:50:00Z");
+    let out = run(&[
+        "run",
+        late.to_str().unwrap(),
+        "--no-log",
+        "--duration",
+        "1200",
+    ]);
+    assert_eq!(code(&out), Some(0), "{}", stderr(&out));
+    assert!(stderr(&out).contains("warning: "), "{}", stderr(&out));
+    // Ends inside the table with the shorter `--duration`, though the file's duration would not.
+    let last = at("2029-12-31T23:59:00Z");
+    for args in [
+        &[
+            "run",
+            last.to_str().unwrap(),
+            "--no-log",
+            "--duration",
+            "30",
+        ][..],
+        &[
+            "mc",
+            last.to_str().unwrap(),
+            "--runs",
+            "1",
+            "--duration",
+            "30",
+            "--csv",
+        ],
+    ] {
+        let mut args = args.to_vec();
+        let csv = d.join("mc.csv");
+        if args[0] == "mc" {
+            args.push(csv.to_str().unwrap());
+        }
+        let out = run(&args);
+        assert_eq!(code(&out), Some(0), "{args:?}: {}", stderr(&out));
+        assert!(
+            !stderr(&out).contains("warning: "),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

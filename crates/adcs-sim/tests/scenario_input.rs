@@ -409,3 +409,100 @@ fn files_that_are_not_scenario_files_are_refused_clearly() {
     check(&dir.join("missing.toml"), "cannot read");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn quaternions_whose_norm_overflows_or_underflows_are_refused_with_the_norm_range() {
+    let d = shipped("detumble-3u");
+    let r = shipped("reorientation-3u");
+    for q in [
+        "[1e300, 0.0, 0.0, 0.0]",
+        "[-1e300, 0.0, 0.0, 0.0]",
+        "[0.0, 0.0, 1e300, 0.0]",
+        "[1e155, 1e155, 0.0, 0.0]",
+        "[1e-160, 0.0, 0.0, 0.0]",
+        "[0.0, 0.0, 0.0, 0.0]",
+        "[1e7, 0.0, 0.0, 0.0]",
+    ] {
+        for (text, field) in [
+            (set(&d, "initial", "q_ib_wxyz", q), "initial.q_ib_wxyz"),
+            (
+                set(&r, "fsw", "target_q_ob_wxyz", q),
+                "fsw.target_q_ob_wxyz",
+            ),
+        ] {
+            let e = assert_refused_allowed(&text, field);
+            assert!(e.message.contains("norm in [1e-6, 1e6]"), "{q}: {e}");
+        }
+    }
+    for q in ["[1e5, 0.0, 0.0, 0.0]", "[0.0, 1e-6, 0.0, 1e-6]"] {
+        load(&set(&d, "initial", "q_ib_wxyz", q)).unwrap_or_else(|e| panic!("{q}: {e}"));
+        load(&set(&r, "fsw", "target_q_ob_wxyz", q)).unwrap_or_else(|e| panic!("{q}: {e}"));
+    }
+}
+
+#[test]
+fn a_spacecraft_under_drag_lighter_than_a_gram_is_refused() {
+    let d = shipped("detumble-3u");
+    let mut messages = Vec::new();
+    for m in ["1e-300", "-3.0", "0.0", "9e-4"] {
+        let e = assert_refused_allowed(&set(&d, "spacecraft", "mass_kg", m), "spacecraft.mass_kg");
+        assert!(e.message.contains("allowed [0.001, 1000000]"), "{m}: {e}");
+        messages.push(e.message.split_once(';').unwrap().1.to_owned());
+    }
+    assert!(messages.iter().all(|m| *m == messages[0]), "{messages:?}");
+    // One gram, the lightest accepted (the run-time drag guard's own test flies one).
+    load(&set(&d, "spacecraft", "mass_kg", "1e-3")).unwrap();
+}
+
+#[test]
+fn an_orbit_given_by_both_elements_and_a_tle_is_refused() {
+    let d = shipped("detumble-3u");
+    let both = set(
+        &set(
+            &d,
+            "orbit",
+            "tle_line1",
+            "\"1 25544U 98067A   24080.50000000  .00016717  00000-0  10270-3 0  9005\"",
+        ),
+        "orbit",
+        "tle_line2",
+        "\"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815308 44441\"",
+    );
+    let e = assert_refused_allowed(&both, "orbit.tle_line1");
+    assert!(e.message.contains("perigee_altitude_m"), "{e}");
+}
+
+#[test]
+fn the_epoch_warning_judges_the_duration_actually_run() {
+    let d = shipped("detumble-3u");
+    // Ends in 2030 only with the longer run.
+    let text = set(&d, "", "epoch_utc", "\"2029-12-31T23:50:00Z\"");
+    let src = Source::from_text(&text);
+    let (_, w) = Scenario::load_for_duration(&src, Strictness::Lenient, Some(1200.0)).unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(Scenario::load_for_duration(&src, Strictness::Strict, Some(1200.0)).is_err());
+    // Ends inside the table with the shorter run, though the file's duration would leave it.
+    let text = set(&d, "", "epoch_utc", "\"2029-12-31T23:59:00Z\"");
+    let src = Source::from_text(&text);
+    let (_, w) = Scenario::load_for_duration(&src, Strictness::Lenient, Some(30.0)).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    let (_, w) = Scenario::load_for_duration(&src, Strictness::Lenient, None).unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+}
+
+#[test]
+fn integers_the_type_cannot_hold_are_refused_with_the_key_range() {
+    let d = shipped("detumble-3u");
+    for v in ["-1", "99999999999999999999", "14"] {
+        for (table, key) in [("fsw", "igrf_degree"), ("environment", "igrf_degree")] {
+            let field = format!("{table}.{key}");
+            let e = assert_refused_allowed(&set(&d, table, key, v), &field);
+            assert!(e.message.contains("[1, 13]"), "{v}: {e}");
+        }
+    }
+    let e = assert_refused_allowed(
+        &set(&d, "fsw", "replan_variant", "-1"),
+        "fsw.replan_variant",
+    );
+    assert!(e.message.contains("[1, 2]"), "{e}");
+}

@@ -18,6 +18,45 @@ use adcs_core::models::time::Epoch as CoreEpoch;
 /// Longest scenario `name`, characters (it becomes a file name).
 pub const MAX_NAME_CHARS: usize = 100;
 
+/// Allowed field-model degrees (`environment.igrf_degree`, `fsw.igrf_degree`).
+const IGRF_DEGREES: (u64, u64) = (1, 13);
+/// Allowed `fsw.replan_variant`.
+const REPLAN_VARIANTS: (u64, u64) = (1, 2);
+/// Most re-planning segments `fsw.n_skv` (fewer when the manoeuvre has fewer flight steps).
+const MAX_N_SKV: u64 = 100_000;
+
+/// The allowed range of an integer key whose range is narrower than its type's, for the message of a
+/// value the type cannot hold (-1, 1e20), which is refused while parsing, before the range checks.
+fn integer_key_range(field: &str) -> Option<(u64, u64)> {
+    match field {
+        "environment.igrf_degree" | "fsw.igrf_degree" => Some(IGRF_DEGREES),
+        "fsw.replan_variant" => Some(REPLAN_VARIANTS),
+        "fsw.n_skv" => Some((1, MAX_N_SKV)),
+        _ => None,
+    }
+}
+
+/// A parse error of an integer key with the key's own range in place of its type's.
+fn with_key_range(mut e: ScenarioError) -> ScenarioError {
+    if let (Some((lo, hi)), Some(at)) = (
+        integer_key_range(&e.field),
+        e.message.find("allowed: an integer in ["),
+    ) {
+        e.message
+            .replace_range(at.., &format!("allowed: an integer in [{lo}, {hi}]"));
+    }
+    e
+}
+
+/// Smallest norm of a scenario quaternion (it is normalised; below this the direction is noise).
+pub const MIN_QUATERNION_NORM: f64 = 1e-6;
+/// Largest norm of a scenario quaternion (its square stays far from overflow).
+pub const MAX_QUATERNION_NORM: f64 = 1e6;
+
+/// Smallest `spacecraft.mass_kg` when drag acts on the orbit, kg (1 g): the drag acceleration divides
+/// by the mass, and a lighter body is no physical spacecraft.
+pub const MIN_DRAG_MASS_KG: f64 = 1e-3;
+
 /// Whether findings outside a model's validity are warnings or errors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Strictness {
@@ -93,13 +132,21 @@ impl<'a> Checker<'a> {
 }
 
 impl Checker<'_> {
-    /// Requires a finite, non-zero quaternion (it is normalised where used).
+    /// Requires four finite components whose norm, computed as the run computes it (no rescaling),
+    /// is finite and in [[`MIN_QUATERNION_NORM`], [`MAX_QUATERNION_NORM`]]: the run divides by that
+    /// norm, so an overflowing or underflowing one would make the attitude NaN at t = 0.
     fn quaternion(&mut self, field: &str, q: &[f64; 4]) {
         let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !q.iter().all(|x| x.is_finite()) || n < 1e-6 {
+        if !q.iter().all(|x| x.is_finite())
+            || !n.is_finite()
+            || !(MIN_QUATERNION_NORM..=MAX_QUATERNION_NORM).contains(&n)
+        {
             self.fail(
                 field,
-                format!("{q:?}; allowed: four finite numbers, not all zero (it is normalised)"),
+                format!(
+                    "{q:?} has norm {n}; allowed: four finite numbers with a norm in \
+                     [{MIN_QUATERNION_NORM:e}, {MAX_QUATERNION_NORM:e}] (it is normalised)"
+                ),
             );
         }
     }
@@ -173,9 +220,19 @@ impl Scenario {
         src: &Source,
         strictness: Strictness,
     ) -> Result<(Self, Vec<ScenarioError>), ScenarioError> {
-        let sc: Scenario = src.parse()?;
+        Self::load_for_duration(src, strictness, None)
+    }
+
+    /// As [`Scenario::load_with`], the warnings judged for a run of `duration_s` when given (a
+    /// command-line override of `duration_s`), else of the file's `duration_s`.
+    pub fn load_for_duration(
+        src: &Source,
+        strictness: Strictness,
+        duration_s: Option<f64>,
+    ) -> Result<(Self, Vec<ScenarioError>), ScenarioError> {
+        let sc: Scenario = src.parse().map_err(with_key_range)?;
         sc.validate(src)?;
-        let warnings = sc.warnings(src);
+        let warnings = sc.warnings_for_duration(src, duration_s.unwrap_or(sc.duration_s));
         match (strictness, warnings.first()) {
             (Strictness::Strict, Some(w)) => Err(ScenarioError {
                 message: format!("{} (refused in strict mode)", w.message),
@@ -189,6 +246,12 @@ impl Scenario {
     /// outside the IGRF table, where the truth's and the flight software's field models both hold the
     /// nearest end row's coefficients (no secular variation).
     pub fn warnings(&self, src: &Source) -> Vec<ScenarioError> {
+        self.warnings_for_duration(src, self.duration_s)
+    }
+
+    /// [`Scenario::warnings`] for a run of `duration_s` (the duration actually run, which the command
+    /// line may override).
+    pub fn warnings_for_duration(&self, src: &Source, duration_s: f64) -> Vec<ScenarioError> {
         let mut out = Vec::new();
         let Ok((y, mo, d, h, mi, s, ns)) = epoch_fields(&self.epoch_utc) else {
             return out;
@@ -202,7 +265,7 @@ impl Scenario {
         );
         for (what, epoch) in [
             ("starts", start),
-            ("ends", start.add_seconds(self.duration_s.max(0.0))),
+            ("ends", start.add_seconds(duration_s.max(0.0))),
         ] {
             let (_, validity) = IgrfCoeffs::<f64>::at(epoch);
             let held = match validity {
@@ -242,6 +305,15 @@ impl Scenario {
         c.positive("duration_s", self.duration_s, 1e8);
         let o = &self.orbit;
         match (&o.tle_line1, &o.tle_line2, o.perigee_altitude_m) {
+            (Some(_), Some(_), _)
+                if o.perigee_altitude_m.is_some() || o.apogee_altitude_m.is_some() =>
+            {
+                c.fail(
+                    "orbit.tle_line1",
+                    "given with orbit.perigee_altitude_m / apogee_altitude_m (Keplerian elements); \
+                     allowed: either the elements or tle_line1 and tle_line2, not both",
+                );
+            }
             (Some(l1), Some(l2), _) => {
                 if let Err(e) = crate::orbit::tle::Tle::from_lines(l1, l2) {
                     c.fail(
@@ -270,12 +342,13 @@ impl Scenario {
         if let Some(t) = s.truth_inertia_kgm2 {
             c.inertia("spacecraft.truth_inertia_kgm2", &t);
         }
-        c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
         if self.orbit.drag
             && s.aero != AeroModel::None
             && self.environment.atmosphere != AtmosphereModel::None
         {
-            c.positive("spacecraft.mass_kg", s.mass_kg, 1e6);
+            c.range("spacecraft.mass_kg", s.mass_kg, MIN_DRAG_MASS_KG, 1e6);
+        } else {
+            c.range("spacecraft.mass_kg", s.mass_kg, 0.0, 1e6);
         }
         if s.aero == AeroModel::Box {
             match s.box_dims_m {
@@ -306,7 +379,12 @@ impl Scenario {
             720.0,
         );
         let e = &self.environment;
-        c.range("environment.igrf_degree", e.igrf_degree as f64, 1.0, 13.0);
+        c.range(
+            "environment.igrf_degree",
+            e.igrf_degree as f64,
+            IGRF_DEGREES.0 as f64,
+            IGRF_DEGREES.1 as f64,
+        );
         c.range("environment.f107", e.f107, 50.0, 400.0);
         c.range("environment.f107a", e.f107a, 50.0, 400.0);
         c.range("environment.ap", e.ap, 0.0, 400.0);
@@ -416,9 +494,19 @@ impl Scenario {
             );
         }
         c.range("fsw.bdot_gain_nms", f.bdot_gain_nms, 0.0, 1e3);
-        c.range("fsw.igrf_degree", f.igrf_degree as f64, 1.0, 13.0);
+        c.range(
+            "fsw.igrf_degree",
+            f.igrf_degree as f64,
+            IGRF_DEGREES.0 as f64,
+            IGRF_DEGREES.1 as f64,
+        );
         c.positive("fsw.manoeuvre_s", f.manoeuvre_s, 1e6);
-        c.range("fsw.replan_variant", f64::from(f.replan_variant), 1.0, 2.0);
+        c.range(
+            "fsw.replan_variant",
+            f64::from(f.replan_variant),
+            REPLAN_VARIANTS.0 as f64,
+            REPLAN_VARIANTS.1 as f64,
+        );
         c.range("fsw.handover_s", f.handover_s, 0.0, f.manoeuvre_s);
         if let Some(q) = f.target_q_ob_wxyz {
             c.quaternion("fsw.target_q_ob_wxyz", &q);
@@ -429,10 +517,12 @@ impl Scenario {
                 );
             }
             // The re-planning needs a flight step per segment at least: n_skv ≤ T / dt.
-            let max_n = (f.manoeuvre_s * f.rate_hz).floor().clamp(1.0, 100_000.0);
+            let max_n = (f.manoeuvre_s * f.rate_hz)
+                .floor()
+                .clamp(1.0, MAX_N_SKV as f64);
             c.range("fsw.n_skv", f64::from(f.n_skv), 1.0, max_n);
         } else {
-            c.range("fsw.n_skv", f64::from(f.n_skv), 1.0, 100_000.0);
+            c.range("fsw.n_skv", f64::from(f.n_skv), 1.0, MAX_N_SKV as f64);
         }
         if let Some(l) = self.actuators.torque_limit_nm {
             c.range_all("actuators.torque_limit_nm", &l, 1e-9, 10.0);

@@ -72,7 +72,7 @@ pub struct OrbitSpec {
     /// True anomaly at the epoch, deg.
     #[serde(default)]
     pub true_anomaly_deg: f64,
-    /// TLE line 1 (instead of elements).
+    /// TLE line 1 (instead of elements: not with `perigee_altitude_m` or `apogee_altitude_m`).
     #[serde(default)]
     pub tle_line1: Option<String>,
     /// TLE line 2.
@@ -98,7 +98,8 @@ pub struct SpacecraftSpec {
     #[serde(default)]
     #[serde(deserialize_with = "exact_opt")]
     pub truth_inertia_kgm2: Option<[f64; 3]>,
-    /// Mass, kg: > 0 when drag acts on the orbit (`orbit.drag` with an `aero` model and an atmosphere).
+    /// Mass, kg, in [0, 1e6]; at least 1e-3 (1 g) when drag acts on the orbit (`orbit.drag` with an
+    /// `aero` model and an atmosphere).
     #[serde(default)]
     pub mass_kg: f64,
     /// Aerodynamic model: `none`, `box` (seed A eq. (1)/[A-u3]) or `seed_b_cylinder` ((B-u4)/(B-u5)).
@@ -138,7 +139,7 @@ pub struct InitialSpec {
     /// the orbit plane).
     #[serde(default)]
     pub attitude: InitialAttitude,
-    /// Body → inertial quaternion, scalar first.
+    /// Body → inertial quaternion, scalar first; normalised, its norm in [1e-6, 1e6].
     #[serde(default = "identity_wxyz")]
     #[serde(deserialize_with = "exact")]
     pub q_ib_wxyz: [f64; 4],
@@ -323,7 +324,7 @@ pub struct FswSpec {
     /// IGRF degree on board.
     pub igrf_degree: usize,
     /// Seed A reorientation target, body → trajectory frame, wxyz (enables the re-planning guidance in
-    /// target tracking; needs `actuators.torque_limit_nm`).
+    /// target tracking; needs `actuators.torque_limit_nm`); normalised, its norm in [1e-6, 1e6].
     #[serde(deserialize_with = "exact_opt")]
     pub target_q_ob_wxyz: Option<[f64; 4]>,
     /// Manoeuvre time T, s.

@@ -132,16 +132,17 @@ fn say(text: &str) -> Result<(), ExitCode> {
     }
 }
 
-fn load(path: &Path) -> Result<Scenario, ExitCode> {
-    load_with(path, Strictness::Lenient)
-}
-
-/// Loads and validates a scenario; warnings (e.g. an epoch outside the field model's table) go to
-/// stderr, and are errors under [`Strictness::Strict`].
-fn load_with(path: &Path, strictness: Strictness) -> Result<Scenario, ExitCode> {
+/// Loads and validates a scenario for a run of `duration_s` (the `--duration` override) when given, else
+/// of the file's `duration_s`; warnings (e.g. a run starting or ending outside the field model's table)
+/// go to stderr, and are errors under [`Strictness::Strict`].
+fn load_with(
+    path: &Path,
+    strictness: Strictness,
+    duration_s: Option<f64>,
+) -> Result<Scenario, ExitCode> {
     let src = Source::from_path(path).map_err(|e| invalid(&e.to_string()))?;
-    let (sc, warnings) =
-        Scenario::load_with(&src, strictness).map_err(|e| invalid(&e.to_string()))?;
+    let (sc, warnings) = Scenario::load_for_duration(&src, strictness, duration_s)
+        .map_err(|e| invalid(&e.to_string()))?;
     for w in warnings {
         eprintln!("warning: {w}");
     }
@@ -211,7 +212,7 @@ fn cmd_run(
     seed: Option<u64>,
     json: bool,
 ) -> Result<ExitCode, ExitCode> {
-    let sc = load(scenario)?;
+    let sc = load_with(scenario, Strictness::Lenient, duration)?;
     check_duration(duration, &sc)?;
     let out = if no_log {
         None
@@ -269,7 +270,7 @@ fn cmd_mc(
     duration: Option<f64>,
     seed: Option<u64>,
 ) -> Result<ExitCode, ExitCode> {
-    let sc = load(scenario)?;
+    let sc = load_with(scenario, Strictness::Lenient, duration)?;
     check_duration(duration, &sc)?;
     let csv = csv.unwrap_or_else(|| PathBuf::from(format!("out/{}-mc.csv", sc.name)));
     paths::check_output("--csv", &csv, &[scenario]).map_err(|e| invalid(&e))?;
@@ -346,6 +347,7 @@ fn main() -> ExitCode {
             } else {
                 Strictness::Lenient
             },
+            None,
         )
         .and_then(|sc| {
             say(&format!(
