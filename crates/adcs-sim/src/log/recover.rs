@@ -26,6 +26,12 @@ pub enum RecoverError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The input holds no byte (its writer was killed before the header was written).
+    #[error("{path} is empty: nothing to recover")]
+    Empty {
+        /// The path.
+        path: PathBuf,
+    },
     /// The input does not start like an MCAP file.
     #[error("{path} is not an MCAP file (no valid header): {message}")]
     NotMcap {
@@ -145,6 +151,18 @@ fn write_err(path: &Path) -> impl Fn(mcap::McapError) -> RecoverError + '_ {
     }
 }
 
+/// Largest record the reader accepts whatever the input's length, bytes: a chunk's decompressed
+/// size is not bounded by the file's length (zstd inflates it several times over), and this writer's
+/// chunks stay near [`CHUNK_SIZE_BYTES`]; the margin admits other writers' larger chunks while a
+/// corrupt length field still cannot make the reader allocate more than this.
+const MIN_RECORD_LENGTH_LIMIT: u64 = 64 * CHUNK_SIZE_BYTES;
+
+/// The reader's record (and decompressed chunk) length limit for an input of `len` bytes: no
+/// record stored in the file is longer than the file, and no chunk is refused for inflating past it.
+fn record_length_limit(len: u64) -> usize {
+    usize::try_from(len.max(MIN_RECORD_LENGTH_LIMIT)).unwrap_or(usize::MAX)
+}
+
 /// Copies every record of the valid prefix of `input` into a new, complete MCAP file `output`.
 /// `output` must differ from `input` (checked by the caller); it is replaced if it exists.
 pub fn recover(input: &Path, output: &Path) -> Result<Recovered, RecoverError> {
@@ -154,13 +172,18 @@ pub fn recover(input: &Path, output: &Path) -> Result<Recovered, RecoverError> {
     };
     let mut file = File::open(input).map_err(read_err)?;
     let len = file.metadata().map_err(read_err)?.len();
+    if len == 0 {
+        return Err(RecoverError::Empty {
+            path: input.to_owned(),
+        });
+    }
     let mut reader = LinearReader::new_with_options(
         LinearReaderOptions::default()
             .with_skip_end_magic(true)
             // A chunk is checked whole before any of its records is used: a cut or damaged chunk
             // contributes nothing.
             .with_prevalidate_chunk_crcs(true)
-            .with_record_length_limit(usize::try_from(len).unwrap_or(usize::MAX)),
+            .with_record_length_limit(record_length_limit(len)),
     );
     let mut out: Option<mcap::Writer<BufWriter<File>>> = None;
     let mut rec = Recovered::default();
@@ -392,6 +415,68 @@ mod tests {
                 }
             );
         }
+        std::fs::remove_dir_all(d).ok();
+    }
+
+    #[test]
+    fn a_small_cut_log_whose_chunks_inflate_past_its_length_is_recovered_whole() {
+        // A chunk's uncompressed size exceeds the whole cut file's length: the reader's record limit
+        // must not be the file length, or no chunk is opened.
+        let d = dir("small");
+        let (src, cut, dst) = (d.join("a.mcap"), d.join("cut.mcap"), d.join("r.mcap"));
+        // Compressible payloads, so a chunk inflates to several times its stored length.
+        let mut log = McapLog::create(&src, 7_000_000_000, 3600.0).unwrap();
+        let a = log
+            .add_channel("/a", "A", &object_schema("A", &[("pad", "string")]))
+            .unwrap();
+        let b = log
+            .add_channel("/b", "B", &object_schema("B", &[("k", "integer")]))
+            .unwrap();
+        let pad = "x".repeat(500);
+        for k in 0..80u32 {
+            let t = f64::from(k) * 0.5;
+            log.write(a, t, &serde_json::json!({ "pad": pad })).unwrap();
+            log.write(b, t, &serde_json::json!({ "k": k })).unwrap();
+        }
+        log.finish().unwrap();
+        let bytes = std::fs::read(&src).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let mut chunks = summary.chunk_indexes.clone();
+        chunks.sort_by_key(|c| c.chunk_start_offset);
+        assert!(chunks.len() >= 4, "{} chunks", chunks.len());
+        // Cut inside the last chunk: every earlier chunk is whole.
+        let last = chunks.last().unwrap();
+        let n = usize::try_from(last.chunk_start_offset + last.chunk_length / 2).unwrap();
+        let biggest = chunks.iter().map(|c| c.uncompressed_size).max().unwrap();
+        assert!(
+            biggest > n as u64,
+            "premise: a chunk inflates to {biggest} > {n} bytes"
+        );
+        std::fs::write(&cut, &bytes[..n]).unwrap();
+        let r = recover(&cut, &dst).unwrap();
+        let whole: u64 = chunks[..chunks.len() - 1]
+            .iter()
+            .map(|c| {
+                let t0 = c.message_start_time;
+                let t1 = c.message_end_time;
+                // Two messages per tick of 0.5 s, both ends included.
+                2 * ((t1 - t0) / 500_000_000 + 1)
+            })
+            .sum();
+        assert_eq!(r.messages, whole, "{r}");
+        assert_eq!(messages(&dst), messages(&src)[..whole as usize]);
+        std::fs::remove_dir_all(d).ok();
+    }
+
+    #[test]
+    fn an_empty_file_is_reported_as_empty() {
+        let d = dir("empty");
+        let (src, dst) = (d.join("e.mcap"), d.join("r.mcap"));
+        std::fs::write(&src, b"").unwrap();
+        let e = recover(&src, &dst).unwrap_err();
+        assert!(matches!(e, RecoverError::Empty { .. }), "{e}");
+        assert!(e.to_string().contains("is empty"), "{e}");
+        assert!(!dst.exists());
         std::fs::remove_dir_all(d).ok();
     }
 
