@@ -49,6 +49,9 @@ pub enum McError {
         path: String,
         /// Error.
         source: std::io::Error,
+        /// Runs whose lines were written whole before the failure, in completion order; `None` when
+        /// the header itself was not written.
+        runs_written: Option<usize>,
     },
 }
 
@@ -71,6 +74,9 @@ pub struct McStats {
     pub median_final_rate_deg_s: f64,
     /// Wall time, s.
     pub wall_s: f64,
+    /// Why the CSV was left in completion order, when the sorted rewrite could not be done (every
+    /// line still carries its run index).
+    pub csv_unsorted: Option<String>,
 }
 
 impl std::fmt::Display for McStats {
@@ -223,7 +229,11 @@ struct CsvOut {
 }
 
 /// Creates the CSV (its directory too) with its header line, flushed.
-fn create_csv(csv: &Path, io: &impl Fn(std::io::Error) -> McError) -> Result<CsvOut, McError> {
+fn create_csv(
+    csv: &Path,
+    io: &impl Fn(std::io::Error, Option<usize>) -> McError,
+) -> Result<CsvOut, McError> {
+    let io = |e| io(e, None);
     if let Some(dir) = csv.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
@@ -294,9 +304,10 @@ pub fn monte_carlo_until(
     if !(1..=MAX_RUNS).contains(&runs) {
         return Err(McError::Runs { runs });
     }
-    let io = |source| McError::Io {
+    let io = |source, runs_written| McError::Io {
         path: csv.display().to_string(),
         source,
+        runs_written,
     };
     let out = Mutex::new(create_csv(csv, &io)?);
     // The duration override applies before the draws (a dispersed failure time falls inside the run).
@@ -340,8 +351,9 @@ pub fn monte_carlo_until(
                     // One write per line, so a killed campaign leaves whole lines only.
                     let res = o.file.write_all(format!("{line}\n").as_bytes());
                     if let Err(e) = res {
+                        let written = o.lines.len();
                         drop(o);
-                        fail(io(e));
+                        fail(io(e, Some(written)));
                         return;
                     }
                     o.lines.push((k, line));
@@ -361,11 +373,19 @@ pub fn monte_carlo_until(
         }
     });
     let mut out = out.into_inner().unwrap_or_else(|p| p.into_inner());
-    let sorted = rewrite_sorted(csv, &mut out.lines).map_err(io);
+    // A failed rewrite leaves the file as it was: every completed run's line, in completion order.
+    let sorted = rewrite_sorted(csv, &mut out.lines);
     if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
     }
-    sorted?;
+    let csv_unsorted = sorted.err().map(|e| {
+        format!(
+            "{} holds all {} completed runs in completion order (the `run` column gives each \
+             line's index): its sorted copy could not be written: {e}",
+            csv.display(),
+            out.lines.len()
+        )
+    });
     let completed = out.summaries.len();
     let mut times: Vec<f64> = out
         .summaries
@@ -384,6 +404,7 @@ pub fn monte_carlo_until(
         p95_time_to_1deg_s: percentile(&times, 0.95),
         median_final_rate_deg_s: percentile(&finals, 0.5).unwrap_or(f64::NAN),
         wall_s: t0.elapsed().as_secs_f64(),
+        csv_unsorted,
     })
 }
 
@@ -396,6 +417,44 @@ mod tests {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../scenarios/detumble-3u.toml");
         Scenario::load(&Source::from_path(&path).unwrap()).unwrap()
+    }
+
+    fn scratch(tag: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("adcs-mc-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_csv_whose_sorted_copy_cannot_be_written_keeps_completion_order_and_the_statistics() {
+        let d = scratch("unsorted");
+        let csv = d.join("mc.csv");
+        // A directory where the temporary file goes: creating it fails, even for root.
+        let tmp = d.join(format!("mc.csv.{}.tmp", std::process::id()));
+        std::fs::create_dir_all(&tmp).unwrap();
+        let stats = monte_carlo(&detumble_3u(), 3, 1, Some(5.0), &csv).unwrap();
+        assert_eq!(stats.runs, 3);
+        let why = stats.csv_unsorted.expect("the rewrite failed");
+        assert!(why.contains("completion order"), "{why}");
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let mut runs: Vec<usize> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(text.lines().next(), Some(CSV_HEADER));
+        runs.sort_unstable();
+        assert_eq!(runs, [0, 1, 2]);
+        std::fs::remove_dir_all(d).ok();
+    }
+
+    #[test]
+    fn a_sorted_campaign_reports_no_warning() {
+        let d = scratch("sorted");
+        let csv = d.join("mc.csv");
+        let stats = monte_carlo(&detumble_3u(), 2, 1, Some(5.0), &csv).unwrap();
+        assert!(stats.csv_unsorted.is_none());
+        std::fs::remove_dir_all(d).ok();
     }
 
     #[test]

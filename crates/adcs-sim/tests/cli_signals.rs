@@ -172,3 +172,81 @@ fn a_finished_campaign_is_sorted_by_run_and_an_unwritable_csv_is_refused_at_once
     assert!(out.stdout.is_empty());
     std::fs::remove_dir_all(d).ok();
 }
+
+#[test]
+fn a_campaign_whose_csv_writes_fail_exits_3_saying_what_the_csv_holds() {
+    let d = scratch("mc-full");
+    let sc = scenario();
+    // A full device of our own (`/dev/full` may not be one in a container); skipped when device
+    // nodes cannot be made.
+    let full = d.join("full");
+    let made = std::process::Command::new("mknod")
+        .args([full.to_str().unwrap(), "c", "1", "7"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !made {
+        eprintln!("skipped: cannot make a full device (mknod c 1 7)");
+        std::fs::remove_dir_all(d).ok();
+        return;
+    }
+    let out = run(&[
+        "mc",
+        sc.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--duration",
+        "10",
+        "--csv",
+        full.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(code(&out), Some(3), "{err}");
+    assert!(err.contains("cannot write"), "{err}");
+    assert!(err.contains("holds no complete header"), "{err}");
+    assert!(out.stdout.is_empty(), "no statistics");
+    std::fs::remove_dir_all(d).ok();
+}
+
+#[test]
+fn a_csv_in_a_read_only_directory_is_left_in_completion_order_with_a_warning() {
+    // Run as user nobody: root writes into a read-only directory regardless.
+    let nobody = std::process::Command::new("setpriv")
+        .args(["--reuid=65534", "--regid=65534", "--clear-groups", "true"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !nobody {
+        eprintln!("skipped: cannot run as user nobody (setpriv); see the unit test in mc.rs");
+        return;
+    }
+    let d = scratch("mc-rodir");
+    let csv = d.join("mc.csv");
+    std::fs::write(&csv, "").unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&csv, std::fs::Permissions::from_mode(0o666)).unwrap();
+    std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let sc = scenario();
+    let out = std::process::Command::new("setpriv")
+        .args(["--reuid=65534", "--regid=65534", "--clear-groups"])
+        .arg(bin().get_program())
+        .args([
+            "mc",
+            sc.to_str().unwrap(),
+            "--runs",
+            "3",
+            "--duration",
+            "5",
+            "--csv",
+            csv.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o755)).unwrap();
+    assert_eq!(code(&out), Some(0), "{err}");
+    assert!(err.contains("completion order"), "{err}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("runs 3"));
+    let mut idx: Vec<String> = csv_rows(&csv).into_iter().map(|r| r[0].clone()).collect();
+    idx.sort();
+    assert_eq!(idx, ["0", "1", "2"]);
+    std::fs::remove_dir_all(d).ok();
+}

@@ -278,6 +278,9 @@ fn cmd_mc(
     let base = seed.unwrap_or(sc.seed);
     match adcs_sim::mc::monte_carlo_until(&sc, runs, base, duration, &csv, Some(&stop)) {
         Ok(stats) => {
+            if let Some(why) = &stats.csv_unsorted {
+                warn(&format!("warning: {why}"));
+            }
             say(&stats.to_string())?;
             say(&format!("csv                 {}", csv.display()))?;
             if stats.interrupted {
@@ -301,6 +304,19 @@ fn cmd_mc(
                     csv.display(),
                     lines.saturating_sub(1)
                 ));
+            }
+            if let adcs_sim::mc::McError::Io { runs_written, .. } = e {
+                warn(&match runs_written {
+                    None => format!(
+                        "{} holds no complete header: no run was written",
+                        csv.display()
+                    ),
+                    Some(n) => format!(
+                        "{} holds the header and the {n} runs written before the failure, \
+                         in completion order, possibly followed by part of a line",
+                        csv.display()
+                    ),
+                });
             }
             Ok(ExitCode::from(EXIT_FAILED))
         }
