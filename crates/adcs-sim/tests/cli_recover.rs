@@ -141,3 +141,51 @@ fn recover_refuses_what_it_cannot_use_by_name() {
     assert_eq!(std::fs::read(&junk).unwrap(), b"not an mcap file");
     std::fs::remove_dir_all(d).ok();
 }
+
+/// A failed recovery removes its partial output only when that is a regular file: a device named as
+/// the output (here a full device of the test's own, `mknod c 1 7`) fails the write (status 3) and is
+/// left in place. Skipped when device nodes cannot be made (not root).
+#[test]
+fn a_failed_recovery_never_removes_a_device_named_as_its_output() {
+    let d = scratch("recover-device");
+    let full = d.join("full");
+    let made = std::process::Command::new("mknod")
+        .args([full.to_str().unwrap(), "c", "1", "7"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !made {
+        eprintln!("skipped: cannot make a full device (mknod c 1 7)");
+        std::fs::remove_dir_all(d).ok();
+        return;
+    }
+    let log = d.join("run.mcap");
+    let sc = scenario();
+    let out = run(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--duration",
+        "20",
+        "--out",
+        log.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&out), Some(0));
+    let out = run(&[
+        "recover",
+        log.to_str().unwrap(),
+        "--out",
+        full.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        code(&out),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    use std::os::unix::fs::FileTypeExt;
+    let kept = std::fs::symlink_metadata(&full).map(|m| m.file_type().is_char_device());
+    assert!(
+        kept.unwrap_or(false),
+        "the device named as output was removed"
+    );
+    std::fs::remove_dir_all(d).ok();
+}

@@ -343,13 +343,21 @@ fn cmd_recover(input: &Path, out: Option<PathBuf>) -> Result<ExitCode, ExitCode>
         }
         Err(e @ adcs_sim::log::RecoverError::Write { .. }) => {
             warn(&format!("error: {e}"));
-            let _ = std::fs::remove_file(&out);
+            remove_partial_output(&out);
             Ok(ExitCode::from(EXIT_FAILED))
         }
         Err(e) => {
-            let _ = std::fs::remove_file(&out);
+            remove_partial_output(&out);
             Err(invalid(&e.to_string()))
         }
+    }
+}
+
+/// Removes a partial output after a failed write, only if it is a regular file: a device, pipe or
+/// socket named as the output (`/dev/full`, `/dev/null`) is never removed, whoever runs the command.
+fn remove_partial_output(out: &Path) {
+    if std::fs::symlink_metadata(out).is_ok_and(|m| m.file_type().is_file()) {
+        let _ = std::fs::remove_file(out);
     }
 }
 
