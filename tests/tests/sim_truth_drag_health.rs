@@ -253,8 +253,9 @@ fn unstable_integration_is_flagged_as_runaway() {
 
 #[test]
 fn drag_on_the_orbit_needs_a_mass() {
-    // A spacecraft with an aerodynamic model in an atmosphere needs a positive mass for the drag on its
-    // orbit; the error names the field and the range. With `orbit.drag = false` a zero mass is accepted.
+    // A spacecraft with an aerodynamic model in an atmosphere needs a mass of at least 1 g for the drag
+    // on its orbit; the error names the field and the range. With `orbit.drag = false` a zero mass is
+    // accepted.
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/detumble-3u.toml");
     let text = std::fs::read_to_string(path)
@@ -262,7 +263,7 @@ fn drag_on_the_orbit_needs_a_mass() {
         .replace("mass_kg = 3.0", "mass_kg = 0.0");
     let e = Scenario::load(&Source::from_text(&text)).unwrap_err();
     assert!(
-        e.to_string().contains("spacecraft.mass_kg") && e.to_string().contains("(0, 1000000]"),
+        e.to_string().contains("spacecraft.mass_kg") && e.to_string().contains("[0.001, 1000000]"),
         "{e}"
     );
     let off = text.replace("gravity = \"j2\"", "gravity = \"j2\"\ndrag = false");
