@@ -148,16 +148,12 @@ fn recover_refuses_what_it_cannot_use_by_name() {
 #[test]
 fn a_failed_recovery_never_removes_a_device_named_as_its_output() {
     let d = scratch("recover-device");
-    let full = d.join("full");
-    let made = std::process::Command::new("mknod")
-        .args([full.to_str().unwrap(), "c", "1", "7"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !made {
+    // Skipped where device nodes cannot be made (not root).
+    let Some(full) = full_device(&d) else {
         eprintln!("skipped: cannot make a full device (mknod c 1 7)");
         std::fs::remove_dir_all(d).ok();
         return;
-    }
+    };
     let log = d.join("run.mcap");
     let sc = scenario();
     let out = run(&[

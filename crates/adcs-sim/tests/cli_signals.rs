@@ -177,18 +177,12 @@ fn a_finished_campaign_is_sorted_by_run_and_an_unwritable_csv_is_refused_at_once
 fn a_campaign_whose_csv_writes_fail_exits_3_saying_what_the_csv_holds() {
     let d = scratch("mc-full");
     let sc = scenario();
-    // A full device of our own (`/dev/full` may not be one in a container); skipped when device
-    // nodes cannot be made.
-    let full = d.join("full");
-    let made = std::process::Command::new("mknod")
-        .args([full.to_str().unwrap(), "c", "1", "7"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !made {
+    // Skipped where device nodes cannot be made (not root).
+    let Some(full) = full_device(&d) else {
         eprintln!("skipped: cannot make a full device (mknod c 1 7)");
         std::fs::remove_dir_all(d).ok();
         return;
-    }
+    };
     let out = run(&[
         "mc",
         sc.to_str().unwrap(),

@@ -87,3 +87,15 @@ pub fn read_indexed(path: &Path) -> Vec<(String, u64, Vec<u8>)> {
 pub fn is_complete(path: &Path) -> bool {
     std::fs::read(path).is_ok_and(|b| matches!(mcap::Summary::read(&b), Ok(Some(_))))
 }
+
+/// A full device of the test's own in `dir` (`mknod c 1 7`: every write fails with ENOSPC, as on a full
+/// disk; `/dev/full` may be missing in a container), or `None` where device nodes cannot be made
+/// (not root).
+pub fn full_device(dir: &Path) -> Option<PathBuf> {
+    let full = dir.join("full");
+    Command::new("mknod")
+        .args([full.to_str()?, "c", "1", "7"])
+        .status()
+        .is_ok_and(|s| s.success())
+        .then_some(full)
+}
