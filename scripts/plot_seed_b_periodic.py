@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plots of seed B's periodic approximation (docs/seed-b-periodic.md) from the CSV files written by
 
-    ADCS_SEED_B_WRITE=1 cargo test -p adcs-validation --test seed_b_periodic_sweep -- --ignored
+    ADCS_SEED_B_WRITE=1 cargo test -p adcs-validation --test validation seed_b_periodic_sweep:: -- --ignored
 
 * docs/seed_b_periodic_sigma.png: sigma per revolution of the six-day run, laws (6)+(9) and (6)+(10)
   (the paper's Figs. 17-18), and the distance between each revolution of the run and its periodic solution;

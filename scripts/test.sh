@@ -46,7 +46,13 @@ step "cargo test --workspace"
 cargo test --workspace
 
 step "slow reproductions (ignored in debug) in release"
-cargo test --workspace --release -- --ignored
+# The ignored tests live in the validation binary only, so only it is built in release (not every
+# crate's unit tests and doctests); an ignored test elsewhere fails the run instead of never running.
+if stray=$(grep -rl --include='*.rs' '#\[ignore' crates/*/src crates/*/tests); then
+  echo "test.sh: ignored tests outside tests/tests would never run in release: $stray" >&2
+  exit 1
+fi
+cargo test --release -p adcs-validation --test validation -- --ignored
 
 # The firmware report and the Python tests are part of every run: their scripts are called through bash
 # (a lost run bit cannot skip them) and a missing script fails the run.

@@ -15,7 +15,7 @@
 //!
 //! The whole file runs in about a second in the debug test profile.
 
-mod estimation_support;
+use crate::estimation_support;
 
 use adcs_core::estimation::observation::{VectorObservation, error_vector_b};
 use adcs_core::estimation::{quest, triad};

@@ -30,7 +30,7 @@
 //! bias, which is then forgotten only at the bias-observability time scale. Hence the evaluation starts
 //! at 250 s. The 3-dof attitude NEES is within ~20 % throughout.
 
-mod estimation_support;
+use crate::estimation_support;
 
 use adcs_core::Real;
 use adcs_core::estimation::mekf::{self, MEKF_MAX_VECTORS, MekfConfig, MekfInput, MekfParams};
@@ -385,7 +385,7 @@ fn nees_consistent_f32() {
 
 /// The figure for the README: 200 runs × 3000 s, steady state from 600 s. Ignored in the debug run
 /// (about a minute in debug); run it in release:
-/// `cargo test --release -p adcs-validation --test estimation_mekf -- --ignored --nocapture`.
+/// `cargo test --release -p adcs-validation --test validation estimation_mekf:: -- --ignored --nocapture`.
 #[test]
 #[ignore = "long Monte Carlo (200 runs × 3000 s); run in release, see doc comment"]
 fn steady_state_error_figure() {

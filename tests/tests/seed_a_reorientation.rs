@@ -564,7 +564,7 @@ fn matches_documented(doc: &[String], got: &str) -> Result<(), String> {
 }
 
 #[test]
-#[ignore = "report: ~5000 runs, ~20 s; cargo test -p adcs-validation --test seed_a_reorientation -- --ignored --nocapture"]
+#[ignore = "report: ~5000 runs, ~20 s; cargo test -p adcs-validation --test validation seed_a_reorientation:: -- --ignored --nocapture"]
 fn seed_a_reorientation_report() {
     // Prints the tables of docs/seed-a-reorientation.md and checks that the document holds exactly these
     // rows, in this order, with these figures (tolerances in `matches_documented`).

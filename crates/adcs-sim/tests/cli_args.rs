@@ -3,7 +3,7 @@
 //! generated argument vectors checks that no vector makes the binary panic or report anything but the
 //! exit status the arguments call for.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

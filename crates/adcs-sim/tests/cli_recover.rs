@@ -2,7 +2,7 @@
 //! opens with the summary-using reader, holds a bit-identical prefix of an uninterrupted run's messages,
 //! and ends within the promised flush interval of the time the run had reached.
 
-mod common;
+use crate::common;
 
 use adcs_sim::log::{FLUSH_SIM_S, HALT_ENV};
 use common::*;

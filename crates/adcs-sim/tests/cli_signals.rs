@@ -2,7 +2,7 @@
 //! (status 130); they stop a Monte Carlo campaign with a CSV of every completed run; a `SIGKILL`ed
 //! campaign leaves whole CSV lines; an unwritable CSV is refused before the first run.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::path::Path;
