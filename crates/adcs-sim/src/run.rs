@@ -22,20 +22,18 @@
 use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
 use crate::dynamics::{self, Inputs};
 use crate::failures::Failures;
-use crate::fsw::{self, FlightIn, FlightSoftware};
+use crate::fsw::{self, FlightIn, FlightOut, FlightSoftware};
 use crate::guard::{HealthError, RunGuard};
 use crate::initial::Initial;
 use crate::log::LogError;
 use crate::log::channels::{LogRecord, RunLog};
 use crate::scenario::{GravityModel, Knowledge, Scenario, ScenarioError};
-use crate::sensors::coarse_sun::CoarseSunSensors;
-use crate::sensors::gnss::Gnss;
-use crate::sensors::gyro::{Gyro, GyroConfig};
-use crate::sensors::magnetometer::{Magnetometer, MagnetometerConfig};
-use crate::sensors::rod_current::RodCurrentSense;
+use crate::sensors::suite::{SensorSamples, SensorSuite, SensorTruth};
+use crate::time::Epoch as SimEpoch;
 use crate::truth::TruthEnvironment;
 use adcs_core::ConfigError;
 use adcs_core::Real;
+use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_core::modes::Mode;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
@@ -167,312 +165,427 @@ fn arr3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
     [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
 }
 
-/// Runs a scenario end to end.
+fn wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+/// Runs a scenario end to end: sets the loop up, flies it tick by tick, finishes the log and the
+/// summary (on every path: an error mid-run still leaves a finished log of the ticks that ran).
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let wall0 = std::time::Instant::now();
     let cpu0 = thread_cpu_s();
-    let duration = opts.duration_s.unwrap_or(sc.duration_s);
-    let seed = opts.seed.unwrap_or(sc.seed);
-    let Initial {
-        epoch0,
-        core_epoch0,
-        unix_ns,
-        inertia,
-        body,
-        state: mut x,
-        omega0,
-        n_orb,
-        period,
-    } = Initial::from_scenario(sc)?;
+    let mut cl = ClosedLoop::new(sc, opts)?;
+    let flown = cl.fly(opts);
+    cl.finish(flown, wall0, cpu0)
+}
 
-    let mut truth = TruthEnvironment::new(sc, &epoch0, core_epoch0, &inertia)?;
-    let mut guard = RunGuard::new(&x.r_i_m, &x.v_i_m_s, sc.orbit.gravity == GravityModel::J2);
+/// Everything one run carries from tick to tick.
+struct ClosedLoop<'a> {
+    sc: &'a Scenario,
+    keep_series: bool,
+    /// Flight-software tick, s.
+    dt: f64,
+    n_ticks: u64,
+    log_every: u64,
+    epoch0: SimEpoch,
+    core_epoch0: CoreEpoch,
+    body: dynamics::Spacecraft<0>,
+    x: dynamics::State<0>,
+    omega0: Vector3<f64>,
+    /// Mean true body rate over the previous tick (what the gyro integrates).
+    omega_prev_mean: Vector3<f64>,
+    truth: TruthEnvironment,
+    guard: RunGuard,
+    sensors: SensorSuite,
+    rods: Magnetorquers,
+    failures: Failures,
+    flight: FlightSoftware,
+    /// Perfect knowledge (`fsw.knowledge = "perfect"`): the laws get the truth.
+    perfect: bool,
+    pointing_axis_b: Vector3<f64>,
+    /// The rod currents the current sense reported at the end of the previous tick.
+    sensed_current_a: Option<Vector3<f64>>,
+    log: Option<RunLog>,
+    stats: SummaryAccumulator,
+    series: Series,
+    progress: Option<indicatif::ProgressBar>,
+    /// Ticks integrated to their end: what the summary reports as simulated.
+    ticks_run: u64,
+    stopped: bool,
+}
 
-    // Sensors and actuators (each with its own random stream of the seed).
-    let se = &sc.sensors;
-    let dt = 1.0 / sc.fsw.rate_hz;
-    let mut mag = Magnetometer::new(
-        MagnetometerConfig {
-            bias_t: v3(se.mag_bias_t),
-            ..MagnetometerConfig::white(se.mag_noise_t)
-        },
-        seed,
-        1,
-    )
-    .map_err(cfg_err("sensors.mag_*"))?;
-    let mut gyro = Gyro::new(
-        GyroConfig {
-            initial_bias_rad_s: v3(se.gyro_bias_rad_s),
-            ..GyroConfig::random_walks(dt, se.gyro_arw_rad_sqrt_s, se.gyro_rrw_rad_s_sqrt_s)
-        },
-        seed,
-        2,
-    )
-    .map_err(cfg_err("sensors.gyro_*"))?;
-    let mut css_sensors = CoarseSunSensors::cube(1.0, 85f64.to_radians(), se.css_noise, seed, 3)
-        .map_err(cfg_err("sensors.css_noise"))?;
-    let mut gnss =
-        Gnss::new(se.gnss_noise_m, 0.1, seed, 4).map_err(cfg_err("sensors.gnss_noise_m"))?;
-    let rods = Magnetorquers::new(MagnetorquerConfig {
-        max_dipole_am2: v3(sc.actuators.max_dipole_am2),
-        steps: 0,
-        drive: Drive::Linear,
-        tick_s: dt,
-        measurement_window_s: sc.actuators.measurement_window_s,
-    })
-    .map_err(cfg_err("actuators.*"))?;
+/// The truth at a tick start, as the sensors, the flight software and the log see it.
+struct TickTruth {
+    t_s: f64,
+    q_ib: UnitQuaternion<f64>,
+    env: crate::truth::TruthSample,
+    b_b_t: Vector3<f64>,
+    sun_b: Vector3<f64>,
+}
 
-    let mut flight = FlightSoftware::new(sc, n_orb)?;
-    let perfect = sc.fsw.knowledge == Knowledge::Perfect;
-    let pointing_axis_b = fsw::pointing_axis_b(sc);
-
-    let mut log = match &opts.out {
-        Some(p) => Some(RunLog::create(p, unix_ns)?),
-        None => None,
-    };
-    let log_every = ((sc.fsw.rate_hz / sc.log.rate_hz).round() as u64).max(1);
-    let n_ticks = (duration / dt).round() as u64;
-    let progress = (opts.progress && n_ticks > 0).then(|| {
-        let pb = indicatif::ProgressBar::new(n_ticks);
-        pb.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% sim {msg} eta {eta}")
+impl<'a> ClosedLoop<'a> {
+    /// Initial conditions, truth environment, sensors, rods, flight software, failures, log and
+    /// statistics of the scenario.
+    fn new(sc: &'a Scenario, opts: &RunOptions) -> Result<Self, RunError> {
+        let duration = opts.duration_s.unwrap_or(sc.duration_s);
+        let seed = opts.seed.unwrap_or(sc.seed);
+        let Initial {
+            epoch0,
+            core_epoch0,
+            unix_ns,
+            inertia,
+            body,
+            state: x,
+            omega0,
+            n_orb,
+            period,
+        } = Initial::from_scenario(sc)?;
+        let truth = TruthEnvironment::new(sc, &epoch0, core_epoch0, &inertia)?;
+        let guard = RunGuard::new(&x.r_i_m, &x.v_i_m_s, sc.orbit.gravity == GravityModel::J2);
+        let dt = 1.0 / sc.fsw.rate_hz;
+        let sensors = SensorSuite::new(sc, seed, dt)?;
+        let rods = Magnetorquers::new(MagnetorquerConfig {
+            max_dipole_am2: v3(sc.actuators.max_dipole_am2),
+            steps: 0,
+            drive: Drive::Linear,
+            tick_s: dt,
+            measurement_window_s: sc.actuators.measurement_window_s,
+        })
+        .map_err(cfg_err("actuators.*"))?;
+        let flight = FlightSoftware::new(sc, n_orb)?;
+        let log = match &opts.out {
+            Some(p) => Some(RunLog::create(p, unix_ns)?),
+            None => None,
+        };
+        let n_ticks = (duration / dt).round() as u64;
+        let progress = (opts.progress && n_ticks > 0).then(|| {
+            let pb = indicatif::ProgressBar::new(n_ticks);
+            pb.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {percent:>3}% sim {msg} eta {eta}",
+                )
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        pb
-    });
+            );
+            pb
+        });
+        Ok(Self {
+            sc,
+            keep_series: opts.keep_series,
+            dt,
+            n_ticks,
+            log_every: ((sc.fsw.rate_hz / sc.log.rate_hz).round() as u64).max(1),
+            epoch0,
+            core_epoch0,
+            body,
+            x,
+            omega0,
+            omega_prev_mean: omega0,
+            truth,
+            guard,
+            sensors,
+            rods,
+            failures: Failures::from_scenario(sc),
+            flight,
+            perfect: sc.fsw.knowledge == Knowledge::Perfect,
+            pointing_axis_b: fsw::pointing_axis_b(sc),
+            sensed_current_a: None,
+            log,
+            stats: SummaryAccumulator::new(
+                period,
+                duration,
+                (n_ticks / FLIGHT_TIMING_EVERY + 1) as usize,
+            ),
+            series: Series::default(),
+            progress,
+            ticks_run: 0,
+            stopped: false,
+        })
+    }
 
-    let mut currents = Vec::with_capacity(6);
-    let mut omega_prev_mean = omega0;
-    let mut stats = SummaryAccumulator::new(
-        period,
-        duration,
-        (n_ticks / FLIGHT_TIMING_EVERY + 1) as usize,
-    );
-    let mut series = Series::default();
-    let mut stopped = false;
-    let mut rod_sense = RodCurrentSense::new(se.rod_current_noise_a, seed, 5)
-        .map_err(cfg_err("sensors.rod_current_noise_a"))?;
-    let mut sensed_current_a: Option<Vector3<f64>> = None;
-    let mut failures = Failures::from_scenario(sc);
-    let rod_k = sc.actuators.rod_am2_per_a;
-    let rod_r = sc.actuators.rod_resistance_ohm;
-    let mut t = 0.0;
-    // Ticks integrated to their end: what the summary reports as simulated.
-    let mut ticks_run: u64 = 0;
-
-    let result: Result<(), RunError> = (|| {
-        for k in 0..n_ticks {
+    /// Flies every tick, or until a stop request or an error.
+    fn fly(&mut self, opts: &RunOptions) -> Result<(), RunError> {
+        for k in 0..self.n_ticks {
             if opts
                 .stop
                 .as_ref()
                 .is_some_and(|s| s.load(Ordering::Relaxed))
             {
-                stopped = true;
+                self.stopped = true;
                 break;
             }
-            t = k as f64 * dt;
-            let epoch = epoch0.add_seconds(t);
-            let core_epoch = core_epoch0.add_seconds(t);
-            let q_true = x.attitude();
-            let env = truth.sample(t, &epoch, core_epoch, &x.r_i_m, opts.keep_series);
-            if let Some(r_e) = &env.refreshed_r_e_m {
-                guard.check_altitude(t, r_e)?;
-            }
-            let (b_i, sun_i, lit, rho, rot_ei) =
-                (env.b_i_t, env.sun_i, env.sunlit, env.rho_kg_m3, env.rot_ei);
-            let b_b = q_true.inverse() * b_i;
-            let sun_b_true = q_true.inverse() * sun_i;
-
-            // Sensors.
-            let mag_meas = failures
-                .mag
-                .sample(t, &b_b, |b| mag.measure(b, &Vector3::zeros()));
-            let gyro_meas = failures
-                .gyro
-                .sample(t, &omega_prev_mean, |w| gyro.measure(w));
-            css_sensors.measure(&sun_b_true, lit, None, &mut currents);
-            let (r_meas, v_meas) = gnss.measure(&x.r_i_m, &x.v_i_m_s);
-
-            // Flight software.
-            let timed = k % FLIGHT_TIMING_EVERY == 0;
-            let t_fsw = timed.then(std::time::Instant::now);
-            let fo = flight.step(&FlightIn {
-                epoch: core_epoch,
-                mag_b_t: mag_meas,
-                gyro_b: gyro_meas,
-                css_currents: &currents,
-                r_i: r_meas,
-                v_i: v_meas,
-                truth: perfect.then_some((q_true, x.omega_ib_b)),
-                rods_failed: failures.rods_reported_at(t),
-                rod_current_a: sensed_current_a,
-                sun_true_b: (perfect && lit > 0.0).then_some(sun_b_true),
-            });
-            if let Some(t0) = t_fsw {
-                stats.flight_cycle(t0.elapsed().as_secs_f64());
-            }
-
-            // Statistics and log at the tick start.
-            let logging = k % log_every == 0;
-            let sun_angle = if logging || fo.mode == Mode::SunPointing {
-                (q_true * pointing_axis_b)
-                    .dot(&sun_i)
-                    .clamp(-1.0, 1.0)
-                    .acos()
-                    .to_degrees()
-            } else {
-                f64::NAN
-            };
-            let knowledge_error_rad = (fo.attitude_valid && !perfect)
-                .then(|| adcs_core::math::quat::phi(&fo.q_est, &q_true));
-            let err = knowledge_error_rad.map_or(f64::NAN, f64::to_degrees);
-            stats.tick(&Tick {
-                t_s: t,
-                q_ib: q_true,
-                omega_ib_b: x.omega_ib_b,
-                r_i_m: x.r_i_m,
-                v_i_m_s: x.v_i_m_s,
-                sunlit: lit,
-                sun_angle_deg: sun_angle,
-                mode: fo.mode,
-                rods_failed: fo.rods_failed,
-                mag_fault: fo.mag_fault,
-                gyro_fault: fo.gyro_fault,
-                knowledge_error_rad,
-            });
-            if logging {
-                let wxyz = |q: &UnitQuaternion<f64>| [q.w, q.i, q.j, q.k];
-                if let Some(log) = log.as_mut() {
-                    log.write(&LogRecord {
-                        t_s: t,
-                        q_ib: &q_true,
-                        omega_ib_b: &x.omega_ib_b,
-                        r_i_m: &x.r_i_m,
-                        sun_angle_deg: sun_angle,
-                        flight: &fo,
-                        knowledge_error_deg: err,
-                        mag_b_t: &mag_meas,
-                        gyro_b_rad_s: &gyro_meas,
-                        rod_current_a: sensed_current_a,
-                        b_i_t: &b_i,
-                        b_b_t: &b_b,
-                        sun_i: &sun_i,
-                        sunlit: lit,
-                        rho_kg_m3: rho,
-                    })?;
-                }
-                if opts.keep_series {
-                    series.t_s.push(t);
-                    series.q_ib.push(wxyz(&q_true));
-                    series.omega_ib_b.push(arr3(&x.omega_ib_b));
-                    series.q_est_ib.push(wxyz(&fo.q_est));
-                    series.dipole_b_am2.push(arr3(&fo.dipole_b_am2));
-                    series.mode.push(fo.mode as u8);
-                    series.sun_angle_deg.push(sun_angle);
-                    series.sunlit.push(lit);
-                    let q_zb = crate::frames::q_i_cz(&x.r_i_m, &x.v_i_m_s)
-                        .map_or([f64::NAN; 4], |q_iz| wxyz(&(q_iz.inverse() * q_true)));
-                    series.q_zb.push(q_zb);
-                    // Shepperd (core dcm::to_quat) is exact for a rotation and ~100x cheaper than
-                    // nalgebra's iterative from_matrix, which cost ~10 % of a run with series kept.
-                    let q_ei = adcs_core::math::dcm::to_quat(&rot_ei)
-                        .unwrap_or_else(|| UnitQuaternion::from_matrix(&rot_ei));
-                    series.q_gb.push(wxyz(&(q_ei * q_true)));
-                    series.sun_g.push(arr3(&(rot_ei * sun_i)));
-                }
-            }
-
-            // Actuators and truth integration over the tick.
-            let mut command = if sc.actuators.magnetorquers_enabled {
-                fo.dipole_b_am2
-            } else {
-                Vector3::zeros()
-            };
-            failures.apply_to_rods(t, &mut command);
-            let schedule = rods.schedule(&command);
-            // What the coils carry while driven (the last segment: after the magnetometer window).
-            let driven = schedule
-                .segments()
-                .last()
-                .map_or_else(Vector3::zeros, |s| s.dipole_b_am2);
-            // No rods (a passive spacecraft), no current sense.
-            sensed_current_a = sc
-                .actuators
-                .magnetorquers_enabled
-                .then(|| rod_sense.measure(&(driven / rod_k)));
-            let torque_cmd = match sc.actuators.torque_limit_nm {
-                Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),
-                None => Vector3::zeros(),
-            };
-            let w_before = x.omega_ib_b;
-            let mut ts = t;
-            for seg in schedule.segments() {
-                let i_a = seg.dipole_b_am2 / rod_k;
-                stats.rod_segment(&i_a, rod_r, seg.duration_s);
-                let mut env = truth.loads();
-                let u = Inputs {
-                    dipole_b_am2: seg.dipole_b_am2,
-                    torque_b_nm: torque_cmd,
-                    ..Inputs::default()
-                };
-                let h = truth_step_s(&x.omega_ib_b);
-                ts = dynamics::integrate(&body, &mut env, &mut x, &u, ts, seg.duration_s, h)
-                    .ok_or(RunError::Diverged { t_s: ts })?;
-            }
-            guard.check_state(ts, &x.q_ib, &x.omega_ib_b, &x.r_i_m, &x.v_i_m_s)?;
-            omega_prev_mean = 0.5 * (w_before + x.omega_ib_b);
-            ticks_run = k + 1;
-            if let Some(pb) = &progress
-                && k % 1000 == 0
+            self.tick(k)?;
+            self.ticks_run = k + 1;
+            if let Some(pb) = &self.progress
+                && k.is_multiple_of(1000)
             {
                 pb.set_position(k);
-                pb.set_message(format!("{t:.0} s"));
+                pb.set_message(format!("{:.0} s", k as f64 * self.dt));
             }
         }
-        t = ticks_run as f64 * dt;
         Ok(())
-    })();
-
-    if let Some(pb) = &progress {
-        pb.finish_and_clear();
     }
-    // Finish the log on every path, error included.
-    let mut log_messages = 0;
-    let mcap = match log {
-        Some(l) => {
-            let (path, messages) = l.finish()?;
-            log_messages = messages;
-            Some(path)
-        }
-        None => None,
-    };
-    let diverged = result.is_err();
-    result?;
 
-    let summary = stats.finish(RunEnd {
-        scenario: sc.name.clone(),
-        scalar: sc.fsw.scalar.as_str().to_owned(),
-        simulated_s: t,
-        stopped_early: stopped || diverged,
-        initial_omega_ib_b: omega0,
-        final_omega_ib_b: x.omega_ib_b,
-        reorientation_error_rad: sc.fsw.target_q_ob_wxyz.and_then(|q| {
-            let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;
-            let q_io = adcs_core::app::trajectory_frame(&x.r_i_m, &x.v_i_m_s)?;
-            Some(adcs_core::math::quat::phi(
-                &target,
-                &(q_io.inverse() * x.attitude()),
-            ))
-        }),
-        log_messages,
-        wall_s: wall0.elapsed().as_secs_f64(),
-        cpu_s: cpu0.and_then(|c0| Some(thread_cpu_s()? - c0)),
-    });
-    Ok(RunResult {
-        summary,
-        series,
-        mcap,
-    })
+    /// One flight-software tick: the truth at its start, the sensors, the flight cycle, the record
+    /// (statistics, log, series), then the actuators over the tick with the truth integrated.
+    fn tick(&mut self, k: u64) -> Result<(), RunError> {
+        let truth = self.sample_truth(k)?;
+        let samples = self.sensors.sample(
+            &SensorTruth {
+                t_s: truth.t_s,
+                b_b_t: &truth.b_b_t,
+                omega_mean_b_rad_s: &self.omega_prev_mean,
+                sun_b: &truth.sun_b,
+                sunlit: truth.env.sunlit,
+                r_i_m: &self.x.r_i_m,
+                v_i_m_s: &self.x.v_i_m_s,
+            },
+            &mut self.failures,
+        );
+        let fo = self.step_flight(k, &truth, &samples);
+        self.record(k, &truth, &samples, &fo)?;
+        self.actuate_and_integrate(truth.t_s, &fo)
+    }
+
+    /// The truth environment at the start of tick `k`; a field refresh also checks for re-entry.
+    fn sample_truth(&mut self, k: u64) -> Result<TickTruth, RunError> {
+        let t = k as f64 * self.dt;
+        let epoch = self.epoch0.add_seconds(t);
+        let core_epoch = self.core_epoch0.add_seconds(t);
+        let q_ib = self.x.attitude();
+        let env = self
+            .truth
+            .sample(t, &epoch, core_epoch, &self.x.r_i_m, self.keep_series);
+        if let Some(r_e) = &env.refreshed_r_e_m {
+            self.guard.check_altitude(t, r_e)?;
+        }
+        let b_b_t = q_ib.inverse() * env.b_i_t;
+        let sun_b = q_ib.inverse() * env.sun_i;
+        Ok(TickTruth {
+            t_s: t,
+            q_ib,
+            env,
+            b_b_t,
+            sun_b,
+        })
+    }
+
+    /// One flight cycle on the tick's samples (every [`FLIGHT_TIMING_EVERY`]-th cycle timed).
+    fn step_flight(&mut self, k: u64, truth: &TickTruth, samples: &SensorSamples) -> FlightOut {
+        let timed = k.is_multiple_of(FLIGHT_TIMING_EVERY);
+        let t_fsw = timed.then(std::time::Instant::now);
+        let fo = self.flight.step(&FlightIn {
+            epoch: self.core_epoch0.add_seconds(truth.t_s),
+            mag_b_t: samples.mag_b_t,
+            gyro_b: samples.gyro_b_rad_s,
+            css_currents: self.sensors.css_currents(),
+            r_i: samples.r_i_m,
+            v_i: samples.v_i_m_s,
+            truth: self.perfect.then_some((truth.q_ib, self.x.omega_ib_b)),
+            rods_failed: self.failures.rods_reported_at(truth.t_s),
+            rod_current_a: self.sensed_current_a,
+            sun_true_b: (self.perfect && truth.env.sunlit > 0.0).then_some(truth.sun_b),
+        });
+        if let Some(t0) = t_fsw {
+            self.stats.flight_cycle(t0.elapsed().as_secs_f64());
+        }
+        fo
+    }
+
+    /// The tick in the statistics, and at the log rate in the log and the series.
+    fn record(
+        &mut self,
+        k: u64,
+        truth: &TickTruth,
+        samples: &SensorSamples,
+        fo: &FlightOut,
+    ) -> Result<(), RunError> {
+        let t = truth.t_s;
+        let logging = k.is_multiple_of(self.log_every);
+        let sun_angle = if logging || fo.mode == Mode::SunPointing {
+            (truth.q_ib * self.pointing_axis_b)
+                .dot(&truth.env.sun_i)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees()
+        } else {
+            f64::NAN
+        };
+        let knowledge_error_rad = (fo.attitude_valid && !self.perfect)
+            .then(|| adcs_core::math::quat::phi(&fo.q_est, &truth.q_ib));
+        self.stats.tick(&Tick {
+            t_s: t,
+            q_ib: truth.q_ib,
+            omega_ib_b: self.x.omega_ib_b,
+            r_i_m: self.x.r_i_m,
+            v_i_m_s: self.x.v_i_m_s,
+            sunlit: truth.env.sunlit,
+            sun_angle_deg: sun_angle,
+            mode: fo.mode,
+            rods_failed: fo.rods_failed,
+            mag_fault: fo.mag_fault,
+            gyro_fault: fo.gyro_fault,
+            knowledge_error_rad,
+        });
+        if !logging {
+            return Ok(());
+        }
+        if let Some(log) = self.log.as_mut() {
+            log.write(&LogRecord {
+                t_s: t,
+                q_ib: &truth.q_ib,
+                omega_ib_b: &self.x.omega_ib_b,
+                r_i_m: &self.x.r_i_m,
+                sun_angle_deg: sun_angle,
+                flight: fo,
+                knowledge_error_deg: knowledge_error_rad.map_or(f64::NAN, f64::to_degrees),
+                mag_b_t: &samples.mag_b_t,
+                gyro_b_rad_s: &samples.gyro_b_rad_s,
+                rod_current_a: self.sensed_current_a,
+                b_i_t: &truth.env.b_i_t,
+                b_b_t: &truth.b_b_t,
+                sun_i: &truth.env.sun_i,
+                sunlit: truth.env.sunlit,
+                rho_kg_m3: truth.env.rho_kg_m3,
+            })?;
+        }
+        if self.keep_series {
+            self.series.record(t, truth, &self.x, fo, sun_angle);
+        }
+        Ok(())
+    }
+
+    /// Drives the rods (a rods-off window, then the commanded dipole, zero-order hold) and any torque
+    /// demand over the tick, integrating the truth segment by segment, then checks the run's health.
+    fn actuate_and_integrate(&mut self, t: f64, fo: &FlightOut) -> Result<(), RunError> {
+        let act = &self.sc.actuators;
+        let mut command = if act.magnetorquers_enabled {
+            fo.dipole_b_am2
+        } else {
+            Vector3::zeros()
+        };
+        self.failures.apply_to_rods(t, &mut command);
+        let schedule = self.rods.schedule(&command);
+        // What the coils carry while driven (the last segment: after the magnetometer window).
+        let driven = schedule
+            .segments()
+            .last()
+            .map_or_else(Vector3::zeros, |s| s.dipole_b_am2);
+        // No rods (a passive spacecraft), no current sense.
+        self.sensed_current_a = act.magnetorquers_enabled.then(|| {
+            self.sensors
+                .sense_rod_currents(&(driven / act.rod_am2_per_a))
+        });
+        let torque_cmd = match act.torque_limit_nm {
+            Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),
+            None => Vector3::zeros(),
+        };
+        let w_before = self.x.omega_ib_b;
+        let mut ts = t;
+        for seg in schedule.segments() {
+            let i_a = seg.dipole_b_am2 / act.rod_am2_per_a;
+            self.stats
+                .rod_segment(&i_a, act.rod_resistance_ohm, seg.duration_s);
+            let mut env = self.truth.loads();
+            let u = Inputs {
+                dipole_b_am2: seg.dipole_b_am2,
+                torque_b_nm: torque_cmd,
+                ..Inputs::default()
+            };
+            let h = truth_step_s(&self.x.omega_ib_b);
+            ts = dynamics::integrate(&self.body, &mut env, &mut self.x, &u, ts, seg.duration_s, h)
+                .ok_or(RunError::Diverged { t_s: ts })?;
+        }
+        self.guard.check_state(
+            ts,
+            &self.x.q_ib,
+            &self.x.omega_ib_b,
+            &self.x.r_i_m,
+            &self.x.v_i_m_s,
+        )?;
+        self.omega_prev_mean = 0.5 * (w_before + self.x.omega_ib_b);
+        Ok(())
+    }
+
+    /// Finishes the progress bar and the log (whatever `flown` says), then the summary.
+    fn finish(
+        self,
+        flown: Result<(), RunError>,
+        wall0: std::time::Instant,
+        cpu0: Option<f64>,
+    ) -> Result<RunResult, RunError> {
+        if let Some(pb) = &self.progress {
+            pb.finish_and_clear();
+        }
+        let mut log_messages = 0;
+        let mcap = match self.log {
+            Some(l) => {
+                let (path, messages) = l.finish()?;
+                log_messages = messages;
+                Some(path)
+            }
+            None => None,
+        };
+        let diverged = flown.is_err();
+        flown?;
+        let sc = self.sc;
+        let x = &self.x;
+        let summary = self.stats.finish(RunEnd {
+            scenario: sc.name.clone(),
+            scalar: sc.fsw.scalar.as_str().to_owned(),
+            simulated_s: self.ticks_run as f64 * self.dt,
+            stopped_early: self.stopped || diverged,
+            initial_omega_ib_b: self.omega0,
+            final_omega_ib_b: x.omega_ib_b,
+            reorientation_error_rad: sc.fsw.target_q_ob_wxyz.and_then(|q| {
+                let target = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3])?;
+                let q_io = adcs_core::app::trajectory_frame(&x.r_i_m, &x.v_i_m_s)?;
+                Some(adcs_core::math::quat::phi(
+                    &target,
+                    &(q_io.inverse() * x.attitude()),
+                ))
+            }),
+            log_messages,
+            wall_s: wall0.elapsed().as_secs_f64(),
+            cpu_s: cpu0.and_then(|c0| Some(thread_cpu_s()? - c0)),
+        });
+        Ok(RunResult {
+            summary,
+            series: self.series,
+            mcap,
+        })
+    }
+}
+
+impl Series {
+    /// Appends one logged tick.
+    fn record(
+        &mut self,
+        t: f64,
+        truth: &TickTruth,
+        x: &dynamics::State<0>,
+        fo: &FlightOut,
+        sun_angle_deg: f64,
+    ) {
+        let q_true = truth.q_ib;
+        self.t_s.push(t);
+        self.q_ib.push(wxyz(&q_true));
+        self.omega_ib_b.push(arr3(&x.omega_ib_b));
+        self.q_est_ib.push(wxyz(&fo.q_est));
+        self.dipole_b_am2.push(arr3(&fo.dipole_b_am2));
+        self.mode.push(fo.mode as u8);
+        self.sun_angle_deg.push(sun_angle_deg);
+        self.sunlit.push(truth.env.sunlit);
+        let q_zb = crate::frames::q_i_cz(&x.r_i_m, &x.v_i_m_s)
+            .map_or([f64::NAN; 4], |q_iz| wxyz(&(q_iz.inverse() * q_true)));
+        self.q_zb.push(q_zb);
+        // Shepperd (core dcm::to_quat) is exact for a rotation and much cheaper than nalgebra's
+        // iterative from_matrix.
+        let rot_ei = &truth.env.rot_ei;
+        let q_ei = adcs_core::math::dcm::to_quat(rot_ei)
+            .unwrap_or_else(|| UnitQuaternion::from_matrix(rot_ei));
+        self.q_gb.push(wxyz(&(q_ei * q_true)));
+        self.sun_g.push(arr3(&(rot_ei * truth.env.sun_i)));
+    }
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@
 //! * [`fine_sun`]: two-axis sun sensor with field of view and angle noise.
 //! * [`gnss`]: position and velocity with white noise.
 //! * [`rod_current`]: magnetorquer coil current sense (for the flight software's rod monitor).
+//! * [`suite`]: the closed loop's set of them, sampled once per flight-software tick.
 
 pub mod coarse_sun;
 pub mod fine_sun;
@@ -18,6 +19,7 @@ pub mod gnss;
 pub mod gyro;
 pub mod magnetometer;
 pub mod rod_current;
+pub mod suite;
 
 use nalgebra::Vector3;
 use rand::Rng;
