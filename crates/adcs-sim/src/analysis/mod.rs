@@ -14,9 +14,11 @@
 //! Seed A's optimisation tools (DIGEST A.12, A.13):
 //!
 //! * [`differential_evolution`]: seeded, thread-count-independent differential evolution on a box.
+//! * [`fourier_optimal`]: energy-optimal Fourier programs (18) minimising (17), the m ladder of Table 6.
 
 pub mod differential_evolution;
 pub mod families;
+pub mod fourier_optimal;
 pub mod frozen_system;
 pub mod gyrostat_reduced;
 pub mod monodromy;
