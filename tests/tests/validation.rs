@@ -5,13 +5,13 @@
 //! thirty times, which is most of the suite's build time. Run one file's tests with
 //! `cargo test -p adcs-validation --test validation closed_loop::`.
 
-mod estimation_support;
 mod closed_loop;
 mod closed_loop_gyro_saturation;
 mod closed_loop_rod_failure;
 mod closed_loop_sensor_failure;
 mod estimation_mc;
 mod estimation_mekf;
+mod estimation_support;
 mod models_val_igrf;
 mod models_val_sgp4;
 mod models_val_sun;
