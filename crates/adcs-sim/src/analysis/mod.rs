@@ -10,7 +10,12 @@
 //! * [`run_nodes`]: the six-day run's states at its ascending nodes, and the periodic solution of each
 //!   revolution against the run.
 //! * [`families`]: continuation over the ascending-node longitude.
+//!
+//! Seed A's optimisation tools (DIGEST A.12, A.13):
+//!
+//! * [`differential_evolution`]: seeded, thread-count-independent differential evolution on a box.
 
+pub mod differential_evolution;
 pub mod families;
 pub mod frozen_system;
 pub mod gyrostat_reduced;
