@@ -23,6 +23,10 @@
 
 pub mod recover;
 
+pub mod read;
+
+pub use read::{ReadError, Telemetry, read_telemetry};
+
 pub use recover::{FileState, RecoverError, Recovered, file_state, recover};
 
 pub(crate) mod channels;
