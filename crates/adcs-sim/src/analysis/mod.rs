@@ -14,11 +14,17 @@
 //! Seed A's optimisation tools (DIGEST A.12, A.13):
 //!
 //! * [`differential_evolution`]: seeded, thread-count-independent differential evolution on a box.
+//! * [`least_squares`]: bounded Levenberg–Marquardt with a central-difference Jacobian and covariance.
+//! * [`identification`]: the on-board model `b = [W, U, P, K, Q]` from logged telemetry (A.13, (19)).
+//! * [`identification_study`]: the SamSat-QB50-like study scored against truth.
 
 pub mod differential_evolution;
 pub mod families;
 pub mod frozen_system;
 pub mod gyrostat_reduced;
+pub mod identification;
+pub mod identification_study;
+pub mod least_squares;
 pub mod monodromy;
 pub mod run_nodes;
 pub mod shooting;
