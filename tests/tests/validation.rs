@@ -19,6 +19,7 @@ mod scenario_format_doc;
 mod seed_a_angles;
 mod seed_a_equilibria;
 mod seed_a_fourier_optimal;
+mod seed_a_identification;
 mod seed_a_reorientation;
 mod seed_b_periodic;
 mod seed_b_periodic_reduced;

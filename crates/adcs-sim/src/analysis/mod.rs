@@ -15,12 +15,18 @@
 //!
 //! * [`differential_evolution`]: seeded, thread-count-independent differential evolution on a box.
 //! * [`fourier_optimal`]: energy-optimal Fourier programs (18) minimising (17), the m ladder of Table 6.
+//! * [`least_squares`]: bounded Levenberg–Marquardt with a central-difference Jacobian and covariance.
+//! * [`identification`]: the on-board model `b = [W, U, P, K, Q]` from logged telemetry (A.13, (19)).
+//! * [`identification_study`]: the SamSat-QB50-like study scored against truth.
 
 pub mod differential_evolution;
 pub mod families;
 pub mod fourier_optimal;
 pub mod frozen_system;
 pub mod gyrostat_reduced;
+pub mod identification;
+pub mod identification_study;
+pub mod least_squares;
 pub mod monodromy;
 pub mod run_nodes;
 pub mod shooting;
