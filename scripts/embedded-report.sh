@@ -4,7 +4,9 @@
 #   1. builds adcs-core alone for thumbv7em-none-eabihf with no default features (a workspace build could
 #      hide a std dependency through feature unification);
 #   2. links the firmware probe (crates/adcs-fw-probe) with `panic-never` (must succeed) and with
-#      `panic-never,deliberate-panic` (must fail on the undefined panic symbol: the self-test);
+#      `panic-never,deliberate-panic` (must fail on the undefined panic symbol: the self-test), then the
+#      panic-never flight image once per supported build profile (opt-level s/z/2/3, LTO or not,
+#      overflow checks or not);
 #   3. reports flash, static RAM and the largest functions (arm-none-eabi-size / nm);
 #   4. runs the probe under QEMU (mps2-an386, -icount shift=0) and reads instructions per call;
 #   5. computes the static worst-case stack of the flight image (the f32 flight application alone,
@@ -78,6 +80,39 @@ ELF="$WORK/adcs-fw-probe.elf"
 cp "$PROBE/target/$TARGET/release/adcs-fw-probe" "$ELF"
 echo "\`cargo build --release --features panic-never\` (in crates/adcs-fw-probe): links, so no panic path survives optimisation." >>"$CHECKS"
 
+# ---- 2b. supported build profiles: one panic-never flight image per profile ------------------------
+# The flight image links `app::step::<f32>` (every law it dispatches), the TLE parse and SGP4: what a
+# team's f32 application links. One cargo invocation per profile of crates/adcs-fw-probe/Cargo.toml
+# (pn-<opt>[-nolto][-oc]), all in one target directory; each must link against the undefined panic
+# symbol. The table goes into the report.
+PROFILES_MD="$WORK/profiles.md"
+{
+    echo "| profile | opt-level | LTO | overflow checks | panic-never link | build s |"
+    echo "|---|---|---|---|---|--:|"
+} >"$PROFILES_MD"
+profiles_t0=$(date +%s)
+for opt in s z 2 3; do
+    for lto in fat off; do
+        for oc in off on; do
+            prof="pn-$opt"
+            [[ "$lto" == off ]] && prof+="-nolto"
+            [[ "$oc" == on ]] && prof+="-oc"
+            say "panic-never flight image, profile $prof"
+            t_start=$(date +%s)
+            if (cd "$PROBE" && cargo build -q --profile "$prof" --features panic-never,flight-image \
+                --target-dir "$PROBE/target/profiles") >"$WORK/profile-$prof.log" 2>&1; then
+                result="links"
+            else
+                grep -q "__adcs_panic_path_linked" "$WORK/profile-$prof.log" \
+                    && die "profile $prof: a panic path survives (see $WORK/profile-$prof.log)"
+                die "profile $prof: the build failed for another reason (see $WORK/profile-$prof.log)"
+            fi
+            echo "| \`$prof\` | $opt | $lto | $oc | $result | $(( $(date +%s) - t_start )) |" >>"$PROFILES_MD"
+        done
+    done
+done
+echo "Profile matrix: 16 panic-never flight images linked in $(( $(date +%s) - profiles_t0 )) s." >>"$CHECKS"
+
 # ---- 3. sizes ----------------------------------------------------------------------------------------
 arm-none-eabi-size -A "$ELF" >"$WORK/size.txt"
 arm-none-eabi-nm -S --size-sort -C "$ELF" >"$WORK/nm.txt"
@@ -132,7 +167,7 @@ say "writing ${DOC#"$ROOT"/}"
 status=0
 python3 "$PROBE/report.py" doc --log "$WORK/qemu.log" --size "$WORK/size.txt" --nm "$WORK/nm.txt" \
     --budgets "$PROBE/budgets.toml" --out "$DOC" --checks "$CHECKS" --root "$ROOT" --size-flight "$WORK/size-flight.txt" \
-    --command "scripts/embedded-report.sh" "${stack_args[@]}" || status=$?
+    --command "scripts/embedded-report.sh" --profiles "$PROFILES_MD" "${stack_args[@]}" || status=$?
 if [[ "$status" -ne 0 && "${ADCS_BUDGET_ADVISORY:-0}" == 1 ]]; then
     # The link checks above (no_std build, panic-never link, deliberate-panic self-test) already passed:
     # only the per-step budgets are over, and ADCS_BUDGET_ADVISORY=1 asks to report them, not fail.

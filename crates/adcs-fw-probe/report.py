@@ -439,6 +439,17 @@ def doc(a: argparse.Namespace) -> int:
         if line.strip():
             md.append(f"- {line.strip()}")
     md.append("")
+    if a.profiles:
+        md.append("## Supported build profiles\n")
+        md.append(
+            "Each profile of `crates/adcs-fw-probe/Cargo.toml` links the flight image "
+            "(`--features panic-never,flight-image`: `app::step::<f32>`, the TLE parse, SGP4) with the "
+            "panic handler calling an undefined symbol, so a profile links only if no panic path "
+            "survives. One codegen unit, `panic = \"abort\"`; with overflow checks on, libm alone is "
+            "built without them (its own index arithmetic, not the flight software's).\n"
+        )
+        md.extend(line.rstrip("\n") for line in open(a.profiles) if line.strip())
+        md.append("")
     unused = sorted(k for k in steps_b if k not in {s["key"] for s in log["steps"]})
     if unused:
         md.append("## Budgets without a probe step yet\n")
@@ -479,6 +490,7 @@ def main() -> int:
         d.add_argument(arg, required=True)
     d.add_argument("--stack")
     d.add_argument("--size-flight")
+    d.add_argument("--profiles", help="markdown table of the panic-never profile matrix")
     a = p.parse_args()
     if a.cmd == "stack":
         stack(a.elf, a.objdump, a.nm, a.out)

@@ -643,7 +643,7 @@ fn automatic<T: Real>(
     input: &ModeInput<T>,
     rate_ok: bool,
 ) {
-    let w2 = input.omega_ib_b.norm_squared();
+    let w2 = crate::math::lin3::norm_sq(&input.omega_ib_b);
     // Comparisons with NaN are false: a NaN rate or Sun never meets a condition.
     let calm = rate_ok && !input.rate_over_range && w2 < cfg.exit_rate2;
     let tumbling = input.rate_over_range || (rate_ok && w2 > cfg.enter_rate2);

@@ -26,6 +26,7 @@ use adcs_core::estimation::{
 use adcs_core::guidance::inverse_dynamics::{GgAeroModel, InverseDynamicsConfig};
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic};
 use adcs_core::guidance::{fourier, inverse_dynamics, replan};
+use adcs_core::math::lin3;
 use adcs_core::models::orbit_source::Tle;
 use adcs_core::models::time::Epoch;
 use adcs_core::models::{eclipse, frames, igrf, sun};
@@ -1217,8 +1218,8 @@ fn cycle_inputs<T: Scalar>() -> Option<(
     // Measurements consistent with the onboard models at the start epoch.
     let (coeffs, _) = igrf::IgrfCoeffs::<T>::at(epoch);
     let rot_ie = frames::rot_i_e::<T>(epoch);
-    let (b_e, _) = igrf::field_ecef_with(&coeffs, &(rot_ie.transpose() * r_i), 10);
-    let mag_b = q.inverse() * (rot_ie * b_e);
+    let (b_e, _) = igrf::field_ecef_with(&coeffs, &lin3::mat_tr_vec(&rot_ie, &r_i), 10);
+    let mag_b = q.inverse() * lin3::mat_vec(&rot_ie, &b_e);
     let sun_b = q.inverse() * sun::sun_j2000::<T>(epoch).u;
     let gyro_pointing = lit3(1e-4, -2e-4, 5e-5);
     // Coil currents not read in these cases (the rod monitor's step is timed on its own).

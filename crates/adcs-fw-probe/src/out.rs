@@ -32,18 +32,18 @@ impl Line {
     /// Appends a space and a decimal number.
     pub fn num(mut self, mut v: u64) -> Self {
         let mut digits = [0_u8; 20];
-        let mut used = 0;
+        let mut used = 0_usize;
         for slot in digits.iter_mut().rev() {
             // `v % 10 < 10`, so the cast cannot truncate.
             *slot = b'0' + (v % 10) as u8;
             v /= 10;
-            used += 1;
+            used = used.saturating_add(1);
             if v == 0 {
                 break;
             }
         }
         self.bytes(b" ");
-        if let Some(d) = digits.get(digits.len() - used..) {
+        if let Some(d) = digits.get(digits.len().saturating_sub(used)..) {
             self.bytes(d);
         }
         self
@@ -52,7 +52,7 @@ impl Line {
     fn bytes(&mut self, b: &[u8]) {
         for (slot, &c) in self.buf.iter_mut().skip(self.len).zip(b) {
             *slot = c;
-            self.len += 1;
+            self.len = self.len.saturating_add(1);
         }
     }
 

@@ -100,8 +100,8 @@ impl<T: Real> RodMonitorConfig<T> {
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RodMonitorState {
-    count: [u16; 3],
-    failed: [bool; 3],
+    pub(crate) count: [u16; 3],
+    pub(crate) failed: [bool; 3],
 }
 
 impl RodMonitorState {

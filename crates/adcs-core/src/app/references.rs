@@ -45,13 +45,13 @@ pub(super) fn field<T: Real>(
         }
         st.igrf_coeffs_countdown -= 1;
         let rot_ie = frames::rot_i_e::<T>(epoch);
-        let r_e = rot_ie.transpose() * r;
+        let r_e = crate::math::lin3::mat_tr_vec(&rot_ie, &r);
         let (b_e, status) = igrf::field_ecef_with(&st.igrf_coeffs, &r_e, cfg.igrf_degree);
         if !status.position_valid {
             st.b_ref_valid = false;
             return None;
         }
-        let b_i = rot_ie * b_e;
+        let b_i = crate::math::lin3::mat_vec(&rot_ie, &b_e);
         st.b_ref_have_two = st.b_ref_valid;
         st.b_ref_prev_i = st.b_ref_last_i;
         st.b_ref_last_i = b_i;

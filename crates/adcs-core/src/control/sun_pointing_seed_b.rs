@@ -194,7 +194,7 @@ pub fn sun_perp_b<T: Real>(
     min_sin2: T,
 ) -> Option<Vector3<T>> {
     let c = orbit_normal_b.cross(sun_b);
-    let c2 = c.norm_squared();
+    let c2 = crate::math::lin3::norm_sq(&c);
     if !c2.is_finite() || c2 < min_sin2 || c2 <= T::zero() {
         return None;
     }
@@ -207,7 +207,7 @@ pub fn sun_perp_b<T: Real>(
 
 #[inline]
 fn unit_ok<T: Real>(v: &Vector3<T>) -> bool {
-    let n2 = v.norm_squared();
+    let n2 = crate::math::lin3::norm_sq(v);
     all_finite(v) && n2 >= T::lit(0.9) && n2 <= T::lit(1.1)
 }
 

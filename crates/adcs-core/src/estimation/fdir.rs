@@ -21,8 +21,8 @@ use nalgebra::Vector3;
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RepeatCount<T: nalgebra::Scalar> {
-    last: Vector3<T>,
-    identical: u16,
+    pub(crate) last: Vector3<T>,
+    pub(crate) identical: u16,
 }
 
 impl<T: Real> RepeatCount<T> {

@@ -171,21 +171,21 @@ pub enum GyroFault {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GyroMonitorState<T: Real> {
-    witness: GyrolessState<T>,
+    pub(crate) witness: GyrolessState<T>,
     /// Consecutive usable witness samples (saturating).
-    warm: u16,
+    pub(crate) warm: u16,
     /// The substitute has been ready since the last gap at least as long as the warm-up.
-    substitute_ok: bool,
+    pub(crate) substitute_ok: bool,
     /// Consecutive cycles without a usable field sample (saturating).
-    gap: u16,
+    pub(crate) gap: u16,
     /// Consecutive cycles without a usable gyro sample (saturating).
-    silent: u16,
+    pub(crate) silent: u16,
     /// Low-passed residual `ē` and witness (the substitute rate), rad/s, body.
-    residual_lp: Vector3<T>,
-    witness_lp: Vector3<T>,
-    count: u16,
-    frozen: RepeatCount<T>,
-    fault: GyroFault,
+    pub(crate) residual_lp: Vector3<T>,
+    pub(crate) witness_lp: Vector3<T>,
+    pub(crate) count: u16,
+    pub(crate) frozen: RepeatCount<T>,
+    pub(crate) fault: GyroFault,
 }
 
 impl<T: Real> Default for GyroMonitorState<T> {

@@ -107,9 +107,9 @@ pub enum MagFault {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MagMonitorState<T: nalgebra::Scalar> {
-    magnitude_count: u16,
-    frozen: RepeatCount<T>,
-    fault: MagFault,
+    pub(crate) magnitude_count: u16,
+    pub(crate) frozen: RepeatCount<T>,
+    pub(crate) fault: MagFault,
 }
 
 impl<T: Real> Default for MagMonitorState<T> {

@@ -884,11 +884,11 @@ pub fn step<T: Real>(
             let Some(obs) = obs else { continue };
             match update_vector(cfg, state, obs) {
                 UpdateOutcome::Applied(_) => {
-                    status.used += 1;
+                    status.used = status.used.saturating_add(1);
                     *count = 0;
                 }
                 UpdateOutcome::Rejected(_) => {
-                    status.rejected += 1;
+                    status.rejected = status.rejected.saturating_add(1);
                     *count = count.saturating_add(1);
                     if *count >= cfg.p.max_consecutive_rejections {
                         reinflate(cfg, state);
@@ -896,7 +896,7 @@ pub fn step<T: Real>(
                         *count = 0;
                     }
                 }
-                UpdateOutcome::Invalid => status.invalid += 1,
+                UpdateOutcome::Invalid => status.invalid = status.invalid.saturating_add(1),
                 UpdateOutcome::NotInitialized => {}
             }
         }

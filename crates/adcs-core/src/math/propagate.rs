@@ -26,7 +26,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 /// ```
 #[inline]
 pub fn exp_rotation<T: Real>(theta: &Vector3<T>) -> UnitQuaternion<T> {
-    let angle2 = theta.norm_squared();
+    let angle2 = crate::math::lin3::norm_sq(theta);
     let half = T::lit(0.5);
     let (c, s_over_angle) = if angle2 < T::lit(1e-4) {
         // x = |θ|/2; cos x = 1 − x²/2 + x⁴/24; sin(x)/|θ| = ½(1 − x²/6 + x⁴/120); error < 1e-13 (f64).
@@ -40,7 +40,7 @@ pub fn exp_rotation<T: Real>(theta: &Vector3<T>) -> UnitQuaternion<T> {
         let (s, c) = (a * half).sin_cos_fast();
         (c, s / a)
     };
-    let q = Quaternion::from_parts(c, theta * s_over_angle);
+    let q = Quaternion::from_parts(c, crate::math::lin3::scale(theta, s_over_angle));
     normalize(q).unwrap_or_else(UnitQuaternion::identity)
 }
 

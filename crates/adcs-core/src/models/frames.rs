@@ -22,6 +22,7 @@
 
 use super::time::{Epoch, deg_to_rad_reduced};
 use crate::Real;
+use crate::math::lin3;
 use nalgebra::Matrix3;
 
 /// Arcseconds to degrees.
@@ -183,7 +184,11 @@ pub fn rot_mod_i<T: Real>(epoch: Epoch) -> Matrix3<T> {
     let zeta = (2_306.218_1 * t + 0.301_88 * t * t + 0.017_998 * t * t * t) * ARCSEC_DEG;
     let z = (2_306.218_1 * t + 1.094_68 * t * t + 0.018_203 * t * t * t) * ARCSEC_DEG;
     let theta = (2_004.310_9 * t - 0.426_65 * t * t - 0.041_833 * t * t * t) * ARCSEC_DEG;
-    r3(T::lit(-z.to_radians())) * r2(T::lit(theta.to_radians())) * r3(T::lit(-zeta.to_radians()))
+    let m = lin3::mat_mul(
+        &r3(T::lit(-z.to_radians())),
+        &r2(T::lit(theta.to_radians())),
+    );
+    lin3::mat_mul(&m, &r3(T::lit(-zeta.to_radians())))
 }
 
 /// Nutation, `rot_tod_mod`: mean of date → true of date, `R1(−ε) R3(−Δψ) R1(ε₀)`.
@@ -195,7 +200,10 @@ pub fn rot_mod_i<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// ```
 pub fn rot_tod_mod<T: Real>(epoch: Epoch) -> Matrix3<T> {
     let n: Nutation<T> = Nutation::at(epoch);
-    r1(-n.eps_true()) * r3(-n.dpsi) * r1(n.eps_mean)
+    lin3::mat_mul(
+        &lin3::mat_mul(&r1(-n.eps_true()), &r3(-n.dpsi)),
+        &r1(n.eps_mean),
+    )
 }
 
 /// True of date → J2000: `rot_i_tod = Pᵀ Nᵀ`.
@@ -207,7 +215,10 @@ pub fn rot_tod_mod<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// assert!((m * m.transpose() - nalgebra::Matrix3::identity()).norm() < 1e-12);
 /// ```
 pub fn rot_i_tod<T: Real>(epoch: Epoch) -> Matrix3<T> {
-    rot_mod_i::<T>(epoch).transpose() * rot_tod_mod::<T>(epoch).transpose()
+    lin3::mat_mul(
+        &lin3::transpose(&rot_mod_i::<T>(epoch)),
+        &lin3::transpose(&rot_tod_mod::<T>(epoch)),
+    )
 }
 
 /// ECEF → true of date: `R3(−GAST)` (polar motion neglected).
@@ -232,7 +243,7 @@ pub fn rot_tod_e<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// assert!((m * Vector3::z()).dot(&Vector3::z()) > (0.2_f64).to_radians().cos());
 /// ```
 pub fn rot_i_e<T: Real>(epoch: Epoch) -> Matrix3<T> {
-    rot_i_tod::<T>(epoch) * rot_tod_e::<T>(epoch)
+    lin3::mat_mul(&rot_i_tod::<T>(epoch), &rot_tod_e::<T>(epoch))
 }
 
 /// TEME → ECEF: `R3(GMST)` with the IAU 1982 GMST (Vallado §3.7.4; polar motion neglected).
@@ -270,7 +281,7 @@ pub fn rot_tod_teme<T: Real>(epoch: Epoch) -> Matrix3<T> {
 /// assert!((a - b).norm() < 1e-10); // the two paths agree (GMST ~3e6° in f64 resolves 1e-11 rad)
 /// ```
 pub fn rot_i_teme<T: Real>(epoch: Epoch) -> Matrix3<T> {
-    rot_i_tod::<T>(epoch) * rot_tod_teme::<T>(epoch)
+    lin3::mat_mul(&rot_i_tod::<T>(epoch), &rot_tod_teme::<T>(epoch))
 }
 
 #[cfg(test)]

@@ -176,7 +176,7 @@ impl<T: Real> IgrfCoeffs<T> {
             }
             let d0 = ROW_DAYS.get(k).copied().unwrap_or(first);
             let d1 = ROW_DAYS.get(k + 1).copied().unwrap_or(last);
-            let f = ((day - d0) as f64 + frac) / ((d1 - d0).max(1)) as f64;
+            let f = (day.saturating_sub(d0) as f64 + frac) / (d1.saturating_sub(d0).max(1)) as f64;
             (k, f, EpochValidity::Valid)
         };
         let out = self;

@@ -71,7 +71,7 @@ fn parse_decimal(s: &[u8]) -> Option<f64> {
         _ => (false, s),
     };
     let mut mant: u64 = 0;
-    let mut frac_digits = 0;
+    let mut frac_digits = 0_u32;
     let mut seen_point = false;
     for &c in body {
         match c {
@@ -80,9 +80,11 @@ fn parse_decimal(s: &[u8]) -> Option<f64> {
                 if mant >= (1 << 49) {
                     return None;
                 }
-                mant = mant * 10 + u64::from(c - b'0');
+                mant = mant
+                    .wrapping_mul(10)
+                    .wrapping_add(u64::from(c.wrapping_sub(b'0')));
                 if seen_point {
-                    frac_digits += 1;
+                    frac_digits = frac_digits.saturating_add(1);
                 }
             }
             b'.' if !seen_point => seen_point = true,
@@ -111,7 +113,9 @@ fn parse_uint(s: &[u8]) -> Option<u32> {
         if !c.is_ascii_digit() {
             return None;
         }
-        v = v * 10 + u32::from(c - b'0');
+        v = v
+            .wrapping_mul(10)
+            .wrapping_add(u32::from(c.wrapping_sub(b'0')));
     }
     Some(v)
 }
@@ -163,7 +167,7 @@ fn checksum_ok(line: &[u8]) -> bool {
             b'-' => 1,
             _ => 0,
         })
-        .sum();
+        .fold(0_u32, u32::wrapping_add);
     match line.get(68) {
         Some(c) if c.is_ascii_digit() => u32::from(c - b'0') == sum % 10,
         _ => false,
@@ -224,7 +228,11 @@ impl Tle {
             ));
         }
         let yy = parse_uint(cols(l1, 19, 20)).ok_or(err("line1.epoch_year", "00-99"))?;
-        let year = if yy < 57 { 2000 + yy } else { 1900 + yy } as i32;
+        let year = if yy < 57 {
+            2000 + yy
+        } else {
+            1900_u32.saturating_add(yy)
+        } as i32;
         let doy = parse_decimal(cols(l1, 21, 32))
             .ok_or(err("line1.epoch_day", "ddd.dddddddd, columns 21-32"))?;
         let epoch = Epoch::from_year_day_of_year(year, doy)

@@ -607,7 +607,10 @@ impl Sgp4 {
         let m = frames::rot_i_teme::<T>(epoch);
         let r = s.r_m.map(T::lit);
         let v = s.v_mps.map(T::lit);
-        Some((m * r, m * v))
+        Some((
+            crate::math::lin3::mat_vec(&m, &r),
+            crate::math::lin3::mat_vec(&m, &v),
+        ))
     }
 
     /// ECEF state at `epoch` (see [`super::orbit_source::teme_to_ecef`]).

@@ -112,9 +112,9 @@ pub fn sun_tod<T: Real>(epoch: Epoch) -> SunVector<T> {
 /// ```
 pub fn sun_j2000<T: Real>(epoch: Epoch) -> SunVector<T> {
     let s = sun_tod::<T>(epoch);
-    let u = frames::rot_i_tod::<T>(epoch) * s.u;
+    let u = crate::math::lin3::mat_vec(&frames::rot_i_tod::<T>(epoch), &s.u);
     // Renormalise: the rotation is orthonormal to rounding; keep |u| = 1 exactly in f32 use.
-    let n = u.norm();
+    let n = crate::math::vector::norm(&u);
     SunVector {
         u: if n > T::zero() { u / n } else { s.u },
         distance_m: s.distance_m,

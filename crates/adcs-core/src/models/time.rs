@@ -228,10 +228,15 @@ impl Epoch {
                 allowed: "[1, 367)",
             });
         }
-        let days = days_from_civil(year, 1, 1) - DAYS_1970_TO_2000;
+        let days = days_from_civil(year, 1, 1).saturating_sub(DAYS_1970_TO_2000);
         let whole = libm_floor(day_of_year);
         let frac_ns = round_f64((day_of_year - whole) * NS_PER_DAY as f64) as i64;
-        let ns = (days + whole as i64 - 1) * NS_PER_DAY + frac_ns - HALF_DAY_NS;
+        let ns = days
+            .saturating_add(whole as i64)
+            .saturating_sub(1)
+            .saturating_mul(NS_PER_DAY)
+            .saturating_add(frac_ns)
+            .saturating_sub(HALF_DAY_NS);
         Ok(Self { ns })
     }
 
