@@ -81,8 +81,10 @@ cp "$PROBE/target/$TARGET/release/adcs-fw-probe" "$ELF"
 echo "\`cargo build --release --features panic-never\` (in crates/adcs-fw-probe): links, so no panic path survives optimisation." >>"$CHECKS"
 
 # ---- 2b. supported build profiles: one panic-never flight image per profile ------------------------
-# The flight image links `app::step::<f32>` (every law it dispatches), the TLE parse and SGP4: what a
-# team's f32 application links. One cargo invocation per profile of crates/adcs-fw-probe/Cargo.toml
+# The flight image with the operations interfaces (`--features ops`: `app::step::<f32>` with every law it
+# dispatches, the TLE parse, SGP4, a telecommand frame decoded, the telemetry record encoded, a checkpoint
+# saved and restored): what a team's f32 application links. One cargo invocation per profile of
+# crates/adcs-fw-probe/Cargo.toml
 # (pn-<opt>[-nolto][-oc]), all in one target directory; each must link against the undefined panic
 # symbol. The table goes into the report.
 PROFILES_MD="$WORK/profiles.md"
@@ -99,7 +101,7 @@ for opt in s z 2 3; do
             [[ "$oc" == on ]] && prof+="-oc"
             say "panic-never flight image, profile $prof"
             t_start=$(date +%s)
-            if (cd "$PROBE" && cargo build -q --profile "$prof" --features panic-never,flight-image \
+            if (cd "$PROBE" && cargo build -q --profile "$prof" --features panic-never,ops \
                 --target-dir "$PROBE/target/profiles") >"$WORK/profile-$prof.log" 2>&1; then
                 result="links"
             else

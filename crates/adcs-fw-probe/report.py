@@ -442,8 +442,10 @@ def doc(a: argparse.Namespace) -> int:
     if a.profiles:
         md.append("## Supported build profiles\n")
         md.append(
-            "Each profile of `crates/adcs-fw-probe/Cargo.toml` links the flight image "
-            "(`--features panic-never,flight-image`: `app::step::<f32>`, the TLE parse, SGP4) with the "
+            "Each profile of `crates/adcs-fw-probe/Cargo.toml` links the flight image with the operations "
+            "interfaces (`--features panic-never,ops`: `app::step::<f32>`, the TLE parse, SGP4, a "
+            "telecommand frame decoded, the telemetry record encoded, a checkpoint saved and restored) "
+            "with the "
             "panic handler calling an undefined symbol, so a profile links only if no panic path "
             "survives. One codegen unit, `panic = \"abort\"`; with overflow checks on, libm alone is "
             "built without them (its own index arithmetic, not the flight software's).\n"

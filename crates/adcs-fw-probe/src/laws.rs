@@ -1103,10 +1103,36 @@ pub fn flight_main() -> u32 {
             input.r_i_m = Some(r);
             input.v_i_m_s = Some(v);
         }
-        core::hint::black_box(app::step(cfg, state, &input));
+        #[cfg(feature = "ops")]
+        {
+            input.telecommand =
+                app::telecommand::TcInput::from_frame(core::hint::black_box(&OPS_FRAME));
+        }
+        let out = app::step(cfg, state, &input);
+        #[cfg(feature = "ops")]
+        flight_ops(&out, state);
+        core::hint::black_box(out);
         n += 1;
     }
     n
+}
+
+/// A telecommand frame the `ops` image decodes every cycle (ClearMonitors, all three).
+#[cfg(feature = "ops")]
+static OPS_FRAME: [u8; 4] = [0x05, 0x07, 0x00, 0x00];
+
+/// The operations interfaces of the `ops` image: the telemetry record of the cycle, and a checkpoint
+/// saved and restored (in this frame; a flight build keeps it in a RAM region that survives reset).
+#[cfg(feature = "ops")]
+#[inline(never)]
+fn flight_ops(out: &adcs_core::app::FswOutput<f32>, state: &mut adcs_core::app::FswState<f32>) {
+    use adcs_core::app::{checkpoint, telemetry};
+    let mut tm = [0_u8; telemetry::TM_LEN];
+    telemetry::TmRecord::from_cycle(out, state).encode(&mut tm);
+    core::hint::black_box(&tm);
+    let mut img = [0_u8; checkpoint::CHECKPOINT_LEN];
+    checkpoint::save(state, &mut img);
+    core::hint::black_box(checkpoint::restore(core::hint::black_box(&img[..]), state));
 }
 
 /// The flight image's orbit source (its own frame, not stacked on `app::step`'s).

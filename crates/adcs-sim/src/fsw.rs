@@ -223,6 +223,7 @@ impl<T: Real> Flight<T> {
             truth: i.truth.map(|(q, w)| (q.cast::<T>(), c(&w))),
             rods_failed: i.rods_failed,
             rod_current_a: i.rod_current_a.map(|c| c.cast::<T>()),
+            telecommand: app::telecommand::TcInput::None,
         };
         let out = app::step(cfg, st, &input);
         let k = &out.knowledge;

@@ -17,7 +17,6 @@
 use super::fdir::Samples;
 use super::{FswInput, FswParams, FswState, Knowledge, RateSource};
 use crate::Real;
-use crate::estimation::gyro_monitor::GyroFault;
 use crate::estimation::mekf::{self, MEKF_MAX_VECTORS, MekfInput, MekfStatus};
 use crate::estimation::observation::VectorObservation;
 use crate::estimation::triad;
@@ -30,7 +29,7 @@ pub(super) fn knowledge<T: Real>(
     st: &mut FswState<T>,
     input: &FswInput<T>,
     s: &Samples<T>,
-    gyro_fault: GyroFault,
+    gyro_failed: bool,
     b_ref_i: Option<Vector3<T>>,
     sun_i: Vector3<T>,
 ) -> (Knowledge<T>, MekfStatus) {
@@ -69,7 +68,7 @@ pub(super) fn knowledge<T: Real>(
         return (k, MekfStatus::default());
     }
     // The raw gyro is what the cycle would use (not replaced by a substitute) and it is saturated.
-    let rate_over_range = s.gyro_beyond_range && gyro_fault == GyroFault::None;
+    let rate_over_range = s.gyro_beyond_range && !gyro_failed;
     // Beyond the gyro's range the filter has no rate to propagate with (holding the last one would
     // propagate an attitude known to be wrong): it restarts from TRIAD every such cycle, so the attitude
     // is TRIAD's snapshot, flagged not valid, and the filter starts afresh (P0, zero bias) from the last
@@ -102,7 +101,7 @@ pub(super) fn knowledge<T: Real>(
         },
     );
     let initialized = out.status.initialized;
-    let rate_source = match (gyro_b.is_some(), gyro_fault != GyroFault::None) {
+    let rate_source = match (gyro_b.is_some(), gyro_failed) {
         (true, false) => RateSource::Gyro,
         (true, true) => RateSource::Substitute,
         _ if rate_over_range => RateSource::OverRange,

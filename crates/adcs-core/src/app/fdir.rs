@@ -102,8 +102,13 @@ pub(super) fn gyro<T: Real>(
     p: &FswParams<T>,
     st: &mut FswState<T>,
     s: &mut Samples<T>,
+    declared_failed: bool,
 ) -> GyroFault {
     let Some(m) = &p.gyro_monitor else {
+        // No monitor, no substitute: a gyro declared failed leaves no rate.
+        if declared_failed {
+            s.gyro_b = None;
+        }
         return GyroFault::None;
     };
     let out = gyro_monitor::step(
@@ -118,7 +123,7 @@ pub(super) fn gyro<T: Real>(
             over_range: s.gyro_beyond_range,
         },
     );
-    if out.failed {
+    if out.failed || declared_failed {
         s.gyro_b = out.substitute_rate_b_rad_s;
     }
     // The bias the filter estimated belongs to the failed gyro: restart it (and the covariance) for the

@@ -56,14 +56,21 @@ use crate::guidance::replan::{ReplanConfig, ReplanState};
 use crate::math::vector::all_finite;
 use crate::models::igrf::IgrfCoeffs;
 use crate::models::time::Epoch;
-use crate::modes::{ModeCommand, ModeConfig, ModeState, ModeStatus};
+use crate::modes::{ActiveLaw, Mode, ModeCommand, ModeConfig, ModeState, ModeStatus};
 use nalgebra::{UnitQuaternion, Vector3};
+use telecommand::Sensor;
 
+pub mod checkpoint;
+pub mod crc;
 mod determination;
 mod example;
 mod fdir;
 mod laws;
+#[cfg(test)]
+mod ops_tests;
 mod references;
+pub mod telecommand;
+pub mod telemetry;
 
 pub use example::example_params;
 pub use laws::trajectory_frame;
@@ -249,6 +256,13 @@ pub struct FswState<T: Real> {
     sun_countdown: u32,
     /// Cycles run.
     pub cycles: u64,
+    /// Ground overrides (inhibited modes, declared failures, disabled sensors) and the last
+    /// telecommand's acknowledgement.
+    pub ground: telecommand::GroundState,
+    /// Outcome of the last checkpoint restore (telemetry).
+    pub restore: checkpoint::RestoreStatus,
+    /// Epoch of the IGRF coefficient set `igrf_coeffs` (recomputed from it on a restore).
+    igrf_coeffs_epoch: Epoch,
 }
 
 impl<T: Real> Default for FswState<T> {
@@ -275,6 +289,9 @@ impl<T: Real> Default for FswState<T> {
             sun_valid: false,
             sun_countdown: 0,
             cycles: 0,
+            ground: telecommand::GroundState::default(),
+            restore: checkpoint::RestoreStatus::Cold,
+            igrf_coeffs_epoch: Epoch::J2000_UTC,
         }
     }
 }
@@ -324,6 +341,8 @@ pub struct FswInput<T: Real> {
     /// Coil currents sensed while the rods were driven at the previous cycle's dipole, A (for the rod
     /// monitor); `None` if not read.
     pub rod_current_a: Option<Vector3<T>>,
+    /// Ground telecommand of this cycle ([`telecommand`]), applied before screening.
+    pub telecommand: telecommand::TcInput,
 }
 
 impl<T: Real> FswInput<T> {
@@ -352,6 +371,7 @@ impl<T: Real> FswInput<T> {
             truth: None,
             rods_failed: [false; 3],
             rod_current_a: None,
+            telecommand: telecommand::TcInput::None,
         }
     }
 }
@@ -451,13 +471,25 @@ pub fn step<T: Real>(
 ) -> FswOutput<T> {
     let p = &cfg.p;
     st.cycles = st.cycles.saturating_add(1);
+    telecommand::apply(p, st, &input.telecommand);
+    let g = st.ground;
     let mut samples = fdir::screen(p, input);
+    ground_screen(&g, &mut samples);
     let b_ref_i = references::field(p, st, input.epoch, samples.r_i);
-    let mag_fault = fdir::magnetometer(p, st, &mut samples, b_ref_i);
-    let gyro_fault = fdir::gyro(p, st, &mut samples);
+    let mag_fault = if g.is_disabled(Sensor::Magnetometer) {
+        st.mag_monitor.fault()
+    } else {
+        fdir::magnetometer(p, st, &mut samples, b_ref_i)
+    };
+    let gyro_fault = if g.is_disabled(Sensor::Gyro) {
+        st.gyro_monitor.fault()
+    } else {
+        fdir::gyro(p, st, &mut samples, g.failed(Sensor::Gyro))
+    };
+    let gyro_failed = gyro_fault != GyroFault::None || g.failed(Sensor::Gyro);
     let sun_i = references::sun_direction(p, st, input.epoch);
     let (knowledge, mekf_status) =
-        determination::knowledge(p, st, input, &samples, gyro_fault, b_ref_i, sun_i);
+        determination::knowledge(p, st, input, &samples, gyro_failed, b_ref_i, sun_i);
     // Sun in body axes: the sensor, else the model through the estimate.
     let sun_model_b = knowledge.q_ib.inverse() * sun_i;
     let (sun_b, sun_valid) = match samples.sun_b {
@@ -465,18 +497,35 @@ pub fn step<T: Real>(
         None => (sun_model_b, knowledge.attitude_valid),
     };
     let mag = MagSample::from_option(samples.mag_b);
-    let rods_failed = fdir::rods(p, st, input);
-    let mode = laws::select_mode(
+    let mut rods_failed = fdir::rods(p, st, input);
+    for (f, d) in rods_failed.iter_mut().zip(g.rods_failed()) {
+        *f |= d;
+    }
+    let modes_before = st.modes;
+    let mut mode = laws::select_mode(
         p,
         st,
         &knowledge,
         samples.sun_b,
         sun_model_b,
         mag.valid,
-        mag_fault != MagFault::None,
+        mag_fault != MagFault::None || g.failed(Sensor::Magnetometer),
         rods_failed,
         input.command,
     );
+    // An inhibited mode is never entered (SAFE cannot be inhibited): the transition is undone.
+    if mode.transitioned && mode.mode != Mode::Safe && g.inhibits(mode.mode) {
+        st.modes = modes_before;
+        mode = ModeStatus {
+            mode: modes_before.mode,
+            previous: modes_before.previous,
+            reason: modes_before.reason,
+            transitioned: false,
+            command_rejected: mode.command_rejected || input.command != ModeCommand::None,
+            faults: mode.faults,
+            law: ActiveLaw::for_mode(modes_before.mode, rods_failed == [true; 3]),
+        };
+    }
     let law_input = laws::LawInput {
         knowledge,
         mag,
@@ -498,7 +547,7 @@ pub fn step<T: Real>(
             Vector3::zeros()
         },
         mode,
-        law_status: match (gyro_fault == GyroFault::None, knowledge.rate_source) {
+        law_status: match (!gyro_failed, knowledge.rate_source) {
             (false, _) => cmd.status | Status::SENSOR_FAILED,
             (true, RateSource::OverRange) => cmd.status | Status::RATE_OVER_RANGE,
             (true, _) => cmd.status,
@@ -510,6 +559,22 @@ pub fn step<T: Real>(
         rods_failed,
         mag_fault,
         gyro_fault,
+    }
+}
+
+/// Drops the samples of sensors the ground disabled or declared failed (a declared-failed gyro's sample
+/// stays: its monitor keeps judging it, and the substitute replaces its rate in `fdir::gyro`).
+fn ground_screen<T: Real>(g: &telecommand::GroundState, s: &mut fdir::Samples<T>) {
+    if g.is_disabled(Sensor::Magnetometer) || g.failed(Sensor::Magnetometer) {
+        s.mag_b = None;
+    }
+    if g.is_disabled(Sensor::SunSensor) || g.failed(Sensor::SunSensor) {
+        s.sun_b = None;
+    }
+    if g.is_disabled(Sensor::Gyro) {
+        s.gyro_raw = None;
+        s.gyro_b = None;
+        s.gyro_beyond_range = false;
     }
 }
 

@@ -41,6 +41,7 @@ pub(super) fn field<T: Real>(
     if st.igrf_countdown == 0 || !st.b_ref_valid {
         if st.igrf_coeffs_countdown == 0 {
             st.igrf_coeffs.update_at(epoch);
+            st.igrf_coeffs_epoch = epoch;
             st.igrf_coeffs_countdown = IGRF_COEFFS_PERIOD;
         }
         st.igrf_coeffs_countdown -= 1;

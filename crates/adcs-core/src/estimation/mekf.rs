@@ -832,6 +832,46 @@ pub struct MekfStatus {
     pub reinflated: bool,
 }
 
+impl MekfStatus {
+    /// Packed form for telemetry: bit 0 `initialized`, 1 `initialized_now`, 2 `gyro_invalid`, 3
+    /// `reset`, 4 `reinflated`; bits 8-11 `used`, 12-15 `rejected`, 16-19 `invalid` (each at most
+    /// [`MEKF_MAX_VECTORS`], saturated at 15).
+    ///
+    /// ```
+    /// use adcs_core::estimation::mekf::MekfStatus;
+    /// let s = MekfStatus { initialized: true, used: 2, rejected: 1, ..MekfStatus::default() };
+    /// assert_eq!(s.word(), 0x0000_1201);
+    /// assert_eq!(MekfStatus::from_word(s.word()), s);
+    /// ```
+    pub fn word(&self) -> u32 {
+        let n = |x: u8| u32::from(x.min(15));
+        u32::from(self.initialized)
+            | (u32::from(self.initialized_now) << 1)
+            | (u32::from(self.gyro_invalid) << 2)
+            | (u32::from(self.reset) << 3)
+            | (u32::from(self.reinflated) << 4)
+            | (n(self.used) << 8)
+            | (n(self.rejected) << 12)
+            | (n(self.invalid) << 16)
+    }
+
+    /// Unpacks [`MekfStatus::word`] (bits outside the layout are ignored).
+    pub fn from_word(w: u32) -> Self {
+        let bit = |k: u32| (w >> k) & 1 == 1;
+        let nib = |k: u32| ((w >> k) & 0xF) as u8;
+        Self {
+            initialized: bit(0),
+            initialized_now: bit(1),
+            gyro_invalid: bit(2),
+            reset: bit(3),
+            reinflated: bit(4),
+            used: nib(8),
+            rejected: nib(12),
+            invalid: nib(16),
+        }
+    }
+}
+
 /// Estimate after one [`step`]; always finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MekfOutput<T: Real> {
