@@ -57,5 +57,8 @@ pub mod models;
 pub mod modes;
 pub mod sample;
 
+/// nalgebra, whose types (`Vector3`, `UnitQuaternion`, `Matrix3`) are in the public API.
+pub use nalgebra;
+
 pub use error::ConfigError;
 pub use math::scalar::Real;
