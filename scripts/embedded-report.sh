@@ -94,9 +94,9 @@ PROFILES_MD="$WORK/profiles.md"
 } >"$PROFILES_MD"
 profiles_t0=$(date +%s)
 # Gated: the profiles whose panic-never link has been shown. Listed, not gated: the rest of the matrix
-# (no LTO with overflow checks keeps a panic path, igrf.rs `degree + 1 - n0` and core::fmt; the z/2/3
+# (no LTO with overflow checks keeps a panic path, igrf.rs `degree + 1 - n0` and core::fmt; z-oc, 2, 3
 # variants are not yet shown with the operations interfaces linked).
-GATED="pn-s pn-s-oc pn-s-nolto"
+GATED="pn-s pn-s-oc pn-s-nolto pn-z"
 for opt in s z 2 3; do
     for lto in fat off; do
         for oc in off on; do

@@ -521,8 +521,10 @@ mod tests {
     /// Every refusal reason, and the state left cold after each.
     #[test]
     fn bad_images_are_refused_and_start_cold() {
-        let mut st = FswState::<f32>::default();
-        st.cycles = 42;
+        let mut st = FswState::<f32> {
+            cycles: 42,
+            ..FswState::default()
+        };
         st.ground.inhibited = 0x10;
         let mut img = [0_u8; CHECKPOINT_LEN];
         save(&st, &mut img);

@@ -35,7 +35,7 @@ impl Tumble {
 
     fn next(&mut self) -> FswInput<f64> {
         self.q *= crate::math::propagate::exp_rotation(&(self.w * 0.1));
-        let s = if self.k % 2 == 0 { 1.0 } else { -1.0 };
+        let s = if self.k.is_multiple_of(2) { 1.0 } else { -1.0 };
         let gyro = if self.k < self.gyro_dies_at {
             self.w
         } else {
