@@ -26,6 +26,7 @@ use adcs_core::estimation::{
 use adcs_core::guidance::inverse_dynamics::{GgAeroModel, InverseDynamicsConfig};
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic};
 use adcs_core::guidance::{fourier, inverse_dynamics, replan};
+use adcs_core::math::lin3;
 use adcs_core::models::orbit_source::Tle;
 use adcs_core::models::time::Epoch;
 use adcs_core::models::{eclipse, frames, igrf, sun};
@@ -1102,10 +1103,36 @@ pub fn flight_main() -> u32 {
             input.r_i_m = Some(r);
             input.v_i_m_s = Some(v);
         }
-        core::hint::black_box(app::step(cfg, state, &input));
+        #[cfg(feature = "ops")]
+        {
+            input.telecommand =
+                app::telecommand::TcInput::from_frame(core::hint::black_box(&OPS_FRAME));
+        }
+        let out = app::step(cfg, state, &input);
+        #[cfg(feature = "ops")]
+        flight_ops(&out, state);
+        core::hint::black_box(out);
         n += 1;
     }
     n
+}
+
+/// A telecommand frame the `ops` image decodes every cycle (ClearMonitors, all three).
+#[cfg(feature = "ops")]
+static OPS_FRAME: [u8; 4] = [0x05, 0x07, 0x00, 0x00];
+
+/// The operations interfaces of the `ops` image: the telemetry record of the cycle, and a checkpoint
+/// saved and restored (in this frame; a flight build keeps it in a RAM region that survives reset).
+#[cfg(feature = "ops")]
+#[inline(never)]
+fn flight_ops(out: &adcs_core::app::FswOutput<f32>, state: &mut adcs_core::app::FswState<f32>) {
+    use adcs_core::app::{checkpoint, telemetry};
+    let mut tm = [0_u8; telemetry::TM_LEN];
+    telemetry::TmRecord::from_cycle(out, state).encode(&mut tm);
+    core::hint::black_box(&tm);
+    let mut img = [0_u8; checkpoint::CHECKPOINT_LEN];
+    checkpoint::save(state, &mut img);
+    core::hint::black_box(checkpoint::restore(core::hint::black_box(&img[..]), state));
 }
 
 /// The flight image's orbit source (its own frame, not stacked on `app::step`'s).
@@ -1217,8 +1244,8 @@ fn cycle_inputs<T: Scalar>() -> Option<(
     // Measurements consistent with the onboard models at the start epoch.
     let (coeffs, _) = igrf::IgrfCoeffs::<T>::at(epoch);
     let rot_ie = frames::rot_i_e::<T>(epoch);
-    let (b_e, _) = igrf::field_ecef_with(&coeffs, &(rot_ie.transpose() * r_i), 10);
-    let mag_b = q.inverse() * (rot_ie * b_e);
+    let (b_e, _) = igrf::field_ecef_with(&coeffs, &lin3::mat_tr_vec(&rot_ie, &r_i), 10);
+    let mag_b = q.inverse() * lin3::mat_vec(&rot_ie, &b_e);
     let sun_b = q.inverse() * sun::sun_j2000::<T>(epoch).u;
     let gyro_pointing = lit3(1e-4, -2e-4, 5e-5);
     // Coil currents not read in these cases (the rod monitor's step is timed on its own).
