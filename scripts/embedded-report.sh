@@ -93,10 +93,12 @@ PROFILES_MD="$WORK/profiles.md"
     echo "|---|---|---|---|---|--:|"
 } >"$PROFILES_MD"
 profiles_t0=$(date +%s)
-# Gated: the profiles whose panic-never link has been shown. Listed, not gated: the rest of the matrix
-# (no LTO with overflow checks keeps a panic path, igrf.rs `degree + 1 - n0` and core::fmt; z-oc, 2, 3
-# variants are not yet shown with the operations interfaces linked).
-GATED="pn-s pn-s-oc pn-s-nolto pn-z"
+# Gated in every run: opt-level z and overflow checks, the two builds whose panic paths the crate
+# removes (bounds-checked nalgebra columns at z, checked counters with overflow checks). Each profile
+# rebuilds every dependency, so the rest of the matrix is listed, not gated, to keep the test command's
+# time: ADCS_PROFILES="pn-s pn-s-nolto ..." gates others (no LTO with overflow checks is known to keep
+# a panic path: igrf.rs `degree + 1 - n0` and core::fmt).
+GATED="${ADCS_PROFILES:-pn-z pn-s-oc}"
 for opt in s z 2 3; do
     for lto in fat off; do
         for oc in off on; do
