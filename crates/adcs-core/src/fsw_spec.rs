@@ -1,6 +1,7 @@
 //! The flight configuration policy: from the spacecraft's sensor and actuator specifications
-//! ([`FswSpec`], plain numbers, SI units) to the parameters of the flight cycle ([`FswParams`]) and of the
-//! coarse-sun-sensor processing ([`CssSetup`]).
+//! ([`FswSpec`], plain numbers, SI units) to the flight cycle's parameter table ([`param_table`], a
+//! [`ParamTable`]; its sub-configurations by [`fsw_params`]) and to the coarse-sun-sensor processing
+//! ([`CssSetup`]).
 //!
 //! One mapping for every user of the flight code (simulator, firmware, Python), so that a threshold is
 //! derived from a sensor's datasheet in one place. The derivations:
@@ -28,17 +29,12 @@
 
 use crate::ConfigError;
 use crate::Real;
-use crate::actuation::dipole::DipoleConfig;
-use crate::actuation::rod_monitor::RodMonitorConfig;
-use crate::app::{FswParams, SunPointingLaw};
-use crate::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
+use crate::app::FswParams;
+use crate::control::{bdot, safe_sun_spin, sun_pointing_seed_b};
 use crate::estimation::css::{CssConfig, CssThresholds};
-use crate::estimation::gyro_monitor::GyroMonitorConfig;
-use crate::estimation::mag_monitor::MagMonitorConfig;
-use crate::estimation::{mekf, triad::TriadConfig};
 use crate::guidance::replan::ReplanVariant;
-use crate::modes::{ModeConfig, ModeParams};
-use nalgebra::{ComplexField, Matrix3, Vector3};
+use crate::params::{P, ParamTable, Refusal, TableError};
+use nalgebra::{ComplexField, Vector3};
 
 /// Lit threshold of the coarse sun sensors, fraction of the full-Sun current: a face below it is unlit.
 pub const CSS_LIT_THRESHOLD: f64 = 0.05;
@@ -168,6 +164,8 @@ pub enum FswPart {
     MagMonitor,
     /// Coarse sun sensors (`css_noise`).
     Css,
+    /// The parameter table as a whole (the cycle period, the sensor alignments).
+    Table,
 }
 
 /// A specification the flight code cannot be configured from: the part and the law's own error.
@@ -177,16 +175,25 @@ pub struct FswSpecError {
     pub part: FswPart,
     /// Its constructor's error (naming the field and its range).
     pub source: ConfigError,
+    /// The parameter-table entry refused, with its value and range, when that is the cause.
+    pub refusal: Option<Refusal>,
 }
 
 impl core::fmt::Display for FswSpecError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, "{:?}: {}", self.part, self.source)
+        match &self.refusal {
+            Some(r) => write!(f, "{:?}: {r}", self.part),
+            None => write!(f, "{:?}: {}", self.part, self.source),
+        }
     }
 }
 
 fn part(part: FswPart) -> impl Fn(ConfigError) -> FswSpecError {
-    move |source| FswSpecError { part, source }
+    move |source| FswSpecError {
+        part,
+        source,
+        refusal: None,
+    }
 }
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
@@ -274,6 +281,7 @@ pub fn css_setup<T: Real>(spec: &FswSpec) -> Result<CssSetup<T>, FswSpecError> {
                 field: "css_noise",
                 allowed: "[0, 0.5]",
             },
+            refusal: None,
         });
     }
     Ok(CssSetup {
@@ -282,212 +290,290 @@ pub fn css_setup<T: Real>(spec: &FswSpec) -> Result<CssSetup<T>, FswSpecError> {
     })
 }
 
-/// The flight cycle's parameters from a specification, in the flight scalar `T`.
-pub fn fsw_params<T: Real>(spec: &FswSpec) -> Result<FswParams<T>, FswSpecError> {
-    let l = T::lit;
-    let dt = 1.0 / spec.rate_hz;
-    let orbit_rate_rad_s = spec.orbit_rate_rad_s;
-    let j = spec.inertia_kgm2;
-    let jv = Vector3::new(l(j[0]), l(j[1]), l(j[2]));
-    let max_m = spec.max_dipole_am2;
-    let alloc = DipoleConfig::new(Vector3::new(l(max_m[0]), l(max_m[1]), l(max_m[2])), l(1e-7))
-        .map_err(part(FswPart::Dipole))?;
-    let s = spec;
-    let mekf = mekf::MekfConfig::new(mekf::MekfParams {
-        dt_s: l(dt),
-        arw_rad_sqrt_s: l(s.gyro_arw_rad_sqrt_s.max(1e-7)),
-        rrw_rad_s_sqrt_s: l(s.gyro_rrw_rad_s_sqrt_s.max(1e-8)),
-        p0_att_rad: l(0.5),
-        p0_bias_rad_s: l(0.01),
-        gate_nis: l(13.8),
-        max_cov_trace: l(10.0),
-        max_bias_rad_s: l(0.05),
-        gyro_range_rad_s: l(5.0),
-        max_consecutive_rejections: 10,
+/// Sets one table entry, a refusal becoming the error of `part`.
+fn put(t: &mut ParamTable, part: FswPart, p: P, value: f64) -> Result<(), FswSpecError> {
+    t.set(p as u16, value).map_err(|r| FswSpecError {
+        part,
+        source: ConfigError::OutOfRange {
+            field: crate::params::INFO.get(p as usize).map_or("?", |i| i.name),
+            allowed: "its range in the parameter table (crates/adcs-core/README.md)",
+        },
+        refusal: Some(r),
     })
-    .map_err(part(FswPart::Mekf))?;
+}
+
+/// Sets three consecutive table entries from `first`.
+fn put3(t: &mut ParamTable, part: FswPart, first: P, v: [f64; 3]) -> Result<(), FswSpecError> {
+    for (k, x) in [0_u16, 1, 2].into_iter().zip(v) {
+        let id = (first as u16).saturating_add(k);
+        t.set(id, x).map_err(|r| FswSpecError {
+            part,
+            source: ConfigError::OutOfRange {
+                field: crate::params::INFO
+                    .get(usize::from(id))
+                    .map_or("?", |i| i.name),
+                allowed: "its range in the parameter table (crates/adcs-core/README.md)",
+            },
+            refusal: Some(r),
+        })?;
+    }
+    Ok(())
+}
+
+/// The flight cycle's parameter table from a specification (the derivations of the module doc). Every
+/// entry the specification does not set keeps its [`ParamTable::DEFAULT`] value (the sensor alignments
+/// are the identity and the rod scale factors 1).
+pub fn param_table(spec: &FswSpec) -> Result<ParamTable, FswSpecError> {
+    use FswPart as F;
+    let mut t = ParamTable::DEFAULT;
+    let s = spec;
+    let dt = 1.0 / s.rate_hz;
+    put(&mut t, F::Mekf, P::CycleDtS, dt)?;
+    put(&mut t, F::Mekf, P::IgrfDegree, s.igrf_degree as f64)?;
+    // IGRF once per second, at least once per cycle.
+    put(
+        &mut t,
+        F::Mekf,
+        P::IgrfPeriodS,
+        round(s.rate_hz).max(1.0) * dt,
+    )?;
+    let j = s.inertia_kgm2;
+    put3(&mut t, F::Dipole, P::RodMaxDipoleXAm2, s.max_dipole_am2)?;
+    put(&mut t, F::Dipole, P::DipoleMinFieldT, 1e-7)?;
+    put3(&mut t, F::InverseDynamics, P::InertiaXKgm2, j)?;
+    put(
+        &mut t,
+        F::InverseDynamics,
+        P::OrbitRateRadS,
+        s.orbit_rate_rad_s,
+    )?;
+    let mekf = [
+        (P::MekfArwRadSqrtS, s.gyro_arw_rad_sqrt_s.max(1e-7)),
+        (P::MekfRrwRadSSqrtS, s.gyro_rrw_rad_s_sqrt_s.max(1e-8)),
+        (P::MekfP0AttRad, 0.5),
+        (P::MekfP0BiasRadS, 0.01),
+        (P::MekfGateNis, 13.8),
+        (P::MekfMaxCovTrace, 10.0),
+        (P::MekfMaxBiasRadS, 0.05),
+        (P::GyroRangeRadS, 5.0),
+        (P::MekfMaxConsecutiveRejections, 10.0),
+    ];
+    for (p, v) in mekf {
+        put(&mut t, F::Mekf, p, v)?;
+    }
     // Direction noise of the magnetometer on a ~25 µT field, plus the on-board model error (degree
-    // `fsw.igrf_degree` against the truth's 13: a few tens of nT) and time-sharing residuals.
-    let mag_sigma = sqrt(sq(s.mag_noise_t / 25e-6) + sq(0.004));
-    let j_min = j[0].min(j[1]).min(j[2]);
-    let gain = if let Some(g) = spec.bdot_gain_nms {
+    // `igrf_degree` against the truth's 13: a few tens of nT) and time-sharing residuals.
+    put(
+        &mut t,
+        F::Mekf,
+        P::MagSigmaRad,
+        sqrt(sq(s.mag_noise_t / 25e-6) + sq(0.004)),
+    )?;
+    put(&mut t, F::Mekf, P::SunSigmaRad, 0.02)?;
+    put(&mut t, F::Triad, P::TriadMinSeparationRad, 0.1)?;
+    put(&mut t, F::Triad, P::TriadMinNorm, 1e-12)?;
+    let gain = if let Some(g) = s.bdot_gain_nms {
         g
     } else {
         // Avanzini & Giulietti: ξ_m, the inclination to the geomagnetic equator, ≈ orbit inclination.
-        bdot::avanzini_giulietti_gain(orbit_rate_rad_s, spec.orbit_inclination_rad, j_min)
-            .map_err(part(FswPart::BdotGain))?
+        let j_min = j[0].min(j[1]).min(j[2]);
+        bdot::avanzini_giulietti_gain(s.orbit_rate_rad_s, s.orbit_inclination_rad, j_min)
+            .map_err(part(F::BdotGain))?
     };
-    let diff = bdot::DifferentiatorConfig::new(l(dt), l(3.0 * dt), 3)
-        .map_err(part(FswPart::BdotFilter))?;
-    let bdot_cfg = bdot::BdotConfig::new(l(gain), alloc, diff).map_err(part(FswPart::Bdot))?;
-    let (axis, axis_b) = (spec.spin_axis, axis_vector(spec.spin_axis));
-    let spin_rate = spec.spin_rate_rad_s;
-    let spin =
-        safe_sun_spin::SafeSunSpinConfig::new(jv, axis, l(spin_rate), l(5e-3), l(5e-4), alloc)
-            .map_err(part(FswPart::Spin))?;
-    let (law, seed_b) = match spec.sun_pointing {
+    put(&mut t, F::Bdot, P::BdotGainNms, gain)?;
+    put(&mut t, F::BdotFilter, P::BdotFilterTauS, 3.0 * dt)?;
+    put(&mut t, F::BdotFilter, P::BdotMaxGapSamples, 3.0)?;
+    let axis = match s.spin_axis {
+        safe_sun_spin::Axis::X => 0.0,
+        safe_sun_spin::Axis::Y => 1.0,
+        safe_sun_spin::Axis::Z => 2.0,
+    };
+    put(&mut t, F::Spin, P::SpinAxis, axis)?;
+    put(&mut t, F::Spin, P::SpinRateRadS, s.spin_rate_rad_s)?;
+    put(&mut t, F::Spin, P::SpinKnPerS, 5e-3)?;
+    put(&mut t, F::Spin, P::SpinKpPerS, 5e-4)?;
+    match s.sun_pointing {
         SunPointingSpec::SeedB { law, xi_per_s } => {
-            // Seed B's λ = I1/I3, μ = (I2 − I3)/I1.
-            let lambda = j[0] / j[2];
-            let mu = (j[1] - j[2]) / j[0];
-            let c = sun_pointing_seed_b::SunPointingConfig::new(
-                l(lambda),
-                l(mu),
-                l(xi_per_s),
-                l(j[0]),
-                law,
-                alloc,
-            )
-            .map_err(part(FswPart::SeedB))?;
-            (SunPointingLaw::SeedB, Some(c))
-        }
-        SunPointingSpec::Spin => (SunPointingLaw::Spin, None),
-    };
-    let pointing_axis = if law == SunPointingLaw::SeedB {
-        Vector3::y()
-    } else {
-        axis_b
-    };
-    let exit = spec.detumble_exit_rad_s;
-    // Re-enter detumbling only well above the Sun-spin rate: the spin law itself runs at `spin_rate`.
-    let enter = (3.0 * exit).max(2.0 * spin_rate + exit);
-    let modes = ModeConfig::new(&ModeParams {
-        dt_s: l(dt),
-        exit_rate_rad_s: l(exit),
-        enter_rate_rad_s: l(enter),
-        calm_s: l(spec.detumble_calm_s),
-        tumble_s: l(30.0),
-        acquire_angle_rad: l(20f64.to_radians()),
-        lost_angle_rad: l(40f64.to_radians()),
-        acquire_s: l(120.0),
-        fault_s: l(5.0),
-        recover_s: l(0.0),
-    })
-    .and_then(|m| m.with_pointing_axis(pointing_axis.cast::<T>()))
-    .map_err(part(FswPart::Modes))?;
-    let inertia = Matrix3::from_diagonal(&jv);
-    let gains = quaternion_feedback::PdGains::design(
-        &jv,
-        &Vector3::repeat(l(0.02)),
-        &Vector3::repeat(l(0.9)),
-    )
-    .map_err(part(FswPart::TrackingGains))?;
-    let tracking =
-        quaternion_feedback::TrackingConfig::new(inertia, gains, Vector3::repeat(l(1e-3)), l(dt))
-            .map_err(part(FswPart::Tracking))?;
-    let rate_hz_steps = round(spec.rate_hz).max(1.0) as u32;
-    let replan = match (spec.reorientation, spec.torque_limit_nm) {
-        (Some(r), Some(lim)) => {
-            let q = r.target_q_ob_wxyz;
-            use crate::guidance::{
-                inverse_dynamics::InverseDynamicsConfig, quintic::BoundaryState, replan,
+            let k = match law {
+                sun_pointing_seed_b::SeedBLaw::Law9 => 1.0,
+                sun_pointing_seed_b::SeedBLaw::Law10 => 2.0,
             };
-            let target = crate::math::quat::from_wxyz(l(q[0]), l(q[1]), l(q[2]), l(q[3])).ok_or(
-                FswSpecError {
-                    part: FswPart::Target,
-                    source: ConfigError::NonFinite("target"),
-                },
-            )?;
-            let lim = Vector3::new(l(lim[0]), l(lim[1]), l(lim[2]));
-            let hold_gains = quaternion_feedback::PdGains::design(
-                &jv,
-                &Vector3::repeat(l(0.1)),
-                &Vector3::repeat(l(0.9)),
-            )
-            .map_err(part(FswPart::HoldGains))?;
-            let hold = quaternion_feedback::TrackingConfig::new(inertia, hold_gains, lim, l(dt))
-                .map_err(part(FswPart::Hold))?;
-            let cfg = replan::ReplanConfig::new(&replan::ReplanParams {
-                variant: r.variant,
-                start_acceleration: replan::StartAcceleration::PreviousProgram,
-                n_skv: r.n_skv,
-                duration_s: l(r.manoeuvre_s),
-                dt_s: l(dt),
-                target: BoundaryState::at_rest(target),
-                handover_remaining_s: l(r.handover_s),
-                dynamics: InverseDynamicsConfig::new(jv, l(orbit_rate_rad_s))
-                    .map_err(part(FswPart::InverseDynamics))?,
-                hold,
-                max_torque_b_nm: lim,
-            })
-            .map_err(part(FswPart::Replan))?;
-            Some(cfg)
+            put(&mut t, F::SeedB, P::SunPointingLaw, k)?;
+            put(&mut t, F::SeedB, P::SeedBXiPerS, xi_per_s)?;
         }
-        _ => None,
-    };
-    let p = FswParams {
-        dt_s: l(dt),
-        mekf,
-        triad: TriadConfig::new(l(0.1), l(1e-12)).map_err(part(FswPart::Triad))?,
-        mag_sigma_rad: l(mag_sigma),
-        sun_sigma_rad: l(0.02),
-        modes,
-        bdot: bdot_cfg,
-        spin,
-        sun_pointing_law: law,
-        seed_b,
-        tracking,
-        dipole: alloc,
-        replan,
-        igrf_degree: spec.igrf_degree,
-        igrf_period_steps: rate_hz_steps,
-        rod_monitor: if spec.rod_monitor {
-            // τ_abs: 5 % of the smallest rod's full current (0.005 A for detumble-3u's 0.1 A rods, 5σ of
-            // the default 1 mA sense noise); τ_rel 10 %; persistence 1 s, at least 3 cycles.
-            let k = spec.rod_am2_per_a;
-            let i_full = max_m.iter().fold(f64::INFINITY, |a, m| a.min(m / k));
-            let persistence = ceil(spec.rate_hz).clamp(3.0, 10_000.0) as u16;
-            Some(
-                RodMonitorConfig::new(Vector3::repeat(l(k)), l(0.05 * i_full), l(0.1), persistence)
-                    .map_err(part(FswPart::RodMonitor))?,
-            )
-        } else {
-            None
+        SunPointingSpec::Spin => put(&mut t, F::SeedB, P::SunPointingLaw, 0.0)?,
+    }
+    let exit = s.detumble_exit_rad_s;
+    // Re-enter detumbling only well above the Sun-spin rate: the spin law itself runs at that rate.
+    let enter = (3.0 * exit).max(2.0 * s.spin_rate_rad_s + exit);
+    let modes = [
+        (P::DetumbleExitRadS, exit),
+        (P::DetumbleEnterRadS, enter),
+        (P::DetumbleCalmS, s.detumble_calm_s),
+        (P::TumbleS, 30.0),
+        (P::SunAcquireAngleRad, 20f64.to_radians()),
+        (P::SunLostAngleRad, 40f64.to_radians()),
+        (P::SunAcquireS, 120.0),
+        (P::FaultS, 5.0),
+        (P::SafeRecoverS, 0.0),
+    ];
+    for (p, v) in modes {
+        put(&mut t, F::Modes, p, v)?;
+    }
+    let axis_b = pointing_axis_b(spec);
+    put3(
+        &mut t,
+        F::Modes,
+        P::PointingAxisBX,
+        [axis_b.x, axis_b.y, axis_b.z],
+    )?;
+    put(&mut t, F::TrackingGains, P::TrackingOmegaNRadS, 0.02)?;
+    put(&mut t, F::TrackingGains, P::TrackingZeta, 0.9)?;
+    put3(&mut t, F::Tracking, P::TrackingMaxTorqueXNm, [1e-3; 3])?;
+    match (s.reorientation, s.torque_limit_nm) {
+        (Some(r), Some(lim)) => {
+            put(&mut t, F::Replan, P::ReplanEnabled, 1.0)?;
+            let q = r.target_q_ob_wxyz;
+            put3(&mut t, F::Target, P::ReplanTargetQobX, [q[1], q[2], q[3]])?;
+            put(&mut t, F::Target, P::ReplanTargetQobW, q[0])?;
+            let variant = match r.variant {
+                ReplanVariant::LocalTime => 0.0,
+                ReplanVariant::AbsoluteTime => 1.0,
+            };
+            put(&mut t, F::Replan, P::ReplanVariant, variant)?;
+            put(&mut t, F::Replan, P::ReplanNSkv, f64::from(r.n_skv))?;
+            put(&mut t, F::Replan, P::ReplanDurationS, r.manoeuvre_s)?;
+            put(&mut t, F::Replan, P::ReplanHandoverS, r.handover_s)?;
+            put(&mut t, F::HoldGains, P::HoldOmegaNRadS, 0.1)?;
+            put(&mut t, F::HoldGains, P::HoldZeta, 0.9)?;
+            put3(&mut t, F::Hold, P::TorqueLimitXNm, lim)?;
+        }
+        _ => put(&mut t, F::Replan, P::ReplanEnabled, 0.0)?,
+    }
+    // Whole cycles written as seconds: the table converts them back exactly (`params` module doc).
+    let at_least = |t_s: f64, min: f64| ceil(t_s * s.rate_hz).clamp(min, 10_000.0) * dt;
+    put(
+        &mut t,
+        F::RodMonitor,
+        P::RodMonitorEnabled,
+        f64::from(u8::from(s.rod_monitor)),
+    )?;
+    if s.rod_monitor {
+        // τ_abs: 5 % of the smallest rod's full current (0.005 A for detumble-3u's 0.1 A rods, 5σ of
+        // the default 1 mA sense noise); τ_rel 10 %; persistence 1 s, at least 3 cycles.
+        let k = s.rod_am2_per_a;
+        let i_full = s
+            .max_dipole_am2
+            .iter()
+            .fold(f64::INFINITY, |a, m| a.min(m / k));
+        put3(&mut t, F::RodMonitor, P::RodXAm2PerA, [k; 3])?;
+        put(&mut t, F::RodMonitor, P::RodMonitorAbsTolA, 0.05 * i_full)?;
+        put(&mut t, F::RodMonitor, P::RodMonitorRelTol, 0.1)?;
+        put(
+            &mut t,
+            F::RodMonitor,
+            P::RodMonitorPersistenceS,
+            at_least(1.0, 3.0),
+        )?;
+    }
+    put(
+        &mut t,
+        F::GyroMonitor,
+        P::GyroMonitorEnabled,
+        f64::from(u8::from(s.gyro_monitor)),
+    )?;
+    if s.gyro_monitor {
+        // The residual's noise: the chord of two samples with σ_B/|B| direction noise each (|B| =
+        // 20 µT, a LEO minimum), per axis √2 σ_B/(|B| dt), low-passed with k = 0.05 (× √(k/(2 − k))).
+        let k: f64 = 0.05;
+        let sigma = sqrt(2.0) * s.mag_noise_t / 20e-6 / dt * sqrt(k / (2.0 - k));
+        // Plus the gyro's uncorrected bias (what the specification states of it).
+        let tol = (6.0 * sigma + v3(s.gyro_bias_rad_s).norm()).clamp(0.02, 1.0);
+        let persistence = at_least(5.0, 3.0);
+        let monitor = [
+            (P::GyroMonitorMinFieldT, 1e-6),
+            (P::GyroMonitorSmoothing, k),
+            (P::GyroMonitorAbsTolRadS, tol),
+            (P::GyroMonitorRelTol, 0.25),
+            (P::GyroMonitorPersistenceS, persistence),
+            (P::GyroMonitorFrozenS, persistence),
+        ];
+        for (p, v) in monitor {
+            put(&mut t, F::GyroMonitor, p, v)?;
+        }
+    }
+    put(
+        &mut t,
+        F::MagMonitor,
+        P::MagMonitorEnabled,
+        f64::from(u8::from(s.mag_monitor)),
+    )?;
+    if s.mag_monitor {
+        // τ_abs: 2 µT (on-board IGRF degree and age), plus the uncalibrated bias and 5σ of the
+        // noise on the norm of three axes; τ_rel 10 %; 3 s (at least 3 cycles); frozen for 5 s.
+        let tol = 2e-6 + v3(s.mag_bias_t).norm() + 5.0 * sqrt(3.0) * s.mag_noise_t;
+        put(&mut t, F::MagMonitor, P::MagMonitorAbsTolT, tol.min(1e-3))?;
+        put(&mut t, F::MagMonitor, P::MagMonitorRelTol, 0.1)?;
+        put(
+            &mut t,
+            F::MagMonitor,
+            P::MagMonitorPersistenceS,
+            at_least(3.0, 3.0),
+        )?;
+        put(
+            &mut t,
+            F::MagMonitor,
+            P::MagMonitorFrozenS,
+            at_least(5.0, 2.0),
+        )?;
+    }
+    Ok(t)
+}
+
+/// The flight cycle's parameters from a specification, in the flight scalar `T`: the sub-configurations
+/// of [`param_table`]'s table ([`ParamTable::fsw_params`]).
+pub fn fsw_params<T: Real>(spec: &FswSpec) -> Result<FswParams<T>, FswSpecError> {
+    param_table(spec)?.fsw_params().map_err(|e| match e {
+        TableError::Param(r) => FswSpecError {
+            part: FswPart::Table,
+            source: ConfigError::Inconsistent("a parameter outside its range"),
+            refusal: Some(r),
         },
-        gyro_monitor: if spec.gyro_monitor {
-            // The residual's noise: the chord of two samples with σ_B/|B| direction noise each (|B| =
-            // 20 µT, a LEO minimum), per axis √2 σ_B/(|B| dt), low-passed with k = 0.05 (× √(k/(2 − k))).
-            let k: f64 = 0.05;
-            let dt_s = 1.0 / spec.rate_hz;
-            let sigma = sqrt(2.0) * spec.mag_noise_t / 20e-6 / dt_s * sqrt(k / (2.0 - k));
-            let persistence = ceil(5.0 * spec.rate_hz).clamp(3.0, 10_000.0) as u16;
-            Some(
-                GyroMonitorConfig::new(
-                    l(dt_s),
-                    l(1e-6),
-                    l(k),
-                    // Plus the gyro's uncorrected bias (what the scenario states of it).
-                    l((6.0 * sigma + v3(spec.gyro_bias_rad_s).norm()).clamp(0.02, 1.0)),
-                    l(0.25),
-                    persistence,
-                    persistence.max(2),
-                )
-                .map_err(part(FswPart::GyroMonitor))?,
-            )
-        } else {
-            None
+        TableError::Config { part, source } => FswSpecError {
+            part: part_of(part),
+            source,
+            refusal: None,
         },
-        mag_monitor: if spec.mag_monitor {
-            // τ_abs: 2 µT (on-board IGRF degree and age), plus the uncalibrated bias and 5σ of the
-            // noise on the norm of three axes; τ_rel 10 %; 3 s (at least 3 cycles); frozen for 5 s.
-            let s = spec;
-            let tol = 2e-6 + v3(s.mag_bias_t).norm() + 5.0 * sqrt(3.0) * s.mag_noise_t;
-            let cycles = |t_s: f64, min: f64| ceil(t_s * spec.rate_hz).clamp(min, 10_000.0) as u16;
-            Some(
-                MagMonitorConfig::new(l(tol.min(1e-3)), l(0.1), cycles(3.0, 3.0), cycles(5.0, 2.0))
-                    .map_err(part(FswPart::MagMonitor))?,
-            )
-        } else {
-            None
-        },
-    };
-    Ok(p)
+    })
+}
+
+/// The part of the specification behind a table parameter's sub-configuration.
+fn part_of(p: P) -> FswPart {
+    match p {
+        P::RodMaxDipoleXAm2 => FswPart::Dipole,
+        P::MekfArwRadSqrtS => FswPart::Mekf,
+        P::BdotFilterTauS => FswPart::BdotFilter,
+        P::BdotGainNms => FswPart::Bdot,
+        P::SpinAxis => FswPart::Spin,
+        P::SunPointingLaw => FswPart::SeedB,
+        P::DetumbleExitRadS => FswPart::Modes,
+        P::TrackingOmegaNRadS => FswPart::Tracking,
+        P::ReplanTargetQobW => FswPart::Target,
+        P::HoldOmegaNRadS => FswPart::Hold,
+        P::InertiaXKgm2 => FswPart::InverseDynamics,
+        P::ReplanNSkv => FswPart::Replan,
+        P::TriadMinSeparationRad => FswPart::Triad,
+        P::RodMonitorEnabled => FswPart::RodMonitor,
+        P::GyroMonitorEnabled => FswPart::GyroMonitor,
+        P::MagMonitorEnabled => FswPart::MagMonitor,
+        _ => FswPart::Table,
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::FswConfig;
+    use crate::app::{FswConfig, SunPointingLaw};
 
     /// detumble-3u's specification (0.1 A rods, 1 mA sense noise, 10 Hz).
     fn spec() -> FswSpec {
@@ -530,6 +616,47 @@ mod tests {
             p64.rod_monitor.is_some() && p64.gyro_monitor.is_some() && p64.mag_monitor.is_some()
         );
         assert!(p64.replan.is_none() && p64.seed_b.is_none());
+    }
+
+    /// The specification's table states the cycle's times in seconds: 1 s of rod persistence at 10 Hz
+    /// is 10 cycles, at 1 Hz the 3-cycle floor (3 s); the table round-trips through its byte image.
+    #[test]
+    fn the_specification_becomes_a_parameter_table() {
+        let t = param_table(&spec()).unwrap();
+        assert_eq!(t.get_p(P::CycleDtS), 0.1);
+        assert_eq!(t.get_p(P::IgrfDegree), 8.0);
+        assert_eq!(t.get_p(P::MekfMaxConsecutiveRejections), 10.0);
+        assert_eq!(
+            t.fsw_params::<f64>()
+                .unwrap()
+                .rod_monitor
+                .unwrap()
+                .persistence_cycles(),
+            10
+        );
+        let slow = param_table(&FswSpec {
+            rate_hz: 1.0,
+            ..spec()
+        })
+        .unwrap();
+        assert_eq!(slow.get_p(P::RodMonitorPersistenceS), 3.0);
+        assert_eq!(
+            slow.fsw_params::<f32>()
+                .unwrap()
+                .rod_monitor
+                .unwrap()
+                .persistence_cycles(),
+            3
+        );
+        assert_eq!(ParamTable::from_bytes(&t.to_bytes()), Ok(t));
+        // A refused entry names the parameter and its range.
+        let e = param_table(&FswSpec {
+            igrf_degree: 14,
+            ..spec()
+        })
+        .unwrap_err();
+        let r = e.refusal.unwrap();
+        assert_eq!((r.id, r.min, r.max), (P::IgrfDegree as u16, 1.0, 13.0));
     }
 
     #[test]

@@ -55,6 +55,7 @@ pub mod guidance;
 pub mod math;
 pub mod models;
 pub mod modes;
+pub mod params;
 pub mod sample;
 
 pub use error::ConfigError;

@@ -1,6 +1,7 @@
 //! Flight-software harness: runs the `adcs-core` flight cycle in the loop, in `f32` or `f64`.
 //!
-//! The scenario becomes the flight configuration ([`fsw_params`]); [`FlightSoftware`] holds the
+//! The scenario becomes the flight parameter table ([`param_table`], through the core's
+//! [`adcs_core::fsw_spec`] mapping) and from it the flight configuration ([`fsw_params`]); [`FlightSoftware`] holds the
 //! configuration and state of the flight cycle in the scenario's scalar and steps it once per tick with
 //! the sensor samples of [`FlightIn`], exactly as the on-board task does (coarse-sun-sensor processing by
 //! [`adcs_core::estimation::css`], then [`adcs_core::app::step`]), returning [`FlightOut`] in `f64`.
@@ -19,6 +20,7 @@ use adcs_core::fsw_spec::{
 use adcs_core::guidance::replan::ReplanVariant;
 use adcs_core::models::time::Epoch as CoreEpoch;
 use adcs_core::modes::{Mode, ModeCommand};
+use adcs_core::params::ParamTable;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// The flight specification of a scenario (its spacecraft, sensors, actuators and `[fsw]` choices) for
@@ -103,6 +105,7 @@ fn scenario_context(part: FswPart) -> &'static str {
         FswPart::GyroMonitor => "fsw.gyro_monitor",
         FswPart::MagMonitor => "fsw.mag_monitor",
         FswPart::Css => "coarse sun sensors",
+        FswPart::Table => "flight parameter table (fsw.rate_hz, fsw.igrf_degree)",
     }
 }
 
@@ -113,8 +116,14 @@ fn spec_err(e: FswSpecError) -> RunError {
     }
 }
 
-/// Flight-software parameters from a scenario, in the flight scalar `T` (the core's
-/// [`adcs_core::fsw_spec::fsw_params`] of [`fsw_spec`]).
+/// The flight parameter table of a scenario (the core's [`adcs_core::fsw_spec::param_table`] of
+/// [`fsw_spec`]): what the flight cycle is configured from.
+pub fn param_table(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<ParamTable, RunError> {
+    fsw_spec::param_table(&fsw_spec(sc, orbit_rate_rad_s)).map_err(spec_err)
+}
+
+/// Flight-software parameters from a scenario, in the flight scalar `T` (the sub-configurations of
+/// [`param_table`]'s table, [`adcs_core::fsw_spec::fsw_params`]).
 pub fn fsw_params<T: Real>(sc: &Scenario, orbit_rate_rad_s: f64) -> Result<FswParams<T>, RunError> {
     fsw_spec::fsw_params(&fsw_spec(sc, orbit_rate_rad_s)).map_err(spec_err)
 }

@@ -90,6 +90,11 @@ impl<T: Real> RodMonitorConfig<T> {
             persistence_cycles,
         })
     }
+
+    /// Consecutive inconsistent cycles that declare a rod failed.
+    pub fn persistence_cycles(&self) -> u16 {
+        self.persistence_cycles
+    }
 }
 
 /// Monitor state: per-rod count of consecutive inconsistent cycles and the latched verdicts.

@@ -27,7 +27,7 @@ use crate::estimation::gyro_monitor::{self, GyroFault, GyroMonitorInput};
 use crate::estimation::mag_monitor::{self, MagFault, MagMonitorInput};
 use crate::estimation::mekf;
 use crate::math::vector::{all_finite, normalize};
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// This cycle's samples after screening (`None`: no usable sample).
 #[derive(Debug, Clone, Copy)]
@@ -54,17 +54,28 @@ fn finite_or_none<T: Real>(v: Option<Vector3<T>>) -> Option<Vector3<T>> {
 /// The usable samples of `input`, before the health monitors.
 pub(super) fn screen<T: Real>(p: &FswParams<T>, input: &FswInput<T>) -> Samples<T> {
     // A finite gyro sample at or beyond the range (a saturated gyro) says the rate is large, not what it
-    // is: it is not a rate (`gyro_b`), and it must not read as "no information" either.
+    // is: it is not a rate (`gyro_b`), and it must not read as "no information" either. The range is
+    // the sensor's, per sensor axis: checked before the alignment.
     let gyro_raw = finite_or_none(input.gyro_b_rad_s);
     let gyro_beyond_range = gyro_raw.is_some_and(|g| !mekf::gyro_in_range(&p.mekf, &g));
+    let gyro_raw = align(&p.gyro_align_q_bs, gyro_raw);
     Samples {
-        mag_b: finite_or_none(input.mag_b_t),
+        mag_b: align(&p.mag_align_q_bs, finite_or_none(input.mag_b_t)),
         gyro_raw,
         gyro_beyond_range,
         gyro_b: gyro_raw.filter(|_| !gyro_beyond_range),
-        sun_b: finite_or_none(input.sun_b).and_then(|s| normalize(&s, T::lit(1e-3))),
+        sun_b: align(&p.sun_align_q_bs, finite_or_none(input.sun_b))
+            .and_then(|s| normalize(&s, T::lit(1e-3))),
         r_i: finite_or_none(input.r_i_m),
         v_i: finite_or_none(input.v_i_m_s),
+    }
+}
+
+/// A sensor-axes sample in body axes (`q_bs`; `None`: the sensor axes are the body axes, untouched).
+fn align<T: Real>(q_bs: &Option<UnitQuaternion<T>>, v_s: Option<Vector3<T>>) -> Option<Vector3<T>> {
+    match q_bs {
+        Some(q) => v_s.map(|v| q * v),
+        None => v_s,
     }
 }
 

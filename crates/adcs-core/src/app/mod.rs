@@ -78,7 +78,9 @@ pub enum SunPointingLaw {
     SeedB,
 }
 
-/// Sub-configurations of the cycle (each validated by its own constructor).
+/// Sub-configurations of the cycle (each validated by its own constructor). A flight build configures
+/// the cycle from its parameter table ([`crate::params::ParamTable::fsw_config`]), which builds these
+/// with one cycle period; building them by hand is for analysis.
 #[derive(Debug, Clone, Copy)]
 pub struct FswParams<T: Real> {
     /// Cycle period, s (the laws' own `dt_s` must equal it).
@@ -122,6 +124,18 @@ pub struct FswParams<T: Real> {
     /// Gyro health monitor (consistency with the magnetometer-derived rate, frozen output); `None`: no
     /// on-board detection.
     pub gyro_monitor: Option<GyroMonitorConfig<T>>,
+    /// Magnetometer to body rotation `q_bs` ([`FswInput::mag_b_t`] is in the sensor axes and is turned
+    /// into the body ones by it); `None`: the sensor axes are the body axes.
+    pub mag_align_q_bs: Option<UnitQuaternion<T>>,
+    /// Gyro to body rotation `q_bs` (the range check applies on the sensor axes, before it); `None`:
+    /// the body axes.
+    pub gyro_align_q_bs: Option<UnitQuaternion<T>>,
+    /// Sun sensor to body rotation `q_bs`; `None`: the body axes.
+    pub sun_align_q_bs: Option<UnitQuaternion<T>>,
+    /// Dipole each rod makes per dipole commanded (its calibrated gain), each in `[0.5, 2]`: the laws
+    /// allocate made dipoles (`dipole` limits already scaled), and the cycle commands each component
+    /// divided by its factor, so the command stays within the unscaled rod limits.
+    pub rod_scale: Vector3<T>,
 }
 
 /// Validated configuration of the flight cycle.
@@ -192,6 +206,9 @@ impl<T: Real> FswConfig<T> {
                 field: "igrf_period_steps",
                 allowed: "[1, 100000]",
             });
+        }
+        for k in p.rod_scale.iter() {
+            crate::error::check::in_range(*k, T::lit(0.5), T::lit(2.0), "rod_scale", "[0.5, 2]")?;
         }
         if p.sun_pointing_law == SunPointingLaw::SeedB && p.seed_b.is_none() {
             return Err(ConfigError::Inconsistent(
@@ -295,11 +312,14 @@ impl<T: Real> FswState<T> {
 pub struct FswInput<T: Real> {
     /// On-board time (UTC).
     pub epoch: Epoch,
-    /// Magnetometer, calibrated, body axes, T.
+    /// Magnetometer, calibrated, T, in its sensor axes: body axes unless
+    /// [`FswParams::mag_align_q_bs`] says otherwise.
     pub mag_b_t: Option<Vector3<T>>,
-    /// Gyro, body axes, rad/s (mean over the cycle).
+    /// Gyro, rad/s (mean over the cycle), in its sensor axes: body axes unless
+    /// [`FswParams::gyro_align_q_bs`] says otherwise.
     pub gyro_b_rad_s: Option<Vector3<T>>,
-    /// Sun sensor unit vector, body axes (`None` in eclipse or outside the field of view).
+    /// Sun sensor unit vector, in its sensor axes: body axes unless [`FswParams::sun_align_q_bs`] says
+    /// otherwise (`None` in eclipse or outside the field of view).
     pub sun_b: Option<Vector3<T>>,
     /// 1σ direction error of this Sun sample (rad) when the sensor processing knows it is worse than the
     /// configured [`FswParams::sun_sigma_rad`] — e.g. a coarse-sun-sensor fit with fewer than three
@@ -488,7 +508,9 @@ pub fn step<T: Real>(
         rods_failed,
     };
     let (cmd, torque) = laws::command(p, st, mode.law, &law_input);
-    let cmd = laws::healthy_rods(p, mode.law, cmd, &mag, rods_failed);
+    let mut cmd = laws::healthy_rods(p, mode.law, cmd, &mag, rods_failed);
+    // The laws allocate the dipole the rods make; each rod is commanded that over its scale factor.
+    cmd.dipole_b_am2 = cmd.dipole_b_am2.component_div(&p.rod_scale);
     st.last_dipole_b_am2 = cmd.dipole_b_am2;
     FswOutput {
         dipole_b_am2: cmd.dipole_b_am2,

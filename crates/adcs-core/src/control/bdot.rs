@@ -119,6 +119,10 @@ impl<T: Real> DifferentiatorConfig<T> {
     ///
     /// ```
     /// # use adcs_core::control::bdot::DifferentiatorConfig;
+    /// // The exact discretisation of a first-order filter: 1 − e^(−dt/τ) = 1 − e^(−1/2) = 0.393469… for
+    /// // dt = 1 s, τ = 2 s; no filter (τ = 0) passes the difference through.
+    /// let a = DifferentiatorConfig::new(1.0_f64, 2.0, 0).unwrap().alpha();
+    /// assert!((a - 0.393_469_340_287_366_6).abs() < 1e-12);
     /// assert_eq!(DifferentiatorConfig::new(0.1_f64, 0.0, 0).unwrap().alpha(), 1.0);
     /// ```
     pub fn alpha(&self) -> T {
@@ -129,7 +133,9 @@ impl<T: Real> DifferentiatorConfig<T> {
     ///
     /// ```
     /// # use adcs_core::control::bdot::DifferentiatorConfig;
+    /// // A 10 Hz differentiator; a non-positive interval has no rate to divide by.
     /// assert_eq!(DifferentiatorConfig::new(0.1_f64, 0.0, 0).unwrap().dt_s(), 0.1);
+    /// assert!(DifferentiatorConfig::new(0.0_f64, 0.0, 0).is_err());
     /// ```
     pub fn dt_s(&self) -> T {
         self.dt_s
@@ -287,12 +293,22 @@ fn small_count<T: Real>(k: u32) -> T {
 /// use adcs_core::control::bdot::{BdotConfig, DifferentiatorConfig};
 /// use adcs_core::actuation::dipole::DipoleConfig;
 /// use nalgebra::Vector3;
+/// use adcs_core::actuation::MagSample;
+/// use adcs_core::control::bdot::{self, BdotState};
 /// let cfg = BdotConfig::new(
-///     1e-4_f32,
+///     1e-4_f64,
 ///     DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
-///     DifferentiatorConfig::new(1.0, 2.0, 2).unwrap(),
+///     DifferentiatorConfig::new(1.0, 0.0, 2).unwrap(),
 /// ).unwrap();
-/// assert_eq!(cfg.gain_nms(), 1e-4);
+/// // B turning from (2e-5, 0, 0) T to (2e-5, 1e-7, 0) T in 1 s: Ḃ = (0, 1e-7, 0) T/s and
+/// // m = −k Ḃ⊥/|B|² (Ḃ⊥ = Ḃ − B (B·Ḃ)/|B|²) = (1.2499375e-4, −2.4998750e-2, 0) A·m², worked by hand.
+/// let mut st = BdotState::default();
+/// let s = |y: f64| MagSample { b_field_b_t: Vector3::new(2e-5, y, 0.0), valid: true };
+/// bdot::step(&cfg, &mut st, &s(0.0));
+/// let m = bdot::step(&cfg, &mut st, &s(1e-7)).dipole_b_am2;
+/// assert!((m.x - 1.249_937_502_343_67e-4).abs() < 1e-12, "{m:?}");
+/// assert!((m.y + 2.499_875_004_687_34e-2).abs() < 1e-12, "{m:?}");
+/// assert_eq!(m.z, 0.0);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BdotConfig<T: nalgebra::Scalar> {
@@ -331,9 +347,12 @@ impl<T: Real> BdotConfig<T> {
     /// # use adcs_core::control::bdot::{BdotConfig, DifferentiatorConfig};
     /// # use adcs_core::actuation::dipole::DipoleConfig;
     /// # use nalgebra::Vector3;
-    /// let c = BdotConfig::new(2.0_f64, DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
+    /// // Avanzini and Giulietti's gain for seed A's 3U (J_min = 0.005 kg·m²) in a polar orbit
+    /// // (ω0 = 1.1e-3 rad/s, ξ = π/2): 2 ω0 (1 + sin ξ) J_min = 2.2e-5 N·m·s.
+    /// let k = adcs_core::control::bdot::avanzini_giulietti_gain(1.1e-3_f64, core::f64::consts::FRAC_PI_2, 0.005).unwrap();
+    /// let c = BdotConfig::new(k, DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
     ///     DifferentiatorConfig::new(1.0, 0.0, 0).unwrap()).unwrap();
-    /// assert_eq!(c.gain_nms(), 2.0);
+    /// assert!((c.gain_nms() - 2.2e-5).abs() < 1e-15);
     /// ```
     pub fn gain_nms(&self) -> T {
         self.gain_nms
