@@ -17,6 +17,8 @@
 //! * `models`: `adcs_core::models` (IGRF-14, Sun, the flight SGP4) → `adcs.models`.
 //! * `sim_models`: the simulator's truth models (atmospheres, environment torques) → `adcs.models`.
 //! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo → `adcs.sim`.
+//! * `params`: `adcs_core::params` (the flight parameter table, its image and validation) →
+//!   `adcs.params`.
 //! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
 //!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
 //!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
@@ -40,6 +42,7 @@ mod estimation;
 mod guidance;
 mod math;
 mod models;
+mod params;
 mod sim;
 mod sim_models;
 
@@ -59,5 +62,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim_models::register(m)?;
     sim::register(m)?;
     analysis::register(m)?;
+    params::register(m)?;
     Ok(())
 }

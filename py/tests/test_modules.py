@@ -18,6 +18,7 @@ PUBLIC = [
     "adcs.math.propagate",
     "adcs.sim",
     "adcs.types",
+    "adcs.params",
 ]
 
 # Where each extension class lives: the Python module mirroring the flight module it wraps (the simulator's
@@ -39,6 +40,7 @@ HOME = {
     "SunPointingSeedB": "adcs.control",
     "TimeSharing": "adcs.control",
     "DipoleCommand": "adcs.actuation",
+    "ParamTable": "adcs.params",
     "RodDrive": "adcs.actuation",
     "RodMonitor": "adcs.actuation",
     "GyroMonitor": "adcs.estimation",

@@ -34,6 +34,7 @@ from adcs._adcs import (
     __version__,
 )
 from adcs import actuation, control, estimation, guidance, models, types
+from adcs import params
 from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 from adcs.sim import SimulationResult, monte_carlo, simulate
@@ -53,6 +54,7 @@ __all__ = [
     "SimulationError",
     "__version__",
     "actuation",
+    "params",
     "angles_seed_a",
     "angles_seed_b",
     "control",
