@@ -17,3 +17,5 @@ pub mod gyrostat_reduced;
 pub mod monodromy;
 pub mod run_nodes;
 pub mod shooting;
+pub mod resonance;
+pub mod resonance_detect;
