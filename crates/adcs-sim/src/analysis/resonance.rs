@@ -22,8 +22,8 @@ use adcs_core::ConfigError;
 /// ```
 /// assert!((adcs_sim::analysis::resonance::M_NK - 2.856122).abs() < 1e-6);
 /// ```
-pub const M_NK: f64 = 4.0 / (3.0 * core::f64::consts::PI)
-    + 24.0 / (core::f64::consts::PI * core::f64::consts::PI);
+pub const M_NK: f64 =
+    4.0 / (3.0 * core::f64::consts::PI) + 24.0 / (core::f64::consts::PI * core::f64::consts::PI);
 
 /// An asymmetry that causes resonances (Table 5's "caused by" column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

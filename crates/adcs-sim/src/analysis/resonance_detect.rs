@@ -2,8 +2,9 @@
 //! the proper-rotation rate `λ` is near `k_res ω̃`, and a passive run whose longitudinal spin decays slowly
 //! through a critical value of (A-u10).
 //!
-//! Window statistics (windows of `window_s`, consecutive, not overlapping): the amplitude is half the
-//! peak-to-peak angle of attack `α_n` (the angle between body x and the flow), `ω̃ = π · (number of
+//! Window statistics (windows of `window_s`, consecutive, not overlapping): the amplitude is the largest
+//! spatial angle of attack `α_n` (the angle between body x and the flow, i.e. how far the axis swings off
+//! the flow, trim included), the swing half its peak-to-peak range, `ω̃ = π · (number of
 //! crossings of the window mean) / window`, `λ` the mean rate of the unwrapped proper rotation `φ`
 //! (`v̂_b = (cos α, sin α sin φ, sin α cos φ)`, DIGEST A.3), and the mean longitudinal rate `ω_x`.
 //! A passage is a run of windows whose amplitude exceeds `jump_ratio` times the smallest amplitude of the
@@ -75,8 +76,10 @@ impl DetectorConfig {
 pub struct WindowStats {
     /// Window centre (s).
     pub t_mid_s: f64,
-    /// Half the peak-to-peak angle of attack (rad).
+    /// Largest angle of attack in the window (rad).
     pub amplitude_rad: f64,
+    /// Half the peak-to-peak angle of attack (rad).
+    pub swing_rad: f64,
     /// Mean angle of attack (rad).
     pub mean_alpha_rad: f64,
     /// Angle-of-attack oscillation frequency `ω̃` (rad/s); 0 without a crossing.
@@ -183,7 +186,8 @@ pub fn window_stats(
         let spin = spin_rad_s[start..end].iter().sum::<f64>() / (end - start) as f64;
         out.push(WindowStats {
             t_mid_s: 0.5 * (t0 + t_s[end - 1]),
-            amplitude_rad: 0.5 * (hi - lo),
+            amplitude_rad: hi,
+            swing_rad: 0.5 * (hi - lo),
             mean_alpha_rad: mean,
             omega_tilde_rad_s: if dt > 0.0 {
                 core::f64::consts::PI * crossings as f64 / dt
@@ -337,8 +341,14 @@ impl SpinDecayRun {
             * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), self.alpha0_rad);
         let mut x = State::<0>::at_rest(Vector3::new(r0, 0.0, 0.0), Vector3::new(0.0, v0, 0.0))
             .with_attitude(q);
-        x.omega_ib_b = Vector3::new(self.spin0_rad_s, 0.0, 0.0) + q.inverse() * (Vector3::z() * n_orb);
-        let (aero, rho, jx, tau) = (self.aero, self.density_kg_m3, self.inertia_kgm2[0], self.spin_decay_s);
+        x.omega_ib_b =
+            Vector3::new(self.spin0_rad_s, 0.0, 0.0) + q.inverse() * (Vector3::z() * n_orb);
+        let (aero, rho, jx, tau) = (
+            self.aero,
+            self.density_kg_m3,
+            self.inertia_kgm2[0],
+            self.spin_decay_s,
+        );
         let mut env = FnEnvironment(|_t: f64, s: &State<0>, _u: &Inputs<0>| {
             let v_b = s.to_body(&s.v_i_m_s);
             let r_b = s.to_body(&s.r_i_m);
@@ -373,8 +383,9 @@ impl SpinDecayRun {
     }
 }
 
-/// `(precession, k_res)` pairs of the relation the classical roll resonance belongs to (`d = 1`).
-pub const ROLL_RESONANCE: (Precession, f64) = (Precession::Reverse, 1.0);
+/// `(precession, k_res)` of the relation a lateral centre-of-mass offset excites at the classical roll
+/// resonance: `λ = 0` (the angle-of-attack plane fixed in the body), direct, `d = 1`.
+pub const ROLL_RESONANCE: (Precession, f64) = (Precession::Direct, 0.0);
 
 #[cfg(test)]
 mod tests {
@@ -393,7 +404,8 @@ mod tests {
         let w = window_stats(&t, &a, &f, &s, 100.0).unwrap();
         assert_eq!(w.len(), 4);
         for x in &w {
-            assert!((x.amplitude_rad - 0.02).abs() < 1e-4);
+            assert!((x.amplitude_rad - 0.12).abs() < 1e-4);
+            assert!((x.swing_rad - 0.02).abs() < 1e-4);
             // 100 s holds 15.9 half-periods: the crossing count is 15 or 16 (6 %).
             assert!((x.omega_tilde_rad_s / 0.5 - 1.0).abs() < 0.07);
             assert!((x.lambda_rad_s - 0.03).abs() < 1e-9);
@@ -407,6 +419,7 @@ mod tests {
                 .map(|k| WindowStats {
                     t_mid_s: k as f64,
                     amplitude_rad: amp(k),
+                    swing_rad: 0.0,
                     mean_alpha_rad: 0.0,
                     omega_tilde_rad_s: 1.0,
                     lambda_rad_s: 1.0,
@@ -416,7 +429,15 @@ mod tests {
         };
         let cfg = DetectorConfig::new(1.0, 2.0, 3, 1e-3).unwrap();
         assert!(find_passages(&mk(&|_| 0.01), &cfg).is_empty());
-        let step = mk(&|k| if k < 10 { 0.01 } else if k < 13 { 0.01 + 0.02 * (k - 9) as f64 } else { 0.07 });
+        let step = mk(&|k| {
+            if k < 10 {
+                0.01
+            } else if k < 13 {
+                0.01 + 0.02 * (k - 9) as f64
+            } else {
+                0.07
+            }
+        });
         let p = find_passages(&step, &cfg);
         assert_eq!(p.len(), 1);
         assert!(p[0].t_s >= 10.0 && p[0].t_s <= 12.0);
