@@ -398,7 +398,7 @@ mod tests {
         let a: Vec<f64> = t.iter().map(|t| 0.1 + 0.02 * (0.5 * t).sin()).collect();
         let f: Vec<f64> = t
             .iter()
-            .map(|t| (0.03 * t + 3.0).rem_euclid(6.283185307179586) - 3.0)
+            .map(|t| (0.03 * t + 3.0).rem_euclid(core::f64::consts::TAU) - 3.0)
             .collect();
         let s = vec![0.2; t.len()];
         let w = window_stats(&t, &a, &f, &s, 100.0).unwrap();
