@@ -62,6 +62,16 @@ fn cdf_rayleigh_pair(r: f64, sigma: f64) -> f64 {
 }
 
 /// `sup |F_n − F| − ε` over 60 points up to `d_max`: ≤ 0 when the closed form lies inside the DKW band.
+/// With `ADCS_SEED_A_WRITE=1`, write `docs/<name>` for `scripts/plot_seed_a_design.py`.
+fn write_csv(name: &str, text: &str) {
+    if std::env::var("ADCS_SEED_A_WRITE").as_deref() == Ok("1") {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../docs")
+            .join(name);
+        std::fs::write(path, text).unwrap();
+    }
+}
+
 fn max_band_excess(samples: &[f64], cdf: &dyn Fn(f64) -> f64, d_max: f64, conf: f64) -> f64 {
     let x: Vec<f64> = (1..=60).map(|k| d_max * k as f64 / 60.0).collect();
     let band = ecdf_band(samples, &x, conf).unwrap();
@@ -86,6 +96,14 @@ fn uniform_rates_match_the_pendulum_closed_form() {
     let ok = max_band_excess(&s, &|d| cdf_uniform_square(d * om, w), d_max, 0.99);
     let wrong = max_band_excess(&s, &|d| cdf_uniform_square(d * om * 1.15, w), d_max, 0.99);
     println!("uniform: band excess {ok:.4} (closed form), {wrong:.4} (Ω 15 % high)");
+    let x: Vec<f64> = (0..=55).map(|k| d_max * k as f64 / 55.0).collect();
+    let band = ecdf_band(&s, &x, 0.99).unwrap();
+    let mut csv = String::from("x_deg,ecdf,lower_99,upper_99,closed_form\n");
+    for (xi, (f, lo, hi)) in x.iter().zip(&band) {
+        let cf = cdf_uniform_square(xi * om, w);
+        csv += &format!("{:.6},{f:.6},{lo:.6},{hi:.6},{cf:.6}\n", xi.to_degrees());
+    }
+    write_csv("seed_a_deviation_cdf.csv", &csv);
     assert!(ok <= 0.0, "closed form outside the band by {ok}");
     assert!(wrong > 0.0, "a 15 % error in Ω stays inside the band");
 }
@@ -139,6 +157,22 @@ fn required_margin_matches_the_closed_form() {
         (got / dx_req - 1.0).abs() < 0.12,
         "required {got} m, closed form {dx_req} m"
     );
+    let pr = nomo.probability(adm);
+    let (q50, q90, q99) = (nomo.curve(0.5), nomo.curve(0.9), nomo.curve(0.99));
+    let mut csv = String::from("margin_m,q50_deg,q90_deg,q99_deg,p_within_0_4_deg\n");
+    for ((v, (a, b)), (c, p)) in values
+        .iter()
+        .zip(q50.iter().zip(&q90))
+        .zip(q99.iter().zip(&pr))
+    {
+        csv += &format!(
+            "{v:.4},{:.6},{:.6},{:.6},{p:.4}\n",
+            a.to_degrees(),
+            b.to_degrees(),
+            c.to_degrees()
+        );
+    }
+    write_csv("seed_a_nomogram.csv", &csv);
     // Curves decrease with the margin.
     let c = nomo.curve(0.9);
     assert!(c.windows(2).all(|p| p[1] < p[0]), "{c:?}");

@@ -61,11 +61,39 @@ pub fn passage_run() -> (SpinDecayRun, f64) {
 
 /// Passages found in a run, with the detector settings of these tests: windows of 600 s (about four
 /// angle-of-attack periods), a jump is twice the smallest maximum angle of the three windows before.
-fn passages(run: &SpinDecayRun) -> Vec<adcs_sim::analysis::resonance_detect::Passage> {
+/// With `ADCS_SEED_A_WRITE=1`, the windows are also written to `docs/<csv>` for
+/// `scripts/plot_seed_a_design.py`.
+fn passages(
+    run: &SpinDecayRun,
+    csv: Option<(&str, f64)>,
+) -> Vec<adcs_sim::analysis::resonance_detect::Passage> {
     let s = run.run().unwrap();
     let w = window_stats(&s.t_s, &s.alpha_rad, &s.phi_rad, &s.spin_rad_s, 600.0).unwrap();
     let cfg = DetectorConfig::new(600.0, 2.0, 3, 0.1_f64.to_radians()).unwrap();
-    find_passages(&w, &cfg)
+    let p = find_passages(&w, &cfg);
+    if let (Some((name, p_cr)), Ok("1")) = (csv, std::env::var("ADCS_SEED_A_WRITE").as_deref()) {
+        let mut out = String::from(
+            "t_s,spin_over_p_cr,amplitude_deg,swing_deg,omega_tilde_rad_s,lambda_rad_s,passage\n",
+        );
+        for x in &w {
+            let hit = p.iter().any(|q| q.t_s == x.t_mid_s);
+            out += &format!(
+                "{:.1},{:.6},{:.6},{:.6},{:.6},{:.6},{}\n",
+                x.t_mid_s,
+                x.spin_rad_s / p_cr,
+                x.amplitude_rad.to_degrees(),
+                x.swing_rad.to_degrees(),
+                x.omega_tilde_rad_s,
+                x.lambda_rad_s,
+                u8::from(hit)
+            );
+        }
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../docs")
+            .join(name);
+        std::fs::write(path, out).unwrap();
+    }
+    p
 }
 
 #[test]
@@ -75,7 +103,7 @@ fn spin_decay_through_the_roll_resonance_is_detected_at_the_predicted_spin() {
     // 600 s, and the spin itself is pulled by the offset torque during the passage (it moves by up to 20 %
     // from one window to the next there).
     let (run, p_cr) = passage_run();
-    let p = passages(&run);
+    let p = passages(&run, Some(("seed_a_resonance.csv", p_cr)));
     println!("{p:?}, p_cr {p_cr} rad/s");
     assert_eq!(p.len(), 1, "{p:?}");
     assert!(
@@ -93,6 +121,6 @@ fn no_passage_without_the_lateral_offset() {
     let (mut run, _) = passage_run();
     run.aero.r_cp_b_m.y = 0.0;
     run.alpha0_rad = 1.5_f64.to_radians();
-    let p = passages(&run);
+    let p = passages(&run, None);
     assert!(p.is_empty(), "{p:?}");
 }
