@@ -267,6 +267,91 @@ def analysis_families(
     xi_per_s: float = 1e-3,
 ) -> Dict[str, Any]: ...
 
+# analysis (seed A resonances, probabilistic design, TLE history, py/src/analysis_seed_a_design.rs)
+def analysis_critical_spin(
+    k_res: float,
+    precession: str,
+    jx_kgm2: float,
+    jn_kgm2: float,
+    s_x_m2: float,
+    dx_m: float,
+    altitude_m: Optional[float] = None,
+    q_pa: Optional[float] = None,
+    c0: float = 2.2,
+    m_nk: float = ...,
+) -> Optional[float]: ...
+def analysis_resonance_relations(
+    asymmetries: Sequence[str], sat_class: str = "square"
+) -> Dict[str, Any]: ...
+def analysis_find_resonance_passages(
+    t_s: Sequence[float],
+    alpha_rad: Sequence[float],
+    phi_rad: Sequence[float],
+    spin_rad_s: Sequence[float],
+    window_s: float,
+    jump_ratio: float = 2.0,
+    lookback: int = 3,
+    amplitude_floor_rad: float = ...,
+) -> Dict[str, Any]: ...
+def analysis_deviation_distribution(
+    stabilisation: str,
+    inertia_kgm2: Sequence[float],
+    edges_m: Sequence[float],
+    cp_offset_b_m: Sequence[float],
+    density_kg_m3: float,
+    altitude_m: float,
+    rates: Sequence[Tuple[str, float]],
+    window_s: float,
+    dt_s: float,
+    runs: int,
+    seed: int,
+    x_rad: Sequence[float],
+    confidence: float = 0.95,
+    c0: float = 2.2,
+) -> Dict[str, Any]: ...
+def analysis_required_margin(
+    stabilisation: str,
+    inertia_kgm2: Sequence[float],
+    edges_m: Sequence[float],
+    cp_offset_b_m: Sequence[float],
+    density_kg_m3: float,
+    altitude_m: float,
+    rates: Sequence[Tuple[str, float]],
+    window_s: float,
+    dt_s: float,
+    runs: int,
+    seed: int,
+    parameter: str,
+    values: Sequence[float],
+    probability: float,
+    admissible_rad: float,
+    levels: Sequence[float],
+    c0: float = 2.2,
+) -> Dict[str, Any]: ...
+def analysis_ballistic_history(
+    text: str,
+    mass_kg: float,
+    edges_m: Sequence[float],
+    c_d: float = 2.2,
+    min_interval_s: float = 43200.0,
+    points_per_rev: int = 72,
+    atmosphere: str = "us1976",
+) -> Dict[str, Any]: ...
+def analysis_spin_decay_run(
+    inertia_kgm2: Sequence[float],
+    edges_m: Sequence[float],
+    cp_offset_b_m: Sequence[float],
+    density_kg_m3: float,
+    altitude_m: float,
+    spin0_rad_s: float,
+    spin_decay_s: float,
+    duration_s: float,
+    alpha0_rad: float = 0.0,
+    dt_s: float = 1.0,
+    sample_s: float = 2.0,
+    c0: float = 2.2,
+) -> Dict[str, Any]: ...
+
 # estimation
 _Observation = Tuple[ArrayLike, ArrayLike, float]
 

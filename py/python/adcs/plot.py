@@ -38,6 +38,9 @@ __all__ = [
     "mode_timeline",
     "overview",
     "pointing_error",
+    "resonance_amplitude",
+    "deviation_distribution",
+    "nomogram",
     "seed_b_figures",
     "sun_deviation_angles",
 ]
@@ -403,3 +406,72 @@ def overview(result: Any, out_dir: PathLike, *, prefix: str = "run") -> list[Pat
         names = result.get("mode_names") if isinstance(result, Mapping) else getattr(result, "mode_names", None)
         emit("mode_timeline", mode_timeline(t, mode, names=names))
     return paths
+
+
+# --- Seed A design figures (DIGEST A.7, A.8): adcs.analysis.find_resonance_passages,
+# deviation_distribution, required_margin -----------------------------------------------------------------
+
+
+def resonance_amplitude(
+    passages: Mapping[str, Any], p_cr_rad_s: Optional[float] = None, path: Optional[PathLike] = None
+) -> Figure:
+    """Angle-of-attack amplitude per window (deg) against the longitudinal spin (divided by ``p_cr_rad_s``
+    when given) and against ``lambda / omega_tilde``, detected passages marked; ``passages`` is the dict of
+    :func:`adcs.analysis.find_resonance_passages`."""
+    fig, _ = _figure(2)
+    fig.clear()
+    ax1, ax2 = fig.subplots(2, 1)
+    amp = np.degrees(np.asarray(passages["window_amplitude_rad"], dtype=np.float64))
+    spin = np.asarray(passages["window_spin_rad_s"], dtype=np.float64)
+    ps = np.asarray(passages["passage_spin_rad_s"], dtype=np.float64)
+    scale = 1.0 if p_cr_rad_s is None else 1.0 / p_cr_rad_s
+    ax1.plot(spin * scale, amp, ".-", lw=0.8)
+    for x in ps:
+        ax1.axvline(x * scale, color="C3", lw=0.8)
+    if p_cr_rad_s is not None:
+        ax1.axvline(1.0, color="k", ls="--", lw=0.8)
+    ax1.set_xlabel("spin / p_cr (A-u10)" if p_cr_rad_s is not None else "spin (rad/s)")
+    ax1.set_ylabel("max angle of attack (deg)")
+    wt = np.asarray(passages["window_omega_tilde_rad_s"], dtype=np.float64)
+    lam = np.asarray(passages["window_lambda_rad_s"], dtype=np.float64)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(wt > 0, lam / wt, np.nan)
+    ax2.plot(ratio, amp, ".", ms=4)
+    ax2.set_xlabel("lambda / omega_tilde")
+    ax2.set_ylabel("max angle of attack (deg)")
+    return _save(fig, path)
+
+
+def deviation_distribution(
+    dist: Mapping[str, Any],
+    closed_form: Optional[ArrayLike] = None,
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """Empirical distribution of the maximum deviation (deg) with its DKW band, from the dict of
+    :func:`adcs.analysis.deviation_distribution`; ``closed_form``: a reference CDF at ``x_rad``."""
+    fig, (ax,) = _figure(1, height=3.5)
+    x = np.degrees(np.asarray(dist["x_rad"], dtype=np.float64))
+    ax.fill_between(x, dist["lower"], dist["upper"], step="post", alpha=0.3, label="DKW band")
+    ax.step(x, dist["ecdf"], where="post", label="Monte Carlo")
+    if closed_form is not None:
+        ax.plot(x, np.asarray(closed_form, dtype=np.float64), "k--", lw=1, label="closed form")
+    ax.set_xlabel("max deviation (deg)")
+    ax.set_ylabel("probability")
+    ax.legend(loc="lower right")
+    return _save(fig, path)
+
+
+def nomogram(
+    d: Mapping[str, Any], xlabel: str = "static margin (m)", path: Optional[PathLike] = None
+) -> Figure:
+    """Deviation quantile curves (deg) against the design parameter, one per probability level, from the
+    dict of :func:`adcs.analysis.required_margin`."""
+    fig, (ax,) = _figure(1, height=3.5)
+    v = np.asarray(d["values"], dtype=np.float64)
+    for lvl, c in zip(d["levels"], np.asarray(d["curves_rad"], dtype=np.float64)):
+        ax.plot(v, np.degrees(c), "o-", label=f"P = {lvl:g}")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("deviation not exceeded (deg)")
+    ax.set_yscale("log")
+    ax.legend()
+    return _save(fig, path)
