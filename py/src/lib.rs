@@ -19,6 +19,8 @@
 //! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo → `adcs.sim`.
 //! * `params`: `adcs_core::params` (the flight parameter table, its image and validation) →
 //!   `adcs.params`.
+//! * `analysis_seed_a_design`: seed A resonances, probabilistic design, TLE-history regime →
+//!   `adcs.analysis`.
 //! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
 //!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
 //!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
@@ -31,6 +33,7 @@
 //! does.
 
 mod analysis;
+mod analysis_seed_a_design;
 mod arrays;
 mod convert;
 mod errors;
@@ -63,5 +66,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     analysis::register(m)?;
     params::register(m)?;
+    analysis_seed_a_design::register(m)?;
     Ok(())
 }
