@@ -10,7 +10,19 @@
 //! * [`run_nodes`]: the six-day run's states at its ascending nodes, and the periodic solution of each
 //!   revolution against the run.
 //! * [`families`]: continuation over the ascending-node longitude.
+//!
+//! Seed A (DIGEST A.5–A.6):
+//! * [`equilibria`]: the closed-form relative equilibria of Tables 3 and 4, (A-u5)–(A-u9).
+//! * [`equilibria_model`]: the relative motion under gravity gradient + box aerodynamics (+ gyrostat).
+//! * [`equilibria_stability`]: the 6×6 linearisation, eigenvalues, stable / marginal / unstable.
+//! * [`equilibria_solver`]: every relative equilibrium by multi-start Newton on the rotation group.
+//! * [`dominance`]: aerodynamic against gravity-gradient torque over altitude and static margin (Fig. 2).
 
+pub mod dominance;
+pub mod equilibria;
+pub mod equilibria_model;
+pub mod equilibria_solver;
+pub mod equilibria_stability;
 pub mod families;
 pub mod frozen_system;
 pub mod gyrostat_reduced;
