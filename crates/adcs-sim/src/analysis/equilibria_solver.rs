@@ -226,8 +226,12 @@ pub fn find_equilibria(
             } else {
                 q
             };
-            let sv = jacobian(model, &q).singular_values();
-            let (smax, smin) = (sv.max(), sv.min());
+            // Bounded SVD (nalgebra's default iteration count is unbounded).
+            let (smax, smin) = jacobian(model, &q)
+                .try_svd(false, false, 1e-15, 1_000)
+                .map_or((1.0, 0.0), |s| {
+                    (s.singular_values.max(), s.singular_values.min())
+                });
             Equilibrium {
                 q_ob: q,
                 angles: SeedAAngles::from_quat(&q).0,

@@ -125,12 +125,28 @@ pub fn linearise(
     a
 }
 
-/// Eigenvalues of `a`, by decreasing real part, then decreasing imaginary part.
+/// Eigenvalues of `a`, by decreasing real part, then decreasing imaginary part; NaN if the real Schur
+/// decomposition does not converge within its iteration bound (nalgebra's unbounded default is not used:
+/// matrices with exact structure can cycle).
 pub fn eigenvalues(a: &Matrix6<f64>) -> [Complex<f64>; 6] {
-    let ev = a.complex_eigenvalues();
     let mut out = [Complex::new(f64::NAN, f64::NAN); 6];
-    for (o, e) in out.iter_mut().zip(ev.iter()) {
-        *o = *e;
+    let scale = a.amax().max(f64::MIN_POSITIVE);
+    // Retry on slightly perturbed copies (relative 1e-13: far below the classification tolerance).
+    for attempt in 0..4 {
+        let mut m = *a;
+        if attempt > 0 {
+            for (k, x) in m.iter_mut().enumerate() {
+                *x +=
+                    scale * 1e-13 * (attempt as f64) * (((k * 7 + attempt * 3) % 11) as f64 - 5.0)
+                        / 5.0;
+            }
+        }
+        if let Some(schur) = m.try_schur(1e-15, 5_000) {
+            for (o, e) in out.iter_mut().zip(schur.complex_eigenvalues().iter()) {
+                *o = *e;
+            }
+            break;
+        }
     }
     out.sort_by(|x, y| {
         y.re.partial_cmp(&x.re)
