@@ -346,23 +346,22 @@ fn assert_solver_matches(
     found
 }
 
-fn one_point_per_cell() -> (
-    Vec<(Table3Params, usize)>,
-    Vec<(Table4Params, usize, usize)>,
-) {
+type Cells = (Vec<Table3Params>, Vec<Table4Params>);
+
+fn one_point_per_cell() -> Cells {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     let mut t3 = Vec::new();
     for xd_neg in [true, false] {
         for th_pos in [true, false] {
             for col in 0..3 {
-                t3.push((table3_point(&mut rng, xd_neg, th_pos, col), col));
+                t3.push(table3_point(&mut rng, xd_neg, th_pos, col));
             }
         }
     }
     let mut t4 = Vec::new();
     for row in 0..3 {
         for col in 0..3 {
-            t4.push((table4_point(&mut rng, row % 2 == 0, row, col), row, col));
+            t4.push(table4_point(&mut rng, row % 2 == 0, row, col));
         }
     }
     (t3, t4)
@@ -404,7 +403,7 @@ fn solver_finds_the_closed_form_sets() {
 #[ignore = "release: the full 3-D search in all 21 cells, then with twice the starts"]
 fn solver_finds_the_closed_form_sets_in_every_cell() {
     let (t3, t4) = one_point_per_cell();
-    for (p, _) in &t3 {
+    for p in &t3 {
         let m = model(
             Vector3::new(p.x_d_m, p.y_d_m, p.z_d_m),
             p.k_s,
@@ -414,7 +413,7 @@ fn solver_finds_the_closed_form_sets_in_every_cell() {
         assert_solver_matches(&m, &table3(p), 4096);
         assert_solver_matches(&m, &table3(p), 8192);
     }
-    for (p, _, _) in &t4 {
+    for p in &t4 {
         let m = model(
             Vector3::new(p.x_d_m, 0.0, 0.0),
             p.k_s,

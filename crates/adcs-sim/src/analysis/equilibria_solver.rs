@@ -211,10 +211,10 @@ pub fn find_equilibria(
     cfg.validate()?;
     let mut roots: Vec<UnitQuaternion<f64>> = Vec::new();
     for q0 in quaternion_grid(cfg.starts) {
-        if let Some(q) = newton(model, q0, cfg) {
-            if !roots.iter().any(|r| angle_between(r, &q) < cfg.dedup_rad) {
-                roots.push(q);
-            }
+        if let Some(q) = newton(model, q0, cfg)
+            && !roots.iter().any(|r| angle_between(r, &q) < cfg.dedup_rad)
+        {
+            roots.push(q);
         }
     }
     let scale = model.torque_scale_nm();

@@ -175,7 +175,8 @@ pub fn classify_eigenvalues(ev: &[Complex<f64>; 6], w_orb_rad_s: f64) -> Stabili
         .map(|e| e.norm())
         .fold(w_orb_rad_s.abs(), f64::max);
     let eps = IMAG_TOL * scale;
-    if ev.iter().any(|e| !(e.re <= eps)) {
+    // A NaN real part (no decomposition) counts as unstable.
+    if ev.iter().any(|e| e.re > eps || e.re.is_nan()) {
         Stability::Unstable
     } else if ev.iter().all(|e| e.re < -eps) {
         Stability::Stable
