@@ -31,6 +31,8 @@ need=()
 "$vpy" -c 'import matplotlib' 2>/dev/null || need+=("matplotlib")
 "$vpy" -c 'import mypy' 2>/dev/null || need+=("mypy")
 "$vpy" -c 'import mcap' 2>/dev/null || need+=("mcap")
+# adcs.analysis.equilibria returns a DataFrame (tests in py/tests/test_analysis_seed_a.py).
+"$vpy" -c 'import pandas' 2>/dev/null || need+=("pandas")
 if ((${#need[@]})); then
     log "installing ${need[*]}"
     "$vpy" -m pip install --quiet --disable-pip-version-check "${need[@]}"

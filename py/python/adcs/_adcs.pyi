@@ -75,6 +75,8 @@ __all__ = [
     "sim_run",
     "analysis_periodic_orbit",
     "analysis_families",
+    "analysis_equilibria",
+    "analysis_dominance_map",
     "sim_monte_carlo",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
@@ -265,6 +267,27 @@ def analysis_families(
     epoch_utc: Tuple[int, int, int, int, int, float],
     longitudes_deg: Sequence[float],
     xi_per_s: float = 1e-3,
+) -> Dict[str, Any]: ...
+
+# analysis (seed A equilibria and dominance map, py/src/analysis_seed_a.rs)
+def analysis_equilibria(
+    inertia_kgm2: ArrayLike,
+    dims_m: ArrayLike,
+    cp_offset_b_m: ArrayLike,
+    altitude_m: float,
+    density_kg_m3: Optional[float] = None,
+    c0: float = 2.2,
+    h_internal_b_nms: Optional[ArrayLike] = None,
+    starts: int = 4096,
+) -> Dict[str, Any]: ...
+def analysis_dominance_map(
+    mass_kg: float,
+    dims_m: ArrayLike,
+    altitudes_m: Sequence[float],
+    margins: Sequence[float],
+    atmosphere: str = "us1976",
+    factor: float = 10.0,
+    c0: float = 2.2,
 ) -> Dict[str, Any]: ...
 
 # estimation

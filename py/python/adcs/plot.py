@@ -35,6 +35,8 @@ __all__ = [
     "attitude_angles",
     "body_rates",
     "dipoles",
+    "dominance_map",
+    "equilibria_sphere",
     "mode_timeline",
     "overview",
     "pointing_error",
@@ -403,3 +405,69 @@ def overview(result: Any, out_dir: PathLike, *, prefix: str = "run") -> list[Pat
         names = result.get("mode_names") if isinstance(result, Mapping) else getattr(result, "mode_names", None)
         emit("mode_timeline", mode_timeline(t, mode, names=names))
     return paths
+
+
+# --- Seed A analysis figures (DIGEST A.6) ---------------------------------------------------------------
+
+_REGION_NAMES = {
+    1: "1 one-axis aerodynamic",
+    2: "2 three-axis aero-gravitational",
+    3: "3 gravitational",
+    4: "4 gravitational-aerodynamic",
+}
+
+
+def dominance_map(
+    maps: Mapping[str, Mapping[str, Any]],
+    path: Optional[PathLike] = None,
+    *,
+    title: str = "",
+) -> Figure:
+    """Seed A Fig. 2: regions of :func:`adcs.analysis.dominance_map` in the plane of altitude (km) and
+    relative static margin (log scale). ``maps`` is ``{label: map}``; the first is shaded by region, every
+    map's boundaries (R = f, 1, 1/f) are drawn (solid, dashed, dotted for the 1st, 2nd, 3rd map)."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    fig, (ax,) = _figure(1, height=5.0)
+    styles = ["-", "--", ":", "-."]
+    cmap = ListedColormap(["#cfe3f7", "#e3f0d3", "#f7e1c8", "#eadcf2"])
+    for k, (label, m) in enumerate(maps.items()):
+        h_km = np.asarray(m["altitudes_m"], dtype=np.float64) / 1e3
+        dx = np.asarray(m["margins"], dtype=np.float64)
+        if k == 0:
+            reg = np.asarray(m["region"], dtype=np.float64)
+            ax.pcolormesh(h_km, dx, reg.T, cmap=cmap, vmin=0.5, vmax=4.5, shading="nearest")
+        b = np.asarray(m["boundary_margins"], dtype=np.float64)
+        for j, c in enumerate(["#1f4e79", "#333333", "#8b3a0f"]):
+            ax.plot(h_km, b[:, j], styles[k % len(styles)], color=c, lw=1.4, label=f"{label}: R = {['f', '1', '1/f'][j]}")
+    ax.set_yscale("log")
+    first = next(iter(maps.values()))
+    ax.set_ylim(float(np.min(first["margins"])), float(np.max(first["margins"])))
+    ax.set_xlabel("altitude H (km)")
+    ax.set_ylabel("relative static margin |x_d| / l_x")
+    handles = [Patch(color=cmap(i - 1), label=_REGION_NAMES[i]) for i in (1, 2, 4, 3)]
+    leg1 = ax.legend(handles=handles, loc="upper left", fontsize=8, title="regions (first map)")
+    ax.add_artist(leg1)
+    ax.legend(loc="lower right", fontsize=7, ncol=len(maps))
+    if title:
+        ax.set_title(title)
+    return _save(fig, path)
+
+
+def equilibria_sphere(df: Any, path: Optional[PathLike] = None, *, title: str = "") -> Figure:
+    """The equilibria of :func:`adcs.analysis.equilibria` in the plane of precession psi and angle of
+    attack alpha (deg), marked by stability (filled: linearly stable)."""
+    fig, (ax,) = _figure(1, height=4.0)
+    psi = np.asarray(df["psi_deg"], dtype=np.float64)
+    alpha = np.asarray(df["alpha_deg"], dtype=np.float64)
+    stable = np.asarray(df["stable"], dtype=bool)
+    ax.scatter(psi[stable], alpha[stable], c="#1f4e79", label="linearly stable (marginal)")
+    ax.scatter(psi[~stable], alpha[~stable], facecolors="none", edgecolors="#8b3a0f", label="unstable")
+    ax.set_xlabel("psi (deg)")
+    ax.set_ylabel("alpha (deg)")
+    ax.set_ylim(-5, 185)
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title)
+    return _save(fig, path)
