@@ -21,6 +21,7 @@
 //!   `adcs.params`.
 //! * `analysis_seed_a_design`: seed A resonances, probabilistic design, TLE-history regime →
 //!   `adcs.analysis`.
+//! * `analysis_seed_a`: seed A's equilibria, their stability and the dominance map → `adcs.analysis`.
 //! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
 //!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
 //!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
@@ -33,6 +34,7 @@
 //! does.
 
 mod analysis;
+mod analysis_seed_a;
 mod analysis_seed_a_design;
 mod arrays;
 mod convert;
@@ -67,5 +69,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analysis::register(m)?;
     params::register(m)?;
     analysis_seed_a_design::register(m)?;
+    analysis_seed_a::register(m)?;
     Ok(())
 }

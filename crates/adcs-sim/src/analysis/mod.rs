@@ -11,6 +11,14 @@
 //!   revolution against the run.
 //! * [`families`]: continuation over the ascending-node longitude.
 //!
+//! Seed A's passive-motion analysis (DIGEST A.5–A.6):
+//!
+//! * [`equilibria`]: the closed-form relative equilibria of Tables 3 and 4, (A-u5)–(A-u9).
+//! * [`equilibria_model`]: the relative motion under gravity gradient + box aerodynamics (+ gyrostat).
+//! * [`equilibria_stability`]: the 6×6 linearisation, eigenvalues, stable / marginal / unstable.
+//! * [`equilibria_solver`]: every relative equilibrium by multi-start Newton on the rotation group.
+//! * [`dominance`]: aerodynamic against gravity-gradient torque over altitude and static margin (Fig. 2).
+//!
 //! Seed A's optimisation tools (DIGEST A.12, A.13):
 //!
 //! * [`differential_evolution`]: seeded, thread-count-independent differential evolution on a box.
@@ -20,6 +28,11 @@
 //! * [`identification_study`]: the SamSat-QB50-like study scored against truth.
 
 pub mod differential_evolution;
+pub mod dominance;
+pub mod equilibria;
+pub mod equilibria_model;
+pub mod equilibria_solver;
+pub mod equilibria_stability;
 pub mod families;
 pub mod fourier_optimal;
 pub mod frozen_system;
