@@ -75,22 +75,19 @@ pub fn read_mc_csv(path: &std::path::Path) -> Vec<McRow> {
         col("final_mode"),
         col("failed_rods"),
     );
-    let (mag, mag_t, gyro, gyro_t) = (
+    let (mag, mag_at, mag_t, gyro, gyro_at, gyro_t) = (
         col("mag_failure"),
+        col("mag_failure_time_s"),
         col("mag_declared_s"),
         col("gyro_failure"),
+        col("gyro_failure_time_s"),
         col("gyro_declared_s"),
     );
     let time = |s: &str| -> Option<f64> {
         (!s.is_empty()).then(|| s.parse().unwrap_or_else(|e| panic!("{s}: {e}")))
     };
-    let failure = |s: &str| -> Option<(String, f64)> {
-        s.split_once('@').map(|(m, t)| {
-            (
-                m.to_owned(),
-                t.parse().unwrap_or_else(|e| panic!("{s}: {e}")),
-            )
-        })
+    let failure = |mode: &str, at: &str| -> Option<(String, f64)> {
+        (!mode.is_empty()).then(|| (mode.to_owned(), time(at).expect("a failure has its time")))
     };
     lines
         .map(|l| {
@@ -101,9 +98,9 @@ pub fn read_mc_csv(path: &std::path::Path) -> Vec<McRow> {
                 time_to_1deg_s: time(f[t1]),
                 final_mode: f[mode].to_owned(),
                 failed_rods: f[rods].to_owned(),
-                mag_failure: failure(f[mag]),
+                mag_failure: failure(f[mag], f[mag_at]),
                 mag_declared_s: time(f[mag_t]),
-                gyro_failure: failure(f[gyro]),
+                gyro_failure: failure(f[gyro], f[gyro_at]),
                 gyro_declared_s: time(f[gyro_t]),
             }
         })

@@ -88,7 +88,8 @@ fn a_stopped_campaign_leaves_every_completed_run_in_the_csv() {
         // Sorted by run index, each index once, each line whole.
         let idx: Vec<usize> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
         assert!(idx.windows(2).all(|w| w[0] < w[1]), "{idx:?}");
-        assert!(rows.iter().all(|r| r.len() == 14), "{rows:?}");
+        let width = adcs_sim::mc::COLUMNS.len();
+        assert!(rows.iter().all(|r| r.len() == width), "{rows:?}");
     }
     std::fs::remove_dir_all(d).ok();
 }
@@ -106,7 +107,8 @@ fn a_killed_campaign_leaves_whole_lines_of_completed_runs() {
     let rows = csv_rows(&csv);
     assert!(rows.len() >= 2);
     let mut idx: Vec<usize> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
-    assert!(rows.iter().all(|r| r.len() == 14), "{rows:?}");
+    let width = adcs_sim::mc::COLUMNS.len();
+    assert!(rows.iter().all(|r| r.len() == width), "{rows:?}");
     idx.sort_unstable();
     idx.dedup();
     assert_eq!(idx.len(), rows.len(), "each run once");

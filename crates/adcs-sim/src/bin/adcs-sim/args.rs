@@ -31,6 +31,39 @@ pub fn runs(text: &str) -> Result<usize, String> {
     }
 }
 
+/// `--format` of `mc`: `csv`. Parquet is refused with where to get it: a Rust Parquet writer would
+/// add about a minute of CPU to a clean build of the simulator (docs/monte-carlo.md), so the Python
+/// package writes it.
+pub fn format(text: &str) -> Result<String, String> {
+    match text.trim() {
+        "csv" => Ok("csv".into()),
+        "parquet" => Err("parquet is written by the Python package, not the CLI: \
+             adcs.monte_carlo(scenario, runs, out=\"x.parquet\") (pip install \"adcs[parquet]\"), or \
+             convert the CSV with adcs.read_campaign(\"x.csv\").to_parquet(...); allowed: csv"
+            .into()),
+        _ => Err("allowed: csv (parquet from the Python package)".into()),
+    }
+}
+
+/// `--mc-run SEED:I`: a campaign's base seed and a run index in 0 to [`adcs_sim::mc::MAX_RUNS`) .
+pub fn mc_run(text: &str) -> Result<(u64, usize), String> {
+    let max = adcs_sim::mc::MAX_RUNS;
+    let allowed = format!(
+        "expected SEED:I, SEED a whole number, I from 0 to {}",
+        max - 1
+    );
+    let (seed, k) = text.trim().split_once(':').ok_or_else(|| allowed.clone())?;
+    let seed: u64 = seed
+        .trim()
+        .parse()
+        .map_err(|_| format!("SEED: {allowed}"))?;
+    let k: usize = k.trim().parse().map_err(|_| format!("I: {allowed}"))?;
+    if k >= max {
+        return Err(format!("I out of range; {allowed}"));
+    }
+    Ok((seed, k))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,5 +112,22 @@ mod tests {
             let e = runs(bad).unwrap_err();
             assert!(e.contains("allowed 1 to 100000"), "{bad}: {e}");
         }
+    }
+
+    #[test]
+    fn mc_run_is_a_seed_and_an_index() {
+        assert_eq!(mc_run("8:1"), Ok((8, 1)));
+        assert_eq!(mc_run(" 18446744073709551615 : 0 "), Ok((u64::MAX, 0)));
+        for bad in ["8", "8:", ":1", "-1:2", "8:-1", "8:100000", "a:b", "8:1:2"] {
+            let e = mc_run(bad).unwrap_err();
+            assert!(e.contains("SEED:I"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_cli_table_format_is_csv_and_parquet_says_where_it_is() {
+        assert_eq!(format("csv").as_deref(), Ok("csv"));
+        assert!(format("parquet").unwrap_err().contains("Python package"));
+        assert!(format("xlsx").unwrap_err().contains("allowed: csv"));
     }
 }

@@ -1,8 +1,8 @@
 //! `adcs-sim`: run, check or Monte-Carlo a scenario, or recover a cut log.
 //!
 //! ```text
-//! adcs-sim run SCENARIO [--out FILE.mcap | --no-log] [--duration S] [--seed N] [--json]
-//! adcs-sim mc SCENARIO --runs N [--csv FILE] [--duration S] [--seed N]
+//! adcs-sim run SCENARIO [--out FILE.mcap | --no-log] [--duration S] [--seed N | --mc-run SEED:I] [--json]
+//! adcs-sim mc SCENARIO --runs N [--csv FILE] [--format csv] [--resume] [--duration S] [--seed N]
 //! adcs-sim check SCENARIO [--strict]
 //! adcs-sim recover FILE.mcap [--out FILE.mcap]
 //! ```
@@ -64,8 +64,12 @@ enum Cmd {
         #[arg(long, value_parser = args::duration_s, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Override the seed.
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "mc_run")]
         seed: Option<u64>,
+        /// Replay run I of the campaign `mc --seed SEED` (its draws and noise; give the campaign's
+        /// `--duration` too, which applies before the draws).
+        #[arg(long, value_name = "SEED:I", value_parser = args::mc_run)]
+        mc_run: Option<(u64, usize)>,
         /// Print the summary as JSON.
         #[arg(long)]
         json: bool,
@@ -77,9 +81,15 @@ enum Cmd {
         /// Number of runs, 1 to 100000.
         #[arg(long, value_parser = args::runs, allow_hyphen_values = true)]
         runs: usize,
-        /// CSV output (default: out/<name>-mc.csv).
+        /// Table output, one line per run (default: out/<name>-mc.csv).
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Table format: `csv` (Parquet is written by the Python package, see docs/monte-carlo.md).
+        #[arg(long, default_value = "csv", value_parser = args::format)]
+        format: String,
+        /// Keep the runs already in the CSV (an interrupted campaign) and run only the missing ones.
+        #[arg(long)]
+        resume: bool,
         /// Override the duration, s: (0, 1e8], at least one flight-software cycle.
         #[arg(long, value_parser = args::duration_s, allow_hyphen_values = true)]
         duration: Option<f64>,
@@ -210,10 +220,15 @@ fn cmd_run(
     no_log: bool,
     duration: Option<f64>,
     seed: Option<u64>,
+    mc_run: Option<(u64, usize)>,
     json: bool,
 ) -> Result<ExitCode, ExitCode> {
-    let sc = load_with(scenario, Strictness::Lenient, duration)?;
+    let mut sc = load_with(scenario, Strictness::Lenient, duration)?;
     check_duration(duration, &sc)?;
+    if let Some((base, k)) = mc_run {
+        // The campaign's scenario of run k: duration override and draws applied here.
+        sc = adcs_sim::mc::replay(&sc, duration, base, k);
+    }
     let out = if no_log {
         None
     } else {
@@ -267,6 +282,7 @@ fn cmd_mc(
     scenario: &Path,
     runs: usize,
     csv: Option<PathBuf>,
+    resume: bool,
     duration: Option<f64>,
     seed: Option<u64>,
 ) -> Result<ExitCode, ExitCode> {
@@ -276,8 +292,24 @@ fn cmd_mc(
     paths::check_output("--csv", &csv, &[scenario]).map_err(|e| invalid(&e))?;
     let stop = stop_flag();
     let base = seed.unwrap_or(sc.seed);
-    match adcs_sim::mc::monte_carlo_until(&sc, runs, base, duration, &csv, Some(&stop)) {
+    let o = adcs_sim::mc::McOptions {
+        runs,
+        base_seed: base,
+        duration_s: duration,
+        csv: &csv,
+        resume,
+        stop: Some(&stop),
+    };
+    match adcs_sim::mc::campaign(&sc, &o) {
         Ok(stats) => {
+            if stats.resumed > 0 {
+                say(&format!(
+                    "resumed             {} runs kept from {}, {} run now",
+                    stats.resumed,
+                    csv.display(),
+                    stats.runs - stats.resumed
+                ))?;
+            }
             if let Some(why) = &stats.csv_unsorted {
                 warn(&format!("warning: {why}"));
             }
@@ -317,6 +349,9 @@ fn cmd_mc(
                         csv.display()
                     ),
                 });
+            }
+            if matches!(e, adcs_sim::mc::McError::Resume { .. }) {
+                return Err(ExitCode::from(EXIT_INVALID));
             }
             Ok(ExitCode::from(EXIT_FAILED))
         }
@@ -388,15 +423,18 @@ fn main() -> ExitCode {
             no_log,
             duration,
             seed,
+            mc_run,
             json,
-        } => cmd_run(&scenario, out, no_log, duration, seed, json),
+        } => cmd_run(&scenario, out, no_log, duration, seed, mc_run, json),
         Cmd::Mc {
             scenario,
             runs,
             csv,
+            format: _,
+            resume,
             duration,
             seed,
-        } => cmd_mc(&scenario, runs, csv, duration, seed),
+        } => cmd_mc(&scenario, runs, csv, resume, duration, seed),
         Cmd::Recover { input, out } => cmd_recover(&input, out),
     };
     res.unwrap_or_else(|code| code)
