@@ -31,13 +31,14 @@ need=()
 "$vpy" -c 'import matplotlib' 2>/dev/null || need+=("matplotlib")
 "$vpy" -c 'import mypy' 2>/dev/null || need+=("mypy")
 "$vpy" -c 'import mcap' 2>/dev/null || need+=("mcap")
+# The campaign tests: the table (pandas), Parquet (pyarrow) and a Dask LocalCluster (the package's
+# `parquet` and `dask` extras).
+"$vpy" -c 'import pandas' 2>/dev/null || need+=("pandas>=1.3")
+"$vpy" -c 'import pyarrow' 2>/dev/null || need+=("pyarrow>=8")
+"$vpy" -c 'import distributed' 2>/dev/null || need+=("dask[distributed]>=2022.1")
 if ((${#need[@]})); then
     log "installing ${need[*]}"
     "$vpy" -m pip install --quiet --disable-pip-version-check "${need[@]}"
-fi
-# pandas is optional (Result.to_pandas); install it if asked.
-if [[ "${ADCS_PY_PANDAS:-0}" == 1 ]]; then
-    "$vpy" -c 'import pandas' 2>/dev/null || "$vpy" -m pip install --quiet pandas
 fi
 
 if [[ "${ADCS_PY_CLIPPY:-0}" == 1 ]]; then

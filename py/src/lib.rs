@@ -16,7 +16,9 @@
 //! * `estimation`: `adcs_core::estimation` (TRIAD, QUEST, MEKF, sensor monitors) → `adcs.estimation`.
 //! * `models`: `adcs_core::models` (IGRF-14, Sun, the flight SGP4) → `adcs.models`.
 //! * `sim_models`: the simulator's truth models (atmospheres, environment torques) → `adcs.models`.
-//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo → `adcs.sim`.
+//! * `sim`: `adcs_sim` closed-loop runs → `adcs.sim`.
+//! * `campaign`: `adcs_sim::mc` Monte Carlo campaigns (per-run rows, local runner, statistics) →
+//!   `adcs.campaign`.
 //! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
 //!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
 //!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
@@ -43,6 +45,8 @@ mod models;
 mod sim;
 mod sim_models;
 
+mod campaign;
+
 use pyo3::prelude::*;
 
 /// Rust extension of the `adcs` package; import `adcs` instead.
@@ -59,5 +63,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim_models::register(m)?;
     sim::register(m)?;
     analysis::register(m)?;
+    campaign::register(m)?;
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! `adcs_sim` from Python: `sim_run` (one closed-loop run) and `sim_monte_carlo`.
+//! `adcs_sim` from Python: `sim_run` (one closed-loop run, or the replay of one campaign run).
 //!
 //! The scenario is a path, a TOML string or (from the facade) a JSON string of a dict; it goes through the
 //! simulator's own parser and validation, so errors name the field and the allowed range. The run holds no
@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 
-fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario> {
+pub(crate) fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario> {
     let src = match kind {
         "path" => Source::from_path(std::path::Path::new(text))
             .map_err(|e| scenario_error(py, e.to_string()))?,
@@ -68,9 +68,11 @@ fn series_dict<'py>(py: Python<'py>, s: Series) -> PyResult<Bound<'py, PyDict>> 
 
 /// Runs a scenario; returns `(summary_json, series, mcap_path_or_None)` with `series` a dict of numpy
 /// arrays (`t_s (n,)`, `q_ib (n, 4)`, `mode (n,) uint8`, ...), empty (n = 0) when `keep_series` is false
-/// (the simulator then skips recording them, as the CLI does).
+/// (the simulator then skips recording them, as the CLI does). `mc_run = (seed, i)` runs run `i` of the
+/// campaign with base seed `seed` (and this `duration_s`) instead of the scenario itself.
 #[pyfunction]
-#[pyo3(signature = (kind, text, out=None, duration_s=None, seed=None, keep_series=true))]
+#[pyo3(signature = (kind, text, out=None, duration_s=None, seed=None, keep_series=true, mc_run=None))]
+#[allow(clippy::too_many_arguments)]
 fn sim_run<'py>(
     py: Python<'py>,
     kind: &str,
@@ -79,8 +81,16 @@ fn sim_run<'py>(
     duration_s: Option<f64>,
     seed: Option<u64>,
     keep_series: bool,
+    mc_run: Option<(u64, usize)>,
 ) -> PyResult<(String, Bound<'py, PyDict>, Option<String>)> {
-    let sc = load(py, kind, text)?;
+    let mut sc = load(py, kind, text)?;
+    let mut duration_s = duration_s;
+    if let Some(r) = mc_run {
+        // Run i of the campaign (seed, duration_s): the duration applies before its draws.
+        crate::campaign::check_mc_run(py, r, seed)?;
+        sc = crate::campaign::replay(&sc, duration_s, r);
+        duration_s = None;
+    }
     let opts = RunOptions {
         out,
         duration_s,
@@ -97,38 +107,7 @@ fn sim_run<'py>(
     Ok((summary, series_dict(py, r.series)?, mcap))
 }
 
-/// `(runs, detumbled, median time to 1°/s, p95 of it, median final rate, wall s)`.
-type McTuple = (usize, usize, Option<f64>, Option<f64>, f64, f64);
-
-/// Monte Carlo over the scenario's dispersions; returns the campaign statistics (see [`McTuple`]).
-#[pyfunction]
-#[pyo3(signature = (kind, text, runs, csv, seed=None, duration_s=None))]
-fn sim_monte_carlo(
-    py: Python<'_>,
-    kind: &str,
-    text: &str,
-    runs: usize,
-    csv: PathBuf,
-    seed: Option<u64>,
-    duration_s: Option<f64>,
-) -> PyResult<McTuple> {
-    let sc = load(py, kind, text)?;
-    let base = seed.unwrap_or(sc.seed);
-    let s = py
-        .detach(|| adcs_sim::mc::monte_carlo(&sc, runs, base, duration_s, &csv))
-        .map_err(|e| simulation_error(py, e.to_string()))?;
-    Ok((
-        s.runs,
-        s.detumbled,
-        s.median_time_to_1deg_s,
-        s.p95_time_to_1deg_s,
-        s.median_final_rate_deg_s,
-        s.wall_s,
-    ))
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim_run, m)?)?;
-    m.add_function(wrap_pyfunction!(sim_monte_carlo, m)?)?;
     Ok(())
 }

@@ -93,15 +93,16 @@ def test_bad_scenarios_name_the_field() -> None:
 
 
 def test_monte_carlo(tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("pandas")
     csv = tmp_path / "mc.csv"
     s = adcs.monte_carlo(SCENARIO, 4, csv=csv, duration_s=20.0, seed=10)
-    assert s["runs"] == 4
+    assert s.stats["runs"] == 4 and len(s.table) == 4
     lines = csv.read_text().splitlines()
     assert len(lines) == 5 and lines[0].startswith("run,seed,")
     # Deterministic per seed.
     s2 = adcs.monte_carlo(SCENARIO, 4, csv=tmp_path / "mc2.csv", duration_s=20.0, seed=10)
     assert (tmp_path / "mc2.csv").read_text() == csv.read_text()
-    assert s2["median_final_rate_deg_s"] == s["median_final_rate_deg_s"]
+    assert s2.stats["median_final_rate_deg_s"] == s.stats["median_final_rate_deg_s"]
 
 
 def test_to_pandas_if_available() -> None:

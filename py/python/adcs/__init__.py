@@ -36,9 +36,12 @@ from adcs._adcs import (
 from adcs import actuation, control, estimation, guidance, models, types
 from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
-from adcs.sim import SimulationResult, monte_carlo, simulate
+from adcs.sim import SimulationResult, simulate
+from adcs.campaign import Campaign, monte_carlo, read_campaign
 
 __all__ = [
+    "Campaign",
+    "read_campaign",
     "SimulationResult",
     "monte_carlo",
     "simulate",

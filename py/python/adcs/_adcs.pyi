@@ -5,7 +5,7 @@
 # Shapes: a quaternion is (..., 4) scalar first (w, x, y, z); a vector (..., 3); a matrix (..., 3, 3);
 # leading axes broadcast with numpy's rules. Units SI, angles in radians.
 
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 from typing_extensions import final
 
@@ -75,7 +75,14 @@ __all__ = [
     "sim_run",
     "analysis_periodic_orbit",
     "analysis_families",
-    "sim_monte_carlo",
+    "CAMPAIGN_MAX_RUNS",
+    "campaign_columns",
+    "campaign_header",
+    "campaign_check",
+    "campaign_rows",
+    "campaign_local",
+    "campaign_verify",
+    "campaign_stats",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
     "actuation_allocate",
@@ -239,15 +246,43 @@ def sim_run(
     duration_s: Optional[float] = None,
     seed: Optional[int] = None,
     keep_series: bool = True,
+    mc_run: Optional[Tuple[int, int]] = None,
 ) -> Tuple[str, Dict[str, NDArray[Any]], Optional[str]]: ...
-def sim_monte_carlo(
+CAMPAIGN_MAX_RUNS: int
+
+def campaign_columns() -> List[Tuple[str, str]]: ...
+def campaign_header() -> str: ...
+def campaign_check(kind: str, text: str, seed: Optional[int] = None, duration_s: Optional[float] = None) -> int: ...
+def campaign_rows(
     kind: str,
     text: str,
-    runs: int,
-    csv: str,
+    indices: Sequence[int],
     seed: Optional[int] = None,
     duration_s: Optional[float] = None,
-) -> Tuple[int, int, Optional[float], Optional[float], float, float]: ...
+) -> List[Tuple[int, str]]: ...
+def campaign_local(
+    kind: str,
+    text: str,
+    indices: Sequence[int],
+    on_row: Callable[[int, str], object],
+    seed: Optional[int] = None,
+    duration_s: Optional[float] = None,
+    threads: Optional[int] = None,
+) -> int: ...
+def campaign_verify(
+    kind: str,
+    text: str,
+    lines: Sequence[str],
+    runs: int,
+    seed: Optional[int] = None,
+    duration_s: Optional[float] = None,
+) -> List[int]: ...
+def campaign_stats(
+    time_to_1deg_s: Sequence[float],
+    simulated_s: Sequence[float],
+    final_rate_deg_s: Sequence[float],
+    requested: int,
+) -> str: ...
 
 # analysis (seed B periodic solutions, py/src/analysis.rs)
 def analysis_periodic_orbit(

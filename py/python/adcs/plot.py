@@ -17,6 +17,7 @@ reference curves (seed B draws the idealised law (7) in red over law (6) in blac
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -403,3 +404,128 @@ def overview(result: Any, out_dir: PathLike, *, prefix: str = "run") -> list[Pat
         names = result.get("mode_names") if isinstance(result, Mapping) else getattr(result, "mode_names", None)
         emit("mode_timeline", mode_timeline(t, mode, names=names))
     return paths
+
+
+# --- Campaign plots (adcs.monte_carlo tables; docs/monte-carlo.md) ----------------------------------------
+# A campaign table is the ``pandas.DataFrame`` of :func:`adcs.monte_carlo` (``Campaign.table``) or of
+# :func:`adcs.read_campaign`: one row per run. A run that never reached 1°/s has ``time_to_1deg_s`` NaN and is
+# censored at its ``simulated_s``: the CDF below stays under 1 by the censored fraction, and the scatter draws
+# those runs at their duration with open markers, never dropping them.
+
+__all__ += ["campaign_scatter", "detumble_cdf", "failure_table"]
+
+
+def _censored(table: Any) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64]]:
+    t = np.asarray(table["time_to_1deg_s"], dtype=np.float64)
+    sim = np.asarray(table["simulated_s"], dtype=np.float64)
+    return t, ~np.isfinite(t), sim
+
+
+def detumble_cdf(table: Any, path: Optional[PathLike] = None, *, orbit_period_s: Optional[float] = None) -> Figure:
+    """Empirical CDF of the time to |ω| < 1°/s over all runs (Kaplan–Meier, so censored runs count in the
+    denominator): the curve ends at the fraction detumbled, and the censored runs are marked at their
+    duration ("≥ T"). With ``orbit_period_s`` the time axis is in orbits."""
+    t, cens, sim = _censored(table)
+    n = t.size
+    fig, (ax,) = _figure(1, height=3.6)
+    scale, unit = (orbit_period_s, "orbits") if orbit_period_s else (1.0, "s")
+    if n:
+        obs_t = np.where(cens, sim, t)
+        order = np.lexsort((cens, obs_t))
+        surv, at_risk = 1.0, n
+        xs, ys = [0.0], [0.0]
+        for i in order:
+            if not cens[i]:
+                surv *= 1.0 - 1.0 / at_risk
+                xs.append(obs_t[i] / scale)
+                ys.append(1.0 - surv)
+            at_risk -= 1
+        ax.step(xs, ys, where="post", color="C0", lw=1.5, label=f"detumbled ({int(np.sum(~cens))} of {n})")
+        if cens.any():
+            tc = sim[cens] / scale
+            ax.plot(tc, np.full(tc.size, ys[-1]), "x", color="C3", label=f"censored: ≥ duration ({int(cens.sum())})")
+    ax.set_ylim(0.0, 1.02)
+    ax.set_xlabel(f"time to |ω| < 1°/s [{unit}]")
+    ax.set_ylabel("fraction of runs detumbled [-]")
+    ax.set_title("Detumbling time, empirical CDF (censored runs counted)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower right", fontsize="small")
+    return _save(fig, path)
+
+
+def campaign_scatter(
+    table: Any, x: str, y: str = "time_to_1deg_s", path: Optional[PathLike] = None, *, x_label: Optional[str] = None
+) -> Figure:
+    """Scatter of outcome column ``y`` against dispersed input ``x`` (e.g. ``"initial_rate_deg_s"``,
+    ``"inertia_scale_x"``). For ``y = "time_to_1deg_s"`` the runs that never detumbled are drawn at their
+    duration with open markers (censored: at least that long)."""
+    for c in (x, y):
+        if c not in table.columns:
+            raise ValueError(f"`{c}` is not a column of the campaign table; columns: {', '.join(table.columns)}")
+    xv = np.asarray(table[x], dtype=np.float64)
+    yv = np.asarray(table[y], dtype=np.float64)
+    fig, (ax,) = _figure(1, height=3.6)
+    if y == "time_to_1deg_s":
+        _, cens, sim = _censored(table)
+        ax.plot(xv[~cens], yv[~cens], "o", ms=4, color="C0", label="detumbled")
+        if cens.any():
+            ax.plot(xv[cens], sim[cens], "o", ms=5, mfc="none", color="C3", label="censored (≥ duration)")
+        ax.legend(loc="best", fontsize="small")
+    else:
+        ax.plot(xv, yv, "o", ms=4, color="C0")
+    ax.set_xlabel(x_label or x)
+    ax.set_ylabel(y)
+    ax.set_title(f"{y} against {x}")
+    ax.grid(True, alpha=0.3)
+    return _save(fig, path)
+
+
+def failure_table(table: Any, path: Optional[PathLike] = None) -> tuple[Any, Figure]:
+    """Runs grouped by what failed (``failed_rods``, ``mag_failure``, ``gyro_failure``; ``"-"`` for
+    healthy): runs, detumbled (with the fraction), Kaplan–Meier median time to 1°/s (s; ``≥ T`` when fewer
+    than half detumbled), runs ending in SAFE and FDIR declarations. Returns ``(DataFrame, Figure)``; the
+    figure draws the table."""
+    from adcs.campaign import campaign_stats
+
+    pd = importlib.import_module("pandas")
+    keys = ["failed_rods", "mag_failure", "gyro_failure"]
+    df = table.copy()
+    for k in keys:
+        df[k] = df[k].fillna("").replace("", "-")
+    rows = []
+    for (rods, mag, gyro), g in df.groupby(keys, sort=True):
+        st = campaign_stats(g)
+        med = st["median_time_to_1deg_s"]
+        med_s = "-" if med is None else (f"{med['s']:.0f}" if med["kind"] == "at" else f"≥ {med['s']:.0f}")
+        declared = (
+            int(g[["rod_x_declared_s", "rod_y_declared_s", "rod_z_declared_s"]].notna().any(axis=1).sum()),
+            int(g["mag_declared_s"].notna().sum()),
+            int(g["gyro_declared_s"].notna().sum()),
+        )
+        rows.append(
+            {
+                "failed_rods": rods,
+                "mag_failure": mag,
+                "gyro_failure": gyro,
+                "runs": len(g),
+                "detumbled": st["detumbled"],
+                "fraction_detumbled": st["fraction_detumbled"],
+                "median_time_to_1deg_s": med_s,
+                "end_in_safe": int((g["final_mode"] == "safe").sum()),
+                "rod_declared": declared[0],
+                "mag_declared": declared[1],
+                "gyro_declared": declared[2],
+            }
+        )
+    out = pd.DataFrame(rows)
+    fig, (ax,) = _figure(1, height=0.35 * (len(out) + 2))
+    ax.axis("off")
+    if len(out):
+        cells = [
+            [str(v) if not isinstance(v, float) else f"{v:.2f}" for v in r] for r in out.itertuples(index=False)
+        ]
+        tab = ax.table(cellText=cells, colLabels=list(out.columns), loc="center", cellLoc="center")
+        tab.auto_set_font_size(False)
+        tab.set_fontsize(6.5)
+    ax.set_title("Campaign by failure (median time to 1°/s in s, censored runs counted)")
+    return out, _save(fig, path)

@@ -17,9 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from adcs import _adcs
-from adcs.types import MonteCarloStats
 
-__all__ = ["ScenarioLike", "SimulationResult", "monte_carlo", "simulate"]
+__all__ = ["ScenarioLike", "SimulationResult", "simulate"]
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
@@ -101,6 +100,7 @@ def simulate(
     duration_s: Optional[float] = None,
     seed: Optional[int] = None,
     series: bool = True,
+    mc_run: Optional[Tuple[int, int]] = None,
 ) -> SimulationResult:
     """Runs ``scenario`` end to end (see the module doc); raises :class:`adcs.ScenarioError` for a bad scenario
     (the message names the field and the allowed range) and :class:`adcs.SimulationError` if the run fails.
@@ -108,34 +108,14 @@ def simulate(
     ``series=False`` skips recording the per-sample channels (the arrays are then empty; the summary and the
     MCAP are unchanged): the run then costs what the CLI's does. Recording them costs about 10 % of an 8 h
     detumbling run (28 800 samples), spent in the simulator deriving ``q_zb``, ``q_gb`` and ``sun_g``, not in
-    the hand-over to numpy, which takes over the simulator's buffers without copying."""
+    the hand-over to numpy, which takes over the simulator's buffers without copying.
+
+    ``mc_run=(seed, i)`` replays run ``i`` of the campaign ``adcs.monte_carlo(scenario, runs, seed=seed,
+    duration_s=duration_s)`` exactly (its draws and its noise; give the campaign's ``duration_s``, which applies
+    before the draws) with its full time series; not together with ``seed``."""
     kind, text = _kind(scenario)
     summary, arrays, mcap = _adcs.sim_run(
-        kind, text, os.fspath(out) if out is not None else None, duration_s, seed, series
+        kind, text, os.fspath(out) if out is not None else None, duration_s, seed, series, mc_run
     )
     return SimulationResult(json.loads(summary), arrays, mcap)
 
-
-def monte_carlo(
-    scenario: ScenarioLike,
-    runs: int,
-    *,
-    csv: Union[str, "os.PathLike[str]"] = "out/mc.csv",
-    seed: Optional[int] = None,
-    duration_s: Optional[float] = None,
-) -> MonteCarloStats:
-    """Monte Carlo over the scenario's ``[dispersions]`` (parallel, deterministic per seed); one CSV line per
-    run in ``csv``; returns the campaign statistics."""
-    kind, text = _kind(scenario)
-    n, detumbled, med, p95, final, wall = _adcs.sim_monte_carlo(
-        kind, text, runs, os.fspath(csv), seed, duration_s
-    )
-    return {
-        "runs": n,
-        "detumbled": detumbled,
-        "median_time_to_1deg_s": med,
-        "p95_time_to_1deg_s": p95,
-        "median_final_rate_deg_s": final,
-        "wall_s": wall,
-        "csv": pathlib.Path(os.fspath(csv)),
-    }

@@ -8,7 +8,6 @@ arrays for one sample.
 
 from __future__ import annotations
 
-import pathlib
 from typing import Literal, Optional, Tuple, TypedDict, Union
 
 import numpy as np
@@ -23,7 +22,8 @@ __all__ = [
     "MagMonitorOutput",
     "MekfOutput",
     "MekfStatus",
-    "MonteCarloStats",
+    "CampaignStats",
+    "CensoredQuantile",
     "OrbitStates",
     "Precision",
     "ProgramPoints",
@@ -214,13 +214,24 @@ class TleElements(TypedDict):
 
 
 # --- adcs.sim -----------------------------------------------------------------------------------------
-class MonteCarloStats(TypedDict):
-    """``adcs.monte_carlo``: campaign statistics (times ``None`` when no run detumbled)."""
+class CensoredQuantile(TypedDict):
+    """A quantile of the time to 1°/s with the runs that never reached it censored: ``kind`` ``"at"`` (reached
+    at ``s`` seconds) or ``"at_least"`` (not reached by the campaign: at least ``s`` seconds, the longest run)."""
+
+    kind: str
+    s: float
+
+
+class CampaignStats(TypedDict):
+    """``adcs.campaign.campaign_stats``: counts, the fraction detumbled with its 95 % Wilson interval, the
+    Kaplan–Meier median and p95 of the time to 1°/s (s, censored runs counted), median final rate (deg/s);
+    ``None`` where no run completed, never NaN."""
 
     runs: int
+    requested: int
     detumbled: int
-    median_time_to_1deg_s: Optional[float]
-    p95_time_to_1deg_s: Optional[float]
-    median_final_rate_deg_s: float
-    wall_s: float
-    csv: pathlib.Path
+    fraction_detumbled: Optional[float]
+    detumbled_ci95: Optional[Tuple[float, float]]
+    median_time_to_1deg_s: Optional[CensoredQuantile]
+    p95_time_to_1deg_s: Optional[CensoredQuantile]
+    median_final_rate_deg_s: Optional[float]

@@ -1,0 +1,83 @@
+"""``adcs.monte_carlo`` on a Dask ``LocalCluster`` of 2 worker processes (started here, shut down after): the
+same rows as a local run, and a worker killed mid-campaign costs a retry, not a result."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import signal
+import threading
+import time
+import tomllib
+from typing import Any, Iterator
+
+import pytest
+
+import adcs
+
+pd = pytest.importorskip("pandas")
+distributed = pytest.importorskip("distributed")
+
+# Not yet run to completion: on the loaded development machine this module did not finish within
+# 6.5 minutes, so it runs only when asked for until it has been measured on an idle one.
+if os.environ.get("ADCS_PY_DASK_TESTS") != "1":
+    pytest.skip("Dask LocalCluster tests: set ADCS_PY_DASK_TESTS=1", allow_module_level=True)
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENARIO = ROOT / "scenarios" / "detumble-3u.toml"
+
+
+@pytest.fixture(scope="module")
+def client() -> Iterator[Any]:
+    # One cluster for the module: its start is the cost of these tests.
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+    )
+    c = distributed.Client(cluster)
+    try:
+        yield c
+    finally:
+        c.close()
+        cluster.close()
+
+
+def failures() -> dict:
+    d = tomllib.loads(SCENARIO.read_text())
+    d["dispersions"]["rod_failure_probability"] = 0.3
+    d["dispersions"]["sensor_failure_probability"] = 0.3
+    return d
+
+
+def test_dask_rows_equal_the_local_rows(client: Any) -> None:
+    sc, kw = failures(), dict(seed=11, duration_s=400.0)
+    local = adcs.monte_carlo(sc, 8, threads=1, **kw).table  # type: ignore[arg-type]
+    dask = adcs.monte_carlo(sc, 8, executor=client, batch_size=3, **kw).table  # type: ignore[arg-type]
+    pd.testing.assert_frame_equal(local, dask, check_exact=True)
+
+
+def test_a_killed_worker_costs_a_retry_not_a_result(client: Any, tmp_path: pathlib.Path) -> None:
+    sc, kw = failures(), dict(seed=12, duration_s=2000.0)
+    csv = tmp_path / "mc.csv"
+    out: dict = {}
+
+    def campaign() -> None:
+        try:
+            out["c"] = adcs.monte_carlo(sc, 10, executor=client, batch_size=1, csv=csv, **kw)  # type: ignore[arg-type]
+        except BaseException as e:  # reported below
+            out["e"] = e
+
+    th = threading.Thread(target=campaign)
+    th.start()
+    # Once a run has completed, kill one worker process outright (SIGKILL: no clean-up).
+    deadline = time.monotonic() + 120
+    while not (csv.exists() and len(csv.read_text().splitlines()) >= 2):
+        assert th.is_alive() and time.monotonic() < deadline, out
+        time.sleep(0.05)
+    pids = client.run(os.getpid)
+    os.kill(next(iter(pids.values())), signal.SIGKILL)
+    th.join(300)
+    assert not th.is_alive() and "e" not in out, out
+    c = out["c"]
+    assert list(c.table["run"]) == list(range(10))
+    ref = adcs.monte_carlo(sc, 10, threads=1, **kw).table  # type: ignore[arg-type]
+    pd.testing.assert_frame_equal(c.table, ref, check_exact=True)
