@@ -168,8 +168,13 @@ mod tests {
         let s = dispersed(&sc, 5);
         let d = Drawn::of(&sc, &s);
         let jt = s.spacecraft.truth_inertia_kgm2.unwrap();
-        for i in 0..3 {
-            assert_eq!(d.inertia_scale[i] * sc.spacecraft.inertia_kgm2[i], jt[i]);
+        for ((scale, nominal), truth) in d
+            .inertia_scale
+            .iter()
+            .zip(sc.spacecraft.inertia_kgm2)
+            .zip(jt)
+        {
+            assert_eq!(scale * nominal, truth);
         }
         if let Some(q) = d.q_ib {
             let n: f64 = q.iter().map(|x| x * x).sum();
