@@ -31,15 +31,17 @@ need=()
 "$vpy" -c 'import matplotlib' 2>/dev/null || need+=("matplotlib")
 "$vpy" -c 'import mypy' 2>/dev/null || need+=("mypy")
 "$vpy" -c 'import mcap' 2>/dev/null || need+=("mcap")
-# adcs.analysis.equilibria returns a DataFrame (tests in py/tests/test_analysis_seed_a.py).
-"$vpy" -c 'import pandas' 2>/dev/null || need+=("pandas")
+# The table results (pandas: campaigns, adcs.analysis.equilibria) and Parquet (pyarrow), the package's
+# `parquet` extra; Dask (the `dask` extra) only for the LocalCluster tests, which run with
+# ADCS_PY_DASK_TESTS=1.
+"$vpy" -c 'import pandas' 2>/dev/null || need+=("pandas>=1.3")
+"$vpy" -c 'import pyarrow' 2>/dev/null || need+=("pyarrow>=8")
+if [[ "${ADCS_PY_DASK_TESTS:-0}" == 1 ]]; then
+    "$vpy" -c 'import distributed' 2>/dev/null || need+=("dask[distributed]>=2022.1")
+fi
 if ((${#need[@]})); then
     log "installing ${need[*]}"
     "$vpy" -m pip install --quiet --disable-pip-version-check "${need[@]}"
-fi
-# pandas is optional (Result.to_pandas); install it if asked.
-if [[ "${ADCS_PY_PANDAS:-0}" == 1 ]]; then
-    "$vpy" -c 'import pandas' 2>/dev/null || "$vpy" -m pip install --quiet pandas
 fi
 
 if [[ "${ADCS_PY_CLIPPY:-0}" == 1 ]]; then

@@ -16,7 +16,9 @@
 //! * `estimation`: `adcs_core::estimation` (TRIAD, QUEST, MEKF, sensor monitors) → `adcs.estimation`.
 //! * `models`: `adcs_core::models` (IGRF-14, Sun, the flight SGP4) → `adcs.models`.
 //! * `sim_models`: the simulator's truth models (atmospheres, environment torques) → `adcs.models`.
-//! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo → `adcs.sim`.
+//! * `sim`: `adcs_sim` closed-loop runs → `adcs.sim`.
+//! * `campaign`: `adcs_sim::mc` Monte Carlo campaigns (per-run rows, local runner, statistics) →
+//!   `adcs.campaign`.
 //! * `params`: `adcs_core::params` (the flight parameter table, its image and validation) →
 //!   `adcs.params`.
 //! * `analysis_seed_a_design`: seed A resonances, probabilistic design, TLE-history regime →
@@ -51,6 +53,8 @@ mod params;
 mod sim;
 mod sim_models;
 
+mod campaign;
+
 use pyo3::prelude::*;
 
 /// Rust extension of the `adcs` package; import `adcs` instead.
@@ -70,5 +74,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     params::register(m)?;
     analysis_seed_a_design::register(m)?;
     analysis_seed_a::register(m)?;
+    campaign::register(m)?;
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! Run one file's tests with `cargo test -p adcs-sim --test integration cli_args::`.
 
 mod cli_args;
+mod cli_campaign;
 mod cli_recover;
 mod cli_signals;
 mod common;
