@@ -124,6 +124,48 @@ pub struct Series {
     pub q_gb: Vec<[f64; 4]>,
     /// Sun direction in the Greenwich frame.
     pub sun_g: Vec<[f64; 3]>,
+    /// The body axis the Sun angle is measured from (`sun_angle_deg`), body frame, unit.
+    pub pointing_axis_b: [f64; 3],
+    /// True position, inertial, m.
+    pub r_i_m: Vec<[f64; 3]>,
+    /// True velocity, inertial, m/s.
+    pub v_i_m_s: Vec<[f64; 3]>,
+    /// True geomagnetic field, inertial frame, T.
+    pub b_i_t: Vec<[f64; 3]>,
+    /// True geomagnetic field, body frame, T.
+    pub b_b_t: Vec<[f64; 3]>,
+    /// True Sun direction, inertial frame, unit.
+    pub sun_i: Vec<[f64; 3]>,
+    /// Magnetometer sample the flight software read, body frame, T.
+    pub mag_b_t: Vec<[f64; 3]>,
+    /// Gyro sample the flight software read, body frame, rad/s.
+    pub gyro_b_rad_s: Vec<[f64; 3]>,
+    /// Measured Sun direction (coarse sun sensors), body frame; NaN when the flight software has none.
+    pub sun_meas_b: Vec<[f64; 3]>,
+    /// Coil currents sensed over the previous tick's drive, A; NaN without rods.
+    pub rod_current_a: Vec<[f64; 3]>,
+    /// Torque commanded by the flight software, body frame, N·m.
+    pub torque_cmd_b_nm: Vec<[f64; 3]>,
+    /// Torque the torque actuator applied (the command saturated to `actuators.torque_limit_nm`; zero
+    /// without one), body frame, N·m.
+    pub torque_applied_b_nm: Vec<[f64; 3]>,
+    /// Dipole the coils carried over the tick after the magnetometer window (after enable, failures
+    /// and saturation), body frame, A·m².
+    pub dipole_applied_b_am2: Vec<[f64; 3]>,
+    /// Magnetic torque of the applied dipole in the true field at the tick start (m × B), body, N·m.
+    pub torque_mag_b_nm: Vec<[f64; 3]>,
+    /// Estimated body rate, rad/s.
+    pub omega_est_b_rad_s: Vec<[f64; 3]>,
+    /// Estimated gyro bias, body frame, rad/s.
+    pub bias_est_b_rad_s: Vec<[f64; 3]>,
+    /// One-sigma attitude uncertainty of the estimator (square root of its covariance diagonal), deg.
+    pub sigma_att_deg: Vec<[f64; 3]>,
+    /// Whether the flight software held a valid attitude estimate.
+    pub attitude_valid: Vec<bool>,
+    /// Knowledge error Φ(q_est, q_true), deg; NaN without a valid estimate or with perfect knowledge.
+    pub knowledge_error_deg: Vec<f64>,
+    /// Rods the flight cycle treated as failed.
+    pub rods_failed: Vec<[bool; 3]>,
 }
 
 /// What a run returns.
@@ -248,7 +290,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         duration,
         (n_ticks / FLIGHT_TIMING_EVERY + 1) as usize,
     );
-    let mut series = Series::default();
+    let mut series = Series {
+        pointing_axis_b: arr3(&pointing_axis_b),
+        ..Series::default()
+    };
     let mut stopped = false;
     let mut rod_sense = RodCurrentSense::new(se.rod_current_noise_a, seed, 5)
         .map_err(cfg_err("sensors.rod_current_noise_a"))?;
@@ -379,6 +424,28 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                         .unwrap_or_else(|| UnitQuaternion::from_matrix(&rot_ei));
                     series.q_gb.push(wxyz(&(q_ei * q_true)));
                     series.sun_g.push(arr3(&(rot_ei * sun_i)));
+                    series.r_i_m.push(arr3(&x.r_i_m));
+                    series.v_i_m_s.push(arr3(&x.v_i_m_s));
+                    series.b_i_t.push(arr3(&b_i));
+                    series.b_b_t.push(arr3(&b_b));
+                    series.sun_i.push(arr3(&sun_i));
+                    series.mag_b_t.push(arr3(&mag_meas));
+                    series.gyro_b_rad_s.push(arr3(&gyro_meas));
+                    series
+                        .sun_meas_b
+                        .push(fo.sun_b_meas.map_or([f64::NAN; 3], |s| arr3(&s)));
+                    series
+                        .rod_current_a
+                        .push(sensed_current_a.map_or([f64::NAN; 3], |i| arr3(&i)));
+                    series.torque_cmd_b_nm.push(arr3(&fo.torque_b_nm));
+                    series.omega_est_b_rad_s.push(arr3(&fo.omega_est));
+                    series.bias_est_b_rad_s.push(arr3(&fo.bias_est));
+                    series
+                        .sigma_att_deg
+                        .push(arr3(&fo.sigma_att.map(f64::to_degrees)));
+                    series.attitude_valid.push(fo.attitude_valid);
+                    series.knowledge_error_deg.push(err);
+                    series.rods_failed.push(fo.rods_failed);
                 }
             }
 
@@ -404,6 +471,11 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
                 Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),
                 None => Vector3::zeros(),
             };
+            if logging && opts.keep_series {
+                series.torque_applied_b_nm.push(arr3(&torque_cmd));
+                series.dipole_applied_b_am2.push(arr3(&driven));
+                series.torque_mag_b_nm.push(arr3(&driven.cross(&b_b)));
+            }
             let w_before = x.omega_ib_b;
             let mut ts = t;
             for seg in schedule.segments() {
