@@ -89,8 +89,7 @@ struct DiffArgs {
 
 impl DiffArgs {
     fn diff<T: Real>(&self, py: Python<'_>) -> PyResult<DifferentiatorConfig<T>> {
-        DifferentiatorConfig::new(T::lit(self.dt_s), T::lit(self.tau), self.gap)
-            .cfg(py, "DifferentiatorConfig")
+        DifferentiatorConfig::new(T::lit(self.dt_s), T::lit(self.tau), self.gap).cfg(py, "Bdot")
     }
 }
 
@@ -100,7 +99,7 @@ fn bdot_core<T: Real>(py: Python<'_>, gain_nms: f64, a: &DiffArgs) -> PyResult<B
         alloc(py, a.lim, a.min_field_t)?,
         a.diff(py)?,
     )
-    .cfg(py, "BdotConfig")?;
+    .cfg(py, "Bdot")?;
     Ok(BdotCore {
         cfg,
         state: BdotState::default(),
@@ -468,7 +467,8 @@ impl QuaternionFeedback {
 type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// PD gains for a natural frequency and damping per axis (`PdGains::design`: `k_p = 2 J ω_n²`,
-/// `k_d = 2 ζ J ω_n`); returns `(kp, kd)`, each (3,).
+/// `k_d = 2 ζ J ω_n`); returns `(kp, kd)`, each (3,). `omega_n_rad_s` and `zeta` may be one number
+/// (the same on every axis) or three.
 #[pyfunction]
 #[pyo3(signature = (inertia_diag_kgm2, omega_n_rad_s, zeta))]
 pub fn control_pd_gains<'py>(
@@ -478,8 +478,8 @@ pub fn control_pd_gains<'py>(
     zeta: &Bound<'py, PyAny>,
 ) -> PyResult<ArrayPair<'py>> {
     let j = vec3_any(inertia_diag_kgm2, "inertia_diag_kgm2")?;
-    let w = vec3_any(omega_n_rad_s, "omega_n_rad_s")?;
-    let z = vec3_any(zeta, "zeta")?;
+    let w = crate::convert::vec3_or_scalar(omega_n_rad_s, "omega_n_rad_s")?;
+    let z = crate::convert::vec3_or_scalar(zeta, "zeta")?;
     let g = PdGains::design(&v3::<f64>(j), &v3(w), &v3(z)).cfg(py, "PdGains")?;
     Ok((
         PyArray1::from_slice(py, &to_f64(&g.kp)),

@@ -32,6 +32,14 @@ pub fn put(out: &mut [f64], vals: impl IntoIterator<Item = f64>) {
     }
 }
 
+/// A 3-vector argument, or one number broadcast to the three axes.
+pub fn vec3_or_scalar(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
+    if let Ok(x) = obj.extract::<f64>() {
+        return Ok([x; 3]);
+    }
+    vec3_any(obj, name)
+}
+
 /// An optional 3-vector argument (`None` stays `None`).
 pub fn opt_vec3(o: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<[f64; 3]>> {
     o.map(|v| vec3_any(v, name)).transpose()

@@ -44,7 +44,8 @@ static INPUT_ERROR: ExcType = ExcType {
 };
 static SCENARIO_ERROR: ExcType = ExcType {
     name: "ScenarioError",
-    doc: "A scenario that cannot be used: unknown key, missing or out-of-range value.",
+    doc: "A scenario that cannot be used: unknown key, missing or out-of-range value. Attribute `field`: \
+          the dotted scenario field (`actuators.max_dipole_am2`) when one is at fault, else None.",
     cell: PyOnceLock::new(),
 };
 static SIMULATION_ERROR: ExcType = ExcType {
@@ -105,6 +106,9 @@ fn raise(
 ) -> PyErr {
     let build = || -> PyResult<PyErr> {
         let inst = get(py, e)?.call1((msg.clone(),))?;
+        if e.name == "ScenarioError" {
+            inst.setattr("field", None::<&str>)?;
+        }
         for (k, v) in attrs {
             inst.setattr(*k, *v)?;
         }
@@ -122,6 +126,11 @@ pub fn input_error(py: Python<'_>, msg: impl Into<String>) -> PyErr {
 /// `ScenarioError(msg)` (for the simulation wrappers).
 pub fn scenario_error(py: Python<'_>, msg: impl Into<String>) -> PyErr {
     raise(py, &SCENARIO_ERROR, msg.into(), &[])
+}
+
+/// `ScenarioError(msg)` whose attribute `field` holds the dotted scenario field (`actuators.max_dipole_am2`).
+pub fn scenario_field_error(py: Python<'_>, msg: impl Into<String>, field: &str) -> PyErr {
+    raise(py, &SCENARIO_ERROR, msg.into(), &[("field", Some(field))])
 }
 
 /// `SimulationError(msg)` (for the simulation wrappers).

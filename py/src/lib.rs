@@ -17,6 +17,7 @@
 //! * `models`: `adcs_core::models` (IGRF-14, Sun, the flight SGP4) → `adcs.models`.
 //! * `sim_models`: the simulator's truth models (atmospheres, environment torques) → `adcs.models`.
 //! * `sim`: `adcs_sim` closed-loop runs and Monte Carlo → `adcs.sim`.
+//! * `frames`: `adcs_sim::frames` (geodetic, inertial ↔ ECEF, orbit frames) → `adcs.frames`.
 //! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
 //!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
 //!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
@@ -37,6 +38,7 @@ mod precision;
 mod actuation;
 mod control;
 mod estimation;
+mod frames;
 mod guidance;
 mod math;
 mod models;
@@ -59,5 +61,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim_models::register(m)?;
     sim::register(m)?;
     analysis::register(m)?;
+    frames::register(m)?;
     Ok(())
 }

@@ -46,6 +46,24 @@ pub fn models_igrf_field_ecef<'py>(
             format!("`degree` must be in [1, {IGRF_MAX_DEGREE}]; got {degree}"),
         ));
     }
+    // Positions first, so that an error about one (metres given in km) names `r_ecef_m`.
+    map(
+        py,
+        [arg(r_ecef_m, "r_ecef_m", &[3])],
+        &[],
+        |[r], _: &mut [f64]| {
+            let [x, y, z] = crate::arrays::fixed::<3>(r)?;
+            let r_m = (x * x + y * y + z * z).sqrt();
+            if r_m < igrf::MIN_RADIUS_M {
+                return Err(format!(
+                    "|r| = {r_m} m is below the field model's minimum radius {} m (positions are in \
+                     metres, ECEF)",
+                    igrf::MIN_RADIUS_M
+                ));
+            }
+            Ok(())
+        },
+    )?;
     map(
         py,
         [

@@ -1,32 +1,162 @@
-//! `adcs_sim` from Python: `sim_run` (one closed-loop run) and `sim_monte_carlo`.
+//! `adcs_sim` from Python: `sim_run` (one closed-loop run), `sim_monte_carlo`, the shipped scenarios.
 //!
-//! The scenario is a path, a TOML string or (from the facade) a JSON string of a dict; it goes through the
-//! simulator's own parser and validation, so errors name the field and the allowed range. The run holds no
-//! GIL. The per-sample series become numpy arrays that own the simulator's `Vec`s (`Vec<[f64; 4]>` is
-//! flattened in place, no per-element conversion, no copy); only the small summary crosses as JSON.
+//! The scenario is a path, a TOML string, a shipped scenario's name or (from the facade) a JSON string of
+//! a dict; it goes through the simulator's own parser and validation, so errors name the field and the
+//! allowed range. A dict's errors name its dotted field path (`actuators.max_dipole_am2: ...`), never a
+//! position in the internal JSON text. The run holds no GIL. The per-sample series become numpy arrays
+//! that own the simulator's `Vec`s (`Vec<[f64; 4]>` is flattened in place, no per-element conversion, no
+//! copy); only the small summary crosses as JSON.
 
-use crate::errors::{scenario_error, simulation_error};
+use crate::errors::{scenario_error, scenario_field_error, simulation_error};
+use adcs_core::modes::Mode;
 use adcs_sim::run::{RunOptions, Series, run};
-use adcs_sim::scenario::{Scenario, Source};
+use adcs_sim::scenario::{Scenario, ScenarioError, Source};
+use adcs_sim::summary::mode_name;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 
+/// The scenarios shipped in `scenarios/`, embedded at build time: `(name, TOML text)`.
+const SHIPPED: [(&str, &str); 4] = [
+    (
+        "detumble-3u",
+        include_str!("../../scenarios/detumble-3u.toml"),
+    ),
+    (
+        "passive-aero-3u",
+        include_str!("../../scenarios/passive-aero-3u.toml"),
+    ),
+    (
+        "reorientation-3u",
+        include_str!("../../scenarios/reorientation-3u.toml"),
+    ),
+    (
+        "sun-pointing-gyrostat",
+        include_str!("../../scenarios/sun-pointing-gyrostat.toml"),
+    ),
+];
+
+fn shipped_names() -> String {
+    SHIPPED
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn shipped_text(py: Python<'_>, name: &str) -> PyResult<&'static str> {
+    SHIPPED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            scenario_field_error(
+                py,
+                format!(
+                    "no shipped scenario named {name:?}; known: {}; or give a path to a .toml \
+                     file, a TOML string or a dict",
+                    shipped_names()
+                ),
+                "name",
+            )
+        })
+}
+
+/// A serde message `invalid type: X, expected Y` as `expected Y, got X`.
+fn expected_got(msg: &str) -> String {
+    let msg = msg.trim();
+    let Some(rest) = msg
+        .strip_prefix("invalid type: ")
+        .or_else(|| msg.strip_prefix("invalid value: "))
+        .or_else(|| msg.strip_prefix("invalid length "))
+    else {
+        return msg.to_owned();
+    };
+    let Some((got, expected)) = rest.split_once(", expected ") else {
+        return msg.to_owned();
+    };
+    let expected = match expected {
+        "f64" => "a number",
+        "u32" | "u64" | "usize" => "a non-negative integer",
+        "a sequence" => "an array",
+        "an array of length 3" => "an array of 3 numbers",
+        "an array of length 4" => "an array of 4 numbers",
+        e => e,
+    };
+    let got = got
+        .strip_prefix("floating point ")
+        .or_else(|| got.strip_prefix("integer "))
+        .or_else(|| got.strip_prefix("string "))
+        .unwrap_or(got)
+        .replace('`', "");
+    format!("expected {expected}, got {got}")
+}
+
+/// A dict scenario (its JSON text) parsed with the dotted path of a failing field.
+fn from_dict(py: Python<'_>, text: &str) -> PyResult<Scenario> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let sc: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let path = if path == "." { String::new() } else { path };
+        let msg = e.into_inner().to_string();
+        // serde_json appends ` at line L column C` of its input: meaningless for a dict.
+        let msg = msg
+            .rsplit_once(" at line ")
+            .map_or(msg.as_str(), |(m, _)| m)
+            .to_owned();
+        // A missing or unknown key is named in backticks at the path of the table holding it.
+        let named = msg
+            .split('`')
+            .nth(1)
+            .filter(|_| msg.starts_with("missing field") || msg.starts_with("unknown field"));
+        let field = match named {
+            Some(k) if path.is_empty() => k.to_owned(),
+            Some(k) if !path.ends_with(k) => format!("{path}.{k}"),
+            _ if path.is_empty() => "(scenario)".to_owned(),
+            _ => path,
+        };
+        let (key, message) = match field.split_once('[') {
+            Some((key, rest)) => {
+                let i = rest.split(']').next().unwrap_or("");
+                (
+                    key.to_owned(),
+                    format!("element {i}: {}", expected_got(&msg)),
+                )
+            }
+            None => (field, expected_got(&msg)),
+        };
+        scenario_field_error(py, format!("scenario dict: {key}: {message}"), &key)
+    })?;
+    sc.validate(&Source::from_text(""))
+        .map_err(|e| dict_error(py, &e))?;
+    Ok(sc)
+}
+
+/// A validation error of a dict scenario: `scenario dict: field: message` (no line of any text).
+fn dict_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
+    scenario_field_error(
+        py,
+        format!("scenario dict: {}: {}", e.field, e.message),
+        &e.field,
+    )
+}
+
+/// A TOML error with its field as the exception's `field`.
+fn toml_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
+    scenario_field_error(py, e.to_string(), &e.field)
+}
+
 fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario> {
     let src = match kind {
-        "path" => Source::from_path(std::path::Path::new(text))
-            .map_err(|e| scenario_error(py, e.to_string()))?,
+        "path" => Source::from_path(std::path::Path::new(text)).map_err(|e| toml_error(py, &e))?,
         "toml" => Source::from_text(text),
-        "json" => {
-            let sc: Scenario = serde_json::from_str(text)
-                .map_err(|e| scenario_error(py, format!("scenario dict: {e}")))?;
-            let src = Source::from_text("");
-            sc.validate(&src)
-                .map_err(|e| scenario_error(py, e.to_string()))?;
-            return Ok(sc);
-        }
+        "name" => Source {
+            file: format!("{text}.toml (shipped)"),
+            ..Source::from_text(shipped_text(py, text)?)
+        },
+        "json" => return from_dict(py, text),
         other => {
             return Err(scenario_error(
                 py,
@@ -34,7 +164,7 @@ fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario> {
             ));
         }
     };
-    Scenario::load(&src).map_err(|e| scenario_error(py, e.to_string()))
+    Scenario::load(&src).map_err(|e| toml_error(py, &e))
 }
 
 /// `(n, K)` array owning the rows' buffer (flattened in place: no copy).
@@ -45,6 +175,14 @@ fn rows<'py, const K: usize>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let n = v.len();
     let a = Array2::from_shape_vec((n, K), v.into_flattened())
+        .map_err(|e| simulation_error(py, format!("series `{name}`: {e}")))?;
+    Ok(a.into_pyarray(py).into_any())
+}
+
+/// `(n, 3)` boolean array.
+fn bool_rows<'py>(py: Python<'py>, name: &str, v: Vec<[bool; 3]>) -> PyResult<Bound<'py, PyAny>> {
+    let n = v.len();
+    let a = Array2::from_shape_vec((n, 3), v.into_flattened())
         .map_err(|e| simulation_error(py, format!("series `{name}`: {e}")))?;
     Ok(a.into_pyarray(py).into_any())
 }
@@ -63,12 +201,54 @@ fn series_dict<'py>(py: Python<'py>, s: Series) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("q_zb", rows(py, "q_zb", s.q_zb)?)?;
     d.set_item("q_gb", rows(py, "q_gb", s.q_gb)?)?;
     d.set_item("sun_g", rows(py, "sun_g", s.sun_g)?)?;
+    d.set_item("pointing_axis_b", s.pointing_axis_b.to_vec())?;
+    d.set_item("r_i_m", rows(py, "r_i_m", s.r_i_m)?)?;
+    d.set_item("v_i_m_s", rows(py, "v_i_m_s", s.v_i_m_s)?)?;
+    d.set_item("b_i_t", rows(py, "b_i_t", s.b_i_t)?)?;
+    d.set_item("b_b_t", rows(py, "b_b_t", s.b_b_t)?)?;
+    d.set_item("sun_i", rows(py, "sun_i", s.sun_i)?)?;
+    d.set_item("mag_b_t", rows(py, "mag_b_t", s.mag_b_t)?)?;
+    d.set_item("gyro_b_rad_s", rows(py, "gyro_b_rad_s", s.gyro_b_rad_s)?)?;
+    d.set_item("sun_meas_b", rows(py, "sun_meas_b", s.sun_meas_b)?)?;
+    d.set_item("rod_current_a", rows(py, "rod_current_a", s.rod_current_a)?)?;
+    d.set_item(
+        "torque_cmd_b_nm",
+        rows(py, "torque_cmd_b_nm", s.torque_cmd_b_nm)?,
+    )?;
+    d.set_item(
+        "torque_applied_b_nm",
+        rows(py, "torque_applied_b_nm", s.torque_applied_b_nm)?,
+    )?;
+    d.set_item(
+        "dipole_applied_b_am2",
+        rows(py, "dipole_applied_b_am2", s.dipole_applied_b_am2)?,
+    )?;
+    d.set_item(
+        "torque_mag_b_nm",
+        rows(py, "torque_mag_b_nm", s.torque_mag_b_nm)?,
+    )?;
+    d.set_item(
+        "omega_est_b_rad_s",
+        rows(py, "omega_est_b_rad_s", s.omega_est_b_rad_s)?,
+    )?;
+    d.set_item(
+        "bias_est_b_rad_s",
+        rows(py, "bias_est_b_rad_s", s.bias_est_b_rad_s)?,
+    )?;
+    d.set_item("sigma_att_deg", rows(py, "sigma_att_deg", s.sigma_att_deg)?)?;
+    d.set_item("attitude_valid", PyArray1::from_vec(py, s.attitude_valid))?;
+    d.set_item(
+        "knowledge_error_deg",
+        PyArray1::from_vec(py, s.knowledge_error_deg),
+    )?;
+    d.set_item("rods_failed", bool_rows(py, "rods_failed", s.rods_failed)?)?;
     Ok(d)
 }
 
 /// Runs a scenario; returns `(summary_json, series, mcap_path_or_None)` with `series` a dict of numpy
 /// arrays (`t_s (n,)`, `q_ib (n, 4)`, `mode (n,) uint8`, ...), empty (n = 0) when `keep_series` is false
-/// (the simulator then skips recording them, as the CLI does).
+/// (the simulator then skips recording them, as the CLI does). An `out` naming an existing directory
+/// writes `<out>/<scenario name>.mcap`.
 #[pyfunction]
 #[pyo3(signature = (kind, text, out=None, duration_s=None, seed=None, keep_series=true))]
 fn sim_run<'py>(
@@ -81,6 +261,13 @@ fn sim_run<'py>(
     keep_series: bool,
 ) -> PyResult<(String, Bound<'py, PyDict>, Option<String>)> {
     let sc = load(py, kind, text)?;
+    let out = out.map(|p| {
+        if p.is_dir() {
+            p.join(format!("{}.mcap", sc.name))
+        } else {
+            p
+        }
+    });
     let opts = RunOptions {
         out,
         duration_s,
@@ -95,6 +282,37 @@ fn sim_run<'py>(
         serde_json::to_string(&r.summary).map_err(|e| simulation_error(py, e.to_string()))?;
     let mcap = r.mcap.map(|p| p.display().to_string());
     Ok((summary, series_dict(py, r.series)?, mcap))
+}
+
+/// The names of the shipped scenarios.
+#[pyfunction]
+fn sim_scenario_names() -> Vec<&'static str> {
+    SHIPPED.iter().map(|(n, _)| *n).collect()
+}
+
+/// A shipped scenario as `(toml_text, json_text)`: the JSON holds every key the file sets.
+#[pyfunction]
+fn sim_scenario_text(py: Python<'_>, name: &str) -> PyResult<(String, String)> {
+    let text = shipped_text(py, name)?;
+    let v: serde_json::Value = toml::from_str(text)
+        .map_err(|e| scenario_error(py, format!("shipped scenario {name}: {e}")))?;
+    let json = serde_json::to_string(&v).map_err(|e| scenario_error(py, e.to_string()))?;
+    Ok((text.to_owned(), json))
+}
+
+/// `(code, name)` of every flight mode (`SimulationResult.mode` holds the codes).
+#[pyfunction]
+fn sim_mode_names() -> Vec<(u8, &'static str)> {
+    [
+        Mode::Safe,
+        Mode::Detumble,
+        Mode::SunAcquisition,
+        Mode::SunPointing,
+        Mode::TargetTracking,
+    ]
+    .into_iter()
+    .map(|m| (m as u8, mode_name(m)))
+    .collect()
 }
 
 /// `(runs, detumbled, median time to 1°/s, p95 of it, median final rate, wall s)`.
@@ -130,5 +348,8 @@ fn sim_monte_carlo(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim_run, m)?)?;
     m.add_function(wrap_pyfunction!(sim_monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(sim_scenario_names, m)?)?;
+    m.add_function(wrap_pyfunction!(sim_scenario_text, m)?)?;
+    m.add_function(wrap_pyfunction!(sim_mode_names, m)?)?;
     Ok(())
 }
