@@ -13,6 +13,9 @@ The functions and classes here call the Rust code that flies (``adcs-core``) thr
 * :mod:`adcs.guidance`: seed A's quintic programs, inverse dynamics, re-planning, Fourier programmes.
 * :mod:`adcs.estimation` (:func:`~adcs.estimation.triad`, :func:`~adcs.estimation.quest`,
   :class:`Mekf`): the attitude estimators; :mod:`adcs.models`: IGRF field and Sun, vectorised.
+* :mod:`adcs.sim` (:func:`simulate`, :func:`scenario`, :func:`read_mcap`): closed-loop runs of the
+  simulator; :mod:`adcs.time` (calendar, ``datetime`` ↔ epoch), :mod:`adcs.frames` (geodetic, ECI ↔ ECEF,
+  LVLH, NED), :mod:`adcs.attitude` (the 12 Euler sequences, MRPs, TRIAD/QUEST over a time series).
 * :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``); :mod:`adcs.types`: the
   ``precision`` literal and the ``TypedDict`` of every dict returned.
 
@@ -37,11 +40,19 @@ from adcs import actuation, control, estimation, guidance, models, types
 from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 from adcs.sim import SimulationResult, monte_carlo, simulate
+from adcs import attitude, frames, time
+from adcs.sim import read_mcap, scenario, scenario_names
 
 __all__ = [
     "SimulationResult",
     "monte_carlo",
     "simulate",
+    "attitude",
+    "frames",
+    "read_mcap",
+    "scenario",
+    "scenario_names",
+    "time",
     "AdcsError",
     "AttitudePropagator",
     "Bdot",

@@ -76,6 +76,14 @@ __all__ = [
     "analysis_periodic_orbit",
     "analysis_families",
     "sim_monte_carlo",
+    "sim_scenario_names",
+    "sim_scenario_text",
+    "sim_mode_names",
+    "frames_ecef_from_geodetic",
+    "frames_geodetic_from_ecef",
+    "frames_dcm_ecef_from_eci",
+    "frames_q_i_lvlh",
+    "frames_q_i_cz",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
     "actuation_allocate",
@@ -127,7 +135,9 @@ class ConfigError(AdcsError, ValueError):
     kind: str
 
 class InputError(AdcsError, ValueError): ...
-class ScenarioError(AdcsError, ValueError): ...
+class ScenarioError(AdcsError, ValueError):
+    field: Optional[str]
+
 class SimulationError(AdcsError, RuntimeError): ...
 
 # quat
@@ -248,6 +258,17 @@ def sim_monte_carlo(
     seed: Optional[int] = None,
     duration_s: Optional[float] = None,
 ) -> Tuple[int, int, Optional[float], Optional[float], float, float]: ...
+
+def sim_scenario_names() -> list[str]: ...
+def sim_scenario_text(name: str) -> Tuple[str, str]: ...
+def sim_mode_names() -> list[Tuple[int, str]]: ...
+
+# frames (py/src/frames.rs)
+def frames_ecef_from_geodetic(lat_rad: ArrayLike, lon_rad: ArrayLike, alt_m: ArrayLike) -> _FloatArray: ...
+def frames_geodetic_from_ecef(r_ecef_m: ArrayLike) -> _FloatArray: ...
+def frames_dcm_ecef_from_eci(epoch_utc_s: ArrayLike, gmst_only: bool = False) -> _FloatArray: ...
+def frames_q_i_lvlh(r_i_m: ArrayLike, v_i_m_s: ArrayLike) -> _FloatArray: ...
+def frames_q_i_cz(r_i_m: ArrayLike, v_i_m_s: ArrayLike) -> _FloatArray: ...
 
 # analysis (seed B periodic solutions, py/src/analysis.rs)
 def analysis_periodic_orbit(

@@ -1,7 +1,9 @@
 """Environment models, vectorised over epochs and points (f64).
 
 Epochs are UTC seconds since 2000-01-01 12:00:00 UTC (J2000), a scalar or an array broadcast against the
-points.
+points; :func:`igrf_field_ecef`, :func:`sun_j2000` and :func:`sun_distance_m` also take a ``datetime``,
+``date``, ``np.datetime64`` (scalar or array) or ISO string, converted by :func:`adcs.time.epoch_utc_s`
+(a datetime64 is never read as its raw count).
 
 Flight models (``adcs_core::models``):
 
@@ -23,12 +25,31 @@ from adcs._adcs import BoxAero, Sgp4
 from adcs._adcs import models_atmosphere_density_ecef as atmosphere_density_ecef
 from adcs._adcs import models_exponential_density as exponential_density
 from adcs._adcs import models_gravity_gradient_torque_b as gravity_gradient_torque_b
-from adcs._adcs import models_igrf_field_ecef as igrf_field_ecef
 from adcs._adcs import models_magnetic_torque_b as magnetic_torque_b
 from adcs._adcs import models_nrlmsise00_density as nrlmsise00_density
-from adcs._adcs import models_sun_distance_m as sun_distance_m
-from adcs._adcs import models_sun_j2000 as sun_j2000
 from adcs._adcs import models_us1976_density as us1976_density
+
+from typing import Any
+
+from adcs import _adcs
+from adcs.time import epoch_utc_s as _epoch
+
+
+def igrf_field_ecef(epoch_utc_s: Any, r_ecef_m: Any, degree: int = 13) -> Any:
+    """IGRF-14 main field (T, ECEF, (..., 3)) at ECEF positions ``r_ecef_m`` (m) and ``epoch_utc_s`` (see
+    the module doc), to ``degree`` 1–13; errors name the argument (a position in km names ``r_ecef_m``)."""
+    return _adcs.models_igrf_field_ecef(_epoch(epoch_utc_s, name="epoch_utc_s"), r_ecef_m, degree)
+
+
+def sun_j2000(epoch_utc_s: Any) -> Any:
+    """Apparent Sun direction (unit, J2000) at ``epoch_utc_s``: (3,) or (N, 3)."""
+    return _adcs.models_sun_j2000(_epoch(epoch_utc_s, name="epoch_utc_s"))
+
+
+def sun_distance_m(epoch_utc_s: Any) -> Any:
+    """Earth–Sun distance (m) at ``epoch_utc_s``: a float or an array."""
+    return _adcs.models_sun_distance_m(_epoch(epoch_utc_s, name="epoch_utc_s"))
+
 
 __all__ = [
     "BoxAero",

@@ -9,7 +9,8 @@ Arrays are numpy, time first: ``t_s`` has shape ``(N,)``, a 3-vector channel ``(
 radians in and degrees on the axes; rates rad/s in and deg/s on the axes.
 
 Generic figures: :func:`attitude_angles`, :func:`body_rates`, :func:`dipoles`, :func:`pointing_error`,
-:func:`mode_timeline`, and :func:`overview` (all of those a result has).
+:func:`mode_timeline`, :func:`run_summary` (one page of a run: rate and the detumble threshold, knowledge
+error, Sun angle, dipole, modes by name) and :func:`overview` (all of those a result has).
 Seed B's figure set (Figs. 1–4): :func:`seed_b_figures` writes γ, δ, β; α₁, α₂, φ; ω; L, with optional
 reference curves (seed B draws the idealised law (7) in red over law (6) in black);
 :func:`sun_deviation_angles` computes α₁, α₂, φ of (B-u12).
@@ -38,6 +39,7 @@ __all__ = [
     "mode_timeline",
     "overview",
     "pointing_error",
+    "run_summary",
     "seed_b_figures",
     "sun_deviation_angles",
 ]
@@ -362,13 +364,97 @@ def _channel(result: Any, *names: str) -> Optional[NDArray[Any]]:
     return None
 
 
+def run_summary(
+    result: Any,
+    *,
+    detumble_threshold_deg_s: Optional[float] = None,
+    title: str = "Run overview",
+    path: Optional[PathLike] = None,
+) -> Figure:
+    """One page of a closed-loop run (a :class:`adcs.SimulationResult` or a mapping with its channels):
+    body-rate magnitude (deg/s, log scale) with the detumble threshold, knowledge error (deg), Sun angle
+    (deg) with eclipses shaded, commanded dipole (A·m²), and the flight modes by name.
+
+    ``detumble_threshold_deg_s`` defaults to the summary's ``detumble_exit_deg_s`` when the result has one,
+    else 1 deg/s (the shipped scenarios' ``fsw.detumble_exit_deg_s``)."""
+    t_raw = _channel(result, "t_s")
+    if t_raw is None:
+        raise ValueError("`result` has no `t_s` channel")
+    t, unit = _time(t_raw)
+    n = t.size
+    if detumble_threshold_deg_s is None:
+        summ = result.get("summary") if isinstance(result, Mapping) else getattr(result, "summary", None)
+        thr = summ.get("detumble_exit_deg_s") if isinstance(summ, Mapping) else None
+        detumble_threshold_deg_s = float(thr) if thr is not None else 1.0
+    fig, axes = _figure(5, height=1.7)
+    w = _channel(result, "omega_ib_b", "omega_b")
+    ax = axes[0]
+    if w is not None:
+        rate = np.degrees(np.linalg.norm(_series("omega_ib_b", w, n, 3), axis=1))
+        ax.semilogy(t, np.maximum(rate, 1e-4), lw=1.0, color="C0", label="|ω|")
+    ax.axhline(detumble_threshold_deg_s, color="C3", ls="--", lw=1.0,
+               label=f"detumble threshold {detumble_threshold_deg_s:g} deg/s")
+    ax.set_ylabel("|ω| (deg/s)")
+    ax.legend(loc="upper right", fontsize="small", frameon=False)
+    ax = axes[1]
+    ke = _channel(result, "knowledge_error_deg")
+    if ke is not None and np.any(np.isfinite(ke)):
+        ax.semilogy(t, np.where(np.asarray(ke) > 0, ke, np.nan), lw=1.0, color="C1")
+    else:
+        ax.text(0.5, 0.5, "no estimate (perfect knowledge or none valid)", transform=ax.transAxes,
+                ha="center", va="center", fontsize="small")
+    ax.set_ylabel("knowledge\nerror (deg)")
+    ax = axes[2]
+    sa = _channel(result, "sun_angle_deg")
+    if sa is not None:
+        ax.plot(t, _series("sun_angle_deg", sa, n, None), lw=1.0, color="C2")
+    lit = _channel(result, "sunlit")
+    if lit is not None and n:
+        dark = np.asarray(lit) < 1.0
+        ax.fill_between(t, 0, 180, where=dark, color="0.6", alpha=0.35, lw=0, label="eclipse")
+        if dark.any():
+            ax.legend(loc="upper right", fontsize="small", frameon=False)
+    ax.set_ylim(0, 180)
+    ax.set_ylabel("Sun angle (deg)")
+    ax = axes[3]
+    m = _channel(result, "dipole_b_am2")
+    if m is not None:
+        _lines(ax, t, _series("dipole_b_am2", m, n, 3), ["m_x", "m_y", "m_z"])
+        ax.legend(loc="upper right", fontsize="small", frameon=False, ncol=3)
+    ax.set_ylabel("dipole (A·m²)")
+    ax = axes[4]
+    mode = _channel(result, "mode")
+    if mode is not None and n:
+        from adcs.sim import MODE_NAMES
+
+        mm = np.asarray(mode).astype(np.int64)
+        codes = sorted({int(c) for c in np.unique(mm)})
+        colors = {c: f"C{(c + 4) % 10}" for c in codes}
+        change = np.flatnonzero(np.diff(mm)) + 1
+        for s0, e0 in zip(np.concatenate(([0], change)), np.concatenate((change, [n]))):
+            ax.axvspan(t[s0], t[e0] if e0 < n else t[-1], color=colors[int(mm[s0])], lw=0)
+        for c in codes:
+            ax.plot([], [], color=colors[c], lw=6, label=MODE_NAMES.get(c, str(c)))
+        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="small", frameon=False)
+    ax.set_yticks([])
+    ax.set_ylabel("mode")
+    axes[-1].set_xlabel(f"t ({unit})")
+    axes[0].set_title(title)
+    for a in axes:
+        a.grid(True, alpha=0.3, which="both")
+    return _save(fig, path)
+
+
 def overview(result: Any, out_dir: PathLike, *, prefix: str = "run") -> list[Path]:
     """Every generic figure the channels of ``result`` allow, written to ``out_dir``.
 
     ``result`` is a mapping or an object with attributes (a simulation result). Channels looked up:
     ``t_s`` (required); ``angles_rad`` or ``q_ob`` (seed A angles are computed from ``q_ob``);
-    ``omega_b``/``omega_ib_b``; ``dipole_b_am2``; ``pointing_error_rad``/``phi_rad``; ``mode``
-    (with ``mode_names``). Returns the paths written.
+    ``omega_b``/``omega_ib_b``; ``dipole_b_am2``; ``pointing_error_rad``/``phi_rad``;
+    ``knowledge_error_deg``; ``mode`` (named by ``mode_names`` when given, else by the flight modes'
+    names). A result with ``omega_ib_b`` also gets the one-page :func:`run_summary`
+    (``<prefix>_summary.png``: rate with the detumble threshold, knowledge error, Sun angle, dipole, modes).
+    Returns the paths written.
     """
     t = _channel(result, "t_s")
     if t is None:
@@ -398,8 +484,20 @@ def overview(result: Any, out_dir: PathLike, *, prefix: str = "run") -> list[Pat
     e = _channel(result, "pointing_error_rad", "phi_rad")
     if e is not None:
         emit("pointing_error", pointing_error(t, e))
+    ke = _channel(result, "knowledge_error_deg")
+    if ke is not None and np.any(np.isfinite(ke)):
+        emit(
+            "knowledge_error",
+            pointing_error(t, np.radians(ke), label="knowledge error Φ", title="Knowledge error"),
+        )
     mode = _channel(result, "mode")
     if mode is not None:
-        names = result.get("mode_names") if isinstance(result, Mapping) else getattr(result, "mode_names", None)
+        names = result.get("mode_names") if isinstance(result, Mapping) else None
+        if names is None:
+            from adcs.sim import MODE_NAMES
+
+            names = MODE_NAMES
         emit("mode_timeline", mode_timeline(t, mode, names=names))
+    if _channel(result, "omega_ib_b", "omega_b") is not None:
+        emit("summary", run_summary(result))
     return paths

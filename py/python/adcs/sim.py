@@ -1,17 +1,26 @@
 """Closed-loop simulation from Python: the same ``adcs-sim`` code the CLI runs, GIL released while it runs.
 
-``simulate(scenario)`` takes a path (``str`` ending in ``.toml`` or :class:`pathlib.Path`), a TOML string or a
-dict with the scenario's keys, and returns a :class:`SimulationResult` with numpy arrays per channel, the
-summary and the MCAP path when ``out`` was given.
+``simulate(scenario)`` takes a path (``str`` ending in ``.toml`` or :class:`pathlib.Path`), a TOML string,
+the name of a shipped scenario (``"detumble-3u"``; :func:`scenario_names`) or a dict with the scenario's
+keys (:func:`scenario` returns a shipped one as a dict to modify), and returns a :class:`SimulationResult`
+with numpy arrays per channel, the summary and the MCAP path when ``out`` was given. :func:`read_mcap`
+reads a run's MCAP log back as one ``pandas.DataFrame`` per channel.
+
+A dict's values may be numpy scalars and arrays; ``epoch_utc`` may be a ``datetime`` (naive = UTC), a
+``date`` or an ``np.datetime64``. A non-finite number or a value of another type raises
+:class:`adcs.ScenarioError` naming its dotted field path (``err.field``).
 """
 
 from __future__ import annotations
 
+import datetime as _dt
 import importlib
 import json
+import math
+import numbers
 import os
 import pathlib
-from typing import Any, Dict, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,31 +28,158 @@ from numpy.typing import NDArray
 from adcs import _adcs
 from adcs.types import MonteCarloStats
 
-__all__ = ["ScenarioLike", "SimulationResult", "monte_carlo", "simulate"]
+__all__ = [
+    "MODE_NAMES",
+    "ScenarioLike",
+    "SimulationResult",
+    "monte_carlo",
+    "read_mcap",
+    "scenario",
+    "scenario_names",
+    "simulate",
+]
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+#: Flight mode code (``SimulationResult.mode``) → name (``"detumble"``, ``"sun_pointing"``, ...).
+MODE_NAMES: Dict[int, str] = dict(_adcs.sim_mode_names())
+
+
+def _scenario_error(msg: str, field: Optional[str]) -> Exception:
+    e = _adcs.ScenarioError(msg)
+    e.field = field
+    return e
+
+
+def _plain(value: Any, path: str) -> Any:
+    """``value`` as JSON-ready Python (numpy → Python numbers/lists, epochs → ISO strings); raises
+    ``ScenarioError`` naming ``path`` for a non-finite number or a type a scenario cannot hold."""
+    where = path or "(scenario)"
+    if isinstance(value, Mapping):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise _scenario_error(f"scenario dict: {where}: key {k!r} is not a string", where)
+            out[k] = _plain(v, f"{path}.{k}" if path else k)
+        return out
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (_dt.datetime, _dt.date, np.datetime64)):
+        if not path.endswith("epoch_utc"):
+            raise _scenario_error(
+                f"scenario dict: {where}: a date ({value!r}) where no epoch is expected", where
+            )
+        from adcs.time import epoch_utc_s, to_iso
+
+        return to_iso(epoch_utc_s(value, name=where))
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        x = float(value)
+        if not math.isfinite(x):
+            raise _scenario_error(
+                f"scenario dict: {where}: {x} is not finite; allowed: a finite number", where
+            )
+        return x
+    if isinstance(value, str):
+        return value
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "biuf":
+            raise _scenario_error(
+                f"scenario dict: {where}: array of dtype {value.dtype}; allowed: numbers", where
+            )
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    raise _scenario_error(
+        f"scenario dict: {where}: {type(value).__name__} value {value!r} is not a scenario value; "
+        "allowed: number, string, bool, array or table",
+        where,
+    )
+
+
+def scenario_names() -> List[str]:
+    """Names of the scenarios shipped with the package (the repository's ``scenarios/*.toml``)."""
+    return list(_adcs.sim_scenario_names())
+
+
+def scenario(name: str) -> Dict[str, Any]:
+    """The shipped scenario ``name`` (see :func:`scenario_names`) as a dict of its keys, a fresh copy to
+    modify and pass to :func:`simulate`; raises :class:`adcs.ScenarioError` naming the known ones.
+
+    >>> scenario("detumble-3u")["actuators"]["max_dipole_am2"]
+    [0.2, 0.2, 0.2]
+    """
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a str, not {type(name).__name__}")
+    _, text = _adcs.sim_scenario_text(name)
+    d: Dict[str, Any] = json.loads(text)
+    return d
 
 
 def _kind(scenario: ScenarioLike) -> Tuple[str, str]:
     if isinstance(scenario, Mapping):
-        try:
-            return "json", json.dumps(scenario, allow_nan=False)
-        except ValueError as e:  # NaN/Inf cannot be a scenario value
-            raise _adcs.ScenarioError(f"scenario dict: non-finite number ({e})") from None
+        return "json", json.dumps(_plain(scenario, ""), allow_nan=False)
     if isinstance(scenario, os.PathLike):
         return "path", os.fspath(scenario)
     if isinstance(scenario, str):
-        if "\n" not in scenario and scenario.strip().endswith(".toml"):
+        s = scenario.strip()
+        if "\n" not in s and s.endswith(".toml"):
             return "path", scenario
+        if "\n" not in s and "=" not in s:
+            # A bare word: a shipped scenario's name (the error lists the known names).
+            return "name", s
         return "toml", scenario
     raise TypeError(f"scenario must be a path, a TOML string or a dict, not {type(scenario).__name__}")
 
 
+_VEC3 = {
+    "omega_ib_b": "omega_ib_b",
+    "dipole_b_am2": "dipole_b_am2",
+    "sun_g": "sun_g",
+    "r_i_m": "r_i_m",
+    "v_i_m_s": "v_i_m_s",
+    "b_i_t": "b_i_t",
+    "b_b_t": "b_b_t",
+    "sun_i": "sun_i",
+    "mag_b_t": "mag_b_t",
+    "gyro_b_rad_s": "gyro_b_rad_s",
+    "sun_meas_b": "sun_meas_b",
+    "rod_current_a": "rod_current_a",
+    "torque_cmd_b_nm": "torque_cmd_b_nm",
+    "torque_applied_b_nm": "torque_applied_b_nm",
+    "dipole_applied_b_am2": "dipole_applied_b_am2",
+    "torque_mag_b_nm": "torque_mag_b_nm",
+    "omega_est_b_rad_s": "omega_est_b_rad_s",
+    "bias_est_b_rad_s": "bias_est_b_rad_s",
+    "sigma_att_deg": "sigma_att_deg",
+}
+_QUAT = ("q_ib", "q_est_ib", "q_zb", "q_gb")
+_SCALAR = ("sun_angle_deg", "sunlit", "knowledge_error_deg")
+
+
 class SimulationResult:
-    """Result of :func:`simulate`: ``summary`` (dict), numpy arrays per channel at the log rate (``t_s``,
-    ``q_ib``, ``omega_ib_b`` (= ``omega_b``), ``q_est_ib``, ``dipole_b_am2``, ``mode``, ``sun_angle_deg``,
-    ``sunlit``, and for seed B's figures ``q_zb`` (body → CZ), ``q_gb`` (body → Greenwich), ``sun_g``), ``mcap``
-    path."""
+    """Result of :func:`simulate`: ``summary`` (dict), ``mcap`` path, and numpy arrays per channel at the
+    log rate (``n`` samples, time ``t_s``; ``_b`` body, ``_i`` inertial GCRF ≈ J2000):
+
+    * truth: ``q_ib`` (n, 4) wxyz, ``omega_ib_b`` (n, 3) rad/s (also ``omega_b``), ``r_i_m``, ``v_i_m_s``,
+      ``b_i_t`` / ``b_b_t`` (true field, T), ``sun_i`` (unit), ``sunlit`` (sunlit fraction 0–1) and
+      ``eclipse`` (bool, ``sunlit < 1``: the Sun at least partly hidden);
+    * sensors as the flight software read them: ``mag_b_t`` (T), ``gyro_b_rad_s``, ``sun_meas_b`` (coarse
+      sun sensors' unit vector, NaN when none), ``rod_current_a`` (A, NaN without rods);
+    * flight software: ``mode`` (uint8 codes) and ``mode_name`` (str per sample; :data:`MODE_NAMES`),
+      ``q_est_ib``, ``omega_est_b_rad_s``, ``bias_est_b_rad_s`` (estimated gyro bias), ``sigma_att_deg``
+      (one-sigma attitude uncertainty per axis, the square root of the covariance diagonal),
+      ``attitude_valid``, ``knowledge_error_deg`` (Φ(q_est, q_ib), NaN without a valid estimate or with
+      perfect knowledge), ``rods_failed`` (n, 3) bool;
+    * commands and actuators: ``dipole_b_am2`` (commanded dipole, A·m²), ``dipole_applied_b_am2`` (what the
+      coils carried after enable, failures and saturation), ``torque_mag_b_nm`` (its ``m × B``),
+      ``torque_cmd_b_nm`` (commanded torque) and ``torque_applied_b_nm`` (saturated to the torque
+      actuator's limit; zero without one), N·m;
+    * ``sun_angle_deg``: angle between ``pointing_axis_b`` (3,) and the Sun;
+    * seed B's (Ovchinnikov et al., solar orientation of a gyrostat, DIGEST B.1) figure frames:
+      ``q_zb`` (body → its quasi-inertial ``CZ`` frame), ``q_gb`` (body → Greenwich), ``sun_g``.
+    """
 
     summary: Dict[str, Any]
     mcap: Optional[pathlib.Path]
@@ -53,45 +189,121 @@ class SimulationResult:
     q_est_ib: NDArray[np.float64]
     dipole_b_am2: NDArray[np.float64]
     mode: NDArray[np.uint8]
+    mode_name: NDArray[Any]
     sun_angle_deg: NDArray[np.float64]
     sunlit: NDArray[np.float64]
+    eclipse: NDArray[np.bool_]
     q_zb: NDArray[np.float64]
     q_gb: NDArray[np.float64]
     sun_g: NDArray[np.float64]
     omega_b: NDArray[np.float64]
+    pointing_axis_b: NDArray[np.float64]
+    r_i_m: NDArray[np.float64]
+    v_i_m_s: NDArray[np.float64]
+    b_i_t: NDArray[np.float64]
+    b_b_t: NDArray[np.float64]
+    sun_i: NDArray[np.float64]
+    mag_b_t: NDArray[np.float64]
+    gyro_b_rad_s: NDArray[np.float64]
+    sun_meas_b: NDArray[np.float64]
+    rod_current_a: NDArray[np.float64]
+    torque_cmd_b_nm: NDArray[np.float64]
+    torque_applied_b_nm: NDArray[np.float64]
+    dipole_applied_b_am2: NDArray[np.float64]
+    torque_mag_b_nm: NDArray[np.float64]
+    omega_est_b_rad_s: NDArray[np.float64]
+    bias_est_b_rad_s: NDArray[np.float64]
+    sigma_att_deg: NDArray[np.float64]
+    attitude_valid: NDArray[np.bool_]
+    knowledge_error_deg: NDArray[np.float64]
+    rods_failed: NDArray[np.bool_]
 
     def __init__(self, summary: Dict[str, Any], series: Mapping[str, Any], mcap: Optional[str]) -> None:
         # `series` holds numpy arrays built in Rust over the simulator's own buffers (``np.asarray`` and
-        # ``reshape`` below are then views, no copy); lists (an older or hand-made series) work too.
+        # ``reshape`` below are then views, no copy); a channel missing from a hand-made series is NaN.
         self.summary = summary
         self.mcap = pathlib.Path(mcap) if mcap else None
         self.t_s = np.asarray(series["t_s"], dtype=np.float64)
         n = self.t_s.shape[0]
-        self.q_ib = np.asarray(series["q_ib"], dtype=np.float64).reshape(n, 4)
-        self.omega_ib_b = np.asarray(series["omega_ib_b"], dtype=np.float64).reshape(n, 3)
-        self.q_est_ib = np.asarray(series["q_est_ib"], dtype=np.float64).reshape(n, 4)
-        self.dipole_b_am2 = np.asarray(series["dipole_b_am2"], dtype=np.float64).reshape(n, 3)
+
+        def get(name: str, width: int, dtype: Any = np.float64) -> Any:
+            if name not in series:
+                fill = False if dtype is np.bool_ else np.nan
+                return np.full((n, width) if width else (n,), fill, dtype=dtype)
+            a = np.asarray(series[name], dtype=dtype)
+            return a.reshape(n, width) if width else a.reshape(n)
+
+        for name in _QUAT:
+            setattr(self, name, get(name, 4))
+        for name in _VEC3:
+            setattr(self, name, get(name, 3))
+        for name in _SCALAR:
+            setattr(self, name, get(name, 0))
         self.mode = np.asarray(series["mode"], dtype=np.uint8)
-        self.sun_angle_deg = np.asarray(series["sun_angle_deg"], dtype=np.float64)
-        self.sunlit = np.asarray(series["sunlit"], dtype=np.float64)
-        self.q_zb = np.asarray(series["q_zb"], dtype=np.float64).reshape(n, 4)
-        self.q_gb = np.asarray(series["q_gb"], dtype=np.float64).reshape(n, 4)
-        self.sun_g = np.asarray(series["sun_g"], dtype=np.float64).reshape(n, 3)
+        names = np.array([MODE_NAMES.get(k, f"mode_{k}") for k in range(256)], dtype=object)
+        self.mode_name = names[self.mode]
+        self.attitude_valid = get("attitude_valid", 0, np.bool_)
+        self.rods_failed = get("rods_failed", 3, np.bool_)
+        self.eclipse = self.sunlit < 1.0
+        self.pointing_axis_b = np.asarray(series.get("pointing_axis_b", [np.nan] * 3), dtype=np.float64)
         self.omega_b = self.omega_ib_b
 
+    def __len__(self) -> int:
+        return int(self.t_s.shape[0])
+
     def to_pandas(self) -> Any:
-        """The series as a ``pandas.DataFrame`` indexed by time (needs pandas)."""
-        pd: Any = importlib.import_module("pandas")  # optional dependency
+        """Every channel as one ``pandas.DataFrame`` indexed by ``t_s``: a vector's components as
+        ``<name>_x, _y, _z`` (``q_ib_w, q_ib_x, q_ib_y, q_ib_z`` for a quaternion, scalar first), the rods'
+        flags as ``rods_failed_x ...``, ``mode`` (code) and ``mode_name`` (str). Needs pandas."""
+        pd: Any = importlib.import_module("pandas")
 
         cols: Dict[str, Any] = {}
-        for name, width in (("q_ib", 4), ("omega_ib_b", 3), ("q_est_ib", 4), ("dipole_b_am2", 3)):
+        for name in _QUAT:
             arr = getattr(self, name)
-            for k in range(width):
-                cols[f"{name}_{k}"] = arr[:, k]
+            for k, c in enumerate("wxyz"):
+                cols[f"{name}_{c}"] = arr[:, k]
+        for name in ("omega_ib_b", *_VEC3.keys(), "rods_failed"):
+            if name in cols or f"{name}_x" in cols:
+                continue
+            arr = getattr(self, name)
+            for k, c in enumerate("xyz"):
+                cols[f"{name}_{c}"] = arr[:, k]
+        for name in _SCALAR:
+            cols[name] = getattr(self, name)
+        cols["eclipse"] = self.eclipse
+        cols["attitude_valid"] = self.attitude_valid
         cols["mode"] = self.mode
-        cols["sun_angle_deg"] = self.sun_angle_deg
-        cols["sunlit"] = self.sunlit
+        cols["mode_name"] = self.mode_name
         return pd.DataFrame(cols, index=pd.Index(self.t_s, name="t_s"))
+
+
+def _check_duration(duration_s: Any) -> Optional[float]:
+    if duration_s is None:
+        return None
+    if isinstance(duration_s, bool) or not isinstance(duration_s, numbers.Real):
+        raise _adcs.InputError(f"`duration_s` must be a number of seconds; got {duration_s!r}")
+    d = float(duration_s)
+    if not (math.isfinite(d) and d > 0.0):
+        raise _adcs.InputError(f"`duration_s` must be finite and > 0 s; got {duration_s!r}")
+    return d
+
+
+def _check_seed(seed: Any, name: str = "seed") -> Optional[int]:
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+        raise _adcs.InputError(f"`{name}` must be an integer in [0, 2**64 - 1]; got {seed!r}")
+    if not 0 <= int(seed) < 2**64:
+        raise _adcs.InputError(f"`{name}` must be in [0, 2**64 - 1]; got {seed!r}")
+    return int(seed)
+
+
+def _out_path(out: Any) -> Optional[str]:
+    if out is None:
+        return None
+    if not isinstance(out, (str, os.PathLike)):
+        raise TypeError(f"out must be a file or folder path, not {type(out).__name__}")
+    return os.fspath(out)
 
 
 def simulate(
@@ -103,17 +315,67 @@ def simulate(
     series: bool = True,
 ) -> SimulationResult:
     """Runs ``scenario`` end to end (see the module doc); raises :class:`adcs.ScenarioError` for a bad scenario
-    (the message names the field and the allowed range) and :class:`adcs.SimulationError` if the run fails.
+    (the message names the field and the allowed range; ``err.field`` holds the field) and
+    :class:`adcs.SimulationError` if the run fails.
+
+    ``out``: the MCAP file to write (a path; an existing folder gets ``<folder>/<scenario name>.mcap``);
+    ``None`` writes no log. ``duration_s`` (> 0, s) and ``seed`` (integer in [0, 2**64)) override the
+    scenario's; bad values raise :class:`adcs.InputError` naming the argument.
 
     ``series=False`` skips recording the per-sample channels (the arrays are then empty; the summary and the
-    MCAP are unchanged): the run then costs what the CLI's does. Recording them costs about 10 % of an 8 h
-    detumbling run (28 800 samples), spent in the simulator deriving ``q_zb``, ``q_gb`` and ``sun_g``, not in
-    the hand-over to numpy, which takes over the simulator's buffers without copying."""
+    MCAP are unchanged): the run then costs what the CLI's does."""
+    duration = _check_duration(duration_s)
+    seed_ = _check_seed(seed)
     kind, text = _kind(scenario)
-    summary, arrays, mcap = _adcs.sim_run(
-        kind, text, os.fspath(out) if out is not None else None, duration_s, seed, series
-    )
+    summary, arrays, mcap = _adcs.sim_run(kind, text, _out_path(out), duration, seed_, series)
     return SimulationResult(json.loads(summary), arrays, mcap)
+
+
+def read_mcap(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
+    """A run's MCAP log (``simulate(..., out=path)`` or the CLI's) as ``{topic: DataFrame}``, one per channel
+    (``/truth/attitude``, ``/fsw/estimate``, ``/sensors``, ``/fsw/command``, ``/environment``, ``/fsw/mode``,
+    ...), each indexed by ``t_s``; an array field of 3 values becomes columns ``<field>_x, _y, _z``, of other
+    lengths ``<field>_0, _1, ...``, and ``q_ib_wxyz`` becomes ``q_ib_w, q_ib_x, q_ib_y, q_ib_z``. Needs the ``mcap`` and ``pandas`` packages; JSON-encoded channels
+    only (the Foxglove ``/tf`` transform too)."""
+    pd: Any = importlib.import_module("pandas")
+    try:
+        reader_mod: Any = importlib.import_module("mcap.reader")
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("adcs.read_mcap needs the `mcap` package (pip install mcap)") from e
+    rows: Dict[str, List[Dict[str, Any]]] = {}
+    with open(os.fspath(path), "rb") as f:
+        reader = reader_mod.make_reader(f)
+        for _schema, channel, message in reader.iter_messages():
+            if channel.message_encoding != "json":
+                continue
+            rec = json.loads(message.data)
+            flat: Dict[str, Any] = {}
+            _flatten(rec, "", flat)
+            if "t_s" not in flat:
+                flat["t_s"] = message.log_time * 1e-9
+            rows.setdefault(channel.topic, []).append(flat)
+    out: Dict[str, Any] = {}
+    for topic, recs in rows.items():
+        df = pd.DataFrame.from_records(recs)
+        out[topic] = df.set_index("t_s")
+    return out
+
+
+def _flatten(rec: Any, prefix: str, out: Dict[str, Any]) -> None:
+    if isinstance(rec, dict):
+        for k, v in rec.items():
+            _flatten(v, f"{prefix}_{k}" if prefix else k, out)
+    elif isinstance(rec, list) and all(not isinstance(v, (dict, list)) for v in rec):
+        if prefix.endswith("_wxyz") and len(rec) == 4:
+            base = prefix[: -len("_wxyz")]
+            for c, v in zip("wxyz", rec):
+                out[f"{base}_{c}"] = v
+        else:
+            names = "xyz" if len(rec) == 3 else [str(i) for i in range(len(rec))]
+            for c, v in zip(names, rec):
+                out[f"{prefix}_{c}"] = v
+    else:
+        out[prefix] = rec
 
 
 def monte_carlo(
