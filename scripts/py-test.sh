@@ -35,10 +35,8 @@ if ((${#need[@]})); then
     log "installing ${need[*]}"
     "$vpy" -m pip install --quiet --disable-pip-version-check "${need[@]}"
 fi
-# pandas is optional (Result.to_pandas); install it if asked.
-if [[ "${ADCS_PY_PANDAS:-0}" == 1 ]]; then
-    "$vpy" -c 'import pandas' 2>/dev/null || "$vpy" -m pip install --quiet pandas
-fi
+# pandas (the `pandas` extra: SimulationResult.to_pandas, adcs.read_mcap, the tables) is always tested.
+"$vpy" -c 'import pandas' 2>/dev/null || "$vpy" -m pip install --quiet --disable-pip-version-check pandas
 
 if [[ "${ADCS_PY_CLIPPY:-0}" == 1 ]]; then
     log "cargo clippy (py/)"

@@ -1,9 +1,11 @@
 """Seed B's solar-orientation run (B.6) and its figures 1–4 (γ, δ, β; α₁, α₂, φ; ω; L).
 
-    python py/examples/sun_pointing.py [scenario.toml] [--out DIR]
+    python py/examples/sun_pointing.py [scenario] [--duration-s S] [--out DIR]
     python py/examples/sun_pointing.py --synthetic       # figure pipeline only, no simulator
 
-With a scenario it calls ``adcs.simulate`` (the closed-loop simulator, ``adcs_sim::run``) and expects
+The scenario defaults to the shipped ``sun-pointing-gyrostat`` (a name, a path or a TOML string), run
+for ``--duration-s`` (default 6000 s, about one orbit; ``0`` runs the scenario's own duration). It calls
+``adcs.simulate`` (the closed-loop simulator, ``adcs_sim::run``) and expects
 the result channels ``t_s``, ``q_zb`` (body → CZ), ``q_gb`` (body → Greenwich), ``sun_g``, ``omega_b``,
 ``dipole_b_am2``. ``--synthetic`` draws the same figures from made-up smooth signals, to check the plotting
 path without running the simulator.
@@ -63,7 +65,8 @@ def synthetic() -> dict[str, np.ndarray]:
 
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("scenario", nargs="?", default="scenarios/seed_b_sun_pointing.toml")
+    ap.add_argument("scenario", nargs="?", default="sun-pointing-gyrostat")
+    ap.add_argument("--duration-s", type=float, default=6000.0)
     ap.add_argument("--out", default="out/seed_b")
     ap.add_argument("--synthetic", action="store_true")
     args = ap.parse_args(argv)
@@ -75,7 +78,7 @@ def main(argv: list[str]) -> int:
         if simulate is None:
             print("adcs.simulate is not in this build yet; use --synthetic for the figure path", file=sys.stderr)
             return 2
-        result = simulate(args.scenario)
+        result = simulate(args.scenario, duration_s=args.duration_s or None)
     for p in figures_from_result(result, out):
         print(p)
     return 0

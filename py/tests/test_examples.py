@@ -38,3 +38,26 @@ def test_sun_pointing_without_simulator(tmp_path):
         text=True,
     )
     assert r.returncode == 2 and "adcs.simulate" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_sun_pointing_runs_with_its_defaults(tmp_path):
+    # The default scenario is the shipped `sun-pointing-gyrostat`, found by name (no file needed).
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / "sun_pointing.py"), "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    assert len(list(tmp_path.glob("*.png"))) == 4
+
+
+def test_analysis_session_runs(tmp_path):
+    pytest.importorskip("pandas")
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / "analysis_session.py"), "--out", str(tmp_path), "--duration-s", "300"],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == ["session_body_rates.png", "session_summary.png"]
+    assert "max_dipole_am2" in r.stdout

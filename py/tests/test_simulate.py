@@ -108,7 +108,7 @@ def test_to_pandas_if_available() -> None:
     pd = pytest.importorskip("pandas")
     r = adcs.simulate(SCENARIO, duration_s=5.0)
     df = r.to_pandas()
-    assert isinstance(df, pd.DataFrame) and len(df) == 5 and "omega_ib_b_0" in df.columns
+    assert isinstance(df, pd.DataFrame) and len(df) == 5 and "omega_ib_b_x" in df.columns
 
 
 def test_seed_b_example_writes_its_figures(tmp_path: pathlib.Path) -> None:
