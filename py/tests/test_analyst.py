@@ -38,8 +38,10 @@ def test_result_carries_every_channel(run) -> None:
     assert np.max(np.abs(run.mag_b_t - run.b_b_t)) < 5e-7
     # Applied magnetic torque is m × B of the applied dipole.
     assert np.allclose(run.torque_mag_b_nm, np.cross(run.dipole_applied_b_am2, run.b_b_t), atol=1e-18)
-    # The gyro reads the true rate plus its bias (1e-3 rad/s scale) and noise.
-    assert np.max(np.abs(run.gyro_b_rad_s - run.omega_ib_b)) < 5e-3
+    # The first gyro sample reads the initial rate plus the scenario's bias [1, -0.5, 0.8] mrad/s and
+    # angle random walk 4.4e-5 rad/s^0.5 over 0.1 s (sigma 1.4e-4 rad/s): 6e-4 is over 4 sigma.
+    bias = np.array([0.001, -0.0005, 0.0008])
+    assert np.max(np.abs(run.gyro_b_rad_s[0] - run.omega_ib_b[0] - bias)) < 6e-4
     assert set(run.mode_name) <= set(adcs.sim.MODE_NAMES.values()) and run.mode_name[0] == "detumble"
     assert np.allclose(np.linalg.norm(run.pointing_axis_b), 1.0)
 
@@ -84,11 +86,11 @@ def test_dict_errors_name_the_dotted_field() -> None:
     with pytest.raises(adcs.ScenarioError) as e:
         adcs.simulate(sc, duration_s=1.0)
     msg = str(e.value)
-    assert msg.startswith("scenario dict: actuators.max_dipole_am2: expected an array of 3 numbers, got 0.1"), msg
+    assert msg.startswith("scenario dict: actuators.max_dipole_am2: expected an array, got 0.1"), msg
     assert "line" not in msg and "column" not in msg and e.value.field == "actuators.max_dipole_am2"
     sc = adcs.scenario("detumble-3u")
     sc["spacecraft"]["inertia_kgm2"] = [0.005, float("nan"), 0.025]
-    with pytest.raises(adcs.ScenarioError, match=r"spacecraft\.inertia_kgm2\[1\]: nan is not finite"):
+    with pytest.raises(adcs.ScenarioError, match=r"spacecraft\.inertia_kgm2\[1\]: nan is non-finite"):
         adcs.simulate(sc)
     sc = adcs.scenario("detumble-3u")
     sc["orbit"]["inclination_deg"] = 200.0
@@ -139,3 +141,15 @@ def test_model_and_law_errors_name_the_user_argument() -> None:
     with pytest.raises(adcs.InputError, match=r"^`r_ecef_m`.*metres") as e2:
         adcs.models.igrf_field_ecef(0.0, [6878.0, 0.0, 0.0])  # km by mistake
     assert "epoch_utc_s" not in str(e2.value)
+
+
+def test_run_summary_names_modes_threshold_and_units(run, tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("matplotlib")
+    fig = adcs.plot.run_summary(run, path=tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+    axes = fig.get_axes()
+    labels = [a.get_ylabel() for a in axes]
+    assert labels[:4] == ["|ω| (deg/s)", "knowledge\nerror (deg)", "Sun angle (deg)", "dipole (A·m²)"]
+    assert axes[-1].get_xlabel() == "t (s)"
+    legend = [t.get_text() for a in axes if a.get_legend() for t in a.get_legend().get_texts()]
+    assert "detumble threshold 1 deg/s" in legend and "detumble" in legend

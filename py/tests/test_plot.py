@@ -51,14 +51,15 @@ def test_each_figure(tmp_path, run):
 
 def test_overview_from_mapping_and_object(tmp_path, run):
     paths = plot.overview(run, tmp_path / "map")
-    assert len(paths) == 5 and all(_is_png(p) for p in paths)
+    assert len(paths) == 6 and all(_is_png(p) for p in paths)
+    assert paths[-1].name == "run_summary.png"
 
     class Result:
         t_s = run["t_s"]
         omega_ib_b = run["omega_b"]
 
     paths = plot.overview(Result(), tmp_path / "obj", prefix="r")
-    assert [p.name for p in paths] == ["r_body_rates.png"]
+    assert [p.name for p in paths] == ["r_body_rates.png", "r_summary.png"]
     with pytest.raises(ValueError, match="t_s"):
         plot.overview({}, tmp_path)
 

@@ -54,8 +54,9 @@ def test_eci_ecef_is_a_rotation_about_the_pole_at_sidereal_rate() -> None:
     t = at.epoch_utc_s("2024-03-20T12:00:00Z")
     m = frames.dcm_ecef_from_eci(np.array([t, t + 3600.0]))
     assert m.shape == (2, 3, 3) and np.allclose(m @ m.transpose(0, 2, 1), np.eye(3), atol=1e-14)
-    d = m[1] @ m[0].T  # one hour of Earth rotation: about z by ω⊕·3600 s
-    ang = np.arctan2(-d[0, 1], d[0, 0])
+    d = m[1] @ m[0].T  # one hour of Earth rotation: the frame rotation R3(ω⊕·3600 s), [0, 1] = +sin
+    ang = np.arctan2(d[0, 1], d[0, 0])
+    # ω⊕ (IERS, sidereal incl. precession); nutation changes the rate by < 1e-7 relative.
     assert ang == pytest.approx(7.2921158553e-5 * 3600.0, rel=1e-6)
     r_i = np.array([7e6, 1e6, 2e6])
     assert np.allclose(frames.ecef_to_eci(frames.eci_to_ecef(r_i, t), t), r_i, atol=1e-8)

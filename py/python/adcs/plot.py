@@ -135,7 +135,7 @@ def body_rates(
     fig, (ax,) = _figure(1)
     _lines(ax, t, w, ("ω₁", "ω₂", "ω₃"))
     ax.plot(t, np.linalg.norm(w, axis=1), "k:", lw=1.0, label="|ω|")
-    ax.set_ylabel("deg/s")
+    ax.set_ylabel("body rate (deg/s)")
     ax.set_xlabel(f"t ({unit})")
     ax.set_title(title)
     ax.legend(loc="best", fontsize="small")

@@ -78,7 +78,7 @@ def _plain(value: Any, path: str) -> Any:
         x = float(value)
         if not math.isfinite(x):
             raise _scenario_error(
-                f"scenario dict: {where}: {x} is not finite; allowed: a finite number", where
+                f"scenario dict: {where}: {x} is non-finite; allowed: a finite number", where
             )
         return x
     if isinstance(value, str):
