@@ -81,3 +81,21 @@ def test_every_exported_class_reports_a_public_module(modname):
         if inspect.isclass(obj) and obj.__module__.startswith("adcs"):
             assert obj.__module__ in PUBLIC, (modname, name, obj.__module__)
             assert getattr(importlib.import_module(obj.__module__), obj.__name__) is obj
+
+
+def test_a_module_citing_a_seed_names_its_paper():
+    import pkgutil
+
+    import adcs as pkg
+
+    names = ["adcs"] + [m.name for m in pkgutil.walk_packages(pkg.__path__, "adcs.") if m.name != "adcs._adcs"]
+    assert "adcs.math.angles_seed_b" in names
+    for name in names:
+        if name in ("adcs.plot",):
+            pytest.importorskip("matplotlib")
+        doc = importlib.import_module(name).__doc__ or ""
+        low = doc.lower()
+        if "seed a" in low or "seed_a" in name:
+            assert "Barinova" in doc, name
+        if "seed b" in low or "seed_b" in name:
+            assert "Ignatov" in doc, name

@@ -25,6 +25,10 @@ the flight code sees it as invalid and says so in the output's status.
 
 Errors: :class:`AdcsError` is the base; :class:`ConfigError` and :class:`InputError` are ``ValueError``
 subclasses whose message names the field, :class:`SimulationError` a ``RuntimeError``.
+
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023 (sections and equations as numbered in
+the project's DIGEST).
 """
 
 from adcs._adcs import (

@@ -4,6 +4,10 @@ with the boundary conditions (11) by shooting, their monodromy matrix, multiplie
 
 The Rust implementation is ``adcs_sim::analysis`` (see ``docs/seed-b-periodic.md``); the GIL is released
 while it shoots.
+
+Sources: seed B is Ignatov & Sazonov, *Stabilisation of the solar-orientation mode of an Earth satellite by
+an electromagnetic control system*, KIAM Preprint 80, 2017 (sections and equations as numbered in the
+project's DIGEST).
 """
 
 from __future__ import annotations

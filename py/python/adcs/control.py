@@ -16,6 +16,10 @@
 
 A measurement passed as ``None`` (not read, or not trusted) reaches the law as invalid: zero command and
 the matching status bit. :class:`DipoleCommand` is :class:`adcs.actuation.DipoleCommand`.
+
+Sources: seed B is Ignatov & Sazonov, *Stabilisation of the solar-orientation mode of an Earth satellite by
+an electromagnetic control system*, KIAM Preprint 80, 2017 (sections and equations as numbered in the
+project's DIGEST).
 """
 
 from enum import IntFlag

@@ -6,7 +6,8 @@ LVLH, NED, seed B's ``CZ`` frame. The simulator's own conventions (``adcs_sim::f
   neglected (within 15 m of ITRF at the surface): the truth chain of every run.
 * LVLH: ``x`` along-track (``ĥ × r̂``), ``y = −ĥ`` (negative orbit normal), ``z = −r̂`` (nadir).
 * NED at a geodetic point: ``x`` north, ``y`` east, ``z`` down along the ellipsoid normal.
-* seed B (Ovchinnikov et al., solar orientation of a gyrostat by magnetorquers; DIGEST B.1) ``CZ``:
+* seed B (Ignatov & Sazonov, *Stabilisation of the solar-orientation mode of an Earth satellite by an
+  electromagnetic control system*, KIAM Preprint 80, 2017; DIGEST B.1) ``CZ``:
   ``Z2 = ĥ``, ``Z3`` toward the ascending node, ``Z1 = Z2 × Z3``.
 
 Angles in degrees (``_deg``) at the geodetic interface, positions in metres; epochs in UTC seconds since

@@ -10,6 +10,10 @@
 * :class:`FourierProgram`: Fourier torque programme of seed A eq. (18) with the energy of eq. (16).
 
 Attitudes are ``q_ob`` (body → orbital, scalar first), rates relative to the orbital frame ``omega_rel_b``.
+
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023 (sections and equations as numbered in
+the project's DIGEST).
 """
 
 from adcs._adcs import FourierProgram, GgAeroModel, InverseDynamics, Quintic, Replan

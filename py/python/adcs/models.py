@@ -19,6 +19,10 @@ Truth models of the simulator (``adcs_sim``):
   :func:`atmosphere_density_ecef` any of the three at ECEF positions.
 * :func:`gravity_gradient_torque_b` (``3μ/r³ r̂ × J r̂``), :class:`BoxAero` (seed A's box drag and torque),
   :func:`magnetic_torque_b` (``L × B``).
+
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023 (sections and equations as numbered in
+the project's DIGEST).
 """
 
 from adcs._adcs import BoxAero, Sgp4

@@ -14,6 +14,10 @@ error, Sun angle, dipole, modes by name) and :func:`overview` (all of those a re
 Seed B's figure set (Figs. 1–4): :func:`seed_b_figures` writes γ, δ, β; α₁, α₂, φ; ω; L, with optional
 reference curves (seed B draws the idealised law (7) in red over law (6) in black);
 :func:`sun_deviation_angles` computes α₁, α₂, φ of (B-u12).
+
+Sources: seed B is Ignatov & Sazonov, *Stabilisation of the solar-orientation mode of an Earth satellite by
+an electromagnetic control system*, KIAM Preprint 80, 2017 (sections and equations as numbered in the
+project's DIGEST).
 """
 
 from __future__ import annotations

@@ -177,7 +177,8 @@ class SimulationResult:
       ``torque_cmd_b_nm`` (commanded torque) and ``torque_applied_b_nm`` (saturated to the torque
       actuator's limit; zero without one), N·m;
     * ``sun_angle_deg``: angle between ``pointing_axis_b`` (3,) and the Sun;
-    * seed B's (Ovchinnikov et al., solar orientation of a gyrostat, DIGEST B.1) figure frames:
+    * seed B's (Ignatov & Sazonov, *Stabilisation of the solar-orientation mode of an Earth satellite by
+      an electromagnetic control system*, KIAM Preprint 80, 2017; DIGEST B.1) figure frames:
       ``q_zb`` (body → its quasi-inertial ``CZ`` frame), ``q_gb`` (body → Greenwich), ``sun_g``.
     """
 

@@ -10,6 +10,11 @@
 Every function accepts array-likes, broadcasts over leading axes (a quaternion is ``(..., 4)``, a vector
 ``(..., 3)``, a matrix ``(..., 3, 3)``), uses SI units and radians, and raises :class:`adcs.InputError`
 (a ``ValueError``) for a wrong shape, NaN/Inf, or a quaternion of zero norm.
+
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023; seed B is Ignatov & Sazonov,
+*Stabilisation of the solar-orientation mode of an Earth satellite by an electromagnetic control system*,
+KIAM Preprint 80, 2017 (sections and equations as numbered in the project's DIGEST).
 """
 
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector

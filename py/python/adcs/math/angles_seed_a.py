@@ -4,6 +4,10 @@
 ``to_quat(psi, alpha_n, phi)`` is ``q_ob = q_X(ψ) ⊗ q_Y(α_n) ⊗ q_X(φ)`` (body → trajectory frame), which
 reproduces example (10a). ``from_quat(q_ob)`` returns ``(angles, singularity)``: ``angles[..., :]`` is
 ``(ψ, α_n, φ)`` and ``singularity`` a :class:`SeedASingularity` code.
+
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023 (sections and equations as numbered in
+the project's DIGEST).
 """
 
 from enum import IntEnum
