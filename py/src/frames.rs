@@ -100,8 +100,9 @@ fn frames_dcm_ecef_from_eci<'py>(
         &[3, 3],
         |[t], out: &mut [f64]| {
             let m = dcm_ecef_from_gcrf(&epoch_of(scalar(t)?)?, model);
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = m[(i / 3, i % 3)];
+            // Row-major out of nalgebra's column-major storage: the transpose's columns are m's rows.
+            for (o, v) in out.iter_mut().zip(m.transpose().iter()) {
+                *o = *v;
             }
             Ok(())
         },
