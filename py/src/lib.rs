@@ -24,6 +24,7 @@
 //! * `analysis_seed_a_design`: seed A resonances, probabilistic design, TLE-history regime →
 //!   `adcs.analysis`.
 //! * `analysis_seed_a`: seed A's equilibria, their stability and the dominance map → `adcs.analysis`.
+//! * `frames`: `adcs_sim::frames` (geodetic, inertial ↔ ECEF, orbit frames) → `adcs.frames`.
 //! * helpers: `errors` (exception hierarchy), `arrays` (numpy conversion, broadcasting, the row loop of
 //!   vectorised functions), `convert` (single-sample conversions, `None` as an invalid measurement),
 //!   `precision` (the f32/f64 choice every stateful wrapper makes, `Prec` and its macros).
@@ -46,6 +47,7 @@ mod precision;
 mod actuation;
 mod control;
 mod estimation;
+mod frames;
 mod guidance;
 mod math;
 mod models;
@@ -75,5 +77,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analysis_seed_a_design::register(m)?;
     analysis_seed_a::register(m)?;
     campaign::register(m)?;
+    frames::register(m)?;
     Ok(())
 }

@@ -122,6 +122,48 @@ pub struct Series {
     pub q_gb: Vec<[f64; 4]>,
     /// Sun direction in the Greenwich frame.
     pub sun_g: Vec<[f64; 3]>,
+    /// The body axis the Sun angle is measured from (`sun_angle_deg`), body frame, unit.
+    pub pointing_axis_b: [f64; 3],
+    /// True position, inertial, m.
+    pub r_i_m: Vec<[f64; 3]>,
+    /// True velocity, inertial, m/s.
+    pub v_i_m_s: Vec<[f64; 3]>,
+    /// True geomagnetic field, inertial frame, T.
+    pub b_i_t: Vec<[f64; 3]>,
+    /// True geomagnetic field, body frame, T.
+    pub b_b_t: Vec<[f64; 3]>,
+    /// True Sun direction, inertial frame, unit.
+    pub sun_i: Vec<[f64; 3]>,
+    /// Magnetometer sample the flight software read, body frame, T.
+    pub mag_b_t: Vec<[f64; 3]>,
+    /// Gyro sample the flight software read, body frame, rad/s.
+    pub gyro_b_rad_s: Vec<[f64; 3]>,
+    /// Measured Sun direction (coarse sun sensors), body frame; NaN when the flight software has none.
+    pub sun_meas_b: Vec<[f64; 3]>,
+    /// Coil currents sensed over the previous tick's drive, A; NaN without rods.
+    pub rod_current_a: Vec<[f64; 3]>,
+    /// Torque commanded by the flight software, body frame, N·m.
+    pub torque_cmd_b_nm: Vec<[f64; 3]>,
+    /// Torque the torque actuator applied (the command saturated to `actuators.torque_limit_nm`; zero
+    /// without one), body frame, N·m.
+    pub torque_applied_b_nm: Vec<[f64; 3]>,
+    /// Dipole the coils carried over the tick after the magnetometer window (after enable, failures
+    /// and saturation), body frame, A·m².
+    pub dipole_applied_b_am2: Vec<[f64; 3]>,
+    /// Magnetic torque of the applied dipole in the true field at the tick start (m × B), body, N·m.
+    pub torque_mag_b_nm: Vec<[f64; 3]>,
+    /// Estimated body rate, rad/s.
+    pub omega_est_b_rad_s: Vec<[f64; 3]>,
+    /// Estimated gyro bias, body frame, rad/s.
+    pub bias_est_b_rad_s: Vec<[f64; 3]>,
+    /// One-sigma attitude uncertainty of the estimator (square root of its covariance diagonal), deg.
+    pub sigma_att_deg: Vec<[f64; 3]>,
+    /// Whether the flight software held a valid attitude estimate.
+    pub attitude_valid: Vec<bool>,
+    /// Knowledge error Φ(q_est, q_true), deg; NaN without a valid estimate or with perfect knowledge.
+    pub knowledge_error_deg: Vec<f64>,
+    /// Rods the flight cycle treated as failed.
+    pub rods_failed: Vec<[bool; 3]>,
 }
 
 /// What a run returns.
@@ -253,6 +295,7 @@ impl<'a> ClosedLoop<'a> {
         })
         .map_err(cfg_err("actuators.*"))?;
         let flight = FlightSoftware::new(sc, n_orb)?;
+        let pointing_axis_b = fsw::pointing_axis_b(sc);
         let log = match &opts.out {
             Some(p) => Some(RunLog::create(p, unix_ns)?),
             None => None,
@@ -287,7 +330,7 @@ impl<'a> ClosedLoop<'a> {
             failures: Failures::from_scenario(sc),
             flight,
             perfect: sc.fsw.knowledge == Knowledge::Perfect,
-            pointing_axis_b: fsw::pointing_axis_b(sc),
+            pointing_axis_b,
             sensed_current_a: None,
             log,
             stats: SummaryAccumulator::new(
@@ -295,7 +338,10 @@ impl<'a> ClosedLoop<'a> {
                 duration,
                 (n_ticks / FLIGHT_TIMING_EVERY + 1) as usize,
             ),
-            series: Series::default(),
+            series: Series {
+                pointing_axis_b: arr3(&pointing_axis_b),
+                ..Series::default()
+            },
             progress,
             ticks_run: 0,
             stopped: false,
@@ -342,8 +388,9 @@ impl<'a> ClosedLoop<'a> {
             &mut self.failures,
         );
         let fo = self.step_flight(k, &truth, &samples);
-        self.record(k, &truth, &samples, &fo)?;
-        self.actuate_and_integrate(truth.t_s, &fo)
+        let logged = k.is_multiple_of(self.log_every);
+        self.record(logged, &truth, &samples, &fo)?;
+        self.actuate_and_integrate(&truth, &fo, logged && self.keep_series)
     }
 
     /// The truth environment at the start of tick `k`; a field refresh also checks for re-entry.
@@ -394,13 +441,12 @@ impl<'a> ClosedLoop<'a> {
     /// The tick in the statistics, and at the log rate in the log and the series.
     fn record(
         &mut self,
-        k: u64,
+        logging: bool,
         truth: &TickTruth,
         samples: &SensorSamples,
         fo: &FlightOut,
     ) -> Result<(), RunError> {
         let t = truth.t_s;
-        let logging = k.is_multiple_of(self.log_every);
         let sun_angle = if logging || fo.mode == Mode::SunPointing {
             (truth.q_ib * self.pointing_axis_b)
                 .dot(&truth.env.sun_i)
@@ -449,14 +495,30 @@ impl<'a> ClosedLoop<'a> {
             })?;
         }
         if self.keep_series {
-            self.series.record(t, truth, &self.x, fo, sun_angle);
+            self.series.record(&SeriesTick {
+                t_s: t,
+                truth,
+                x: &self.x,
+                samples,
+                flight: fo,
+                sun_angle_deg: sun_angle,
+                knowledge_error_rad,
+                rod_current_a: self.sensed_current_a,
+            });
         }
         Ok(())
     }
 
     /// Drives the rods (a rods-off window, then the commanded dipole, zero-order hold) and any torque
     /// demand over the tick, integrating the truth segment by segment, then checks the run's health.
-    fn actuate_and_integrate(&mut self, t: f64, fo: &FlightOut) -> Result<(), RunError> {
+    /// `series`: the tick is logged in the series, which also record what was applied.
+    fn actuate_and_integrate(
+        &mut self,
+        truth: &TickTruth,
+        fo: &FlightOut,
+        series: bool,
+    ) -> Result<(), RunError> {
+        let t = truth.t_s;
         let act = &self.sc.actuators;
         let mut command = if act.magnetorquers_enabled {
             fo.dipole_b_am2
@@ -479,6 +541,13 @@ impl<'a> ClosedLoop<'a> {
             Some(l) => adcs_core::math::vector::saturate_box(&fo.torque_b_nm, &v3(l)),
             None => Vector3::zeros(),
         };
+        if series {
+            self.series.torque_applied_b_nm.push(arr3(&torque_cmd));
+            self.series.dipole_applied_b_am2.push(arr3(&driven));
+            self.series
+                .torque_mag_b_nm
+                .push(arr3(&driven.cross(&truth.b_b_t)));
+        }
         let w_before = self.x.omega_ib_b;
         let mut ts = t;
         for seg in schedule.segments() {
@@ -556,24 +625,32 @@ impl<'a> ClosedLoop<'a> {
     }
 }
 
+/// What one logged tick gives the series.
+struct SeriesTick<'t> {
+    t_s: f64,
+    truth: &'t TickTruth,
+    x: &'t dynamics::State<0>,
+    samples: &'t SensorSamples,
+    flight: &'t FlightOut,
+    sun_angle_deg: f64,
+    knowledge_error_rad: Option<f64>,
+    /// The rod currents the flight cycle was given (sensed at the end of the previous tick).
+    rod_current_a: Option<Vector3<f64>>,
+}
+
 impl Series {
-    /// Appends one logged tick.
-    fn record(
-        &mut self,
-        t: f64,
-        truth: &TickTruth,
-        x: &dynamics::State<0>,
-        fo: &FlightOut,
-        sun_angle_deg: f64,
-    ) {
+    /// Appends one logged tick (what was applied over it is appended by the actuation step).
+    fn record(&mut self, k: &SeriesTick<'_>) {
+        let (truth, x, fo) = (k.truth, k.x, k.flight);
         let q_true = truth.q_ib;
-        self.t_s.push(t);
+        let nan3 = [f64::NAN; 3];
+        self.t_s.push(k.t_s);
         self.q_ib.push(wxyz(&q_true));
         self.omega_ib_b.push(arr3(&x.omega_ib_b));
         self.q_est_ib.push(wxyz(&fo.q_est));
         self.dipole_b_am2.push(arr3(&fo.dipole_b_am2));
         self.mode.push(fo.mode as u8);
-        self.sun_angle_deg.push(sun_angle_deg);
+        self.sun_angle_deg.push(k.sun_angle_deg);
         self.sunlit.push(truth.env.sunlit);
         let q_zb = crate::frames::q_i_cz(&x.r_i_m, &x.v_i_m_s)
             .map_or([f64::NAN; 4], |q_iz| wxyz(&(q_iz.inverse() * q_true)));
@@ -585,6 +662,26 @@ impl Series {
             .unwrap_or_else(|| UnitQuaternion::from_matrix(rot_ei));
         self.q_gb.push(wxyz(&(q_ei * q_true)));
         self.sun_g.push(arr3(&(rot_ei * truth.env.sun_i)));
+        self.r_i_m.push(arr3(&x.r_i_m));
+        self.v_i_m_s.push(arr3(&x.v_i_m_s));
+        self.b_i_t.push(arr3(&truth.env.b_i_t));
+        self.b_b_t.push(arr3(&truth.b_b_t));
+        self.sun_i.push(arr3(&truth.env.sun_i));
+        self.mag_b_t.push(arr3(&k.samples.mag_b_t));
+        self.gyro_b_rad_s.push(arr3(&k.samples.gyro_b_rad_s));
+        self.sun_meas_b
+            .push(fo.sun_b_meas.map_or(nan3, |s| arr3(&s)));
+        self.rod_current_a
+            .push(k.rod_current_a.map_or(nan3, |i| arr3(&i)));
+        self.torque_cmd_b_nm.push(arr3(&fo.torque_b_nm));
+        self.omega_est_b_rad_s.push(arr3(&fo.omega_est));
+        self.bias_est_b_rad_s.push(arr3(&fo.bias_est));
+        self.sigma_att_deg
+            .push(arr3(&fo.sigma_att.map(f64::to_degrees)));
+        self.attitude_valid.push(fo.attitude_valid);
+        self.knowledge_error_deg
+            .push(k.knowledge_error_rad.map_or(f64::NAN, f64::to_degrees));
+        self.rods_failed.push(fo.rods_failed);
     }
 }
 

@@ -13,6 +13,9 @@ The functions and classes here call the Rust code that flies (``adcs-core``) thr
 * :mod:`adcs.guidance`: seed A's quintic programs, inverse dynamics, re-planning, Fourier programmes.
 * :mod:`adcs.estimation` (:func:`~adcs.estimation.triad`, :func:`~adcs.estimation.quest`,
   :class:`Mekf`): the attitude estimators; :mod:`adcs.models`: IGRF field and Sun, vectorised.
+* :mod:`adcs.sim` (:func:`simulate`, :func:`scenario`, :func:`read_mcap`): closed-loop runs of the
+  simulator; :mod:`adcs.time` (calendar, ``datetime`` ↔ epoch), :mod:`adcs.frames` (geodetic, ECI ↔ ECEF,
+  LVLH, NED), :mod:`adcs.attitude` (the 12 Euler sequences, MRPs, TRIAD/QUEST over a time series).
 * :mod:`adcs.plot`: matplotlib figures (imported on use; needs ``matplotlib``); :mod:`adcs.types`: the
   ``precision`` literal and the ``TypedDict`` of every dict returned.
 
@@ -22,6 +25,10 @@ the flight code sees it as invalid and says so in the output's status.
 
 Errors: :class:`AdcsError` is the base; :class:`ConfigError` and :class:`InputError` are ``ValueError``
 subclasses whose message names the field, :class:`SimulationError` a ``RuntimeError``.
+
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023 (sections and equations as numbered in
+the project's DIGEST).
 """
 
 from adcs._adcs import (
@@ -39,6 +46,8 @@ from adcs._adcs import Bdot, DipoleCommand, Mekf
 from adcs.math import angles_seed_a, angles_seed_b, dcm, propagate, quat, vector
 from adcs.sim import SimulationResult, simulate
 from adcs.campaign import Campaign, monte_carlo, read_campaign
+from adcs import attitude, frames, time
+from adcs.sim import read_mcap, scenario, scenario_names
 
 __all__ = [
     "Campaign",
@@ -46,6 +55,12 @@ __all__ = [
     "SimulationResult",
     "monte_carlo",
     "simulate",
+    "attitude",
+    "frames",
+    "read_mcap",
+    "scenario",
+    "scenario_names",
+    "time",
     "AdcsError",
     "AttitudePropagator",
     "Bdot",
