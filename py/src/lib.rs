@@ -29,6 +29,7 @@
 //! does.
 
 mod analysis;
+mod analysis_fourier;
 mod arrays;
 mod convert;
 mod errors;
@@ -59,5 +60,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim_models::register(m)?;
     sim::register(m)?;
     analysis::register(m)?;
+    analysis_fourier::register(m)?;
     Ok(())
 }

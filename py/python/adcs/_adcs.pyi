@@ -75,6 +75,7 @@ __all__ = [
     "sim_run",
     "analysis_periodic_orbit",
     "analysis_families",
+    "analysis_optimize_fourier",
     "sim_monte_carlo",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
@@ -265,6 +266,23 @@ def analysis_families(
     epoch_utc: Tuple[int, int, int, int, int, float],
     longitudes_deg: Sequence[float],
     xi_per_s: float = 1e-3,
+) -> Dict[str, Any]: ...
+def analysis_optimize_fourier(
+    duration_s: float = 300.0,
+    max_torque_nm: float = 1e-05,
+    dt_s: float = 0.5,
+    m_start: int = 2,
+    m_step: int = 2,
+    m_max: int = 8,
+    delta_e: float = 0.03,
+    phi_tol_deg: float = 1.0,
+    omega_tol_deg_s: float = 0.01,
+    width_factor: float = 1.5,
+    generations: int = 400,
+    population_per_dim: int = 3,
+    population_min: int = 40,
+    seed: int = 14,
+    parallel: bool = True,
 ) -> Dict[str, Any]: ...
 
 # estimation

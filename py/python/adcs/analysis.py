@@ -4,6 +4,9 @@ with the boundary conditions (11) by shooting, their monodromy matrix, multiplie
 
 The Rust implementation is ``adcs_sim::analysis`` (see ``docs/seed-b-periodic.md``); the GIL is released
 while it shoots.
+
+Also seed A's energy-optimal Fourier programs (18) by differential evolution (DIGEST A.12,
+``optimize_fourier``; ``docs/seed-a-fourier-optimal.md``).
 """
 
 from __future__ import annotations
@@ -74,3 +77,71 @@ def families(
     d = _adcs.analysis_families(law, epoch_utc, lons, xi_per_s)
     d["multipliers"] = _multipliers(d)
     return d
+
+
+def optimize_fourier(
+    duration_s: float = 300.0,
+    max_torque_nm: float = 1e-5,
+    dt_s: float = 0.5,
+    m_start: int = 2,
+    m_step: int = 2,
+    m_max: int = 8,
+    delta_e: float = 0.03,
+    phi_tol_deg: float = 1.0,
+    omega_tol_deg_s: float = 0.01,
+    width_factor: float = 1.5,
+    generations: int = 400,
+    population_per_dim: int = 3,
+    population_min: int = 40,
+    seed: int = 14,
+    parallel: bool = True,
+) -> Dict[str, Any]:
+    """Seed A's energy-optimal Fourier programs (18) by differential evolution on the objective (17), over
+    the ladder m = m_start, m_start + m_step, ... up to m_max until the relative energy change between
+    successive solved rungs is below ``delta_e`` (DIGEST A.12; ``docs/seed-a-fourier-optimal.md``).
+
+    The manoeuvre is seed A's 3U from (10a) to (10b) (orbit frame -> body, 119.2 deg) in ``duration_s``
+    (t_k, s) with ``|M_j| <= max_torque_nm`` (N m, per body axis), integrated with step ``dt_s`` (s) through
+    the flight Fourier evaluator. A rung is solved when Phi(t_k) <= ``phi_tol_deg`` and
+    ``|omega_rel(t_k)| <= omega_tol_deg_s`` (deg/s). The DE is seeded (rung m uses ``seed + m``): the
+    result does not depend on ``parallel``.
+
+    Returns a dict. Per rung (numpy arrays of length n_rungs): ``rung_m``, ``rung_solved`` (bool),
+    ``rung_energy_nms`` (energy (16), N m s), ``rung_phi_deg``, ``rung_omega_end_deg_s``,
+    ``rung_peak_torque_nm``, ``rung_cost`` (17), ``rung_relative_energy_change`` (NaN for the first solved
+    rung and unsolved ones), ``rung_evaluations``, ``rung_x`` (list of coefficient vectors
+    ``[a0, A1, B1, ...]``, N m, length 3(1 + 2m)). The accepted program (the delta_E rule met, else the last
+    solved rung, else the last rung): ``m``, ``solved``, ``x``, ``a0_b_nm`` (3,), ``amplitude_b_nm`` (m, 3),
+    ``phase_b_rad`` (m, 3) in the form of (18), ``energy_nms``, ``phi_deg``, ``omega_end_deg_s``; and
+    ``accepted`` (rung index or None), ``converged`` (bool), ``reference_energy_nms`` (the quintic
+    program's energy (16), N m s). Raises ``adcs.InputError`` naming the argument and its range.
+    """
+    ints = {
+        "m_start": m_start,
+        "m_step": m_step,
+        "m_max": m_max,
+        "generations": generations,
+        "population_per_dim": population_per_dim,
+        "population_min": population_min,
+        "seed": seed,
+    }
+    for name, v in ints.items():
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+            raise _adcs.InputError(f"`{name}` must be an integer >= 0, not {v!r}")
+    return _adcs.analysis_optimize_fourier(
+        float(duration_s),
+        float(max_torque_nm),
+        float(dt_s),
+        int(m_start),
+        int(m_step),
+        int(m_max),
+        float(delta_e),
+        float(phi_tol_deg),
+        float(omega_tol_deg_s),
+        float(width_factor),
+        int(generations),
+        int(population_per_dim),
+        int(population_min),
+        int(seed),
+        bool(parallel),
+    )
