@@ -61,11 +61,7 @@ fn analysis_optimize_fourier<'py>(
     };
     let res = py
         .detach(|| optimize(&problem, &cfg, |_| true))
-        .map_err(|e| match e {
-            FourierOptError::Invalid { .. } | FourierOptError::De(_) => {
-                input_error(py, e.to_string())
-            }
-        })?;
+        .map_err(|e: FourierOptError| input_error(py, e.to_string()))?;
     let n = res.programs.len();
     let d = PyDict::new(py);
     let rung = |f: &dyn Fn(&adcs_sim::analysis::fourier_optimal::FourierProgram) -> f64| {
