@@ -37,6 +37,7 @@
 //! does.
 
 mod analysis;
+mod analysis_fourier;
 mod analysis_seed_a;
 mod analysis_seed_a_design;
 mod arrays;
@@ -78,5 +79,6 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analysis_seed_a::register(m)?;
     campaign::register(m)?;
     frames::register(m)?;
+    analysis_fourier::register(m)?;
     Ok(())
 }
