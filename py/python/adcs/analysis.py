@@ -11,7 +11,8 @@ released while it computes).
 * Seed A (DIGEST A.12): energy-optimal Fourier programs (18) by differential evolution
   (``optimize_fourier``; ``docs/seed-a-fourier-optimal.md``).
 
-Sources: seed A is Barinova et al. 2023 (CubeSat attitude dynamics and control); seed B is Ignatov &
+Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
+nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023; seed B is Ignatov &
 Sazonov, *Stabilisation of the solar-orientation mode of an Earth satellite by an electromagnetic control
 system*, KIAM Preprint 80, 2017 (sections and equations as numbered in the project's DIGEST).
 """
