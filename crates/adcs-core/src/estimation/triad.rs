@@ -51,7 +51,9 @@ impl<T: Real> TriadConfig<T> {
         }
         let min_norm = check::positive(min_norm, "min_norm")?;
         Ok(Self {
-            sin_min_separation: a.sin(),
+            // The flight kernel (within 2e-7 of libm for f32, libm itself for f64): libm's `sinf`
+            // evaluates in f64 and would link its argument reduction into an f32 image.
+            sin_min_separation: a.sin_cos_fast().0,
             min_norm,
         })
     }

@@ -7,10 +7,12 @@
 //!   times with the same rounding up.
 //! * Quaternions (alignments, target) are unit to 1e-3 and renormalised; an identity alignment is no
 //!   rotation at all (the samples pass bit for bit).
+//! * Each value is converted to the flight scalar once, in one place, before the sub-configurations
+//!   are built (their range checks then run in `T`, on the FPU for `f32`).
 //! * The derived numbers (seed B's `λ = I1/I3`, `μ = (I2 − I3)/I1`, the rod limits times their scale
 //!   factors) are formed in `f64` from the table and converted once to the flight scalar.
 
-use super::{P, ParamTable, Refusal};
+use super::{COUNT, P, ParamTable, Refusal};
 use crate::Real;
 use crate::actuation::dipole::DipoleConfig;
 use crate::actuation::rod_monitor::RodMonitorConfig;
@@ -83,9 +85,21 @@ impl ParamTable {
         [g(0), g(1), g(2)]
     }
 
-    fn vec3<T: Real>(&self, x: P) -> Vector3<T> {
-        let [a, b, c] = self.v3(x);
-        Vector3::new(T::lit(a), T::lit(b), T::lit(c))
+    /// Every value in the flight scalar, converted once (one rounding each, as `T::lit` of the value).
+    #[inline(never)]
+    fn in_scalar<T: Real>(&self) -> [T; COUNT] {
+        let mut out = [T::zero(); COUNT];
+        for (o, v) in out.iter_mut().zip(self.values().iter()) {
+            *o = T::lit(*v);
+        }
+        out
+    }
+
+    /// A count, flag or choice as an integer (checked whole and within `[0, 1e5]` by `validate`, so
+    /// the cast is exact).
+    #[inline(never)]
+    fn count(&self, p: P) -> u32 {
+        self.v(p) as u32
     }
 
     /// The unit quaternion at `w` (w, x, y, z following), unit to 1e-3 and renormalised.
@@ -120,16 +134,26 @@ impl ParamTable {
     }
 
     fn flag(&self, p: P) -> bool {
-        self.v(p) != 0.0
+        self.count(p) != 0
     }
 
     /// The flight cycle's sub-configurations in the flight scalar `T`, every parameter checked first.
     pub fn fsw_params<T: Real>(&self) -> Result<FswParams<T>, TableError> {
         self.validate().map_err(TableError::Param)?;
         let l = T::lit;
+        // The values in `T`; the arithmetic between parameters (the rod limits times their scale factors,
+        // seed B's ratios of inertias, the cycle counts) stays in `f64` with one rounding of its result.
+        let vals = self.in_scalar::<T>();
+        let x = |p: P| vals.get(p as usize).copied().unwrap_or_else(T::zero);
+        let x3 = |p: P| {
+            let i = p as usize;
+            let g = |k: usize| vals.get(i + k).copied().unwrap_or_else(T::zero);
+            Vector3::new(g(0), g(1), g(2))
+        };
         let dt = self.v(P::CycleDtS);
+        let dt_t = x(P::CycleDtS);
         let j = self.v3(P::InertiaXKgm2);
-        let jv = self.vec3::<T>(P::InertiaXKgm2);
+        let jv = x3(P::InertiaXKgm2);
         let inertia = Matrix3::from_diagonal(&jv);
         let scale = self.v3(P::RodScaleX);
         let max_m = self.v3(P::RodMaxDipoleXAm2);
@@ -139,31 +163,34 @@ impl ParamTable {
             l(max_m[1] * scale[1]),
             l(max_m[2] * scale[2]),
         );
-        let alloc = DipoleConfig::new(made, l(self.v(P::DipoleMinFieldT)))
-            .map_err(at(P::RodMaxDipoleXAm2))?;
+        let alloc =
+            DipoleConfig::new(made, x(P::DipoleMinFieldT)).map_err(at(P::RodMaxDipoleXAm2))?;
         let mekf = mekf::MekfConfig::new(mekf::MekfParams {
-            dt_s: l(dt),
-            arw_rad_sqrt_s: l(self.v(P::MekfArwRadSqrtS)),
-            rrw_rad_s_sqrt_s: l(self.v(P::MekfRrwRadSSqrtS)),
-            p0_att_rad: l(self.v(P::MekfP0AttRad)),
-            p0_bias_rad_s: l(self.v(P::MekfP0BiasRadS)),
-            gate_nis: l(self.v(P::MekfGateNis)),
-            max_cov_trace: l(self.v(P::MekfMaxCovTrace)),
-            max_bias_rad_s: l(self.v(P::MekfMaxBiasRadS)),
-            gyro_range_rad_s: l(self.v(P::GyroRangeRadS)),
+            dt_s: dt_t,
+            arw_rad_sqrt_s: x(P::MekfArwRadSqrtS),
+            rrw_rad_s_sqrt_s: x(P::MekfRrwRadSSqrtS),
+            p0_att_rad: x(P::MekfP0AttRad),
+            p0_bias_rad_s: x(P::MekfP0BiasRadS),
+            gate_nis: x(P::MekfGateNis),
+            max_cov_trace: x(P::MekfMaxCovTrace),
+            max_bias_rad_s: x(P::MekfMaxBiasRadS),
+            gyro_range_rad_s: x(P::GyroRangeRadS),
             // A checked count in [1, 255].
-            max_consecutive_rejections: self.v(P::MekfMaxConsecutiveRejections) as u8,
+            max_consecutive_rejections: self
+                .count(P::MekfMaxConsecutiveRejections)
+                .try_into()
+                .unwrap_or(u8::MAX),
         })
         .map_err(at(P::MekfArwRadSqrtS))?;
         let diff = bdot::DifferentiatorConfig::new(
-            l(dt),
-            l(self.v(P::BdotFilterTauS)),
-            self.v(P::BdotMaxGapSamples) as u32,
+            dt_t,
+            x(P::BdotFilterTauS),
+            self.count(P::BdotMaxGapSamples),
         )
         .map_err(at(P::BdotFilterTauS))?;
-        let bdot_cfg = bdot::BdotConfig::new(l(self.v(P::BdotGainNms)), alloc, diff)
-            .map_err(at(P::BdotGainNms))?;
-        let axis = match self.v(P::SpinAxis) as u8 {
+        let bdot_cfg =
+            bdot::BdotConfig::new(x(P::BdotGainNms), alloc, diff).map_err(at(P::BdotGainNms))?;
+        let axis = match self.count(P::SpinAxis) {
             0 => safe_sun_spin::Axis::X,
             1 => safe_sun_spin::Axis::Y,
             _ => safe_sun_spin::Axis::Z,
@@ -171,13 +198,13 @@ impl ParamTable {
         let spin = safe_sun_spin::SafeSunSpinConfig::new(
             jv,
             axis,
-            l(self.v(P::SpinRateRadS)),
-            l(self.v(P::SpinKnPerS)),
-            l(self.v(P::SpinKpPerS)),
+            x(P::SpinRateRadS),
+            x(P::SpinKnPerS),
+            x(P::SpinKpPerS),
             alloc,
         )
         .map_err(at(P::SpinAxis))?;
-        let (law, seed_b) = match self.v(P::SunPointingLaw) as u8 {
+        let (law, seed_b) = match self.count(P::SunPointingLaw) {
             0 => (SunPointingLaw::Spin, None),
             k => {
                 let which = if k == 1 {
@@ -189,7 +216,7 @@ impl ParamTable {
                 let c = sun_pointing_seed_b::SunPointingConfig::new(
                     l(j[0] / j[2]),
                     l((j[1] - j[2]) / j[0]),
-                    l(self.v(P::SeedBXiPerS)),
+                    x(P::SeedBXiPerS),
                     l(j[0]),
                     which,
                     alloc,
@@ -199,43 +226,43 @@ impl ParamTable {
             }
         };
         let modes = ModeConfig::new(&ModeParams {
-            dt_s: l(dt),
-            exit_rate_rad_s: l(self.v(P::DetumbleExitRadS)),
-            enter_rate_rad_s: l(self.v(P::DetumbleEnterRadS)),
-            calm_s: l(self.v(P::DetumbleCalmS)),
-            tumble_s: l(self.v(P::TumbleS)),
-            acquire_angle_rad: l(self.v(P::SunAcquireAngleRad)),
-            lost_angle_rad: l(self.v(P::SunLostAngleRad)),
-            acquire_s: l(self.v(P::SunAcquireS)),
-            fault_s: l(self.v(P::FaultS)),
-            recover_s: l(self.v(P::SafeRecoverS)),
+            dt_s: dt_t,
+            exit_rate_rad_s: x(P::DetumbleExitRadS),
+            enter_rate_rad_s: x(P::DetumbleEnterRadS),
+            calm_s: x(P::DetumbleCalmS),
+            tumble_s: x(P::TumbleS),
+            acquire_angle_rad: x(P::SunAcquireAngleRad),
+            lost_angle_rad: x(P::SunLostAngleRad),
+            acquire_s: x(P::SunAcquireS),
+            fault_s: x(P::FaultS),
+            recover_s: x(P::SafeRecoverS),
         })
-        .and_then(|m| m.with_pointing_axis(self.vec3(P::PointingAxisBX)))
+        .and_then(|m| m.with_pointing_axis(x3(P::PointingAxisBX)))
         .map_err(at(P::DetumbleExitRadS))?;
         let gains = quaternion_feedback::PdGains::design(
             &jv,
-            &Vector3::repeat(l(self.v(P::TrackingOmegaNRadS))),
-            &Vector3::repeat(l(self.v(P::TrackingZeta))),
+            &Vector3::repeat(x(P::TrackingOmegaNRadS)),
+            &Vector3::repeat(x(P::TrackingZeta)),
         )
         .map_err(at(P::TrackingOmegaNRadS))?;
         let tracking = quaternion_feedback::TrackingConfig::new(
             inertia,
             gains,
-            self.vec3(P::TrackingMaxTorqueXNm),
-            l(dt),
+            x3(P::TrackingMaxTorqueXNm),
+            dt_t,
         )
         .map_err(at(P::TrackingOmegaNRadS))?;
         let replan = if self.flag(P::ReplanEnabled) {
-            let lim = self.vec3::<T>(P::TorqueLimitXNm);
+            let lim = x3(P::TorqueLimitXNm);
             let hold_gains = quaternion_feedback::PdGains::design(
                 &jv,
-                &Vector3::repeat(l(self.v(P::HoldOmegaNRadS))),
-                &Vector3::repeat(l(self.v(P::HoldZeta))),
+                &Vector3::repeat(x(P::HoldOmegaNRadS)),
+                &Vector3::repeat(x(P::HoldZeta)),
             )
             .map_err(at(P::HoldOmegaNRadS))?;
-            let hold = quaternion_feedback::TrackingConfig::new(inertia, hold_gains, lim, l(dt))
+            let hold = quaternion_feedback::TrackingConfig::new(inertia, hold_gains, lim, dt_t)
                 .map_err(at(P::HoldOmegaNRadS))?;
-            let variant = if self.v(P::ReplanVariant) == 1.0 {
+            let variant = if self.count(P::ReplanVariant) == 1 {
                 replan::ReplanVariant::AbsoluteTime
             } else {
                 replan::ReplanVariant::LocalTime
@@ -244,12 +271,12 @@ impl ParamTable {
                 replan::ReplanConfig::new(&replan::ReplanParams {
                     variant,
                     start_acceleration: replan::StartAcceleration::PreviousProgram,
-                    n_skv: self.v(P::ReplanNSkv) as u32,
-                    duration_s: l(self.v(P::ReplanDurationS)),
-                    dt_s: l(dt),
+                    n_skv: self.count(P::ReplanNSkv),
+                    duration_s: x(P::ReplanDurationS),
+                    dt_s: dt_t,
                     target: BoundaryState::at_rest(self.quat(P::ReplanTargetQobW)?),
-                    handover_remaining_s: l(self.v(P::ReplanHandoverS)),
-                    dynamics: InverseDynamicsConfig::new(jv, l(self.v(P::OrbitRateRadS)))
+                    handover_remaining_s: x(P::ReplanHandoverS),
+                    dynamics: InverseDynamicsConfig::new(jv, x(P::OrbitRateRadS))
                         .map_err(at(P::InertiaXKgm2))?,
                     hold,
                     max_torque_b_nm: lim,
@@ -262,9 +289,9 @@ impl ParamTable {
         let rod_monitor = if self.flag(P::RodMonitorEnabled) {
             Some(
                 RodMonitorConfig::new(
-                    self.vec3(P::RodXAm2PerA),
-                    l(self.v(P::RodMonitorAbsTolA)),
-                    l(self.v(P::RodMonitorRelTol)),
+                    x3(P::RodXAm2PerA),
+                    x(P::RodMonitorAbsTolA),
+                    x(P::RodMonitorRelTol),
                     cycles(self.v(P::RodMonitorPersistenceS), dt, 1),
                 )
                 .map_err(at(P::RodMonitorEnabled))?,
@@ -275,8 +302,8 @@ impl ParamTable {
         let mag_monitor = if self.flag(P::MagMonitorEnabled) {
             Some(
                 MagMonitorConfig::new(
-                    l(self.v(P::MagMonitorAbsTolT)),
-                    l(self.v(P::MagMonitorRelTol)),
+                    x(P::MagMonitorAbsTolT),
+                    x(P::MagMonitorRelTol),
                     cycles(self.v(P::MagMonitorPersistenceS), dt, 1),
                     cycles(self.v(P::MagMonitorFrozenS), dt, 2),
                 )
@@ -288,11 +315,11 @@ impl ParamTable {
         let gyro_monitor = if self.flag(P::GyroMonitorEnabled) {
             Some(
                 GyroMonitorConfig::new(
-                    l(dt),
-                    l(self.v(P::GyroMonitorMinFieldT)),
-                    l(self.v(P::GyroMonitorSmoothing)),
-                    l(self.v(P::GyroMonitorAbsTolRadS)),
-                    l(self.v(P::GyroMonitorRelTol)),
+                    dt_t,
+                    x(P::GyroMonitorMinFieldT),
+                    x(P::GyroMonitorSmoothing),
+                    x(P::GyroMonitorAbsTolRadS),
+                    x(P::GyroMonitorRelTol),
                     cycles(self.v(P::GyroMonitorPersistenceS), dt, 1),
                     cycles(self.v(P::GyroMonitorFrozenS), dt, 2),
                 )
@@ -302,15 +329,12 @@ impl ParamTable {
             None
         };
         Ok(FswParams {
-            dt_s: l(dt),
+            dt_s: dt_t,
             mekf,
-            triad: TriadConfig::new(
-                l(self.v(P::TriadMinSeparationRad)),
-                l(self.v(P::TriadMinNorm)),
-            )
-            .map_err(at(P::TriadMinSeparationRad))?,
-            mag_sigma_rad: l(self.v(P::MagSigmaRad)),
-            sun_sigma_rad: l(self.v(P::SunSigmaRad)),
+            triad: TriadConfig::new(x(P::TriadMinSeparationRad), x(P::TriadMinNorm))
+                .map_err(at(P::TriadMinSeparationRad))?,
+            mag_sigma_rad: x(P::MagSigmaRad),
+            sun_sigma_rad: x(P::SunSigmaRad),
             modes,
             bdot: bdot_cfg,
             spin,
@@ -319,7 +343,7 @@ impl ParamTable {
             tracking,
             dipole: alloc,
             replan,
-            igrf_degree: self.v(P::IgrfDegree) as usize,
+            igrf_degree: self.count(P::IgrfDegree) as usize,
             igrf_period_steps: u32::from(cycles(self.v(P::IgrfPeriodS), dt, 1)),
             rod_monitor,
             mag_monitor,
@@ -327,7 +351,7 @@ impl ParamTable {
             mag_align_q_bs: self.alignment(P::MagAlignQbsW)?,
             gyro_align_q_bs: self.alignment(P::GyroAlignQbsW)?,
             sun_align_q_bs: self.alignment(P::SunAlignQbsW)?,
-            rod_scale: self.vec3(P::RodScaleX),
+            rod_scale: x3(P::RodScaleX),
         })
     }
 

@@ -104,18 +104,21 @@ fn check(id: u16, value: f64) -> Result<f64, Refusal> {
         max,
         reason,
     };
-    let Some(l) = table::LIMITS.get(usize::from(id)) else {
+    let i = usize::from(id);
+    let (Some(&min), Some(&max), Some(&whole)) =
+        (table::MINS.get(i), table::MAXS.get(i), table::WHOLE.get(i))
+    else {
         return Err(refuse(0.0, 0.0, RefusalReason::UnknownId));
     };
     if !value.is_finite() {
-        return Err(refuse(l.min, l.max, RefusalReason::NonFinite));
+        return Err(refuse(min, max, RefusalReason::NonFinite));
     }
-    if !(value >= l.min && value <= l.max) {
-        return Err(refuse(l.min, l.max, RefusalReason::OutOfRange));
+    if !(value >= min && value <= max) {
+        return Err(refuse(min, max, RefusalReason::OutOfRange));
     }
     // Within [min, max] (at most 1e6 for a whole kind), so the cast is exact where the value is whole.
-    if l.whole && f64::from(value as i32) != value {
-        return Err(refuse(l.min, l.max, RefusalReason::NotWhole));
+    if whole && f64::from(value as i32) != value {
+        return Err(refuse(min, max, RefusalReason::NotWhole));
     }
     Ok(value)
 }

@@ -42,14 +42,6 @@ pub struct ParamInfo {
     pub doc: &'static str,
 }
 
-/// One parameter's range check (see `LIMITS`).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Limit {
-    pub(crate) min: f64,
-    pub(crate) max: f64,
-    pub(crate) whole: bool,
-}
-
 macro_rules! parameters {
     ($( $var:ident: $name:literal, $unit:literal, $kind:ident, [$min:expr, $max:expr], $def:expr, $doc:literal; )*) => {
         /// Parameter ids by name (`P::CycleDtS as u16` is the id of `cycle_dt_s`).
@@ -65,11 +57,18 @@ macro_rules! parameters {
         /// Number of parameters.
         pub const COUNT: usize = [$(P::$var),*].len();
 
-        /// The range checks of the flight code: [`INFO`]'s bounds and kinds without the text, so that a
-        /// flight image that validates parameters does not link the names and docs.
-        pub(crate) static LIMITS: [Limit; COUNT] = [$(
-            Limit { min: $min, max: $max, whole: !matches!(Kind::$kind, Kind::Real) },
-        )*];
+        // The range checks of the flight code: [`INFO`]'s bounds and kinds without the text, so that a
+        // flight image that validates parameters does not link the names and docs. Three flat arrays
+        // rather than one array of structs: no padding after each flag in flash.
+
+        /// Smallest allowed value of each parameter, in id order.
+        pub(crate) static MINS: [f64; COUNT] = [$($min),*];
+
+        /// Largest allowed value of each parameter, in id order.
+        pub(crate) static MAXS: [f64; COUNT] = [$($max),*];
+
+        /// Whether each parameter must be a whole number (a count, flag or choice), in id order.
+        pub(crate) static WHOLE: [bool; COUNT] = [$(!matches!(Kind::$kind, Kind::Real)),*];
 
         /// The default values, in id order.
         pub(crate) const DEFAULTS: [f64; COUNT] = [$($def),*];
