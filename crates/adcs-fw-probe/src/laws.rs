@@ -1226,17 +1226,6 @@ fn cycle_setup<T: Scalar>() -> Option<(
     Some((cfg, st, input, gyro_pointing, gyro_tumble))
 }
 
-/// The flight parameter table in flash, as a flight image keeps its defaults.
-static PARAMS: adcs_core::params::ParamTable = adcs_core::params::ParamTable::DEFAULT;
-
-/// The boot path of the parameters: the image in non-volatile memory (here written from the flash
-/// default, as the ground would upload it, behind `black_box`) loaded with its length, version and CRC
-/// checked and every value validated; a refused image falls back to the flash default.
-fn flight_table() -> Option<adcs_core::params::ParamTable> {
-    let nv = core::hint::black_box(PARAMS.to_bytes());
-    Some(adcs_core::params::ParamTable::from_bytes(&nv).unwrap_or(PARAMS))
-}
-
 /// Configuration, nominal input (measurements consistent with the onboard models) and the gyro readings
 /// while pointing and while tumbling, for [`cycle_setup`] and [`flight_init`].
 #[allow(clippy::type_complexity)]
@@ -1247,7 +1236,7 @@ fn cycle_inputs<T: Scalar>() -> Option<(
     Vector3<T>,
 )> {
     use adcs_core::app;
-    let cfg = flight_table()?.fsw_config::<T>().ok()?;
+    let cfg = app::FswConfig::new(app::example_params::<T>().ok()?).ok()?;
     let epoch = Epoch::from_seconds_since_j2000_utc(7.5e8).ok()?;
     let r_i: Vector3<T> = lit3(6.8e6, 0.0, 0.0);
     let [w, x, y, z] = li::Q_ATT;

@@ -2,7 +2,7 @@
 //! `adcs-sim run --mc-run SEED:I` replays run I of a campaign (its summary is the CSV row);
 //! `--format parquet` is refused before anything runs, naming where Parquet comes from.
 
-mod common;
+use crate::common;
 
 use adcs_sim::mc::McRow;
 use common::*;
