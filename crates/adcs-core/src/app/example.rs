@@ -124,10 +124,18 @@ mod tests {
             .fsw_params::<f64>()
             .unwrap();
         assert_eq!(format!("{direct:?}"), format!("{table:?}"));
+        // In f32 the B-dot gain is derived in f64 by the table and in f32 here: they may differ in
+        // the last bit, nothing else may.
         let direct = example_params::<f32>().unwrap();
-        let table = crate::params::ParamTable::DEFAULT
+        let mut table = crate::params::ParamTable::DEFAULT
             .fsw_params::<f32>()
             .unwrap();
+        let (g_direct, g_table) = (direct.bdot.gain_nms(), table.bdot.gain_nms());
+        assert!(
+            (g_direct - g_table).abs() <= 2.0 * f32::EPSILON * g_direct,
+            "{g_direct} {g_table}"
+        );
+        table.bdot = direct.bdot;
         assert_eq!(format!("{direct:?}"), format!("{table:?}"));
     }
 }
