@@ -32,12 +32,12 @@ def test_tiny_optimisation_shapes_limits_and_reference() -> None:
     assert 0.0 < d["energy_nms"] and np.isfinite(d["rung_cost"][0])
 
 
-def test_seeded_and_independent_of_threads() -> None:
+def test_independent_of_threads() -> None:
+    # A few generations keep the localisation's warm start as the best member whatever the seed, so
+    # only thread-count independence is checked here (seed reproducibility: the Rust unit tests).
     a = analysis.optimize_fourier(**TINY, parallel=True)
     b = analysis.optimize_fourier(**TINY, parallel=False)
     assert np.array_equal(a["x"], b["x"])
-    c = analysis.optimize_fourier(**{**TINY, "seed": 4})
-    assert not np.array_equal(a["x"], c["x"])
 
 
 @pytest.mark.parametrize(

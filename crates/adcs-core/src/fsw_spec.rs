@@ -433,7 +433,14 @@ pub fn param_table(spec: &FswSpec) -> Result<ParamTable, FswSpecError> {
     match (s.reorientation, s.torque_limit_nm) {
         (Some(r), Some(lim)) => {
             put(&mut t, F::Replan, P::ReplanEnabled, 1.0)?;
-            let q = r.target_q_ob_wxyz;
+            // The table holds a unit quaternion (norm within 1e-3 of 1); the cycle normalises the
+            // target again, so a scenario target of another norm is scaled to unit norm here, and a
+            // unit target goes in exactly as given.
+            let mut q = r.target_q_ob_wxyz;
+            let n = nalgebra::Vector4::from(q).norm();
+            if n.is_finite() && n > 0.0 && (n - 1.0).abs() > 1e-3 {
+                q = q.map(|c| c / n);
+            }
             put3(&mut t, F::Target, P::ReplanTargetQobX, [q[1], q[2], q[3]])?;
             put(&mut t, F::Target, P::ReplanTargetQobW, q[0])?;
             let variant = match r.variant {

@@ -426,6 +426,9 @@ def analysis_spin_decay_run(
     alpha0_rad: float = 0.0,
     dt_s: float = 1.0,
     sample_s: float = 2.0,
+    c0: float = 2.2,
+) -> Dict[str, Any]: ...
+
 # analysis (seed A equilibria and dominance map, py/src/analysis_seed_a.rs)
 def analysis_equilibria(
     inertia_kgm2: ArrayLike,

@@ -270,7 +270,7 @@ impl Telecommand {
     /// use adcs_core::modes::Mode;
     /// let mut buf = [0u8; 5];
     /// let n = Telecommand::ForceMode(Mode::Safe).encode(&mut buf);
-    /// assert_eq!(&buf[..n], &[0x01, 0x00, 0x3D, 0xE0]); // CRC-16/CCITT-FALSE of [01 00] = 0xE03D
+    /// assert_eq!(&buf[..n], &[0x01, 0x00, 0x3E, 0x2E]); // CRC-16/CCITT-FALSE of [01 00] = 0x2E3E
     /// assert_eq!(Telecommand::decode(&buf[..n]), Ok(Telecommand::ForceMode(Mode::Safe)));
     /// ```
     pub fn encode(&self, buf: &mut [u8; TC_MAX_FRAME]) -> usize {
