@@ -218,12 +218,19 @@ fn a_csv_in_a_read_only_directory_is_left_in_completion_order_with_a_warning() {
     let csv = d.join("mc.csv");
     std::fs::write(&csv, "").unwrap();
     use std::os::unix::fs::PermissionsExt;
+    // The binary and the scenario are copied beside the CSV: the checkout may sit in a directory user
+    // nobody cannot enter (a private temporary directory, a home directory).
+    let exe = d.join("adcs-sim");
+    std::fs::copy(bin().get_program(), &exe).unwrap();
+    let sc = d.join("detumble-3u.toml");
+    std::fs::copy(scenario(), &sc).unwrap();
+    std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+    std::fs::set_permissions(&sc, std::fs::Permissions::from_mode(0o644)).unwrap();
     std::fs::set_permissions(&csv, std::fs::Permissions::from_mode(0o666)).unwrap();
     std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o555)).unwrap();
-    let sc = scenario();
     let out = std::process::Command::new("setpriv")
         .args(["--reuid=65534", "--regid=65534", "--clear-groups"])
-        .arg(bin().get_program())
+        .arg(&exe)
         .args([
             "mc",
             sc.to_str().unwrap(),

@@ -160,7 +160,7 @@ pub fn table3_candidates(p: &Table3Params) -> Vec<Table3Candidate> {
 ///
 /// ```
 /// use adcs_sim::analysis::equilibria::table3_printed;
-/// assert_eq!(table3_printed(false, true, 2), vec![1, 3, 4, 9, 13, 14, 16]);
+/// assert_eq!(table3_printed(false, true, 2), vec![1, 3, 4, 8, 9, 13, 14, 16]);
 /// ```
 pub fn table3_printed(x_d_negative: bool, theta_positive: bool, column: usize) -> Vec<usize> {
     let pick = |neg: &[usize], pos: &[usize]| {

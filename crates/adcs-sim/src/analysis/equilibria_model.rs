@@ -59,7 +59,7 @@ impl RelativeModel {
     /// let aero = BoxAero::new(0.3, 0.1, 0.1, 2.2, Vector3::new(-0.01, 0.0, 0.0)).unwrap();
     /// let j = Matrix3::from_diagonal(&Vector3::new(0.005, 0.025, 0.025));
     /// let m = RelativeModel::new(j, Vector3::zeros(), aero, 1e-12, 6_778_137.0, 3.986_004_418e14).unwrap();
-    /// assert!((m.w_orb_rad_s() - 1.1310e-3).abs() < 1e-7);
+    /// assert!((m.w_orb_rad_s() - 1.1314e-3).abs() < 1e-7);
     /// assert!(RelativeModel::new(j, Vector3::zeros(), aero, -1.0, 6.8e6, 3.986e14).is_err());
     /// ```
     pub fn new(
