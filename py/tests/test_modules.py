@@ -19,6 +19,7 @@ PUBLIC = [
     "adcs.sim",
     "adcs.types",
     "adcs.params",
+    "adcs.campaign",
 ]
 
 # Where each extension class lives: the Python module mirroring the flight module it wraps (the simulator's

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import importlib
 import os
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -97,11 +97,19 @@ def families(
 M_NK: float = 4.0 / (3.0 * np.pi) + 24.0 / np.pi**2
 
 
+def _flat(a: ArrayLike) -> List[float]:
+    out: List[float] = np.asarray(a, dtype=np.float64).ravel().tolist()
+    return out
+
+
+def _vec3(a: ArrayLike) -> List[float]:
+    return [float(x) for x in np.asarray(a, dtype=np.float64).reshape(3)]
+
+
 def _frame(d: Dict[str, Any], as_frame: bool) -> Any:
     if not as_frame:
         return d
-    import pandas as pd
-
+    pd: Any = importlib.import_module("pandas")
     return pd.DataFrame(d)
 
 
@@ -159,7 +167,7 @@ def spin_decay_run(
     """A passive run (box aerodynamics at constant density, gravity gradient, circular orbit) whose body-x
     spin decays as ``exp(-t / spin_decay_s)``. Returns ``t_s``, ``alpha_rad`` (angle of attack),
     ``phi_rad`` (proper rotation), ``spin_rad_s`` (body x rate)."""
-    f = lambda a: [float(x) for x in np.asarray(a, dtype=np.float64).reshape(3)]  # noqa: E731
+    f = _vec3
     return _adcs.analysis_spin_decay_run(
         f(inertia_kgm2), f(edges_m), f(cp_offset_b_m), density_kg_m3, altitude_m, spin0_rad_s,
         spin_decay_s, duration_s, alpha0_rad, dt_s, sample_s, c0,
@@ -180,14 +188,14 @@ def find_resonance_passages(
     attack ``amplitude_rad``, half peak-to-peak ``swing_rad``, ``omega_tilde_rad_s``, ``lambda_rad_s``,
     ``spin_rad_s``) and per passage (``passage_*``: time, spin, ``lambda_over_omega``, amplitude before and
     after, ``nearest_k_res`` of Table 5)."""
-    g = lambda a: np.asarray(a, dtype=np.float64).ravel().tolist()  # noqa: E731
+    g = _flat
     return _adcs.analysis_find_resonance_passages(
         g(t_s), g(alpha_rad), g(phi_rad), g(spin_rad_s), window_s, jump_ratio, lookback,
         amplitude_floor_rad,
     )
 
 
-def _rates(rates: Sequence[Tuple[str, float]]) -> list:
+def _rates(rates: Sequence[Tuple[str, float]]) -> List[Tuple[str, float]]:
     return [(str(k), float(v)) for k, v in rates]
 
 
@@ -213,7 +221,7 @@ def deviation_distribution(
     ``"zero"``, ``"uniform"`` (half-width, rad/s) or ``"rayleigh"`` (scale, rad/s; random sign). Parallel,
     reproducible per ``seed``. Returns ``samples_rad`` (run order) and at ``x_rad`` (default 50 points up to
     the largest sample) the empirical ``ecdf`` with its DKW band ``lower``/``upper`` at ``confidence``."""
-    f = lambda a: [float(x) for x in np.asarray(a, dtype=np.float64).reshape(3)]  # noqa: E731
+    f = _vec3
     args = (stabilisation, f(inertia_kgm2), f(edges_m), f(cp_offset_b_m), density_kg_m3, altitude_m,
             _rates(rates), window_s, dt_s, runs, seed)
     x = [] if x_rad is None else np.asarray(x_rad, dtype=np.float64).ravel().tolist()
@@ -244,7 +252,7 @@ def required_margin(
     ``values`` at which the deviation stays within ``admissible_rad`` with ``probability`` (interpolated;
     ``None`` if no grid value reaches it). Also the nomogram: ``probability`` per value and, for each of
     ``levels``, the deviation quantile curve ``curves_rad`` (levels x values)."""
-    f = lambda a: [float(x) for x in np.asarray(a, dtype=np.float64).reshape(3)]  # noqa: E731
+    f = _vec3
     d = _adcs.analysis_required_margin(
         stabilisation, f(inertia_kgm2), f(edges_m), f(cp_offset_b_m), density_kg_m3, altitude_m,
         _rates(rates), window_s, dt_s, runs, seed, parameter,
@@ -288,8 +296,7 @@ def ballistic_history(
     )
     if not as_frame:
         return d
-    import pandas as pd
-
+    pd: Any = importlib.import_module("pandas")
     scalars = {k: d.pop(k) for k in list(d) if np.ndim(d[k]) == 0}
     df = pd.DataFrame(d)
     df.attrs.update(scalars)

@@ -6,6 +6,7 @@
 * :func:`info`: every parameter's id, name, unit, kind, range, default and meaning as a DataFrame.
 """
 
+import importlib
 from typing import Any
 
 from adcs._adcs import ParamTable, params_info
@@ -16,6 +17,5 @@ __all__ = ["ParamTable", "info"]
 def info() -> Any:
     """Every parameter's metadata in id order: a pandas DataFrame indexed by ``id`` with columns
     ``name``, ``unit`` (SI), ``kind``, ``min``, ``max``, ``default``, ``doc``."""
-    import pandas as pd
-
+    pd: Any = importlib.import_module("pandas")
     return pd.DataFrame(params_info()).set_index("id")

@@ -579,6 +579,9 @@ def nomogram(
     ax.set_ylabel("deviation not exceeded (deg)")
     ax.set_yscale("log")
     ax.legend()
+    return _save(fig, path)
+
+
 # --- Seed A analysis figures (DIGEST A.6) ---------------------------------------------------------------
 
 _REGION_NAMES = {
