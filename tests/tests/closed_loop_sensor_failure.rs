@@ -325,7 +325,8 @@ fn sensor_failure_campaign_of_the_readme() {
     }
     // A dead gyro reads only bias and noise; the monitor compares it with the magnetometer-derived rate
     // above its floor, so it is found only while the spacecraft still turns: README 5 of 14 declared,
-    // within 9.0 s. Every other one died after 8 700 s (the spacecraft slower than the floor), and those
+    // within 9 s of the tick the failure falls in (9.1 s of the failure instant, which lies inside a
+    // 0.1 s tick). Every other one died after 8 700 s (the spacecraft slower than the floor), and those
     // runs detumble all the same.
     let mut declared = 0;
     for r in &dead_gyros {
@@ -333,7 +334,7 @@ fn sensor_failure_campaign_of_the_readme() {
         match r.gyro_declared_s {
             Some(t) => {
                 declared += 1;
-                assert!((0.0..=9.0).contains(&(t - t_fail)), "{r:?}");
+                assert!((0.0..=9.1).contains(&(t - t_fail)), "{r:?}");
             }
             None => {
                 assert!(t_fail > 8_700.0, "{r:?}");
