@@ -61,7 +61,14 @@ def main() -> None:
     for lab, n, w in rows:
         print(f"| {lab} | {n} | {w:.1f} | {args.runs / w:.1f} | {base[lab] / w:.2f}x |")
     if dask1 is not None:
-        print(f"\nDask dispatch overhead per run (1 worker vs 1 local thread): {(dask1 - local1) / args.runs * 1e3:.1f} ms")
+        over_ms = (dask1 - local1) / args.runs * 1e3
+        print(f"\nDask dispatch overhead per run (1 worker vs 1 local thread): {over_ms:+.2f} ms"
+              + (" (below the run-to-run noise of the two wall times)" if over_ms <= 0 else ""))
+    dask_rate = {n: args.runs / w for lab, n, w in rows if lab == "Dask LocalCluster"}
+    if 1 in dask_rate and 2 in dask_rate:
+        print(f"Throughput added by the second worker core: {dask_rate[2] - dask_rate[1]:.1f} runs/s "
+              f"({100 * (dask_rate[2] - dask_rate[1]) / dask_rate[1]:.0f} % of one worker's); workers share "
+              "nothing but the scheduler, so each further core is projected to add about as much")
 
 
 if __name__ == "__main__":

@@ -5,8 +5,9 @@ its table written as it goes (CSV and Parquet) and the campaign plots a reviewer
     python py/examples/campaign_dask.py --scheduler tcp://host:8786   # an existing cluster instead
 
 Writes ``<out>/campaign.csv``, ``campaign.parquet`` (if pyarrow is installed), ``detumble_cdf.png``,
-``rate_scatter.png``, ``failure_table.png`` / ``.csv``, and prints the statistics (the median and p95 of the
-time to 1°/s count the runs that never got there as censored: "at least the duration"). Needs
+``rate_scatter.png``, ``failure_table.png`` / ``.csv``, and prints the statistics, also into ``report.txt``
+(the median and p95 of the time to 1°/s count the runs that never got there as censored: "at least the
+duration"). Needs
 ``pip install "adcs[dask,parquet,plot]"``. Interrupt it and run it again with ``--resume``: only the
 missing runs are run.
 """
@@ -80,15 +81,19 @@ def main() -> None:
     ft.to_csv(args.out / "failure_table.csv", index=False)
 
     s = c.stats
-    print(f"runs {s['runs']} of {s['requested']} (resumed {c.resumed}, retried tasks {c.retries})")
+    report = [f"runs {s['runs']} of {s['requested']} (resumed {c.resumed}, retried tasks {c.retries})"]
     ci = s["detumbled_ci95"]
     ci_txt = f" (95 % Wilson {100 * ci[0]:.1f}-{100 * ci[1]:.1f} %)" if ci else ""
-    print(f"detumbled below 1 deg/s: {s['detumbled']}{ci_txt}")
+    report.append(f"detumbled below 1 deg/s: {s['detumbled']}{ci_txt}")
     for key in ("median_time_to_1deg_s", "p95_time_to_1deg_s"):
         q = s[key]  # type: ignore[literal-required]
         txt = "-" if q is None else (f"{q['s']:.0f} s" if q["kind"] == "at" else f">= {q['s']:.0f} s (censored)")
-        print(f"{key}: {txt}")
-    print(ft.to_string(index=False))
+        report.append(f"{key}: {txt}")
+    report.append(ft.to_string(index=False))
+    text = "\n".join(report) + "\n"
+    print(text, end="")
+    # The statistics without the wall times, so the file is the same on every machine for the same campaign.
+    (args.out / "report.txt").write_text(text, encoding="utf-8")
     print(f"cluster start {t1 - t0:.1f} s, campaign {t2 - t1:.1f} s, total {time.perf_counter() - t0:.1f} s")
     print(f"wrote {args.out}")
 

@@ -51,6 +51,27 @@ def test_dask_rows_equal_the_local_rows(client: Any) -> None:
     pd.testing.assert_frame_equal(local, dask, check_exact=True)
 
 
+def test_the_failure_campaign_example_runs_on_the_cluster(client: Any, tmp_path: pathlib.Path) -> None:
+    # py/examples/campaign_dask.py, shortened, on this module's cluster: it writes the table, the report and
+    # the three plots, and the report counts every run.
+    pytest.importorskip("matplotlib")
+    import subprocess
+    import sys
+
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "py" / "examples" / "campaign_dask.py"), "--runs", "6", "--duration", "300",
+         "--scheduler", client.scheduler.address, "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    report = (tmp_path / "report.txt").read_text()
+    assert report.splitlines()[0] == "runs 6 of 6 (resumed 0, retried tasks 0)", report
+    assert report in r.stdout
+    for name in ("campaign.csv", "detumble_cdf.png", "rate_scatter.png", "failure_table.png", "failure_table.csv"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    assert len(pd.read_csv(tmp_path / "campaign.csv")) == 6
+
+
 def test_a_killed_worker_costs_a_retry_not_a_result(client: Any, tmp_path: pathlib.Path) -> None:
     sc, kw = failures(), dict(seed=12, duration_s=2000.0)
     csv = tmp_path / "mc.csv"
