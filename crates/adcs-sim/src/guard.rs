@@ -19,7 +19,7 @@
 //!   [`ENERGY_RISE_TOL`] · |E| above the lowest value seen is energy without a source: the integration
 //!   is unstable. The RK4 energy error of the truth orbit at 0.1 s steps is many orders below it.
 
-use crate::frames::geodetic_from_ecef;
+use crate::frames::{WGS84_A_M, geodetic_from_ecef};
 use crate::orbit::{J2, MU_EARTH_M3_S2, R_EARTH_M};
 use nalgebra::Vector3;
 
@@ -123,6 +123,9 @@ impl RunGuard {
     /// assert!(matches!(g.check_altitude(5.0, &Vector3::new(6.45e6, 0.0, 0.0)), Err(HealthError::Reentry { .. })));
     /// ```
     pub fn check_altitude(&self, t_s: f64, r_e_m: &Vector3<f64>) -> Result<(), HealthError> {
+        if self.clear_of_floor(r_e_m.norm()) {
+            return Ok(());
+        }
         let alt = geodetic_from_ecef(r_e_m).alt_m;
         // A non-finite position is a runaway, reported by `check_state`.
         if alt < self.floor_m {
@@ -133,6 +136,25 @@ impl RunGuard {
             });
         }
         Ok(())
+    }
+
+    /// Whether a spacecraft at distance `r_m` from the Earth's centre is certainly above the re-entry
+    /// floor, without the geodetic conversion: every point of the WGS-84 ellipsoid lies within its
+    /// equatorial radius `a` of the centre, so the geodetic altitude (the distance to the ellipsoid) is at
+    /// least `r − a`. The 1 km margin covers the rounding of both sides many times over; below it
+    /// [`Self::check_altitude`] converts. A non-finite `r_m` is not clear.
+    ///
+    /// ```
+    /// use adcs_sim::guard::RunGuard;
+    /// use nalgebra::Vector3;
+    /// let g = RunGuard::new(&Vector3::new(6.7e6, 0.0, 0.0), &Vector3::new(0.0, 7.7e3, 0.0), true);
+    /// assert!(g.clear_of_floor(6_378_137.0 + 400e3));
+    /// assert!(!g.clear_of_floor(6_378_137.0 + 80.5e3)); // the polar radius is 21 km shorter
+    /// assert!(!g.clear_of_floor(f64::NAN));
+    /// ```
+    #[inline]
+    pub fn clear_of_floor(&self, r_m: f64) -> bool {
+        r_m - WGS84_A_M >= self.floor_m + 1e3
     }
 
     /// Runaway checks on the truth state after a step ending at `t_s`: attitude, rate, position and
@@ -156,10 +178,14 @@ impl RunGuard {
         r_i_m: &Vector3<f64>,
         v_i_m_s: &Vector3<f64>,
     ) -> Result<(), HealthError> {
-        let finite = q_ib.coords.iter().all(|c| c.is_finite())
-            && adcs_core::math::vector::all_finite(omega_ib_b)
-            && adcs_core::math::vector::all_finite(r_i_m)
-            && adcs_core::math::vector::all_finite(v_i_m_s);
+        // The sum is finite only if every term is (an infinity or a NaN propagates); a finite state
+        // whose sum overflows takes the component-wise test.
+        let sum = q_ib.coords.sum() + omega_ib_b.sum() + r_i_m.sum() + v_i_m_s.sum();
+        let finite = sum.is_finite()
+            || q_ib.coords.iter().all(|c| c.is_finite())
+                && adcs_core::math::vector::all_finite(omega_ib_b)
+                && adcs_core::math::vector::all_finite(r_i_m)
+                && adcs_core::math::vector::all_finite(v_i_m_s);
         if !finite {
             return Err(HealthError::Runaway {
                 t_s,
@@ -198,6 +224,44 @@ mod tests {
     use crate::orbit::gravity::accel_point_mass_j2;
     use crate::orbit::integrator::rk4_step;
     use nalgebra::SVector;
+
+    #[test]
+    fn the_distance_shortcut_agrees_with_the_geodetic_check() {
+        // Points from 60 km to 420 km at every 5° of latitude: wherever `clear_of_floor` skips the
+        // conversion the geodetic altitude is above the floor (the bound `h ≥ r − a`), and the check's
+        // outcome is the comparison of the geodetic altitude with the floor either way. At the equator
+        // the shortcut must start within the 1 km margin above the floor (it is not vacuous).
+        let g = RunGuard::new(
+            &Vector3::new(6.7e6, 0.0, 0.0),
+            &Vector3::new(0.0, 7.7e3, 0.0),
+            false,
+        );
+        let mut skipped_at_equator_from = f64::INFINITY;
+        for lat_deg in (-18..=18).map(|k| f64::from(k) * 5.0) {
+            for alt_km in (60..=420).map(f64::from) {
+                let geo = crate::frames::Geodetic {
+                    lat_rad: lat_deg.to_radians(),
+                    lon_rad: 0.3,
+                    alt_m: alt_km * 1e3,
+                };
+                let r_e = crate::frames::ecef_from_geodetic(&geo);
+                let alt = geodetic_from_ecef(&r_e).alt_m;
+                if g.clear_of_floor(r_e.norm()) {
+                    assert!(alt >= REENTRY_FLOOR_M, "{lat_deg}° {alt_km} km");
+                    if lat_deg == 0.0 {
+                        skipped_at_equator_from = skipped_at_equator_from.min(alt_km);
+                    }
+                }
+                assert_eq!(
+                    g.check_altitude(0.0, &r_e).is_ok(),
+                    alt >= REENTRY_FLOOR_M,
+                    "{lat_deg}° {alt_km} km"
+                );
+            }
+        }
+        // 81 km is the margin's edge, where the rounding of |r| decides; 82 km is past it.
+        assert!(skipped_at_equator_from <= 82.0, "{skipped_at_equator_from}");
+    }
 
     #[test]
     fn j2_energy_is_conserved_by_the_j2_orbit() {

@@ -19,7 +19,7 @@
 //! The truth stays f64 whatever the flight scalar is. A stop flag ([`RunOptions::stop`]) ends the run
 //! after the current tick; the log is finished on every path and the summary covers the ticks that ran.
 
-use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers};
+use crate::actuators::magnetorquer::{Drive, MagnetorquerConfig, Magnetorquers, Schedule};
 use crate::dynamics::{self, Inputs};
 use crate::failures::Failures;
 use crate::fsw::{self, BuiltinFsw, FlightIn, FlightOut, FlightSoftware, FswError};
@@ -282,6 +282,9 @@ struct ClosedLoop<'a> {
     guard: RunGuard,
     sensors: SensorSuite,
     rods: Magnetorquers,
+    /// The rods' schedule of a zero command (a pure function of their configuration): the tick's
+    /// schedule whenever the rods are off and no failure drives them.
+    idle_schedule: Schedule,
     failures: Failures,
     flight: &'a mut dyn FlightSoftware,
     /// Perfect knowledge (`fsw.knowledge = "perfect"`): the laws get the truth.
@@ -301,6 +304,8 @@ struct ClosedLoop<'a> {
 /// The truth at a tick start, as the sensors, the flight software and the log see it.
 struct TickTruth {
     t_s: f64,
+    /// The tick start as the flight software's epoch.
+    core_epoch: CoreEpoch,
     q_ib: UnitQuaternion<f64>,
     env: crate::truth::TruthSample,
     b_b_t: Vector3<f64>,
@@ -372,6 +377,7 @@ impl<'a> ClosedLoop<'a> {
             truth,
             guard,
             sensors,
+            idle_schedule: rods.schedule(&Vector3::zeros()),
             rods,
             failures: Failures::from_scenario(sc),
             flight,
@@ -448,13 +454,17 @@ impl<'a> ClosedLoop<'a> {
         let env = self
             .truth
             .sample(t, &epoch, core_epoch, &self.x.r_i_m, self.keep_series);
-        if let Some(r_e) = &env.refreshed_r_e_m {
-            self.guard.check_altitude(t, r_e)?;
+        if env.refreshed && !self.guard.clear_of_floor(self.x.r_i_m.norm()) {
+            let r_e = env
+                .refreshed_r_e_m
+                .unwrap_or_else(|| self.truth.ecef_m(t, &self.x.r_i_m));
+            self.guard.check_altitude(t, &r_e)?;
         }
         let b_b_t = q_ib.inverse() * env.b_i_t;
         let sun_b = q_ib.inverse() * env.sun_i;
         Ok(TickTruth {
             t_s: t,
+            core_epoch,
             q_ib,
             env,
             b_b_t,
@@ -473,7 +483,7 @@ impl<'a> ClosedLoop<'a> {
         let t_fsw = timed.then(std::time::Instant::now);
         let fo = self.flight.step(&FlightIn {
             t_s: truth.t_s,
-            epoch: self.core_epoch0.add_seconds(truth.t_s),
+            epoch: truth.core_epoch,
             mag_b_t: samples.mag_b_t,
             gyro_b: samples.gyro_b_rad_s,
             css_currents: self.sensors.css_currents(),
@@ -583,7 +593,13 @@ impl<'a> ClosedLoop<'a> {
             Vector3::zeros()
         };
         self.failures.apply_to_rods(t, &mut command);
-        let schedule = self.rods.schedule(&command);
+        let commanded;
+        let schedule = if !act.magnetorquers_enabled && command == Vector3::zeros() {
+            &self.idle_schedule
+        } else {
+            commanded = self.rods.schedule(&command);
+            &commanded
+        };
         // What the coils carry while driven (the last segment: after the magnetometer window).
         let driven = schedule
             .segments()

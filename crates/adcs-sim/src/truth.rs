@@ -54,8 +54,11 @@ pub struct TruthSample {
     pub rho_kg_m3: f64,
     /// Earth-fixed from inertial rotation; the identity unless it was asked for or the field refreshed.
     pub rot_ei: Matrix3<f64>,
-    /// Earth-fixed position, m, when this sample refreshed the field (once per [`FIELD_PERIOD_S`]): the
-    /// run's re-entry check reads it.
+    /// Whether this sample refreshed the field, Sun and density (once per [`FIELD_PERIOD_S`]): the run
+    /// checks for re-entry then.
+    pub refreshed: bool,
+    /// Earth-fixed position, m, when this sample refreshed and a model needed the Earth-fixed frame
+    /// (field, atmosphere, or `want_rot_ei`); otherwise [`TruthEnvironment::ecef_m`] gives it.
     pub refreshed_r_e_m: Option<Vector3<f64>>,
 }
 
@@ -183,15 +186,20 @@ impl TruthEnvironment {
             self.coeffs_t = t;
         }
         let refresh = t >= self.field_next_t;
-        let rot_ei = if refresh || want_rot_ei {
+        // Without a field or an atmosphere nothing at a refresh is Earth-fixed.
+        let earth_fixed = refresh && (self.field_on || self.atmosphere.is_some());
+        let rot_ei = if earth_fixed || want_rot_ei {
             self.earth.ecef_from_gcrf(t - self.earth_t0)
         } else {
             Matrix3::identity()
         };
         let mut refreshed_r_e_m = None;
+        let refreshed = refresh;
         if refresh {
             let r_e = rot_ei * r_i_m;
-            refreshed_r_e_m = Some(r_e);
+            if earth_fixed || want_rot_ei {
+                refreshed_r_e_m = Some(r_e);
+            }
             let b_new = if self.field_on {
                 let (b_e, _) = igrf::field_ecef_with(&self.coeffs, &r_e, self.igrf_degree);
                 rot_ei.transpose() * b_e
@@ -228,8 +236,15 @@ impl TruthEnvironment {
             },
             rho_kg_m3: self.rho,
             rot_ei,
+            refreshed,
             refreshed_r_e_m,
         }
+    }
+
+    /// The Earth-fixed position, m, of the inertial `r_i_m` at `t` s (the tick start of the last
+    /// [`Self::sample`] or later, within the Earth frame's refresh period).
+    pub fn ecef_m(&self, t: f64, r_i_m: &Vector3<f64>) -> Vector3<f64> {
+        self.earth.ecef_from_gcrf(t - self.earth_t0) * r_i_m
     }
 
     /// The loads of the RK4 stages of the current tick (field extrapolated from the last refresh,
@@ -247,6 +262,7 @@ impl TruthEnvironment {
             drag_per_kg: self.drag_per_kg,
             j2: self.j2,
             mu_m3_s2: self.mu_m3_s2,
+            field_on: self.field_on,
         }
     }
 }
@@ -284,6 +300,8 @@ pub struct TruthLoads<'a> {
     j2: bool,
     /// Earth's gravitational parameter, m³/s².
     mu_m3_s2: f64,
+    /// A geomagnetic field (else `L × B` is zero: not evaluated).
+    field_on: bool,
 }
 
 impl dynamics::Environment<0> for TruthLoads<'_> {
@@ -291,8 +309,14 @@ impl dynamics::Environment<0> for TruthLoads<'_> {
     fn loads(&mut self, t_stage: f64, s: &State<0>, u: &Inputs<0>) -> Loads {
         // The stage attitude, once as a matrix for the three vectors below.
         let rot_bi = s.body_from_inertial();
-        let b_stage_b = rot_bi * (self.field_b + self.field_rate * (t_stage - self.field_t));
-        let mut torque = (u.dipole_b_am2 + self.residual).cross(&b_stage_b) + u.torque_b_nm;
+        // Without a field the field and its rate are exact zeros, so `L × B` is a zero vector (up to the
+        // sign of its zeros, which adding the other torques erases): skipped.
+        let mut torque = if self.field_on {
+            let b_stage_b = rot_bi * (self.field_b + self.field_rate * (t_stage - self.field_t));
+            (u.dipole_b_am2 + self.residual).cross(&b_stage_b) + u.torque_b_nm
+        } else {
+            u.torque_b_nm
+        };
         let mut drag_b = Vector3::zeros();
         match &self.gg {
             GgInertia::Off => {}
