@@ -6,18 +6,23 @@
 //!   the framework: state (q, ω, r, v), the stage attitude normalised with `UnitQuaternion`, the full
 //!   inertia products, RK4, the quaternion renormalised after each step, the state copied out at 1 Hz;
 //! * `framework_gg`: [`rk4_step`] with the stock [`GravityGradient`] environment, same problem;
+//! * `truth_gg`: the closed loop's truth integration of `gg-free` alone (its truth loads through
+//!   [`dynamics::integrate`], one tick at a time), to separate the integration from the loop's other work;
 //! * `gg-free api`, `gg-free api+log`: `scenarios/bench/gg-free.toml` through [`run`] without a log and
 //!   with its 1 Hz MCAP log (the CLI's `adcs-sim run FILE --no-log` / `--out` do exactly this);
 //! * `bdot-truth`: `scenarios/bench/bdot-truth.toml` (truth-field B-dot at 10 Hz, IGRF degree 13 truth);
 //! * `detumble-3u`: `scenarios/bench/detumble-3u.toml`, the whole f32 flight cycle.
 //!
-//! Run: `cargo bench -p adcs-sim --bench peer_cases [-- ROUNDS [DURATION_S]]` (default 5 rounds of
-//! 20 000 simulated s each). The figures and how they compare with the peers': `docs/sim-speed.md`.
+//! Run: `cargo bench -p adcs-sim --bench peer_cases [-- ROUNDS [DURATION_S [CASE]]]` (default 5 rounds
+//! of 20 000 simulated s each; `CASE` runs only the case of that name, e.g. under callgrind).
+//! The figures and how they compare with the peers': `docs/sim-speed.md`.
 
-use adcs_sim::dynamics::{GravityGradient, Inputs, Spacecraft, State, rk4_step};
+use adcs_sim::dynamics::{self, GravityGradient, Inputs, Spacecraft, State, rk4_step};
+use adcs_sim::initial::Initial;
 use adcs_sim::run::{RunOptions, run};
 use adcs_sim::scenario::{Scenario, Source};
 use adcs_sim::summary::thread_cpu_s;
+use adcs_sim::truth::TruthEnvironment;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::hint::black_box;
 use std::path::Path;
@@ -117,6 +122,28 @@ fn framework_gg(n: usize, record: &mut Vec<[f64; 7]>) -> Vector3<f64> {
     x.omega_ib_b
 }
 
+/// The run's truth integration alone: [`dynamics::integrate`] with the truth loads of `gg-free`
+/// ([`TruthEnvironment::loads`]), one 0.1 s tick at a time, without the rest of the closed loop.
+fn truth_gg(sc: &Scenario, n: usize, record: &mut Vec<[f64; 7]>) -> Vector3<f64> {
+    let init = Initial::from_scenario(sc).expect("initial");
+    let mut truth =
+        TruthEnvironment::new(sc, &init.epoch0, init.core_epoch0, &init.inertia).expect("truth");
+    let mut x = init.state;
+    // The field and the density are constant (none) in `gg-free`: one sample sets them for the run.
+    truth.sample(0.0, &init.epoch0, init.core_epoch0, &x.r_i_m, false);
+    let u = Inputs::default();
+    for k in 0..n {
+        if k % 10 == 0 {
+            let (q, w) = (x.q_ib, x.omega_ib_b);
+            record.push([q.w, q.i, q.j, q.k, w.x, w.y, w.z]);
+        }
+        let mut env = truth.loads();
+        dynamics::integrate(&init.body, &mut env, &mut x, &u, k as f64 * DT, DT, DT)
+            .expect("finite");
+    }
+    x.omega_ib_b
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
@@ -135,6 +162,8 @@ fn main() {
         .collect();
     let rounds: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(5);
     let sim_s: f64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(20_000.0);
+    // A third argument runs only the case of that name (for instruction counts).
+    let only = args.get(2).cloned().unwrap_or_default();
     let n = (sim_s / DT).round() as usize;
     let out = std::env::temp_dir().join(format!("adcs-peer-bench-{}.mcap", std::process::id()));
     let (gg, bdot, full) = (
@@ -145,6 +174,7 @@ fn main() {
     let names = [
         "bare_rk4_gg",
         "framework_gg",
+        "truth_gg",
         "gg-free api",
         "gg-free api+log",
         "bdot-truth",
@@ -153,24 +183,27 @@ fn main() {
     let mut speeds: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     for round in 0..rounds {
         for (i, name) in names.iter().enumerate() {
+            if !only.is_empty() && *name != only {
+                continue;
+            }
             let c0 = thread_cpu_s().expect("thread CPU clock");
             let simulated = match i {
-                0 | 1 => {
+                0..=2 => {
                     let mut rec = Vec::with_capacity(n / 10 + 1);
-                    let w = if i == 0 {
-                        bare_loop(black_box(n), &mut rec)
-                    } else {
-                        framework_gg(black_box(n), &mut rec)
+                    let w = match i {
+                        0 => bare_loop(black_box(n), &mut rec),
+                        1 => framework_gg(black_box(n), &mut rec),
+                        _ => truth_gg(&gg, black_box(n), &mut rec),
                     };
                     black_box((w, rec));
                     sim_s
                 }
                 _ => {
-                    let sc = [&gg, &gg, &bdot, &full][i - 2];
+                    let sc = [&gg, &gg, &bdot, &full][i - 3];
                     let r = run(
                         sc,
                         &RunOptions {
-                            out: (i == 3).then(|| out.clone()),
+                            out: (i == 4).then(|| out.clone()),
                             duration_s: Some(sim_s),
                             ..RunOptions::default()
                         },
@@ -190,6 +223,9 @@ fn main() {
     let bare = median(speeds[0].clone());
     println!("median of {rounds} interleaved rounds, {sim_s} simulated s each:");
     for (name, s) in names.iter().zip(speeds) {
+        if s.is_empty() {
+            continue;
+        }
         let m = median(s);
         println!(
             "{name:16} {m:10.0} sim-s/CPU-s  cost {:5.2}x bare",
