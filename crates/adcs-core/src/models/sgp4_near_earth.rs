@@ -36,6 +36,9 @@ const J4: f64 = -0.000_001_655_97;
 const J3OJ2: f64 = J3 / J2;
 /// 2π.
 const TWO_PI: f64 = core::f64::consts::TAU;
+/// Mean motion of a 225 min period, rad/min: the near-Earth theory's lower bound (Vallado et al. 2006,
+/// the deep-space branch starts at 225 min).
+const NM_MIN_RAD_PER_MIN: f64 = TWO_PI / 225.0;
 
 /// Why a propagation failed (the state is then zero and `valid` false).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,8 +47,9 @@ pub enum Sgp4Status {
     Ok,
     /// The time since epoch is not finite.
     TimeInvalid,
-    /// The mean eccentricity left [−0.001, 1) or the mean semi-major axis fell below 0.95 Earth radii
-    /// (Vallado error 1: drag has taken the orbit out of the theory's domain).
+    /// The mean eccentricity left [−0.001, 1), the mean semi-major axis fell below 0.95 Earth radii
+    /// (Vallado error 1: drag has taken the orbit out of the theory's domain) or the mean period grew
+    /// to 225 min (drag propagated backwards far from the epoch: the deep-space domain).
     MeanElementsOutOfRange,
     /// The semi-latus rectum became negative (Vallado error 4).
     SemiLatusRectumNegative,
@@ -433,6 +437,11 @@ impl Sgp4 {
             return invalid(Sgp4Status::MeanElementsOutOfRange);
         }
         let nm = xke / (am * ComplexField::sqrt(am));
+        // Drag run backwards grows the mean orbit without bound: past a 225 min period it is a deep-space
+        // orbit, outside this near-Earth theory (the same bound `new` applies to the elements).
+        if nm < NM_MIN_RAD_PER_MIN {
+            return invalid(Sgp4Status::MeanElementsOutOfRange);
+        }
         let em = if em0 < 1.0e-6 { 1.0e-6 } else { em0 };
         mm += self.no * templ;
         let xlm = mm + argpm + nodem;
@@ -705,6 +714,23 @@ mod tests {
             let (st, status) = s.propagate_minutes(m);
             assert!(!st.valid && status != Sgp4Status::Ok && st.r_m == Vector3::zeros());
         }
+    }
+
+    #[test]
+    fn far_backwards_the_orbit_leaves_the_near_earth_domain() {
+        // Backwards, drag raises the mean orbit (tempa = 1 - cc1 t grows); a century before the epoch
+        // the mean period is far beyond 225 min, which the near-Earth theory does not cover.
+        let s = iss();
+        let century_min = 100.0 * 365.25 * 1440.0;
+        for m in [-century_min, century_min] {
+            let (st, status) = s.propagate_minutes(m);
+            assert!(
+                !st.valid && status == Sgp4Status::MeanElementsOutOfRange,
+                "{m}: {status:?}"
+            );
+        }
+        let (st, status) = s.propagate_minutes(-3.0 * 1440.0);
+        assert!(st.valid && status == Sgp4Status::Ok);
     }
 
     #[test]
