@@ -8,11 +8,14 @@
 
 use crate::errors::input_error;
 use numpy::ndarray::{ArrayD, ArrayViewD, Axis, CowArray, IxDyn, Slice};
-use numpy::{Element, IntoPyArray, PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn};
+use numpy::{
+    Element, IntoPyArray, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods,
+    PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyFloat, PyInt, PyList, PyTuple};
+use pyo3::types::{PyBytes, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 /// One argument of a vectorised call.
 pub struct Arg<'a, 'py> {
@@ -55,7 +58,7 @@ pub fn arg_nonfinite<'a, 'py>(
     }
 }
 
-fn shape_str(s: &[usize]) -> String {
+pub fn shape_str(s: &[usize]) -> String {
     match s {
         [] => "()".to_owned(),
         [n] => format!("({n},)"),
@@ -78,26 +81,96 @@ fn inner_str(inner: &[usize]) -> String {
     }
 }
 
-/// Converts `obj` to a float64 ndarray (no copy when it already is one).
-pub fn to_f64_array<'py>(
+/// The numpy dtype kinds a float argument accepts: bool, signed and unsigned integer, float.
+pub const NUMERIC_KINDS: &str = "biuf";
+
+/// What a numpy dtype kind holds, for messages.
+pub fn kind_name(kind: char) -> &'static str {
+    match kind {
+        'U' | 'S' => "strings",
+        'M' => "dates (datetime64)",
+        'm' => "time spans (timedelta64)",
+        'c' => "complex numbers",
+        'O' => "Python objects",
+        'V' => "records",
+        'b' => "booleans",
+        _ => "values of another kind",
+    }
+}
+
+/// `obj` as a numpy array of a numeric dtype (`kinds`: the numpy kind letters accepted), converted to
+/// float64. A string, or an array of strings, dates, complex numbers or objects, raises `InputError`
+/// naming `name` and what is allowed: numpy's own cast would read `"10"` as 10, a date as its tick
+/// count and drop an imaginary part.
+pub fn numeric_array<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
+    kinds: &str,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let py = obj.py();
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         return Ok(a.clone());
     }
+    let allowed = if kinds.contains('b') {
+        "allowed: a real number or an array of real numbers"
+    } else {
+        "allowed: a real number or an array of real numbers (not bool)"
+    };
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        return Err(input_error(
+            py,
+            format!("`{name}` = {}: a string; {allowed}", short_repr(obj)),
+        ));
+    }
     static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
     let asarray = ASARRAY.import(py, "numpy", "asarray")?;
-    let converted = asarray.call1((obj, "float64")).map_err(|e| {
+    let cannot = |e: &dyn std::fmt::Display| {
         input_error(
             py,
-            format!("`{name}` cannot be converted to a float array: {e}"),
+            format!("`{name}` cannot be converted to a float array: {e}; {allowed}"),
         )
-    })?;
-    converted
+    };
+    let raw = asarray.call1((obj,)).map_err(|e| cannot(&e))?;
+    let kind = raw
+        .cast::<PyUntypedArray>()
+        .map(|a| char::from(a.dtype().kind()))
+        .map_err(|e| cannot(&e))?;
+    if !kinds.contains(kind) {
+        return Err(input_error(
+            py,
+            format!(
+                "`{name}` = {}: holds {}; {allowed}",
+                short_repr(obj),
+                kind_name(kind)
+            ),
+        ));
+    }
+    asarray
+        .call1((raw, "float64"))
+        .map_err(|e| cannot(&e))?
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| input_error(py, format!("`{name}` cannot be converted to a float array")))
+}
+
+/// `repr(obj)`, cut to 60 characters.
+pub fn short_repr(obj: &Bound<'_, PyAny>) -> String {
+    let r = obj
+        .repr()
+        .map_or_else(|_| "?".to_owned(), |r| r.to_string());
+    if r.chars().count() > 60 {
+        format!("{}...", r.chars().take(60).collect::<String>())
+    } else {
+        r
+    }
+}
+
+/// Converts `obj` to a float64 ndarray (no copy when it already is one); strings, dates, complex numbers
+/// and objects are refused ([`numeric_array`]).
+pub fn to_f64_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    numeric_array(obj, name, NUMERIC_KINDS)
 }
 
 /// An argument's values: a borrowed numpy array, or a small owned array built without numpy from a

@@ -6,24 +6,25 @@
 //! Each flight cycle the callable gets one [`FlightInput`] (the cycle's samples; the built-in cycle's
 //! estimate and command in mixed use; its arrays are made on access, so a law pays only for what it
 //! reads) and returns its command: a `(3,)` dipole, or a dict `{"dipole_b_am2": (3,), "torque_b_nm":
-//! (3,) optional, "mode": name or code optional}` (mixed use: no `mode`, and `None` keeps the built-in
+//! (3,) optional, "mode": name optional}` (mixed use: no `mode`, and `None` keeps the built-in
 //! law's command). The run holds the GIL (the callback runs in it every cycle). An exception raised by
 //! the callable, or a return of the wrong type, shape or a non-finite value, ends the run: the loop
 //! finishes the MCAP log, and the original exception is raised again with a note giving the simulated
 //! time (a bad return raises `InputError` naming what was expected).
 
-use crate::errors::{input_error, simulation_error};
+use crate::errors::{input_error, scenario_field_error, simulation_error};
 use crate::sim::{load, series_dict};
 use adcs_core::modes::Mode;
 use adcs_sim::fsw::{
     ControlLaw, FlightIn, FlightOut, FlightSoftware, FswError, LawCommand, WithLaw,
 };
 use adcs_sim::run::{RunError, RunOptions, run_with};
+use adcs_sim::scenario::{FswKind, FswTarget, Scenario};
 use adcs_sim::summary::mode_name;
 use nalgebra::Vector3;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::PathBuf;
 
 const MODES: [Mode; 5] = [
@@ -203,7 +204,7 @@ struct Command {
 }
 
 const EXPECTED_FULL: &str = "expected a (3,) dipole_b_am2 (A·m², body frame) or a dict with \
-     `dipole_b_am2` (3,) A·m² and optionally `torque_b_nm` (3,) N·m and `mode` (a mode name or code)";
+     `dipole_b_am2` (3,) A·m² and optionally `torque_b_nm` (3,) N·m and `mode` (a mode name)";
 const EXPECTED_LAW: &str = "expected a (3,) dipole_b_am2 (A·m², body frame), a dict with \
      `dipole_b_am2` (3,) A·m² and optionally `torque_b_nm` (3,) N·m, or None to fly the built-in law's \
      command";
@@ -224,10 +225,86 @@ fn describe(obj: &Bound<'_, PyAny>) -> String {
     format!("{ty} {r}")
 }
 
+/// One element of a returned list or tuple as a float: a Python or numpy real number, not a bool.
+fn real_element(x: &Bound<'_, PyAny>) -> Option<f64> {
+    if x.is_instance_of::<PyBool>() {
+        return None;
+    }
+    if x.is_instance_of::<PyFloat>() || x.is_instance_of::<PyInt>() {
+        return x.extract::<f64>().ok();
+    }
+    None
+}
+
+/// Three real numbers from the callback's return (`name` names the field): a float or integer numpy
+/// array of shape (3,), or a list/tuple of three real numbers. Strings, bools, complex numbers, dates
+/// and objects are refused (numpy's cast would read `"0"` as 0, `True` as 1 and drop an imaginary
+/// part).
+fn real3(obj: &Bound<'_, PyAny>, name: &str, unit: &str) -> Result<[f64; 3], String> {
+    let wrong = |what: String| {
+        format!(
+            "`{name}` = {}: {what}; allowed: 3 real numbers (float or int, not bool, complex or str), \
+             {unit}",
+            describe(obj)
+        )
+    };
+    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        let ro = a.try_readonly().map_err(|e| wrong(e.to_string()))?;
+        let v = ro.as_array();
+        let mut it = v.iter().copied();
+        return match (it.next(), it.next(), it.next(), it.next()) {
+            (Some(x), Some(y), Some(z), None) => Ok([x, y, z]),
+            _ => Err(wrong(format!("shape ({},)", v.len()))),
+        };
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let n = obj.len().unwrap_or(0);
+        if n == 3 {
+            let v: Vec<Option<f64>> = (0..3)
+                .map(|i| obj.get_item(i).ok().and_then(|x| real_element(&x)))
+                .collect();
+            if let [Some(x), Some(y), Some(z)] = v[..] {
+                return Ok([x, y, z]);
+            }
+        }
+    }
+    // numpy arrays of another dtype, numpy scalars in a list, other sequences: through numpy with the
+    // dtype checked (no bool).
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        return Err(wrong("a string".to_owned()));
+    }
+    let py = obj.py();
+    let np = py.import("numpy").map_err(|e| wrong(e.to_string()))?;
+    let raw = np
+        .getattr("asarray")
+        .and_then(|f| f.call1((obj,)))
+        .map_err(|e| wrong(format!("not an array ({e})")))?;
+    let raw = raw
+        .cast_into::<PyUntypedArray>()
+        .map_err(|e| wrong(e.to_string()))?;
+    let kind = char::from(raw.dtype().kind());
+    if !"iuf".contains(kind) {
+        return Err(wrong(format!("holds {}", crate::arrays::kind_name(kind))));
+    }
+    if raw.shape() != [3] {
+        return Err(wrong(format!(
+            "shape {}",
+            crate::arrays::shape_str(raw.shape())
+        )));
+    }
+    let a = crate::arrays::to_f64_array(raw.as_any(), name).map_err(|e| wrong(e.to_string()))?;
+    let ro = a.try_readonly().map_err(|e| wrong(e.to_string()))?;
+    let v = ro.as_array();
+    let mut it = v.iter().copied();
+    match (it.next(), it.next(), it.next()) {
+        (Some(x), Some(y), Some(z)) => Ok([x, y, z]),
+        _ => Err(wrong("not 3 numbers".to_owned())),
+    }
+}
+
 /// Three finite numbers, or the message saying what was wrong with `name`.
 fn finite3(obj: &Bound<'_, PyAny>, name: &str, unit: &str) -> Result<Vector3<f64>, String> {
-    let v = crate::arrays::vec3_any(obj, name)
-        .map_err(|_| format!("`{name}` = {}: expected 3 numbers, {unit}", describe(obj)))?;
+    let v = real3(obj, name, unit)?;
     if v.iter().all(|x| x.is_finite()) {
         Ok(Vector3::new(v[0], v[1], v[2]))
     } else {
@@ -241,7 +318,7 @@ fn parse_mode(obj: &Bound<'_, PyAny>) -> Result<Mode, String> {
     let names = || {
         MODES
             .iter()
-            .map(|m| format!("{:?} ({})", mode_name(*m), *m as u8))
+            .map(|m| format!("{:?}", mode_name(*m)))
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -253,15 +330,8 @@ fn parse_mode(obj: &Bound<'_, PyAny>) -> Result<Mode, String> {
             .copied()
             .ok_or_else(|| format!("`mode` = {s:?}: expected one of {}", names()));
     }
-    if let Ok(k) = obj.extract::<u8>() {
-        return MODES
-            .iter()
-            .find(|m| **m as u8 == k)
-            .copied()
-            .ok_or_else(|| format!("`mode` = {k}: expected one of {}", names()));
-    }
     Err(format!(
-        "`mode` = {}: expected a mode name or code, one of {}",
+        "`mode` = {}: expected a mode name (str), one of {}",
         describe(obj),
         names()
     ))
@@ -269,7 +339,11 @@ fn parse_mode(obj: &Bound<'_, PyAny>) -> Result<Mode, String> {
 
 /// The callback's return as a command (`Ok(None)`: keep the built-in law's, mixed use only), or the
 /// message naming what was expected.
-fn parse_return(ret: &Bound<'_, PyAny>, mixed: bool) -> Result<Option<Command>, String> {
+fn parse_return(
+    ret: &Bound<'_, PyAny>,
+    mixed: bool,
+    torque_actuator: bool,
+) -> Result<Option<Command>, String> {
     let expected = if mixed { EXPECTED_LAW } else { EXPECTED_FULL };
     if ret.is_none() {
         return if mixed {
@@ -317,6 +391,14 @@ fn parse_return(ret: &Bound<'_, PyAny>, mixed: bool) -> Result<Option<Command>, 
         Some(t) => finite3(&t, "torque_b_nm", "N·m").map_err(|e| format!("returned {e}"))?,
         None => Vector3::zeros(),
     };
+    if !torque_actuator && torque_b_nm != Vector3::zeros() {
+        return Err(format!(
+            "returned `torque_b_nm` = {:?} N·m, but the scenario has no torque actuator \
+             (actuators.torque_limit_nm is not set), so it would not be applied; allowed: zeros or no \
+             `torque_b_nm`, or set actuators.torque_limit_nm",
+            [torque_b_nm.x, torque_b_nm.y, torque_b_nm.z]
+        ));
+    }
     let mode = get("mode")
         .map(|m| parse_mode(&m))
         .transpose()
@@ -333,10 +415,12 @@ struct PyCallback<'py> {
     f: Bound<'py, PyAny>,
     name: String,
     error: Option<PyErr>,
+    /// The scenario has a torque actuator (`actuators.torque_limit_nm`): a torque command is flown.
+    torque_actuator: bool,
 }
 
 impl<'py> PyCallback<'py> {
-    fn new(f: Bound<'py, PyAny>) -> Self {
+    fn new(f: Bound<'py, PyAny>, torque_actuator: bool) -> Self {
         let qual = f
             .getattr("__qualname__")
             .ok()
@@ -346,6 +430,7 @@ impl<'py> PyCallback<'py> {
             f,
             name: format!("python {qual}"),
             error: None,
+            torque_actuator,
         }
     }
 
@@ -360,7 +445,7 @@ impl<'py> PyCallback<'py> {
         let result = Bound::new(py, FlightInput::new(i, builtin))
             .and_then(|inp| self.f.call1((inp,)))
             .and_then(|ret| {
-                parse_return(&ret, mixed)
+                parse_return(&ret, mixed, self.torque_actuator)
                     .map_err(|e| input_error(py, format!("the flight software callback {e}")))
             });
         result.map_err(|e| {
@@ -444,6 +529,39 @@ fn run_error(py: Python<'_>, e: RunError, pending: Option<PyErr>, out: Option<&P
     }
 }
 
+/// Refuses a scenario whose `fsw.kind` or `fsw.target` names another flight software than the
+/// callback `arg` (`fsw` or `law`) would replace: the built-in cycle on the host.
+fn check_fsw_spec(py: Python<'_>, sc: &Scenario, arg: &str) -> PyResult<()> {
+    let what = if arg == "law" {
+        "replaces the law of the built-in flight software"
+    } else {
+        "replaces the built-in flight software"
+    };
+    if sc.fsw.kind != FswKind::Builtin {
+        return Err(scenario_field_error(
+            py,
+            format!(
+                "fsw.kind = {:?} with `{arg}=`: the callback {what}, which this scenario does not fly; \
+                 allowed with `{arg}=`: fsw.kind = \"builtin\" (or leave it out)",
+                sc.fsw.kind.as_str()
+            ),
+            "fsw.kind",
+        ));
+    }
+    if sc.fsw.target != FswTarget::Host {
+        return Err(scenario_field_error(
+            py,
+            format!(
+                "fsw.target = {:?} with `{arg}=`: a Python callback runs on the host, not in the \
+                 firmware; allowed with `{arg}=`: fsw.target = \"host\" (or leave it out)",
+                sc.fsw.target.as_str()
+            ),
+            "fsw.target",
+        ));
+    }
+    Ok(())
+}
+
 /// Runs a scenario with a Python flight software `fsw` (a callable taking one `FlightInput`): the whole
 /// flight side, or with `mixed` only the law of the built-in cycle. Returns what `sim_run` returns.
 #[pyfunction]
@@ -470,6 +588,8 @@ fn sim_run_fsw<'py>(
         ));
     }
     let sc = load(py, kind, text)?;
+    check_fsw_spec(py, &sc, if mixed { "law" } else { "fsw" })?;
+    crate::sim::numpy_ready(py)?;
     let out = out.map(|p| {
         if p.is_dir() {
             p.join(format!("{}.mcap", sc.name))
@@ -484,7 +604,7 @@ fn sim_run_fsw<'py>(
         keep_series,
         ..RunOptions::default()
     };
-    let cb = PyCallback::new(fsw);
+    let cb = PyCallback::new(fsw, sc.actuators.torque_limit_nm.is_some());
     let (r, pending) = if mixed {
         let mut f =
             WithLaw::new(&sc, PyLaw(cb)).map_err(|e| simulation_error(py, e.to_string()))?;

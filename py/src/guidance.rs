@@ -43,6 +43,22 @@ fn unit_row<T: Real>(row: &[f64]) -> Result<UnitQuaternion<T>, String> {
         .ok_or_else(|| "not a rotation: quaternion norm below 1e-6".to_owned())
 }
 
+/// `q` if it is a rotation or holds NaN/Inf (the flight code then reports no value); a finite quaternion
+/// of (near) zero norm raises `InputError` naming `name` (the flight types hold unit quaternions only,
+/// so the binding is where such an input must stop).
+fn rotation_or_nan(py: Python<'_>, q: [f64; 4], name: &str) -> PyResult<[f64; 4]> {
+    if q.iter().all(|x| x.is_finite()) && unit_row::<f64>(&q).is_err() {
+        return Err(input_error(
+            py,
+            format!(
+                "`{name}` = {q:?}: not a rotation (norm below 1e-6, or too large to normalise); \
+                 allowed: a quaternion (w, x, y, z) of non-zero finite norm"
+            ),
+        ));
+    }
+    Ok(q)
+}
+
 fn boundary<T: Real>(q: [f64; 4], w: [f64; 3], wd: [f64; 3]) -> BoundaryState<T> {
     BoundaryState {
         q_ob: q_of(q),
@@ -100,7 +116,8 @@ impl Quintic {
     /// Plans from `q_start_ob` at `t_start_s` to `q_end_ob` at `t_start_s + duration_s` with the rates
     /// `omega_rel_*_b` (rad/s) and accelerations `omega_dot_rel_*_b` (rad/s²) relative to the orbital frame
     /// (zero when omitted: rest to rest), in local time, along the shorter rotation. `None` when an input
-    /// is non-finite or the duration is not positive (as `Quintic::plan`).
+    /// is non-finite or the duration is not positive (as `Quintic::plan`); a finite quaternion of zero
+    /// norm (below 1e-6) raises `InputError` naming it.
     #[staticmethod]
     #[pyo3(signature = (q_start_ob, q_end_ob, t_start_s, duration_s, omega_rel_start_b = None, omega_dot_rel_start_b = None, omega_rel_end_b = None, omega_dot_rel_end_b = None, *, precision = "f64"))]
     #[allow(clippy::too_many_arguments)]
@@ -116,8 +133,8 @@ impl Quintic {
         omega_dot_rel_end_b: Option<&Bound<'_, PyAny>>,
         precision: &str,
     ) -> PyResult<Option<Self>> {
-        let q0 = q4_any(py, q_start_ob, "q_start_ob")?;
-        let qk = q4_any(py, q_end_ob, "q_end_ob")?;
+        let q0 = rotation_or_nan(py, q4_any(py, q_start_ob, "q_start_ob")?, "q_start_ob")?;
+        let qk = rotation_or_nan(py, q4_any(py, q_end_ob, "q_end_ob")?, "q_end_ob")?;
         let w0 = vec3_or_zero(omega_rel_start_b, "omega_rel_start_b")?;
         let wd0 = vec3_or_zero(omega_dot_rel_start_b, "omega_dot_rel_start_b")?;
         let wk = vec3_or_zero(omega_rel_end_b, "omega_rel_end_b")?;
@@ -186,6 +203,8 @@ impl Quintic {
     /// Normalised program at `t_s` (a float or an array; clamped to `[t_start_s, t_end_s]`): a dict of
     /// `q_ob`, `qdot`, `qddot` (..., 4), `omega_rel_b`, `omega_dot_rel_b` (..., 3). Where the flight code
     /// returns no point (NaN time, `|μ|` below the norm guard): `None` for one time, NaN rows in a batch.
+    /// Times are numbers of seconds: a string, a `datetime64` (`NaT` too) or a complex number raises
+    /// `InputError` naming `t_s`.
     #[pyo3(signature = (t_s))]
     fn evaluate<'py>(
         &self,
@@ -522,7 +541,7 @@ impl InverseDynamics {
     /// Torque along program points given as `q_ob` (..., 4), `omega_rel_b`, `omega_dot_rel_b` (..., 3) at
     /// `t_s`, broadcast together. Returns `torque_b_nm`, `disturbance_b_nm`, `omega_ib_b`, `omega_dot_ib_b`
     /// (..., 3). NaN passes to the flight code, which rejects the point: `None` for one point, a NaN row
-    /// in a batch.
+    /// in a batch; a finite `q_ob` of zero norm (below 1e-6) raises `InputError` naming its row.
     #[pyo3(signature = (q_ob, omega_rel_b, omega_dot_rel_b, t_s = None))]
     fn torque<'py>(
         &self,
@@ -546,6 +565,9 @@ impl InverseDynamics {
             &[12],
             |[q, w, wd, t], out: &mut [f64]| {
                 let (q, w, wd, t) = (fixed::<4>(q)?, fixed::<3>(w)?, fixed::<3>(wd)?, scalar(t)?);
+                if q.iter().all(|x| x.is_finite()) {
+                    unit_row::<f64>(&q)?;
+                }
                 prec!(&inner, |c, T| id_row(
                     c,
                     &point_of(q, w, wd),

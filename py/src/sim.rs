@@ -4,13 +4,15 @@
 //! The scenario is a path, a TOML string, a shipped scenario's name or (from the facade) a JSON string of
 //! a dict; it goes through the simulator's own parser and validation, so errors name the field and the
 //! allowed range. A dict's errors name its dotted field path (`actuators.max_dipole_am2: ...`), never a
-//! position in the internal JSON text. The run holds no GIL. The per-sample series become numpy arrays
+//! position in the internal JSON text. The run holds no GIL and flies on a worker thread while
+//! the calling thread checks for signals: Ctrl-C stops it with its log finished and raises
+//! `KeyboardInterrupt`. The per-sample series become numpy arrays
 //! that own the simulator's `Vec`s (`Vec<[f64; 4]>` is flattened in place, no per-element conversion, no
 //! copy); only the small summary crosses as JSON.
 
 use crate::errors::{scenario_error, scenario_field_error, simulation_error};
 use adcs_core::modes::Mode;
-use adcs_sim::run::{RunOptions, Series, run};
+use adcs_sim::run::{RunOptions, RunResult, Series, run};
 use adcs_sim::scenario::{Scenario, ScenarioError, Source};
 use adcs_sim::summary::mode_name;
 use numpy::ndarray::Array2;
@@ -18,6 +20,92 @@ use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, mpsc};
+use std::time::Duration;
+
+/// How often a run without a Python callback looks for a pending signal (Ctrl-C), wall time.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Stack of the thread a run flies on: the main thread's usual size (a run is deep in generics).
+const RUN_STACK_BYTES: usize = 8 << 20;
+
+/// Imports numpy's C API now, with no signal pending: its first import runs Python code, which a
+/// pending `KeyboardInterrupt` would fail (rust-numpy then panics).
+pub(crate) fn numpy_ready(py: Python<'_>) -> PyResult<()> {
+    py.check_signals()?;
+    let _ = PyArray1::<f64>::zeros(py, 0, false);
+    Ok(())
+}
+
+/// `run(sc, opts)` on a worker thread, the GIL released; the calling thread checks Python's signals
+/// every [`SIGNAL_POLL`]. A signal handler's exception (Ctrl-C: `KeyboardInterrupt`) sets the run's
+/// stop flag: the run ends at its next step with the log finished, and the exception is raised with a
+/// note giving the simulated time reached.
+pub(crate) fn run_interruptible(
+    py: Python<'_>,
+    sc: &Scenario,
+    opts: RunOptions,
+) -> PyResult<RunResult> {
+    numpy_ready(py)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let opts = RunOptions {
+        stop: Some(stop.clone()),
+        ..opts
+    };
+    let (tx, rx) = mpsc::channel();
+    // In a mutex so that a reference to it may cross into `detach` (a receiver is not `Sync`).
+    let rx = Mutex::new(rx);
+    let mut interrupt: Option<PyErr> = None;
+    let r = std::thread::scope(|s| {
+        let (sc, opts) = (&sc, &opts);
+        std::thread::Builder::new()
+            .name("adcs-run".into())
+            .stack_size(RUN_STACK_BYTES)
+            .spawn_scoped(s, move || {
+                // The receiver outlives the thread (it is dropped after the scope).
+                let _ = tx.send(run(sc, opts));
+            })
+            .map_err(|e| simulation_error(py, format!("cannot start the run's thread: {e}")))?;
+        loop {
+            let next = py.detach(|| {
+                let r = rx.lock().unwrap_or_else(|p| p.into_inner());
+                r.recv_timeout(SIGNAL_POLL)
+            });
+            match next {
+                Ok(r) => return Ok(r),
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if interrupt.is_none() {
+                        if let Err(e) = py.check_signals() {
+                            stop.store(true, Ordering::Relaxed);
+                            interrupt = Some(e);
+                        }
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(simulation_error(
+                        py,
+                        "the run's thread ended without a result",
+                    ));
+                }
+            }
+        }
+    })?;
+    let r = r.map_err(|e| simulation_error(py, e.to_string()))?;
+    if let Some(err) = interrupt {
+        let log = r.mcap.as_ref().map_or_else(String::new, |p| {
+            format!("; the MCAP log {} is finished up to there", p.display())
+        });
+        let note = format!(
+            "adcs.simulate stopped at simulated t = {} s by this exception{log}",
+            r.summary.simulated_s
+        );
+        // `add_note` is Python 3.11+; on older interpreters the exception goes up unannotated.
+        let _ = err.value(py).call_method1("add_note", (note,));
+        return Err(err);
+    }
+    Ok(r)
+}
 
 /// The scenarios shipped in `scenarios/`, embedded at build time: `(name, TOML text)`.
 const SHIPPED: [(&str, &str); 5] = [
@@ -101,8 +189,90 @@ fn expected_got(msg: &str) -> String {
     format!("expected {expected}, got {got}")
 }
 
+/// The dotted paths of the tables (TOML tables, dicts) the shipped scenarios hold, e.g. `orbit`,
+/// `fsw.rod_monitor`: where a dict scenario must give a dict (serde would read an array positionally).
+fn table_paths() -> &'static std::collections::BTreeSet<String> {
+    static PATHS: std::sync::OnceLock<std::collections::BTreeSet<String>> =
+        std::sync::OnceLock::new();
+    PATHS.get_or_init(|| {
+        // The walk records a table's path after its children: every table of every shipped file.
+        fn walk(v: &toml::Value, path: &str, out: &mut std::collections::BTreeSet<String>) {
+            if let toml::Value::Table(t) = v {
+                for (k, v) in t {
+                    if v.is_table() {
+                        let p = if path.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{path}.{k}")
+                        };
+                        walk(v, &p, out);
+                        out.insert(p);
+                    }
+                }
+            }
+        }
+        let mut out = std::collections::BTreeSet::new();
+        for (_, text) in SHIPPED {
+            if let Ok(t) = toml::from_str::<toml::Table>(text) {
+                walk(&toml::Value::Table(t), "", &mut out);
+            }
+        }
+        out
+    })
+}
+
+/// A short description of a JSON value of the wrong kind: `an array [500000.0, 0, 0]`.
+fn json_kind(v: &serde_json::Value) -> String {
+    let text = v.to_string();
+    let text = if text.chars().count() > 60 {
+        format!("{}...", text.chars().take(60).collect::<String>())
+    } else {
+        text
+    };
+    let kind = match v {
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::Bool(_) => "a bool",
+        serde_json::Value::Null => "None",
+        serde_json::Value::Object(_) => "a dict",
+    };
+    format!("{kind} {text}")
+}
+
+/// The first field of a dict scenario that is a table in the schema but not a dict in `v`.
+fn misplaced_table(v: &serde_json::Value, path: &str) -> Option<(String, String)> {
+    let obj = v.as_object()?;
+    for (k, x) in obj {
+        let p = if path.is_empty() {
+            k.clone()
+        } else {
+            format!("{path}.{k}")
+        };
+        if table_paths().contains(&p) {
+            if x.is_object() {
+                if let Some(found) = misplaced_table(x, &p) {
+                    return Some(found);
+                }
+            } else {
+                return Some((p, json_kind(x)));
+            }
+        }
+    }
+    None
+}
+
 /// A dict scenario (its JSON text) parsed with the dotted path of a failing field.
 fn from_dict(py: Python<'_>, text: &str) -> PyResult<Scenario> {
+    if let Ok(v) = serde_json::from_str::<serde_json::Value>(text) {
+        if let Some((field, got)) = misplaced_table(&v, "") {
+            return Err(scenario_field_error(
+                py,
+                format!("scenario dict: {field}: expected a table (dict), got {got}"),
+                &field,
+            ));
+        }
+    }
     let mut de = serde_json::Deserializer::from_str(text);
     let sc: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
@@ -292,9 +462,7 @@ fn sim_run<'py>(
         keep_series,
         ..RunOptions::default()
     };
-    let r = py
-        .detach(|| run(&sc, &opts))
-        .map_err(|e| simulation_error(py, e.to_string()))?;
+    let r = run_interruptible(py, &sc, opts)?;
     let summary =
         serde_json::to_string(&r.summary).map_err(|e| simulation_error(py, e.to_string()))?;
     let mcap = r.mcap.map(|p| p.display().to_string());

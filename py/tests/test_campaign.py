@@ -202,7 +202,9 @@ def test_resume_runs_only_the_missing_runs_and_gives_the_uninterrupted_table(tmp
 
 
 SCRIPT = """
-import sys, adcs, tomllib, pathlib
+import signal, sys, adcs, tomllib, pathlib
+# A shell starting the suite in the background may have set SIGINT to "ignore"; Ctrl-C is Python's default.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 d = tomllib.loads(pathlib.Path(sys.argv[1]).read_text())
 adcs.monte_carlo(d, 400, seed=1, duration_s=3000.0, csv=sys.argv[2], parquet=sys.argv[3], batch_size=1, threads=2)
 """

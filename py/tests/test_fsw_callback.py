@@ -138,7 +138,9 @@ def test_the_returned_mode_and_torque_are_flown_and_logged():
     def fsw(inp):
         return {"dipole_b_am2": [0.1, 0.0, 0.0], "torque_b_nm": [0.0, 1e-6, 0.0], "mode": "sun_acquisition"}
 
-    r = adcs.simulate(detumble(duration_s=3.0), fsw=fsw)
+    sc = detumble(duration_s=3.0)
+    sc["actuators"]["torque_limit_nm"] = [1e-3, 1e-3, 1e-3]
+    r = adcs.simulate(sc, fsw=fsw)
     assert set(r.mode_name) == {"sun_acquisition"}
     np.testing.assert_array_equal(r.dipole_b_am2, [[0.1, 0.0, 0.0]] * 3)
     np.testing.assert_array_equal(r.torque_cmd_b_nm, [[0.0, 1e-6, 0.0]] * 3)
@@ -174,8 +176,8 @@ def test_an_exception_in_the_callback_ends_the_run_with_it_and_a_finished_log(tm
 @pytest.mark.parametrize(
     "ret, expected",
     [
-        ([0.1, 0.2], "`dipole_b_am2` = list [0.1, 0.2]: expected 3 numbers"),
-        ("abc", "`dipole_b_am2` = str 'abc': expected 3 numbers"),
+        ([0.1, 0.2], "`dipole_b_am2` = list [0.1, 0.2]: shape (2,); allowed: 3 real numbers"),
+        ("abc", "`dipole_b_am2` = str 'abc': a string; allowed: 3 real numbers"),
         ([0.1, float("nan"), 0.0], "is not finite: expected 3 finite numbers, A·m²"),
         (None, "returned None; expected a (3,) dipole_b_am2"),
         ({"dipole": [0, 0, 0]}, "key \"dipole\"; allowed keys: dipole_b_am2, torque_b_nm, mode"),

@@ -50,7 +50,7 @@ ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
 #: A flight software or law for :func:`simulate`: a callable taking one :class:`FlightInput`, or an object
 #: whose ``step`` method is one. It returns a ``(3,)`` dipole (A·m², body frame) or a dict
-#: ``{"dipole_b_am2": (3,), "torque_b_nm": (3,) optional, "mode": name or code optional}``; as a ``law``
+#: ``{"dipole_b_am2": (3,), "torque_b_nm": (3,) optional, "mode": name optional}``; as a ``law``
 #: it may return ``None`` to fly the built-in law's command that cycle (and no ``mode``).
 FlightSoftwareLike = Union[Callable[[Any], Any], Any]
 
@@ -77,14 +77,21 @@ def _plain(value: Any, path: str) -> Any:
         return out
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
+    is_epoch = path.endswith("epoch_utc")
+    epoch_allowed = "allowed: one epoch (a datetime, a date, a np.datetime64 or an ISO string)"
     if isinstance(value, (_dt.datetime, _dt.date, np.datetime64)):
-        if not path.endswith("epoch_utc"):
+        if not is_epoch:
             raise _scenario_error(
                 f"scenario dict: {where}: a date ({value!r}) where no epoch is expected", where
             )
         from adcs.time import epoch_utc_s, to_iso
 
-        return to_iso(epoch_utc_s(value, name=where))
+        if isinstance(value, np.datetime64) and np.isnat(value):
+            raise _scenario_error(f"scenario dict: {where}: {value!r} is not a time (NaT); {epoch_allowed}", where)
+        try:
+            return to_iso(epoch_utc_s(value, name=where))
+        except _adcs.InputError as e:
+            raise _scenario_error(f"scenario dict: {where}: {e}", where) from None
     if isinstance(value, numbers.Integral):
         return int(value)
     if isinstance(value, numbers.Real):
@@ -97,11 +104,22 @@ def _plain(value: Any, path: str) -> Any:
     if isinstance(value, str):
         return value
     if isinstance(value, np.ndarray):
-        if value.dtype.kind not in "biuf":
+        if is_epoch:
             raise _scenario_error(
-                f"scenario dict: {where}: array of dtype {value.dtype}; allowed: numbers", where
+                f"scenario dict: {where}: an array of {value.size} value(s) of dtype {value.dtype}; "
+                f"{epoch_allowed}",
+                where,
             )
-        value = value.tolist()
+        if value.dtype.kind not in "biufU":
+            holds = {"M": "dates", "m": "time spans", "c": "complex numbers", "O": "Python objects"}
+            raise _scenario_error(
+                f"scenario dict: {where}: an array of dtype {value.dtype} holds "
+                f"{holds.get(value.dtype.kind, 'values of another kind')}; allowed: numbers, strings or "
+                "booleans (an array of them, or a table)",
+                where,
+            )
+        # A 0-d array is its one value; numpy numbers and strings become Python ones.
+        return _plain(value.tolist(), path)
     if isinstance(value, (list, tuple)):
         return [_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
     raise _scenario_error(
@@ -351,8 +369,11 @@ def simulate(
     per flight cycle (``fsw.rate_hz``, simulated time) with a :class:`FlightInput` (``t_s``, ``mag_b_t``,
     ``gyro_b_rad_s``, ``css_currents``, ``r_i_m``, ``v_i_m_s``, ...: numpy arrays, SI units) and returning
     the command: a ``(3,)`` magnetorquer dipole ``dipole_b_am2`` (A·m², body frame; the rods clamp it to
-    their limits), or a dict ``{"dipole_b_am2": ..., "torque_b_nm": (3,) N·m (applied only by a torque
-    actuator), "mode": "detumble" | ... (default "detumble"; logged and summarised)}``.
+    their limits), or a dict ``{"dipole_b_am2": ..., "torque_b_nm": (3,) N·m (a non-zero torque needs a
+    torque actuator, ``actuators.torque_limit_nm``, else it is refused), "mode": a mode name, "detumble" |
+    ... (default "detumble"; logged and summarised)}``. Numbers are floats or ints (numpy's too); strings,
+    bools and complex numbers are refused. The scenario must fly the built-in cycle on the host
+    (``fsw.kind = "builtin"``, ``fsw.target = "host"``, the defaults): the callback replaces it.
 
     ``law``: mixed use, the built-in cycle (estimator, mode manager, FDIR) with only its law replaced. The
     callable gets the same :class:`FlightInput` plus the built-in ``mode``, ``q_est_ib``,
@@ -363,7 +384,11 @@ def simulate(
     An exception raised in the callback ends the run: the MCAP log (``out``) is finished with the cycles
     that ran, and the exception itself propagates with a note giving the simulated time. A return of the
     wrong type or shape, or with a non-finite value, raises :class:`adcs.InputError` saying what was
-    expected. The callback holds the GIL every cycle: its own cost per cycle is the run's cost."""
+    expected. The callback holds the GIL every cycle: its own cost per cycle is the run's cost.
+
+    Ctrl-C (``KeyboardInterrupt``, or any exception a signal handler raises) stops a run within a fraction
+    of a second: the MCAP log is finished up to there and the exception propagates with a note giving the
+    simulated time reached."""
     duration = _check_duration(duration_s)
     seed_ = _check_seed(seed)
     kind, text = _kind(scenario)
@@ -394,15 +419,25 @@ def read_mcap(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
     (``/truth/attitude``, ``/fsw/estimate``, ``/sensors``, ``/fsw/command``, ``/environment``, ``/fsw/mode``,
     ...), each indexed by ``t_s``; an array field of 3 values becomes columns ``<field>_x, _y, _z``, of other
     lengths ``<field>_0, _1, ...``, and ``q_ib_wxyz`` becomes ``q_ib_w, q_ib_x, q_ib_y, q_ib_z``. Needs the ``mcap`` and ``pandas`` packages; JSON-encoded channels
-    only (the Foxglove ``/tf`` transform too)."""
+    only (the Foxglove ``/tf`` transform too). A channel without a message (a run stopped at its first
+    cycle) is an empty DataFrame with the columns of its schema."""
     pd: Any = importlib.import_module("pandas")
     try:
         reader_mod: Any = importlib.import_module("mcap.reader")
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError("adcs.read_mcap needs the `mcap` package (pip install mcap)") from e
     rows: Dict[str, List[Dict[str, Any]]] = {}
+    empty: Dict[str, List[str]] = {}
     with open(os.fspath(path), "rb") as f:
         reader = reader_mod.make_reader(f)
+        summary = reader.get_summary()
+        if summary is not None:
+            # Every JSON channel's columns from its schema, for the channels without a message (a run
+            # stopped at its first cycle).
+            for channel in summary.channels.values():
+                schema = summary.schemas.get(channel.schema_id)
+                if channel.message_encoding == "json" and schema is not None:
+                    empty[channel.topic] = _schema_columns(schema.data)
         for _schema, channel, message in reader.iter_messages():
             if channel.message_encoding != "json":
                 continue
@@ -416,7 +451,35 @@ def read_mcap(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
     for topic, recs in rows.items():
         df = pd.DataFrame.from_records(recs)
         out[topic] = df.set_index("t_s")
+    for topic, cols in empty.items():
+        if topic not in out:
+            out[topic] = pd.DataFrame(
+                {c: pd.Series([], dtype=float) for c in cols if c != "t_s"},
+                index=pd.Index([], dtype=float, name="t_s"),
+            )
     return out
+
+
+def _schema_columns(data: bytes) -> List[str]:
+    """The DataFrame columns :func:`read_mcap` makes of a JSON-schema channel's records: a template record
+    (arrays of ``minItems`` values, nested objects) flattened as a message would be."""
+    try:
+        schema = json.loads(data)
+    except ValueError:
+        return []
+
+    def template(node: Any) -> Any:
+        if not isinstance(node, dict):
+            return None
+        if node.get("type") == "object" or "properties" in node:
+            return {k: template(v) for k, v in node.get("properties", {}).items()}
+        if node.get("type") == "array":
+            return [None] * int(node.get("minItems", 0))
+        return None
+
+    flat: Dict[str, Any] = {}
+    _flatten(template(schema), "", flat)
+    return list(flat)
 
 
 def _flatten(rec: Any, prefix: str, out: Dict[str, Any]) -> None:

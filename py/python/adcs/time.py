@@ -70,10 +70,20 @@ def _from_datetime(d: _dt.datetime) -> float:
     return us / 1e6
 
 
+#: J2000 (2000-01-01T12:00:00 UTC) in POSIX seconds.
+_J2000_POSIX_S = 946_728_000
+
+
 def _from_datetime64(a: NDArray[Any]) -> NDArray[np.float64]:
-    ns = (a.astype("datetime64[ns]") - _J2000_NS).astype(np.int64)
+    # Ticks since 1970 in the input's resolution (ns and finer as ns, coarser as µs), split into whole
+    # seconds before J2000 is subtracted: ns ticks relative to J2000 would overflow int64 beyond
+    # ±292 years (1707-2292) and wrap to a wrong date.
+    unit = np.datetime_data(a.dtype)[0]
+    per_s = 1_000_000_000 if unit in ("ns", "ps", "fs", "as") else 1_000_000
+    ticks = a.astype("datetime64[ns]" if per_s == 1_000_000_000 else "datetime64[us]").astype(np.int64)
     bad = np.isnat(a)
-    out = (ns // 1_000_000_000).astype(np.float64) + (ns % 1_000_000_000).astype(np.float64) * 1e-9
+    whole = (ticks // per_s - _J2000_POSIX_S).astype(np.float64)
+    out = whole + (ticks % per_s).astype(np.float64) / per_s
     return np.where(bad, np.nan, out)
 
 
