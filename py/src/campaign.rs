@@ -11,7 +11,7 @@ use crate::errors::{input_error, simulation_error};
 use crate::sim::load;
 use adcs_sim::mc::{self, COLUMNS, CSV_HEADER, McRow, McStats};
 use adcs_sim::run::RunOptions;
-use adcs_sim::scenario::Scenario;
+use adcs_sim::scenario::{MAX_DURATION_S, Scenario};
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -39,10 +39,10 @@ fn nominal(
     seed: Option<u64>,
     duration_s: Option<f64>,
 ) -> PyResult<(Scenario, u64)> {
-    if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
+    if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0 && *d <= MAX_DURATION_S)) {
         return Err(input_error(
             py,
-            format!("duration_s = {d}: allowed a finite number of seconds > 0"),
+            format!("duration_s = {d}: allowed (0, {MAX_DURATION_S:e}] s"),
         ));
     }
     let sc = load(py, kind, text)?;
@@ -200,25 +200,13 @@ fn campaign_verify(
     duration_s: Option<f64>,
 ) -> PyResult<Vec<usize>> {
     let (sc, base) = nominal(py, kind, text, seed, duration_s)?;
+    let fp = mc::fingerprint(&sc);
     let mut out = Vec::with_capacity(lines.len());
     for (n, line) in lines.iter().enumerate() {
         let bad = |why: String| input_error(py, format!("resume: row {n}: {why}"));
         let row = McRow::parse(line).map_err(&bad)?;
         let k = row.run;
-        if k >= runs {
-            return Err(bad(format!(
-                "run {k} is beyond this campaign's {runs} runs"
-            )));
-        }
-        let want = mc::run_seed(base, k);
-        let drawn = mc::Drawn::of(&sc, &mc::dispersed(&sc, want));
-        if row.seed != want || row.drawn != drawn || row.duration_s != sc.duration_s {
-            return Err(bad(format!(
-                "run {k} is not this campaign's (its seed {}; this campaign's run {k} has seed \
-                 {want} and duration {} s): another scenario, seed or duration",
-                row.seed, sc.duration_s
-            )));
-        }
+        mc::verify_row(&sc, &fp, base, runs, &row).map_err(&bad)?;
         out.push(k);
     }
     Ok(out)
@@ -283,6 +271,7 @@ pub fn check_mc_run(py: Python<'_>, mc_run: (u64, usize), seed: Option<u64>) -> 
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CAMPAIGN_MAX_RUNS", mc::MAX_RUNS)?;
+    m.add("MAX_DURATION_S", MAX_DURATION_S)?;
     m.add_function(wrap_pyfunction!(campaign_columns, m)?)?;
     m.add_function(wrap_pyfunction!(campaign_header, m)?)?;
     m.add_function(wrap_pyfunction!(campaign_check, m)?)?;

@@ -88,6 +88,7 @@ __all__ = [
     "analysis_equilibria",
     "analysis_dominance_map",
     "CAMPAIGN_MAX_RUNS",
+    "MAX_DURATION_S",
     "campaign_columns",
     "campaign_header",
     "campaign_check",
@@ -276,6 +277,7 @@ def sim_run(
     mc_run: Optional[Tuple[int, int]] = None,
 ) -> Tuple[str, Dict[str, NDArray[Any]], Optional[str]]: ...
 CAMPAIGN_MAX_RUNS: int
+MAX_DURATION_S: float
 
 def campaign_columns() -> List[Tuple[str, str]]: ...
 def campaign_header() -> str: ...

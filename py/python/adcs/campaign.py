@@ -112,7 +112,10 @@ def read_campaign(path: PathLike) -> Any:
 
 
 def _csv_lines(p: pathlib.Path) -> List[str]:
-    text = p.read_text()
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise _adcs.InputError(f"{p}: not a UTF-8 text file, so not a campaign table") from None
     whole = text[: text.rfind("\n") + 1]
     lines = whole.splitlines()
     if not lines:
@@ -131,7 +134,10 @@ def campaign_stats(table: Any, requested: Optional[int] = None) -> CampaignStats
     t s": not reached by the campaign —, ``None`` for no run), and ``median_final_rate_deg_s`` (``None``
     for no run). Never NaN."""
     n = len(table)
-    req = n if requested is None else int(requested)
+    if requested is None:
+        req = n
+    else:
+        req = _check_int("requested", requested, n, MAX_RUNS)
     raw = json.loads(
         _adcs.campaign_stats(
             [float(x) for x in table["time_to_1deg_s"]] if n else [],
@@ -165,10 +171,14 @@ def detumble_probability(
     with a longer ``duration_s``). The orbital period is the table's own (``time_to_1deg_s /
     orbits_to_1deg`` of a detumbled run) unless ``orbit_period_s`` is given; with no detumbled run it must
     be given."""
-    if isinstance(orbits, bool) or not isinstance(orbits, (int, float)) or not (
-        math.isfinite(orbits) and orbits > 0
-    ):
-        raise _adcs.InputError(f"orbits = {orbits!r}: allowed a finite number of orbits > 0")
+    try:
+        ok = not isinstance(orbits, bool) and isinstance(orbits, (int, float)) and math.isfinite(orbits)
+    except OverflowError:  # an int beyond the float range
+        ok = False
+    if not ok or orbits <= 0:
+        shown = f"{orbits!r}" if len(repr(orbits)) <= 24 else f"{repr(orbits)[:20]}..."
+        raise _adcs.InputError(f"orbits = {shown}: allowed a finite number of orbits > 0")
+    orbits = float(orbits)
     n = len(table)
     if n == 0:
         raise _adcs.InputError("table: no completed run, no probability to estimate")
@@ -187,10 +197,11 @@ def detumble_probability(
     short = [i for i, (w, d) in enumerate(zip(within, sim)) if not w and d < limit_s]
     if short:
         run = int(table["run"].iloc[short[0]])
+        shortest = min(sim[i] for i in short)
         raise _adcs.InputError(
-            f"orbits = {orbits}: {len(short)} run(s) (first: run {run}, {sim[short[0]]:.0f} s) were simulated "
-            f"for less than {orbits} orbits ({limit_s:.0f} s) without detumbling; allowed: orbits up to the "
-            "shortest such run's duration"
+            f"orbits = {orbits:.6g}: {len(short)} run(s) (first: run {run}, {sim[short[0]]:.0f} s) were "
+            f"simulated for less than {orbits:.6g} orbits ({limit_s:.6g} s) without detumbling; allowed: "
+            f"at most {shortest / period:.6g} orbits (the shortest such run, {shortest:.0f} s)"
         )
     k = sum(within)
     # The Wilson interval of the campaign statistics, over "detumbled within the limit".
@@ -412,6 +423,29 @@ class _SigtermAsInterrupt:
             signal.signal(signal.SIGTERM, self._old)
 
 
+class _SignalsDeferred:
+    """While the outputs are closed, Ctrl-C and SIGTERM are held back (in the main thread) and raised as
+    ``KeyboardInterrupt`` after, so a second signal cannot leave a file half written; when an exception
+    is already on its way out (the first Ctrl-C), that one propagates."""
+
+    def __enter__(self) -> None:
+        self._old: Dict[int, Any] = {}
+        self.caught: Optional[int] = None
+        if threading.current_thread() is threading.main_thread():
+
+            def hold(signum: int, frame: Any) -> None:
+                self.caught = signum
+
+            for s in (signal.SIGINT, signal.SIGTERM):
+                self._old[s] = signal.signal(s, hold)
+
+    def __exit__(self, exc_type: Any, *exc: Any) -> None:
+        for s, old in self._old.items():
+            signal.signal(s, old)
+        if self.caught is not None and exc_type is None:
+            raise KeyboardInterrupt(f"signal {self.caught}")
+
+
 def _check_int(name: str, v: Any, lo: int, hi: int) -> int:
     if isinstance(v, bool) or not isinstance(v, int) and not hasattr(v, "__index__"):
         raise TypeError(f"{name} must be an integer, not {type(v).__name__}")
@@ -422,11 +456,19 @@ def _check_int(name: str, v: Any, lo: int, hi: int) -> int:
 
 
 def _out_path(name: str, p: Optional[PathLike], suffix: str) -> Optional[pathlib.Path]:
+    """The file ``p`` names, symbolic links followed (the table is written beside the file a link points
+    to and renamed over that file, never over the link); refused unless it is a regular file or absent."""
     if p is None:
         return None
-    path = pathlib.Path(os.fspath(p))
+    given = pathlib.Path(os.fspath(p))
+    path = pathlib.Path(os.path.realpath(given))
     if path.is_dir():
-        raise _adcs.InputError(f"{name} = {str(path)!r}: is a directory; give a {suffix} file path")
+        raise _adcs.InputError(f"{name} = {str(given)!r}: is a directory; give a {suffix} file path")
+    if path.exists() and not path.is_file():
+        raise _adcs.InputError(
+            f"{name} = {str(given)!r}: is not a regular file (a device, pipe or socket); the table is "
+            f"written to a temporary file renamed over it, so give a {suffix} file path"
+        )
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         existed = path.exists()
@@ -435,7 +477,7 @@ def _out_path(name: str, p: Optional[PathLike], suffix: str) -> Optional[pathlib
         if not existed:
             path.unlink()
     except OSError as e:
-        raise _adcs.InputError(f"{name} = {str(path)!r}: cannot be written ({e.strerror})") from None
+        raise _adcs.InputError(f"{name} = {str(given)!r}: cannot be written ({e.strerror})") from None
     return path
 
 
@@ -497,6 +539,11 @@ def monte_carlo(
         threads = _check_int("threads", threads, 1, 4096)
     if batch_size is not None:
         batch_size = _check_int("batch_size", batch_size, 1, MAX_RUNS)
+    if executor is not None and not (_is_dask(executor) or callable(getattr(executor, "submit", None))):
+        raise TypeError(
+            f"executor must be a concurrent.futures.Executor or a dask.distributed.Client (an object with "
+            f"submit), not {type(executor).__name__}"
+        )
     kind, text = _kind(scenario)
     base = int(_adcs.campaign_check(kind, text, seed, duration_s))
     if mcap_where is not None and not callable(mcap_where):
@@ -506,6 +553,8 @@ def monte_carlo(
     log_dir = _log_dir(mcap_dir)
     csv_p = _out_path("csv", csv, ".csv")
     pq_p = _out_path("parquet", parquet, ".parquet")
+    if csv_p is not None and csv_p == pq_p:
+        raise _adcs.InputError(f"parquet = {str(parquet)!r}: the same file as csv; give two different paths")
     if pq_p is not None:
         try:
             importlib.import_module("pyarrow.parquet")
@@ -520,8 +569,20 @@ def monte_carlo(
             lines = _csv_lines(csv_p)
         elif pq_p is not None and pq_p.exists():
             cols = _columns()
-            df = _pandas().read_parquet(pq_p)
-            lines = [_line_of(r, cols) for r in df.to_dict("records")]
+            if pq_p.stat().st_size > 0:
+                try:
+                    df = _pandas().read_parquet(pq_p)
+                except Exception as e:  # pyarrow's errors have no common base class worth naming
+                    raise _adcs.InputError(
+                        f"parquet = {str(parquet)!r}: cannot resume, not a readable Parquet file ({e})"
+                    ) from None
+                missing = [n for n, _ in cols if n not in df.columns]
+                if missing:
+                    raise _adcs.InputError(
+                        f"parquet = {str(parquet)!r}: cannot resume, not adcs's campaign table (no column "
+                        f"{missing[0]})"
+                    )
+                lines = [_line_of(r, cols) for r in df.to_dict("records")]
         idx = _adcs.campaign_verify(kind, text, lines, runs, base, duration_s)
         for k, line in zip(idx, lines):
             kept.setdefault(int(k), line)
@@ -547,7 +608,8 @@ def monte_carlo(
 
                 resubmitted = _gather(executor, (kind, text, base, duration_s), batches, on_rows, retries)
     finally:
-        sink.close()
+        with _SignalsDeferred():
+            sink.close()
     table = _frame([sink.lines[k] for k in sorted(sink.lines)])
     logs: Dict[int, pathlib.Path] = {}
     if log_dir is not None:

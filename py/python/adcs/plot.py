@@ -32,6 +32,7 @@ project's DIGEST).
 from __future__ import annotations
 
 import importlib
+import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -664,7 +665,27 @@ def equilibria_sphere(df: Any, path: Optional[PathLike] = None, *, title: str = 
 __all__ += ["campaign_scatter", "detumble_cdf", "failure_table"]
 
 
+def _columns_of(table: Any, *names: str) -> None:
+    """Refuses a table without the campaign columns ``names`` (naming the first missing one)."""
+    have = getattr(table, "columns", None)
+    if have is None:
+        raise ValueError(f"`table` must be a campaign table (a pandas.DataFrame), not {type(table).__name__}")
+    for c in names:
+        if c not in have:
+            raise ValueError(f"`{c}` is not a column of the table; a campaign table from adcs.monte_carlo has it")
+
+
+def _numeric(table: Any, c: str) -> NDArray[np.float64]:
+    try:
+        return np.asarray(table[c], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"`{c}` is not a numeric column (it holds e.g. {table[c].iloc[0]!r}); plot a number against a number"
+        ) from None
+
+
 def _censored(table: Any) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64]]:
+    _columns_of(table, "time_to_1deg_s", "simulated_s")
     t = np.asarray(table["time_to_1deg_s"], dtype=np.float64)
     sim = np.asarray(table["simulated_s"], dtype=np.float64)
     return t, ~np.isfinite(t), sim
@@ -673,7 +694,13 @@ def _censored(table: Any) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArr
 def detumble_cdf(table: Any, path: Optional[PathLike] = None, *, orbit_period_s: Optional[float] = None) -> Figure:
     """Empirical CDF of the time to |ω| < 1°/s over all runs (Kaplan–Meier, so censored runs count in the
     denominator): the curve ends at the fraction detumbled, and the censored runs are marked at their
-    duration ("≥ T"). With ``orbit_period_s`` the time axis is in orbits."""
+    duration ("≥ T"). With ``orbit_period_s`` (a finite period > 0 s) the time axis is in orbits."""
+    if orbit_period_s is not None and (
+        isinstance(orbit_period_s, bool)
+        or not isinstance(orbit_period_s, (int, float, np.floating, np.integer))
+        or not (math.isfinite(float(orbit_period_s)) and orbit_period_s > 0)
+    ):
+        raise ValueError(f"orbit_period_s = {orbit_period_s!r}: allowed a finite period > 0 s, or None for seconds")
     t, cens, sim = _censored(table)
     n = t.size
     fig, (ax,) = _figure(1, height=3.6)
@@ -711,8 +738,7 @@ def campaign_scatter(
     for c in (x, y):
         if c not in table.columns:
             raise ValueError(f"`{c}` is not a column of the campaign table; columns: {', '.join(table.columns)}")
-    xv = np.asarray(table[x], dtype=np.float64)
-    yv = np.asarray(table[y], dtype=np.float64)
+    xv, yv = _numeric(table, x), _numeric(table, y)
     fig, (ax,) = _figure(1, height=3.6)
     if y == "time_to_1deg_s":
         _, cens, sim = _censored(table)
@@ -738,6 +764,8 @@ def failure_table(table: Any, path: Optional[PathLike] = None) -> tuple[Any, Fig
 
     pd = importlib.import_module("pandas")
     keys = ["failed_rods", "mag_failure", "gyro_failure"]
+    declared_cols = ["rod_x_declared_s", "rod_y_declared_s", "rod_z_declared_s", "mag_declared_s", "gyro_declared_s"]
+    _columns_of(table, *keys, "final_mode", "time_to_1deg_s", "simulated_s", "final_rate_deg_s", *declared_cols)
     df = table.copy()
     for k in keys:
         df[k] = df[k].fillna("").replace("", "-")
@@ -766,7 +794,9 @@ def failure_table(table: Any, path: Optional[PathLike] = None) -> tuple[Any, Fig
                 "gyro_declared": declared[2],
             }
         )
-    out = pd.DataFrame(rows)
+    columns = keys + ["runs", "detumbled", "fraction_detumbled", "median_time_to_1deg_s", "end_in_safe"]
+    columns += ["rod_declared", "mag_declared", "gyro_declared"]
+    out = pd.DataFrame(rows, columns=columns)
     fig, (ax,) = _figure(1, height=0.35 * (len(out) + 2))
     ax.axis("off")
     if len(out):

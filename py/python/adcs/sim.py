@@ -297,8 +297,10 @@ def _check_duration(duration_s: Any) -> Optional[float]:
     if isinstance(duration_s, bool) or not isinstance(duration_s, numbers.Real):
         raise _adcs.InputError(f"`duration_s` must be a number of seconds; got {duration_s!r}")
     d = float(duration_s)
-    if not (math.isfinite(d) and d > 0.0):
-        raise _adcs.InputError(f"`duration_s` must be finite and > 0 s; got {duration_s!r}")
+    if not (math.isfinite(d) and 0.0 < d <= _adcs.MAX_DURATION_S):
+        raise _adcs.InputError(
+            f"`duration_s` must be finite, > 0 and at most {_adcs.MAX_DURATION_S:g} s; got {duration_s!r}"
+        )
     return d
 
 

@@ -26,6 +26,24 @@ pub fn nominal(sc: &Scenario, duration_s: Option<f64>) -> Scenario {
     s
 }
 
+/// The identity of a campaign's nominal scenario, written in every row (`scenario_fp`) so that a table
+/// is resumed only by the campaign that made it: a 64-bit FNV-1a hash, as 16 hex digits, of the
+/// scenario's every value (its `Debug` form, which prints each `f64` in its shortest exact form and
+/// holds no map whose order could vary) with the seed left out, since each row's own seed is checked
+/// on its own. Any changed setting changes it, and so does a new version of the scenario schema: a
+/// table from another version is refused rather than mixed.
+pub fn fingerprint(nominal: &Scenario) -> String {
+    let mut s = nominal.clone();
+    s.seed = 0;
+    let text = format!("{s:?}");
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
 /// The scenario of run `k` of the campaign (`sc`, `duration_s`, `base_seed`): what the campaign ran, so
 /// that a replay with its full time series gives the campaign's row.
 pub fn replay(sc: &Scenario, duration_s: Option<f64>, base_seed: u64, k: usize) -> Scenario {

@@ -21,11 +21,11 @@ pub mod draws;
 pub mod stats;
 pub mod table;
 
-pub use draws::{Drawn, dispersed, nominal, replay, run_seed};
+pub use draws::{Drawn, dispersed, fingerprint, nominal, replay, run_seed};
 pub use table::{COLUMNS, CSV_HEADER, Kind, McRow};
 
 use crate::run::{RunError, RunOptions, run};
-use crate::scenario::Scenario;
+use crate::scenario::{MAX_DURATION_S, Scenario};
 use stats::{Observation, Quantile, Z95, km_quantile, median, wilson};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -54,7 +54,7 @@ pub enum McError {
         runs: usize,
     },
     /// The duration override is not a positive finite number.
-    #[error("duration_s = {duration_s} is out of range; allowed a finite number > 0 s")]
+    #[error("duration_s = {duration_s} is out of range; allowed (0, {MAX_DURATION_S:e}] s")]
     Duration {
         /// The override.
         duration_s: f64,
@@ -204,7 +204,71 @@ pub fn run_one(
     if r.summary.stopped_early {
         return Ok(None);
     }
-    Ok(Some(McRow::new(k, seed, drawn, s.duration_s, &r.summary)))
+    Ok(Some(McRow::new(
+        k,
+        seed,
+        drawn,
+        s.duration_s,
+        &r.summary,
+        fingerprint(nominal),
+    )))
+}
+
+/// Checks that `row` (read from a table being resumed) is run `row.run` of the campaign of `nominal`
+/// (duration override applied) with base seed `base_seed` and `runs` runs: its index in range, its seed,
+/// its draws (recomputed, no run needed), its duration and its scenario fingerprint. The error names
+/// the first column that differs, with both values.
+pub fn verify_row(
+    nominal: &Scenario,
+    fp: &str,
+    base_seed: u64,
+    runs: usize,
+    row: &McRow,
+) -> Result<(), String> {
+    let k = row.run;
+    if k >= runs {
+        return Err(format!("run {k} is beyond this campaign's {runs} runs"));
+    }
+    let differs = |col: &str, got: String, want: String| {
+        Err(format!(
+            "run {k} is not this campaign's: {col} = {got} in the table, {want} in this campaign \
+             (another scenario, seed or duration)"
+        ))
+    };
+    let want = run_seed(base_seed, k);
+    if row.seed != want {
+        return differs("seed", row.seed.to_string(), want.to_string());
+    }
+    if row.duration_s != nominal.duration_s {
+        return differs(
+            "duration_s",
+            format!("{} s", row.duration_s),
+            format!("{} s", nominal.duration_s),
+        );
+    }
+    if row.scenario_fp != fp {
+        return differs(
+            "scenario_fp",
+            format!("{:?}", row.scenario_fp),
+            format!("{fp:?} (a scenario setting or the adcs version differs)"),
+        );
+    }
+    let drawn = Drawn::of(nominal, &dispersed(nominal, want));
+    if row.drawn != drawn {
+        let got = McRow {
+            drawn: row.drawn.clone(),
+            ..row.clone()
+        };
+        let like = McRow {
+            drawn,
+            ..row.clone()
+        };
+        let (a, b) = (got.cells(), like.cells());
+        let i = a.iter().zip(&b).position(|(x, y)| x != y).unwrap_or(0);
+        let col = COLUMNS.get(i).map_or("draws", |c| c.0);
+        return differs(col, a[i].clone(), b.get(i).cloned().unwrap_or_default());
+    }
+    Ok(())
 }
 
 /// Runs the campaign's runs `indices` on the rayon pool, handing each completed row (or a run's error)
@@ -333,28 +397,12 @@ fn resume_csv(nominal: &Scenario, o: &McOptions<'_>) -> Result<CsvOut, McError> 
         lines: Vec::new(),
     };
     let mut seen = vec![false; o.runs];
+    let fp = fingerprint(nominal);
     for (n, line) in lines.enumerate() {
         let row = McRow::parse(line).map_err(|e| refuse(format!("line {}: {e}", n + 2)))?;
         let k = row.run;
-        if k >= o.runs {
-            return Err(refuse(format!(
-                "line {}: run {k} is beyond this campaign's {} runs",
-                n + 2,
-                o.runs
-            )));
-        }
-        // The row must be this campaign's run k: its seed and its draws are recomputed (no run needed).
-        let want = run_seed(o.base_seed, k);
-        let drawn = Drawn::of(nominal, &dispersed(nominal, want));
-        if row.seed != want || row.drawn != drawn || row.duration_s != nominal.duration_s {
-            return Err(refuse(format!(
-                "line {}: run {k} is not this campaign's (seed {} and its draws; this campaign's run \
-                 {k} has seed {want}, duration {} s): another scenario, seed or duration",
-                n + 2,
-                row.seed,
-                nominal.duration_s
-            )));
-        }
+        verify_row(nominal, &fp, o.base_seed, o.runs, &row)
+            .map_err(|e| refuse(format!("line {}: {e}", n + 2)))?;
         if !std::mem::replace(&mut seen[k], true) {
             out.lines.push((k, line.to_owned()));
             out.rows.push(row);
@@ -438,7 +486,10 @@ pub fn campaign(sc: &Scenario, o: &McOptions<'_>) -> Result<McStats, McError> {
     if !(1..=MAX_RUNS).contains(&o.runs) {
         return Err(McError::Runs { runs: o.runs });
     }
-    if let Some(d) = o.duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
+    if let Some(d) = o
+        .duration_s
+        .filter(|d| !(d.is_finite() && *d > 0.0 && *d <= MAX_DURATION_S))
+    {
         return Err(McError::Duration { duration_s: d });
     }
     let csv = o.csv;
@@ -664,9 +715,36 @@ mod tests {
         // Another seed's table is refused, naming what differs, and left as it is.
         let other = McOptions { base_seed: 10, ..o };
         let e = campaign(&sc, &other).unwrap_err();
-        assert!(e.to_string().contains("not this campaign's"), "{e}");
+        assert!(
+            e.to_string().contains("seed = 9 in the table, 10 in this"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read_to_string(&cut).unwrap(), whole);
+        // So is the table of a scenario that differs in a setting nothing draws (the rods' limit): the
+        // seeds and draws agree, the fingerprint does not.
+        let mut weak = sc.clone();
+        weak.actuators.max_dipole_am2 = [0.01; 3];
+        let e = campaign(&weak, &o).unwrap_err();
+        assert!(e.to_string().contains("scenario_fp = "), "{e}");
         assert_eq!(std::fs::read_to_string(&cut).unwrap(), whole);
         std::fs::remove_dir_all(d).ok();
+    }
+
+    #[test]
+    fn the_fingerprint_follows_every_setting_but_the_seed() {
+        let sc = mixed();
+        let fp = fingerprint(&sc);
+        assert_eq!(fp.len(), 16);
+        assert_eq!(fingerprint(&sc.clone()), fp);
+        let mut s = sc.clone();
+        s.seed ^= 0xdead;
+        assert_eq!(fingerprint(&s), fp, "the seed is checked per row");
+        let mut s = sc.clone();
+        s.duration_s += 1e-9;
+        assert_ne!(fingerprint(&s), fp);
+        let mut s = sc.clone();
+        s.actuators.max_dipole_am2[2] = f64::from_bits(s.actuators.max_dipole_am2[2].to_bits() + 1);
+        assert_ne!(fingerprint(&s), fp, "one ulp of one setting");
     }
 
     #[test]
@@ -685,6 +763,7 @@ mod tests {
             Drawn::of(&nominal(&sc, Some(30.0)), &s),
             30.0,
             &r.summary,
+            fingerprint(&nominal(&sc, Some(30.0))),
         );
         assert_eq!(again, row1);
         std::fs::remove_dir_all(d).ok();

@@ -102,7 +102,18 @@ pub fn wilson(k: usize, n: usize, z: f64) -> Option<(f64, f64)> {
     let denom = 1.0 + z2 / n;
     let centre = (p + z2 / (2.0 * n)) / denom;
     let half = z / denom * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    Some(((centre - half).max(0.0), (centre + half).min(1.0)))
+    // The closed form gives exactly 0 for k = 0 and exactly 1 for k = n; rounding would leave ~1e-17.
+    let lo = if k == 0.0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if k == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    Some((lo, hi))
 }
 
 /// Median of finite values; `None` when there are none. The mean of the two middle values for an even
@@ -176,6 +187,11 @@ mod tests {
         assert_eq!(lo, 0.0);
         assert!((hi - 0.27753).abs() < 5e-5, "{hi}");
         assert_eq!(wilson(0, 0, Z95), None);
+        // The bounds at k = 0 and k = n are exactly 0 and 1 for every n (n = 7 and 12 left 2.8e-17).
+        for n in 1..=60 {
+            assert_eq!(wilson(0, n, Z95).unwrap().0, 0.0, "n = {n}");
+            assert_eq!(wilson(n, n, Z95).unwrap().1, 1.0, "n = {n}");
+        }
     }
 
     #[test]

@@ -88,10 +88,12 @@ pub const COLUMNS: &[(&str, Kind)] = &[
     ("mag_declared_why", Kind::Str),
     ("gyro_declared_s", Kind::Float),
     ("gyro_declared_why", Kind::Str),
+    // The campaign's identity ([`super::draws::fingerprint`]).
+    ("scenario_fp", Kind::Str),
 ];
 
 /// The CSV header line: the column names of [`COLUMNS`] joined by commas.
-pub const CSV_HEADER: &str = "run,seed,omega0_x_deg_s,omega0_y_deg_s,omega0_z_deg_s,q0_ib_w,q0_ib_x,q0_ib_y,q0_ib_z,inertia_scale_x,inertia_scale_y,inertia_scale_z,failed_rods,rod_failure_time_s,mag_failure,mag_failure_time_s,gyro_failure,gyro_failure_time_s,duration_s,simulated_s,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,orbits_to_1deg,final_mode,time_safe_s,time_detumble_s,time_sun_acquisition_s,time_sun_pointing_s,time_target_tracking_s,mode_timeline,sun_angle_mean_deg,sun_angle_max_deg,sun_pointing_max_axis_rate_deg_s,knowledge_error_rms_deg,rod_energy_j,rod_x_declared_s,rod_y_declared_s,rod_z_declared_s,mag_declared_s,mag_declared_why,gyro_declared_s,gyro_declared_why";
+pub const CSV_HEADER: &str = "run,seed,omega0_x_deg_s,omega0_y_deg_s,omega0_z_deg_s,q0_ib_w,q0_ib_x,q0_ib_y,q0_ib_z,inertia_scale_x,inertia_scale_y,inertia_scale_z,failed_rods,rod_failure_time_s,mag_failure,mag_failure_time_s,gyro_failure,gyro_failure_time_s,duration_s,simulated_s,initial_rate_deg_s,final_rate_deg_s,time_to_1deg_s,orbits_to_1deg,final_mode,time_safe_s,time_detumble_s,time_sun_acquisition_s,time_sun_pointing_s,time_target_tracking_s,mode_timeline,sun_angle_mean_deg,sun_angle_max_deg,sun_pointing_max_axis_rate_deg_s,knowledge_error_rms_deg,rod_energy_j,rod_x_declared_s,rod_y_declared_s,rod_z_declared_s,mag_declared_s,mag_declared_why,gyro_declared_s,gyro_declared_why,scenario_fp";
 
 /// One run of a campaign: what it drew and what came of it.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,11 +138,21 @@ pub struct McRow {
     pub mag_declared: (Option<f64>, String),
     /// The same for the gyro.
     pub gyro_declared: (Option<f64>, String),
+    /// The fingerprint of the campaign's nominal scenario ([`super::draws::fingerprint`]).
+    pub scenario_fp: String,
 }
 
 impl McRow {
-    /// The row of run `run` (seed `seed`) that drew `drawn` and ended with `s`.
-    pub fn new(run: usize, seed: u64, drawn: Drawn, duration_s: f64, s: &Summary) -> Self {
+    /// The row of run `run` (seed `seed`) of the campaign whose nominal scenario has the fingerprint
+    /// `scenario_fp`, that drew `drawn` and ended with `s`.
+    pub fn new(
+        run: usize,
+        seed: u64,
+        drawn: Drawn,
+        duration_s: f64,
+        s: &Summary,
+        scenario_fp: String,
+    ) -> Self {
         let mut time_in_mode_s = [0.0; 5];
         for (i, (t, mode)) in s.mode_timeline.iter().enumerate() {
             let end = s.mode_timeline.get(i + 1).map_or(s.simulated_s, |x| x.0);
@@ -179,6 +191,7 @@ impl McRow {
             rods_declared_s: s.rods_declared_failed_s,
             mag_declared: declared(&s.mag_declared_failed),
             gyro_declared: declared(&s.gyro_declared_failed),
+            scenario_fp,
         }
     }
 
@@ -224,6 +237,7 @@ impl McRow {
         c.push(self.mag_declared.1.clone());
         c.push(o(self.gyro_declared.0));
         c.push(self.gyro_declared.1.clone());
+        c.push(self.scenario_fp.clone());
         c
     }
 
@@ -286,6 +300,7 @@ impl McRow {
             rods_declared_s: [num(36)?, num(37)?, num(38)?],
             mag_declared: (num(39)?, text(40)),
             gyro_declared: (num(41)?, text(42)),
+            scenario_fp: text(43),
         })
     }
 }
@@ -324,6 +339,7 @@ mod tests {
             rods_declared_s: [Some(1300.0), None, Some(1301.5)],
             mag_declared: (Some(160.0), "frozen".into()),
             gyro_declared: (None, String::new()),
+            scenario_fp: "0123456789abcdef".into(),
         }
     }
 

@@ -16,6 +16,10 @@ use adcs_core::Real;
 use adcs_core::models::igrf::{EpochValidity, IgrfCoeffs};
 use adcs_core::models::time::Epoch as CoreEpoch;
 
+/// Longest run, s (about three years): `duration_s` and every override of it (CLI `--duration`, Python
+/// `duration_s=`) are checked against it, so a mistyped exponent fails at once instead of running for days.
+pub const MAX_DURATION_S: f64 = 1e8;
+
 /// Longest scenario `name`, characters (it becomes a file name).
 pub const MAX_NAME_CHARS: usize = 100;
 
@@ -303,7 +307,7 @@ impl Scenario {
         if let Err(why) = epoch_fields(&self.epoch_utc) {
             c.fail("epoch_utc", why);
         }
-        c.positive("duration_s", self.duration_s, 1e8);
+        c.positive("duration_s", self.duration_s, MAX_DURATION_S);
         let o = &self.orbit;
         match (&o.tle_line1, &o.tle_line2, o.perigee_altitude_m) {
             (Some(_), Some(_), _)

@@ -12,6 +12,6 @@ pub mod check;
 pub mod load;
 pub mod schema;
 
-pub use check::{Checker, MAX_NAME_CHARS, Strictness};
+pub use check::{Checker, MAX_DURATION_S, MAX_NAME_CHARS, Strictness};
 pub use load::{FILE_FIELD, MAX_SCENARIO_BYTES, ScenarioError, Source};
 pub use schema::*;

@@ -3,7 +3,7 @@
 //! message naming the argument.
 
 /// Longest `--duration`, s: the scenario file's own bound on `duration_s`.
-pub const MAX_DURATION_S: f64 = 1e8;
+pub use adcs_sim::scenario::MAX_DURATION_S;
 
 /// `--duration`: a finite number of seconds in (0, [`MAX_DURATION_S`]].
 pub fn duration_s(text: &str) -> Result<f64, String> {
@@ -15,6 +15,13 @@ pub fn duration_s(text: &str) -> Result<f64, String> {
         return Err(format!("out of range; allowed (0, {MAX_DURATION_S:e}] s"));
     }
     Ok(x)
+}
+
+/// `--seed`: an integer in 0 to 2^64 - 1.
+pub fn seed(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("not an integer in range; allowed 0 to {}", u64::MAX))
 }
 
 /// `--runs`: an integer in 1 to [`adcs_sim::mc::MAX_RUNS`].
@@ -38,7 +45,7 @@ pub fn format(text: &str) -> Result<String, String> {
     match text.trim() {
         "csv" => Ok("csv".into()),
         "parquet" => Err("parquet is written by the Python package, not the CLI: \
-             adcs.monte_carlo(scenario, runs, out=\"x.parquet\") (pip install \"adcs[parquet]\"), or \
+             adcs.monte_carlo(scenario, runs, parquet=\"x.parquet\") (pip install \"adcs[parquet]\"), or \
              convert the CSV with adcs.read_campaign(\"x.csv\").to_parquet(...); allowed: csv"
             .into()),
         _ => Err("allowed: csv (parquet from the Python package)".into()),
@@ -67,6 +74,24 @@ pub fn mc_run(text: &str) -> Result<(u64, usize), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn seeds_name_their_range() {
+        assert_eq!(seed(" 18446744073709551615 "), Ok(u64::MAX));
+        for bad in ["-1", "18446744073709551616", "1.5", "x", ""] {
+            let e = seed(bad).unwrap_err();
+            assert!(
+                e.contains("allowed 0 to 18446744073709551615"),
+                "{bad}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_parquet_refusal_names_the_python_argument() {
+        let e = format("parquet").unwrap_err();
+        assert!(e.contains("parquet=\"x.parquet\""), "{e}");
+    }
 
     #[test]
     fn durations_must_be_finite_positive_and_bounded() {

@@ -64,7 +64,7 @@ enum Cmd {
         #[arg(long, value_parser = args::duration_s, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Override the seed.
-        #[arg(long, allow_hyphen_values = true, conflicts_with = "mc_run")]
+        #[arg(long, value_parser = args::seed, allow_hyphen_values = true, conflicts_with = "mc_run")]
         seed: Option<u64>,
         /// Replay run I of the campaign `mc --seed SEED` (its draws and noise; give the campaign's
         /// `--duration` too, which applies before the draws).
@@ -98,7 +98,7 @@ enum Cmd {
         #[arg(long, value_parser = args::duration_s, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Base seed (run k uses seed + k, wrapping).
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, value_parser = args::seed, allow_hyphen_values = true)]
         seed: Option<u64>,
     },
     /// Validate a scenario file only.

@@ -48,7 +48,10 @@ pub fn check_output(flag: &str, out: &Path, inputs: &[&Path]) -> Result<(), Stri
         .open(out)
         .map_err(|e| format!("{flag} {shown}: cannot be written: {e}"))?;
     if existing.is_none() {
-        let _ = std::fs::remove_file(out);
+        // What was created is the file a (dangling) symbolic link points to, not the link: remove that,
+        // so the link stays a link and the writer follows it.
+        let created = std::fs::canonicalize(out).unwrap_or_else(|_| out.to_path_buf());
+        let _ = std::fs::remove_file(created);
     }
     Ok(())
 }
@@ -73,6 +76,23 @@ mod tests {
         std::fs::write(&old, b"keep").unwrap();
         check_output("--out", &old, &[]).unwrap();
         assert_eq!(std::fs::read(&old).unwrap(), b"keep");
+        std::fs::remove_dir_all(d).ok();
+    }
+
+    #[test]
+    fn a_dangling_link_stays_a_link_and_its_target_is_not_left_behind() {
+        let d = dir("link");
+        std::fs::create_dir_all(d.join("real")).unwrap();
+        let link = d.join("link.csv");
+        std::os::unix::fs::symlink("real/t.csv", &link).unwrap();
+        check_output("--csv", &link, &[]).unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert!(!d.join("real/t.csv").exists());
         std::fs::remove_dir_all(d).ok();
     }
 
