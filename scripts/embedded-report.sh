@@ -86,48 +86,51 @@ echo "\`cargo build --release --features panic-never\` (in crates/adcs-fw-probe)
 
 # ---- 2b. supported build profiles: one panic-never flight image per profile ------------------------
 # The flight image with the operations interfaces (`--features ops`: `app::step::<f32>` with every law it
-# dispatches, the TLE parse, SGP4, a telecommand frame decoded, the telemetry record encoded, a checkpoint
-# saved and restored): what a team's f32 application links. One cargo invocation per profile of
-# crates/adcs-fw-probe/Cargo.toml
-# (pn-<opt>[-nolto][-oc]), all in one target directory; each must link against the undefined panic
-# symbol. The table goes into the report.
+# dispatches, the TLE parse, SGP4, the parameter table validated at boot, a telecommand frame decoded,
+# the telemetry record encoded, a checkpoint saved and restored): what a team's f32 application links.
+# Every supported profile is gated on every run: opt-level s, z, 2 and 3, each with fat LTO or none,
+# with and without overflow checks (labels pn-<opt>[-nolto][-oc]). One cargo profile, `pn` in
+# crates/adcs-fw-probe/Cargo.toml, takes each combination from CARGO_PROFILE_PN_* in one target
+# directory: the build scripts and proc macros are built once, each combination's artifacts are kept
+# side by side (cargo hashes the settings into their names), so a later run rebuilds only what changed.
+# Each must link against the undefined panic symbol; the table (with flash) goes into the report.
 PROFILES_MD="$WORK/profiles.md"
 {
-    echo "| profile | opt-level | LTO | overflow checks | panic-never link | build s |"
-    echo "|---|---|---|---|---|--:|"
+    echo "| profile | opt-level | LTO | overflow checks | panic-never link | flash B | build s |"
+    echo "|---|---|---|---|---|--:|--:|"
 } >"$PROFILES_MD"
 profiles_t0=$(date +%s)
-# Gated in every run: opt-level z and overflow checks, the two builds whose panic paths the crate
-# removes (bounds-checked nalgebra columns at z, checked counters with overflow checks). Each profile
-# rebuilds every dependency, so the rest of the matrix is listed, not gated, to keep the test command's
-# time: ADCS_PROFILES="pn-s pn-s-nolto ..." gates others (no LTO with overflow checks is known to keep
-# a panic path: igrf.rs `degree + 1 - n0` and core::fmt).
-GATED="${ADCS_PROFILES:-pn-z pn-s-oc}"
+n_profiles=0
 for opt in s z 2 3; do
     for lto in fat off; do
         for oc in off on; do
             prof="pn-$opt"
             [[ "$lto" == off ]] && prof+="-nolto"
             [[ "$oc" == on ]] && prof+="-oc"
-            if [[ " $GATED " != *" $prof "* ]]; then
-                echo "| \`$prof\` | $opt | $lto | $oc | not gated | - |" >>"$PROFILES_MD"
-                continue
-            fi
             say "panic-never flight image, profile $prof"
             t_start=$(date +%s)
-            if (cd "$PROBE" && cargo build -q --profile "$prof" --features panic-never,ops \
-                --target-dir "$PROBE/target/profiles") >"$WORK/profile-$prof.log" 2>&1; then
+            lto_value=fat
+            [[ "$lto" == off ]] && lto_value=false
+            oc_value=false
+            [[ "$oc" == on ]] && oc_value=true
+            if (cd "$PROBE" && CARGO_PROFILE_PN_OPT_LEVEL="$opt" CARGO_PROFILE_PN_LTO="$lto_value" \
+                CARGO_PROFILE_PN_OVERFLOW_CHECKS="$oc_value" cargo build -q --profile pn \
+                --features panic-never,ops --target-dir "$PROBE/target/profiles") \
+                >"$WORK/profile-$prof.log" 2>&1; then
                 result="links"
             else
                 grep -q "__adcs_panic_path_linked" "$WORK/profile-$prof.log" \
                     && die "profile $prof: a panic path survives (see $WORK/profile-$prof.log)"
                 die "profile $prof: the build failed for another reason (see $WORK/profile-$prof.log)"
             fi
-            echo "| \`$prof\` | $opt | $lto | $oc | $result | $(( $(date +%s) - t_start )) |" >>"$PROFILES_MD"
+            arm-none-eabi-size -A "$PROBE/target/profiles/$TARGET/pn/adcs-fw-probe" >"$WORK/size-$prof.txt"
+            prof_flash=$(awk '$1==".vector_table"||$1==".text"||$1==".rodata"||$1==".data"{f+=$2} END{print f}' "$WORK/size-$prof.txt")
+            echo "| \`$prof\` | $opt | $lto | $oc | $result | $prof_flash | $(( $(date +%s) - t_start )) |" >>"$PROFILES_MD"
+            n_profiles=$((n_profiles + 1))
         done
     done
 done
-echo "Profile matrix: the gated panic-never flight images ($GATED) linked in $(( $(date +%s) - profiles_t0 )) s." >>"$CHECKS"
+echo "Profile matrix: all $n_profiles supported profiles link the panic-never flight image with the operations interfaces, in $(( $(date +%s) - profiles_t0 )) s." >>"$CHECKS"
 
 # ---- 3. sizes ----------------------------------------------------------------------------------------
 arm-none-eabi-size -A "$ELF" >"$WORK/size.txt"

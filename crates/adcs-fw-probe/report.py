@@ -442,13 +442,16 @@ def doc(a: argparse.Namespace) -> int:
     if a.profiles:
         md.append("## Supported build profiles\n")
         md.append(
-            "Each profile of `crates/adcs-fw-probe/Cargo.toml` links the flight image with the operations "
-            "interfaces (`--features panic-never,ops`: `app::step::<f32>`, the TLE parse, SGP4, a "
-            "telecommand frame decoded, the telemetry record encoded, a checkpoint saved and restored) "
-            "with the "
-            "panic handler calling an undefined symbol, so a profile links only if no panic path "
-            "survives. One codegen unit, `panic = \"abort\"`; with overflow checks on, libm alone is "
-            "built without them (its own index arithmetic, not the flight software's).\n"
+            "Supported build profiles: opt-level \"s\", \"z\", 2 and 3, each with fat LTO or none, with and "
+            "without overflow checks; one codegen unit and `panic = \"abort\"` throughout. Each links the "
+            "flight image with the operations interfaces (`--features panic-never,ops`: the parameter "
+            "table validated at boot, `app::step::<f32>`, the TLE parse, SGP4, a telecommand frame "
+            "decoded, the telemetry record encoded, a checkpoint saved and restored) with the panic "
+            "handler calling an undefined symbol, so a profile links only if no panic path survives "
+            "(cargo profile `pn` of `crates/adcs-fw-probe/Cargo.toml`, settings from `CARGO_PROFILE_PN_*`). "
+            "Overflow checks apply to the flight software (adcs-core and the application); libm and "
+            "nalgebra are built without them (their fixed-size index arithmetic, not the flight "
+            "software's). Flash is .vector_table + .text + .rodata + .data of that image.\n"
         )
         md.extend(line.rstrip("\n") for line in open(a.profiles) if line.strip())
         md.append("")

@@ -1226,6 +1226,11 @@ fn cycle_setup<T: Scalar>() -> Option<(
     Some((cfg, st, input, gyro_pointing, gyro_tumble))
 }
 
+/// The flight parameters of the `ops` image, in flash: that image configures the cycle through the
+/// validated table at boot, as a flight application does (`examples/flight_app.rs` likewise).
+#[cfg(feature = "ops")]
+static PARAMS: adcs_core::params::ParamTable = adcs_core::params::ParamTable::DEFAULT;
+
 /// Configuration, nominal input (measurements consistent with the onboard models) and the gyro readings
 /// while pointing and while tumbling, for [`cycle_setup`] and [`flight_init`].
 #[allow(clippy::type_complexity)]
@@ -1236,6 +1241,12 @@ fn cycle_inputs<T: Scalar>() -> Option<(
     Vector3<T>,
 )> {
     use adcs_core::app;
+    // The operations image boots as a flight application does, from the validated parameter table;
+    // the memory-budget image and the timing probe take the same parameters built directly (the table's
+    // boot code is outside the flash budget: see crates/adcs-fw-probe/README.md).
+    #[cfg(feature = "ops")]
+    let cfg = PARAMS.fsw_config::<T>().ok()?;
+    #[cfg(not(feature = "ops"))]
     let cfg = app::FswConfig::new(app::example_params::<T>().ok()?).ok()?;
     let epoch = Epoch::from_seconds_since_j2000_utc(7.5e8).ok()?;
     let r_i: Vector3<T> = lit3(6.8e6, 0.0, 0.0);

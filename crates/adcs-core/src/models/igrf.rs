@@ -225,6 +225,9 @@ fn field_rtp_centi<T: Real>(
     sp: T,
     degree: usize,
 ) -> Vector3<T> {
+    // Callers pass a clamped degree; bounding it here too lets the optimiser prove the index
+    // arithmetic below in range (no overflow check survives under any build profile).
+    let degree = degree.min(N_MAX);
     let st = st.max(T::lit(MIN_SIN_COLAT));
     // Radial weights (a/r)^(n+2) and (n+1)(a/r)^(n+2), n = 1..=13.
     let ar = T::lit(REFERENCE_RADIUS_M) / r_m;

@@ -126,14 +126,16 @@ fn parse_assumed_decimal_exp(s: &[u8]) -> Option<f64> {
     if s.len() < 2 {
         return None;
     }
-    let (mant_part, exp_part) = s.split_at(s.len() - 2);
-    let exp_sign = match exp_part.first() {
-        Some(b'-') => -1,
-        Some(b'+') | Some(b' ') => 1,
+    let (mant_part, exp_part) = s.split_at_checked(s.len().saturating_sub(2))?;
+    let exp_negative = match exp_part.first() {
+        Some(b'-') => true,
+        Some(b'+') | Some(b' ') => false,
         // The exponent always carries a sign ("00000-0"); anything else is malformed.
         _ => return None,
     };
-    let e = i32::try_from(parse_uint(exp_part.get(1..)?)?).ok()? * exp_sign;
+    // A non-negative i32: its negation cannot wrap.
+    let e = i32::try_from(parse_uint(exp_part.get(1..)?)?).ok()?;
+    let e = if exp_negative { e.wrapping_neg() } else { e };
     let (neg, digits) = match mant_part.first() {
         Some(b'-') => (true, mant_part.get(1..)?),
         Some(b'+') | Some(b' ') => (false, mant_part.get(1..)?),
@@ -163,13 +165,13 @@ fn checksum_ok(line: &[u8]) -> bool {
     let sum: u32 = cols(line, 1, 68)
         .iter()
         .map(|c| match c {
-            b'0'..=b'9' => u32::from(c - b'0'),
+            b'0'..=b'9' => u32::from(c.wrapping_sub(b'0')),
             b'-' => 1,
             _ => 0,
         })
         .fold(0_u32, u32::wrapping_add);
     match line.get(68) {
-        Some(c) if c.is_ascii_digit() => u32::from(c - b'0') == sum % 10,
+        Some(c) if c.is_ascii_digit() => u32::from(c.wrapping_sub(b'0')) == sum % 10,
         _ => false,
     }
 }
@@ -413,7 +415,7 @@ mod tests {
         let s: u32 = l[..68]
             .iter()
             .map(|c| match c {
-                b'0'..=b'9' => u32::from(c - b'0'),
+                b'0'..=b'9' => u32::from(c.wrapping_sub(b'0')),
                 b'-' => 1,
                 _ => 0,
             })

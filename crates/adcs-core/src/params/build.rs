@@ -147,7 +147,11 @@ impl ParamTable {
         let x = |p: P| vals.get(p as usize).copied().unwrap_or_else(T::zero);
         let x3 = |p: P| {
             let i = p as usize;
-            let g = |k: usize| vals.get(i + k).copied().unwrap_or_else(T::zero);
+            let g = |k: usize| {
+                vals.get(i.saturating_add(k))
+                    .copied()
+                    .unwrap_or_else(T::zero)
+            };
             Vector3::new(g(0), g(1), g(2))
         };
         let dt = self.v(P::CycleDtS);
