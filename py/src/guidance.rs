@@ -679,7 +679,7 @@ fn rp_core<T: Real>(py: Python<'_>, a: &RpArgs) -> PyResult<RpCore<T>> {
         max_torque_b_nm: v3(a.max_torque),
     };
     Ok(RpCore {
-        cfg: ReplanConfig::new(&params).cfg(py, "ReplanConfig")?,
+        cfg: ReplanConfig::new(params).cfg(py, "ReplanConfig")?,
         state: ReplanState::default(),
         model: None,
     })

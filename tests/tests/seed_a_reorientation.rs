@@ -293,7 +293,7 @@ fn guidance_config<T: Real>(
     )
     .unwrap();
     let lim = Vector3::repeat(T::lit(MAX_TORQUE));
-    ReplanConfig::new(&ReplanParams {
+    ReplanConfig::new(ReplanParams {
         variant,
         start_acceleration: acc,
         n_skv,

@@ -190,7 +190,7 @@ pub struct ModeParams<T> {
 ///
 /// ```
 /// use adcs_core::modes::{ModeConfig, ModeParams};
-/// let cfg = ModeConfig::new(&ModeParams { dt_s: 0.1_f32, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 10f32.to_radians(), lost_angle_rad: 30f32.to_radians(), acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
+/// let cfg = ModeConfig::new(ModeParams { dt_s: 0.1_f32, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 10f32.to_radians(), lost_angle_rad: 30f32.to_radians(), acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
 /// assert_eq!(cfg.calm_steps(), 300);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -228,10 +228,10 @@ impl<T: Real> ModeConfig<T> {
     /// ```
     /// use adcs_core::modes::{ModeConfig, ModeParams};
     /// // exit above enter: no hysteresis.
-    /// assert!(ModeConfig::new(&ModeParams { dt_s: 0.1_f64, exit_rate_rad_s: 0.03, enter_rate_rad_s: 0.01, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).is_err());
+    /// assert!(ModeConfig::new(ModeParams { dt_s: 0.1_f64, exit_rate_rad_s: 0.03, enter_rate_rad_s: 0.01, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).is_err());
     /// ```
-    pub fn new(p: &ModeParams<T>) -> Result<Self, ConfigError> {
-        let &ModeParams {
+    pub fn new(p: ModeParams<T>) -> Result<Self, ConfigError> {
+        let ModeParams {
             dt_s,
             exit_rate_rad_s,
             enter_rate_rad_s,
@@ -288,7 +288,7 @@ impl<T: Real> ModeConfig<T> {
     ///
     /// ```
     /// # use adcs_core::modes::{ModeConfig, ModeParams};
-    /// let cfg = ModeConfig::new(&ModeParams { dt_s: 0.1_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
+    /// let cfg = ModeConfig::new(ModeParams { dt_s: 0.1_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
     /// assert!(cfg.with_pointing_axis(nalgebra::Vector3::z()).is_ok());
     /// assert!(cfg.with_pointing_axis(nalgebra::Vector3::new(0.0, 0.0, 2.0)).is_err());
     /// ```
@@ -310,7 +310,7 @@ impl<T: Real> ModeConfig<T> {
     ///
     /// ```
     /// # use adcs_core::modes::{ModeConfig, ModeParams};
-    /// let cfg = ModeConfig::new(&ModeParams { dt_s: 0.5_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
+    /// let cfg = ModeConfig::new(ModeParams { dt_s: 0.5_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 30.0, tumble_s: 5.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 60.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
     /// assert_eq!(cfg.calm_steps(), 60);
     /// ```
     pub fn calm_steps(&self) -> u32 {
@@ -552,7 +552,7 @@ fn count(c: &mut u32, cond: bool) -> u32 {
 /// ```
 /// use adcs_core::modes::{step, Mode, ModeConfig, ModeInput, ModeParams, ModeState};
 /// use nalgebra::Vector3;
-/// let cfg = ModeConfig::new(&ModeParams { dt_s: 1.0_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 3.0, tumble_s: 3.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 3.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
+/// let cfg = ModeConfig::new(ModeParams { dt_s: 1.0_f64, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 3.0, tumble_s: 3.0, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 3.0, fault_s: 2.0, recover_s: 0.0 }).unwrap();
 /// let mut st = ModeState::default();
 /// let calm = ModeInput::nominal(Vector3::new(0.0, 0.0, 0.001), Vector3::x());
 /// let modes: Vec<Mode> = (0..4).map(|_| step(&cfg, &mut st, &calm).mode).collect();
@@ -685,7 +685,7 @@ mod tests {
 
     fn cfg() -> ModeConfig<f64> {
         // dt 1 s; rates 0.01/0.03 rad/s; calm 5 s, tumble 3 s; Sun 10°/30°, 4 s; fault 2 s; no auto-recovery.
-        ModeConfig::new(&ModeParams {
+        ModeConfig::new(ModeParams {
             dt_s: 1.0,
             exit_rate_rad_s: 0.01,
             enter_rate_rad_s: 0.03,
@@ -827,7 +827,7 @@ mod tests {
 
     #[test]
     fn auto_recovery_when_configured() {
-        let c = ModeConfig::new(&ModeParams {
+        let c = ModeConfig::new(ModeParams {
             dt_s: 1.0,
             exit_rate_rad_s: 0.01,
             enter_rate_rad_s: 0.03,
@@ -939,7 +939,7 @@ mod tests {
     fn f32_and_f64_agree_on_a_sequence() {
         // Thresholds in f32 and f64 give the same modes for inputs away from the thresholds.
         let c64 = cfg();
-        let c32 = ModeConfig::new(&ModeParams {
+        let c32 = ModeConfig::new(ModeParams {
             dt_s: 1.0_f32,
             exit_rate_rad_s: 0.01,
             enter_rate_rad_s: 0.03,
@@ -989,7 +989,7 @@ mod tests {
             w in (any_f32(), any_f32(), any_f32()), s in (any_f32(), any_f32(), any_f32()),
             flags in any::<[bool; 7]>(), cmd in command(), start in 0u8..5, counters in any::<(u32, u32, u32)>(),
         ) {
-            let c = ModeConfig::new(&ModeParams { dt_s: 0.1_f32, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 1.0, tumble_s: 0.5, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 1.0, fault_s: 0.3, recover_s: 2.0 }).unwrap();
+            let c = ModeConfig::new(ModeParams { dt_s: 0.1_f32, exit_rate_rad_s: 0.01, enter_rate_rad_s: 0.03, calm_s: 1.0, tumble_s: 0.5, acquire_angle_rad: 0.2, lost_angle_rad: 0.5, acquire_s: 1.0, fault_s: 0.3, recover_s: 2.0 }).unwrap();
             let mut st = ModeState { mode: Mode::from_u8(start).unwrap(), condition_steps: counters.0,
                 tumble_steps: counters.1, fault_steps: counters.2, ..ModeState::default() };
             let inp = ModeInput { omega_ib_b: Vector3::new(w.0, w.1, w.2), rate_valid: flags[0],

@@ -505,7 +505,7 @@ const MODE_COMMANDS: [ModeCommand; 3] = [
 
 /// `modes::step` (10 Hz; rates 0.01/0.03 rad/s, calm 5 s, tumble 3 s, Sun 10°/30° for 4 s, faults 2 s).
 pub fn modes<T: Scalar>() -> Stats {
-    let Ok(cfg) = ModeConfig::new(&ModeParams {
+    let Ok(cfg) = ModeConfig::new(ModeParams {
         dt_s: T::lit(0.1),
         exit_rate_rad_s: T::lit(0.01),
         enter_rate_rad_s: T::lit(0.03),
@@ -689,7 +689,7 @@ fn replan_setup<T: Scalar>() -> Option<(
         hold,
         max_torque_b_nm: Vector3::repeat(T::lit(2e-4)),
     };
-    let cfg = replan::ReplanConfig::new(&params).ok()?;
+    let cfg = replan::ReplanConfig::new(params).ok()?;
     // The program of the first segment, planned from row 0 (not timed).
     let &[w, x, y, z, wx, wy, wz] = T::pick(&li::REPLAN).first()?;
     let mut state = replan::ReplanState::default();

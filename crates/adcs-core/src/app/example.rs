@@ -48,7 +48,7 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
         bdot::BdotConfig::new(gain, alloc, bdot::DifferentiatorConfig::new(dt, l(1.0), 3)?)?;
     let spin =
         SafeSunSpinConfig::new(j, safe_sun_spin::Axis::Z, l(0.035), l(5e-3), l(2e-3), alloc)?;
-    let modes = ModeConfig::new(&ModeParams {
+    let modes = ModeConfig::new(ModeParams {
         dt_s: dt,
         exit_rate_rad_s: l(0.0175),
         enter_rate_rad_s: l(0.05),

@@ -123,12 +123,12 @@ impl<T: Real> ReplanConfig<T> {
     ///     dynamics: InverseDynamicsConfig::new(j, 1.13e-3).unwrap(), hold,
     ///     max_torque_b_nm: Vector3::repeat(2e-4),
     /// };
-    /// assert!(ReplanConfig::new(&p).is_ok());
+    /// assert!(ReplanConfig::new(p).is_ok());
     /// p.n_skv = 0;
-    /// assert!(ReplanConfig::new(&p).is_err());
+    /// assert!(ReplanConfig::new(p).is_err());
     /// ```
-    pub fn new(params: &ReplanParams<T>) -> Result<Self, ConfigError> {
-        let mut p = *params;
+    pub fn new(params: ReplanParams<T>) -> Result<Self, ConfigError> {
+        let mut p = params;
         if !(1..=100_000).contains(&p.n_skv) {
             return Err(ConfigError::OutOfRange {
                 field: "n_skv",
@@ -176,10 +176,12 @@ impl<T: Real> ReplanConfig<T> {
     /// # let g = PdGains { kp: j, kd: j };
     /// # let hold = TrackingConfig::new(Matrix3::identity(), g, j, 0.5).unwrap();
     /// # let p = ReplanParams { variant: ReplanVariant::LocalTime, start_acceleration: StartAcceleration::Zero,
-    /// #   n_skv: 4, duration_s: 10.0, dt_s: 0.5, target: BoundaryState::at_rest(UnitQuaternion::identity()),
+    /// #   n_skv: 40, duration_s: 100.0, dt_s: 0.5, target: BoundaryState::at_rest(UnitQuaternion::identity()),
     /// #   handover_remaining_s: 0.0, dynamics: InverseDynamicsConfig::new(j, 0.0).unwrap(), hold,
     /// #   max_torque_b_nm: j };
-    /// assert_eq!(ReplanConfig::new(&p).unwrap().params().n_skv, 4);
+    /// // Seed A's variant 1 re-plans n_skv = 40 times (DIGEST, re-planning): a 100 s manoeuvre is
+    /// // re-planned every T / n_skv = 2.5 s, five cycles of 0.5 s.
+    /// assert_eq!(ReplanConfig::new(p).unwrap().segment_s(), 2.5);
     /// ```
     pub fn params(&self) -> &ReplanParams<T> {
         &self.p
@@ -200,7 +202,7 @@ impl<T: Real> ReplanConfig<T> {
     /// #   n_skv: 4, duration_s: 10.0, dt_s: 0.5, target: BoundaryState::at_rest(UnitQuaternion::identity()),
     /// #   handover_remaining_s: 0.0, dynamics: InverseDynamicsConfig::new(j, 0.0).unwrap(), hold,
     /// #   max_torque_b_nm: j };
-    /// assert_eq!(ReplanConfig::new(&p).unwrap().segment_s(), 2.5);
+    /// assert_eq!(ReplanConfig::new(p).unwrap().segment_s(), 2.5);
     /// ```
     pub fn segment_s(&self) -> T {
         self.segment_s
@@ -307,7 +309,7 @@ pub struct ReplanOutput<T: Real> {
 /// let j = Vector3::new(0.005_f64, 0.025, 0.025);
 /// let g = PdGains::design(&j, &Vector3::repeat(0.1), &Vector3::repeat(0.9)).unwrap();
 /// let lim = Vector3::repeat(2e-4);
-/// let cfg = ReplanConfig::new(&ReplanParams {
+/// let cfg = ReplanConfig::new(ReplanParams {
 ///     variant: ReplanVariant::LocalTime, start_acceleration: StartAcceleration::PreviousProgram,
 ///     n_skv: 40, duration_s: 300.0, dt_s: 0.1,
 ///     target: BoundaryState::at_rest(quat::elementary_y(1.0)), handover_remaining_s: 0.0,
@@ -565,13 +567,13 @@ mod tests {
         let mut p = base;
         p.dt_s = 10.0; // > 300/40
         assert!(matches!(
-            ReplanConfig::new(&p),
+            ReplanConfig::new(p),
             Err(ConfigError::Inconsistent(_))
         ));
         let mut p = base;
         p.handover_remaining_s = 300.0;
         assert!(matches!(
-            ReplanConfig::new(&p),
+            ReplanConfig::new(p),
             Err(ConfigError::OutOfRange {
                 field: "handover_remaining_s",
                 ..
@@ -579,14 +581,14 @@ mod tests {
         ));
         let mut p = base;
         p.target.q_ob = UnitQuaternion::new_unchecked(Quaternion::new(2.0, 0.0, 0.0, 0.0));
-        assert!(ReplanConfig::new(&p).is_err());
+        assert!(ReplanConfig::new(p).is_err());
         let mut p = base;
         p.max_torque_b_nm.z = 0.0;
-        assert!(ReplanConfig::new(&p).is_err());
+        assert!(ReplanConfig::new(p).is_err());
         let mut p = base;
         p.duration_s = f64::NAN;
         assert_eq!(
-            ReplanConfig::new(&p),
+            ReplanConfig::new(p),
             Err(ConfigError::NonFinite("duration_s"))
         );
         let mut p = base;
@@ -600,7 +602,7 @@ mod tests {
             0.2,
         )
         .unwrap();
-        assert!(ReplanConfig::new(&p).is_err());
+        assert!(ReplanConfig::new(p).is_err());
     }
 
     #[test]
@@ -613,7 +615,7 @@ mod tests {
             4,
         );
         p.handover_remaining_s = 80.0;
-        let cfg = ReplanConfig::new(&p).unwrap();
+        let cfg = ReplanConfig::new(p).unwrap();
         let mut st = ReplanState::default();
         let mut inp = ReplanInput::new(q10a(), orbit_rate_b(&q10a(), 1.13e-3));
         let mut replans = [0u32; 8];
@@ -646,7 +648,7 @@ mod tests {
         // 300: the jump is no larger than twice the ordinary one-step change just before. Variant 1 with
         // ω̇⁰ = 0 drops the J·ω̇_p part: its jump is more than ten times the ordinary change.
         let jumps = |variant, acc| {
-            let cfg = ReplanConfig::new(&params::<f64>(variant, acc, 10)).unwrap();
+            let cfg = ReplanConfig::new(params::<f64>(variant, acc, 10)).unwrap();
             let mut st = ReplanState::default();
             let mut inp = ReplanInput::new(q10a(), orbit_rate_b(&q10a(), 1.13e-3));
             let mut hist = [Vector3::zeros(); 3];
@@ -668,7 +670,7 @@ mod tests {
     fn perfect_execution_reaches_target_open_loop() {
         // Closed numerically with a crude kinematic check: the program (n = 1, open loop) ends at q_k
         // (Φ < 1e-9 rad at t = T) and the hold afterwards outputs only the small regulation torque.
-        let cfg = ReplanConfig::new(&params::<f64>(
+        let cfg = ReplanConfig::new(params::<f64>(
             ReplanVariant::LocalTime,
             StartAcceleration::Zero,
             1,
@@ -687,7 +689,7 @@ mod tests {
 
     #[test]
     fn invalid_estimates() {
-        let cfg = ReplanConfig::new(&params::<f32>(
+        let cfg = ReplanConfig::new(params::<f32>(
             ReplanVariant::LocalTime,
             StartAcceleration::Zero,
             40,
@@ -730,7 +732,7 @@ mod tests {
         // A 1e-7 N·m limit is far below the programme torque (~3e-6): saturated, within the box, parallel
         // to the unsaturated torque (cosine > 1 − 1e-12).
         let mut p = params::<f64>(ReplanVariant::LocalTime, StartAcceleration::Zero, 40);
-        let free = ReplanConfig::new(&p).unwrap();
+        let free = ReplanConfig::new(p).unwrap();
         p.max_torque_b_nm = Vector3::repeat(1e-7);
         p.hold = TrackingConfig::new(
             Matrix3::from_diagonal(&Vector3::new(0.005, 0.025, 0.025)),
@@ -742,7 +744,7 @@ mod tests {
             0.1,
         )
         .unwrap();
-        let tight = ReplanConfig::new(&p).unwrap();
+        let tight = ReplanConfig::new(p).unwrap();
         let inp = ReplanInput::new(q10a(), Vector3::zeros());
         let (mut s1, mut s2) = (ReplanState::default(), ReplanState::default());
         for _ in 0..50 {
@@ -763,7 +765,7 @@ mod tests {
         // is restoring (negative x component, magnitude ≈ k_p sin(1°) = 2 J ω_n² sin 1° ≈ 1.7e-6 N·m ±10%).
         let mut p = params::<f64>(ReplanVariant::LocalTime, StartAcceleration::Zero, 40);
         p.handover_remaining_s = 299.0;
-        let cfg = ReplanConfig::new(&p).unwrap();
+        let cfg = ReplanConfig::new(p).unwrap();
         let mut st = ReplanState {
             step: 3000,
             ..ReplanState::default()
@@ -781,13 +783,13 @@ mod tests {
     fn f32_matches_f64() {
         // Same inputs, f32 vs f64 guidance: torque within 1e-4 relative over the first segment
         // (f32 rounding of coefficients and of the inverse dynamics).
-        let c64 = ReplanConfig::new(&params::<f64>(
+        let c64 = ReplanConfig::new(params::<f64>(
             ReplanVariant::LocalTime,
             StartAcceleration::PreviousProgram,
             40,
         ))
         .unwrap();
-        let c32 = ReplanConfig::new(&params::<f32>(
+        let c32 = ReplanConfig::new(params::<f32>(
             ReplanVariant::LocalTime,
             StartAcceleration::PreviousProgram,
             40,
@@ -832,7 +834,7 @@ mod tests {
                                                flags in any::<(bool, bool)>()) {
             let f = |k: usize| f32::from_bits(bits.get(k).copied().unwrap_or(0));
             for variant in [ReplanVariant::LocalTime, ReplanVariant::AbsoluteTime] {
-                let cfg = ReplanConfig::new(&params::<f32>(variant, StartAcceleration::PreviousProgram, 40)).unwrap();
+                let cfg = ReplanConfig::new(params::<f32>(variant, StartAcceleration::PreviousProgram, 40)).unwrap();
                 let model = GgAeroModel::new(Vector3::new(0.005_f32, 0.025, 0.025), 1.13e-3, 1.9e-6, 3.0, 3.0,
                                              Vector3::new(-0.01, 0.002, 0.003)).unwrap();
                 let mut st = ReplanState { step: steps, ..ReplanState::default() };

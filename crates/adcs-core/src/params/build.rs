@@ -229,7 +229,7 @@ impl ParamTable {
                 (SunPointingLaw::SeedB, Some(c))
             }
         };
-        let modes = ModeConfig::new(&ModeParams {
+        let modes = ModeConfig::new(ModeParams {
             dt_s: dt_t,
             exit_rate_rad_s: x(P::DetumbleExitRadS),
             enter_rate_rad_s: x(P::DetumbleEnterRadS),
@@ -272,7 +272,7 @@ impl ParamTable {
                 replan::ReplanVariant::LocalTime
             };
             Some(
-                replan::ReplanConfig::new(&replan::ReplanParams {
+                replan::ReplanConfig::new(replan::ReplanParams {
                     variant,
                     start_acceleration: replan::StartAcceleration::PreviousProgram,
                     n_skv: self.count(P::ReplanNSkv),
