@@ -23,8 +23,13 @@ use nalgebra::Vector3;
 /// ```
 /// use adcs_core::actuation::dipole::DipoleConfig;
 /// use nalgebra::Vector3;
-/// let cfg = DipoleConfig::new(Vector3::repeat(0.2_f32), 1e-7).unwrap();
-/// assert_eq!(cfg.max_dipole_b_am2().x, 0.2);
+/// use adcs_core::actuation::{dipole::allocate, MagSample};
+/// let cfg = DipoleConfig::new(Vector3::repeat(0.2_f64), 1e-7).unwrap();
+/// // The minimum-norm dipole m = B × τ / |B|² (τ ⟂ B): B = 20 µT along z, τ = 1 µN·m along x gives
+/// // m = (0, 2e-11, 0) / 4e-10 = (0, 0.05, 0) A·m², within the 0.2 A·m² limits.
+/// let mag = MagSample { b_field_b_t: Vector3::new(0.0, 0.0, 2e-5), valid: true };
+/// let m = allocate(&cfg, &Vector3::new(1e-6, 0.0, 0.0), &mag).dipole_b_am2;
+/// assert!((m - Vector3::new(0.0, 0.05, 0.0)).norm() < 1e-15); // a few roundings of 0.05
 /// assert!(DipoleConfig::new(Vector3::repeat(0.2_f32), 0.0).is_err());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,8 +63,14 @@ impl<T: Real> DipoleConfig<T> {
     ///
     /// ```
     /// # use adcs_core::actuation::dipole::DipoleConfig;
-    /// let cfg = DipoleConfig::new(nalgebra::Vector3::new(0.1_f64, 0.2, 0.3), 1e-7).unwrap();
-    /// assert_eq!(cfg.max_dipole_b_am2().z, 0.3);
+    /// # use adcs_core::actuation::{dipole::allocate, MagSample};
+    /// # use nalgebra::Vector3;
+    /// let cfg = DipoleConfig::new(Vector3::new(0.1_f64, 0.2, 0.3), 1e-7).unwrap();
+    /// // A demand 100 times what the rods make (m = B × τ / |B|² = (0, 5, 0) A·m²) is scaled into the
+    /// // box, direction kept: y at its 0.2 A·m² limit.
+    /// let mag = MagSample { b_field_b_t: Vector3::new(0.0, 0.0, 2e-5), valid: true };
+    /// let m = allocate(&cfg, &Vector3::new(1e-4, 0.0, 0.0), &mag).dipole_b_am2;
+    /// assert!((m - Vector3::new(0.0, 0.2, 0.0)).norm() < 1e-15);
     /// ```
     pub fn max_dipole_b_am2(&self) -> Vector3<T> {
         self.max_dipole_b_am2
@@ -69,8 +80,13 @@ impl<T: Real> DipoleConfig<T> {
     ///
     /// ```
     /// # use adcs_core::actuation::dipole::DipoleConfig;
-    /// let cfg = DipoleConfig::new(nalgebra::Vector3::repeat(0.1_f64), 1e-7).unwrap();
-    /// assert_eq!(cfg.min_field_t(), 1e-7);
+    /// # use adcs_core::actuation::{dipole::field_norm2, MagSample};
+    /// # use adcs_core::control::Status;
+    /// # use nalgebra::Vector3;
+    /// let cfg = DipoleConfig::new(Vector3::repeat(0.1_f64), 1e-7).unwrap();
+    /// // 50 nT, far below low Earth orbit's ≥ 20 µT: too weak to allocate against.
+    /// let weak = MagSample { b_field_b_t: Vector3::new(5e-8, 0.0, 0.0), valid: true };
+    /// assert_eq!(field_norm2(&cfg, &weak), Err(Status::FIELD_WEAK));
     /// ```
     pub fn min_field_t(&self) -> T {
         self.min_field_t
