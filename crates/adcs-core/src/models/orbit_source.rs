@@ -127,15 +127,16 @@ fn parse_assumed_decimal_exp(s: &[u8]) -> Option<f64> {
         return None;
     }
     let (mant_part, exp_part) = s.split_at_checked(s.len().saturating_sub(2))?;
-    let exp_negative = match exp_part.first() {
-        Some(b'-') => true,
-        Some(b'+') | Some(b' ') => false,
+    let exp_sign = match exp_part.first() {
+        Some(b'-') => -1,
+        Some(b'+') | Some(b' ') => 1,
         // The exponent always carries a sign ("00000-0"); anything else is malformed.
         _ => return None,
     };
-    // A non-negative i32: its negation cannot wrap.
-    let e = i32::try_from(parse_uint(exp_part.get(1..)?)?).ok()?;
-    let e = if exp_negative { e.wrapping_neg() } else { e };
+    // A non-negative i32 times ±1: the product cannot wrap.
+    let e = i32::try_from(parse_uint(exp_part.get(1..)?)?)
+        .ok()?
+        .wrapping_mul(exp_sign);
     let (neg, digits) = match mant_part.first() {
         Some(b'-') => (true, mant_part.get(1..)?),
         Some(b'+') | Some(b' ') => (false, mant_part.get(1..)?),
