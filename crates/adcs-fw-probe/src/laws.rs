@@ -1099,7 +1099,7 @@ pub fn flight_main() -> u32 {
         let mut input = core::hint::black_box(*nominal);
         input.epoch = input.epoch.add_ns(i64::from(k) * 100_000_000);
         // The orbit source: SGP4 in TEME, rotated to J2000, as the application's position input.
-        if let Some((r, v)) = flight_orbit(&orbit, input.epoch) {
+        if let Some((r, v)) = flight_orbit(orbit, input.epoch) {
             input.r_i_m = Some(r);
             input.v_i_m_s = Some(v);
         }
