@@ -82,10 +82,12 @@ impl<T: Real> RodConfig<T> {
     /// Maximum currents, A.
     ///
     /// ```
-    /// # use adcs_core::actuation::rod_drive::RodConfig;
+    /// # use adcs_core::actuation::rod_drive::{drive, RodConfig};
     /// # use nalgebra::Vector3;
     /// let cfg = RodConfig::new(Vector3::repeat(1.0_f64), Vector3::repeat(0.5)).unwrap();
-    /// assert_eq!(cfg.max_current_a().y, 0.5);
+    /// // i = m / g: 0.25 A·m² on a 1 A·m²/A rod is 0.25 A, half of the 0.5 A maximum (duty 0.5).
+    /// let c = drive(&cfg, &Vector3::new(0.0, 0.25, 0.0), [false; 3]);
+    /// assert_eq!((c.current_a.y, c.duty.y), (0.25, 0.5));
     /// ```
     pub fn max_current_a(&self) -> Vector3<T> {
         self.max_current_a
