@@ -505,7 +505,7 @@ const MODE_COMMANDS: [ModeCommand; 3] = [
 
 /// `modes::step` (10 Hz; rates 0.01/0.03 rad/s, calm 5 s, tumble 3 s, Sun 10°/30° for 4 s, faults 2 s).
 pub fn modes<T: Scalar>() -> Stats {
-    let Ok(cfg) = ModeConfig::new(&ModeParams {
+    let Ok(cfg) = ModeConfig::new(ModeParams {
         dt_s: T::lit(0.1),
         exit_rate_rad_s: T::lit(0.01),
         enter_rate_rad_s: T::lit(0.03),
@@ -689,7 +689,7 @@ fn replan_setup<T: Scalar>() -> Option<(
         hold,
         max_torque_b_nm: Vector3::repeat(T::lit(2e-4)),
     };
-    let cfg = replan::ReplanConfig::new(&params).ok()?;
+    let cfg = replan::ReplanConfig::new(params).ok()?;
     // The program of the first segment, planned from row 0 (not timed).
     let &[w, x, y, z, wx, wy, wz] = T::pick(&li::REPLAN).first()?;
     let mut state = replan::ReplanState::default();
@@ -1099,7 +1099,7 @@ pub fn flight_main() -> u32 {
         let mut input = core::hint::black_box(*nominal);
         input.epoch = input.epoch.add_ns(i64::from(k) * 100_000_000);
         // The orbit source: SGP4 in TEME, rotated to J2000, as the application's position input.
-        if let Some((r, v)) = flight_orbit(&orbit, input.epoch) {
+        if let Some((r, v)) = flight_orbit(orbit, input.epoch) {
             input.r_i_m = Some(r);
             input.v_i_m_s = Some(v);
         }
@@ -1226,6 +1226,11 @@ fn cycle_setup<T: Scalar>() -> Option<(
     Some((cfg, st, input, gyro_pointing, gyro_tumble))
 }
 
+/// The flight parameters of the `ops` image, in flash: that image configures the cycle through the
+/// validated table at boot, as a flight application does (`examples/flight_app.rs` likewise).
+#[cfg(feature = "ops")]
+static PARAMS: adcs_core::params::ParamTable = adcs_core::params::ParamTable::DEFAULT;
+
 /// Configuration, nominal input (measurements consistent with the onboard models) and the gyro readings
 /// while pointing and while tumbling, for [`cycle_setup`] and [`flight_init`].
 #[allow(clippy::type_complexity)]
@@ -1236,6 +1241,12 @@ fn cycle_inputs<T: Scalar>() -> Option<(
     Vector3<T>,
 )> {
     use adcs_core::app;
+    // The operations image boots as a flight application does, from the validated parameter table;
+    // the memory-budget image and the timing probe take the same parameters built directly (the table's
+    // boot code is outside the flash budget: see crates/adcs-fw-probe/README.md).
+    #[cfg(feature = "ops")]
+    let cfg = PARAMS.fsw_config::<T>().ok()?;
+    #[cfg(not(feature = "ops"))]
     let cfg = app::FswConfig::new(app::example_params::<T>().ok()?).ok()?;
     let epoch = Epoch::from_seconds_since_j2000_utc(7.5e8).ok()?;
     let r_i: Vector3<T> = lit3(6.8e6, 0.0, 0.0);

@@ -147,7 +147,11 @@ impl ParamTable {
         let x = |p: P| vals.get(p as usize).copied().unwrap_or_else(T::zero);
         let x3 = |p: P| {
             let i = p as usize;
-            let g = |k: usize| vals.get(i + k).copied().unwrap_or_else(T::zero);
+            let g = |k: usize| {
+                vals.get(i.saturating_add(k))
+                    .copied()
+                    .unwrap_or_else(T::zero)
+            };
             Vector3::new(g(0), g(1), g(2))
         };
         let dt = self.v(P::CycleDtS);
@@ -225,7 +229,7 @@ impl ParamTable {
                 (SunPointingLaw::SeedB, Some(c))
             }
         };
-        let modes = ModeConfig::new(&ModeParams {
+        let modes = ModeConfig::new(ModeParams {
             dt_s: dt_t,
             exit_rate_rad_s: x(P::DetumbleExitRadS),
             enter_rate_rad_s: x(P::DetumbleEnterRadS),
@@ -268,7 +272,7 @@ impl ParamTable {
                 replan::ReplanVariant::LocalTime
             };
             Some(
-                replan::ReplanConfig::new(&replan::ReplanParams {
+                replan::ReplanConfig::new(replan::ReplanParams {
                     variant,
                     start_acceleration: replan::StartAcceleration::PreviousProgram,
                     n_skv: self.count(P::ReplanNSkv),
