@@ -35,7 +35,8 @@ STRUCTS = [("Scenario", "top level (no table header)"), ("OrbitSpec", "[orbit]")
            ("ActuatorsSpec", "[actuators]"), ("FswSpec", "[fsw]"), ("LogSpec", "[log]"),
            ("DispersionSpec", "[dispersions]")]
 TYPES = {"String": "string", "f64": "number", "u64": "integer", "u32": "integer", "usize": "integer",
-         "bool": "boolean", "[f64; 3]": "3 numbers", "[f64; 4]": "4 numbers", "Vec<String>": "list of strings"}
+         "bool": "boolean", "[f64; 3]": "3 numbers", "[f64; 4]": "4 numbers", "Vec<String>": "list of strings",
+         "Vec<f64>": "list of numbers"}
 
 lines = ["# Scenario file format", "",
          "A scenario is one TOML file (see [`scenarios/`](../scenarios) for the four shipped ones). Unknown keys are",

@@ -22,6 +22,7 @@ mod scenario_format_doc;
 mod seed_a_angles;
 mod seed_a_dominance;
 mod seed_a_equilibria;
+mod seed_a_fourier_flight;
 mod seed_a_fourier_optimal;
 mod seed_a_identification;
 mod seed_a_probabilistic;

@@ -10,6 +10,7 @@ pub mod frames;
 pub mod fsw;
 pub mod fsw_bench;
 mod fsw_law;
+pub mod fsw_program;
 pub mod guard;
 pub mod initial;
 pub mod log;

@@ -231,6 +231,9 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
             let n_orb = Initial::from_scenario(sc)?.n_orb;
             crate::pil::flight_software(sc, &crate::pil::FswChoice::Qemu, n_orb)?
         }
+        FswKind::Builtin if sc.fsw.program == crate::scenario::FswProgram::Fourier => {
+            Box::new(crate::fsw_program::fourier_fsw(sc)?)
+        }
         FswKind::Builtin => Box::new(BuiltinFsw::new(sc, Initial::from_scenario(sc)?.n_orb)?),
         FswKind::None => Box::new(crate::fsw_bench::NoFsw),
         FswKind::TruthBdot => Box::new(crate::fsw_bench::TruthBdot::new(sc)),

@@ -7,8 +7,8 @@
 
 use super::load::{ScenarioError, Source};
 use super::schema::{
-    AeroModel, AtmosphereModel, BodyAxis, FieldModel, FlightScalar, FswKind, Scenario,
-    SensorFailure, SunModel, parse_epoch,
+    AeroModel, AtmosphereModel, BodyAxis, FieldModel, FlightScalar, FswKind, FswProgram, FswTarget,
+    Scenario, SensorFailure, SunModel, parse_epoch,
 };
 use crate::run::{RunError, fsw_params, initial_orbit};
 use crate::time::Epoch as SimEpoch;
@@ -569,6 +569,9 @@ impl Scenario {
         if let Some(l) = self.actuators.torque_limit_nm {
             c.range_all("actuators.torque_limit_nm", &l, 1e-9, 10.0);
         }
+        if f.program == FswProgram::Fourier {
+            self.check_fourier_program(&mut c);
+        }
         c.positive("log.rate_hz", self.log.rate_hz, f.rate_hz.max(0.01));
         let d = &self.dispersions;
         c.range(
@@ -742,6 +745,81 @@ fn flight_config<T: Real>(sc: &Scenario, n_orb: f64) -> Result<(), RunError> {
         source,
     })?;
     Ok(())
+}
+
+/// Most harmonics of `fsw.fourier_coefficients_nm` (the flight evaluator's
+/// [`crate::analysis::fourier_optimal::MAX_TERMS`]).
+const MAX_FOURIER_TERMS: usize = crate::analysis::fourier_optimal::MAX_TERMS;
+
+impl Scenario {
+    /// `fsw.program = "fourier"`: the program's keys, its on-board model and what it needs to fly.
+    fn check_fourier_program(&self, c: &mut Checker<'_>) {
+        let f = &self.fsw;
+        let n = f.fourier_coefficients_nm.len();
+        if n < 9 || n % 6 != 3 || n > 3 * (1 + 2 * MAX_FOURIER_TERMS) {
+            c.fail(
+                "fsw.fourier_coefficients_nm",
+                format!(
+                    "{n} numbers; allowed 3(1 + 2m) numbers with 1 <= m <= {MAX_FOURIER_TERMS} \
+                     ([a0, A1, B1, ..., Am, Bm], each an x y z triple, N·m)"
+                ),
+            );
+        }
+        c.range_all(
+            "fsw.fourier_coefficients_nm",
+            &f.fourier_coefficients_nm,
+            -10.0,
+            10.0,
+        );
+        match f.fourier_q0_ob_wxyz {
+            Some(q) => c.quaternion("fsw.fourier_q0_ob_wxyz", &q),
+            None => c.fail(
+                "fsw.fourier_q0_ob_wxyz",
+                "required with fsw.program = \"fourier\" (the program's planned start attitude)",
+            ),
+        }
+        if f.target_q_ob_wxyz.is_none() {
+            c.fail(
+                "fsw.target_q_ob_wxyz",
+                "required with fsw.program = \"fourier\" (the program's target)",
+            );
+        }
+        if f.target != FswTarget::Host || f.kind != FswKind::Builtin {
+            c.fail(
+                "fsw.program",
+                "\"fourier\" flies on the host around the built-in cycle: fsw.kind = \"builtin\", \
+                 fsw.target = \"host\"",
+            );
+        }
+        let cycle_s = 1.0 / f.rate_hz;
+        c.range(
+            "fsw.fourier_dt_s",
+            f.fourier_dt_s,
+            cycle_s,
+            f.manoeuvre_s / 10.0,
+        );
+        let k = f.fourier_dt_s / cycle_s;
+        if k.is_finite() && (k - k.round()).abs() > 1e-9 * k.max(1.0) {
+            c.fail(
+                "fsw.fourier_dt_s",
+                format!(
+                    "{} s is not a whole multiple of the cycle period {cycle_s} s (1/fsw.rate_hz)",
+                    f.fourier_dt_s
+                ),
+            );
+        }
+        let lim = self
+            .actuators
+            .torque_limit_nm
+            .map_or(0.0, |l| l.iter().copied().fold(f64::INFINITY, f64::min));
+        c.positive("fsw.fourier_max_torque_nm", f.fourier_max_torque_nm, lim);
+        if let Some(j) = f.model_inertia_kgm2 {
+            c.range_all("fsw.model_inertia_kgm2", &j, 1e-6, 1e4);
+        }
+        if let Some(r) = f.model_cop_offset_b_m {
+            c.range_all("fsw.model_cop_offset_b_m", &r, -10.0, 10.0);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -392,6 +392,36 @@ pub struct FswSpec {
     /// Where the flight software runs: `host` (the `adcs-core` cycle in this process) or `qemu` (the
     /// `crates/adcs-fw` firmware on QEMU's Cortex-M4F, processor in the loop; `fsw.scalar = "f32"`).
     pub target: FswTarget,
+    /// The reorientation program flown in target tracking (with `fsw.target_q_ob_wxyz`): `quintic`
+    /// (the built-in re-planned quintic program, seed A eqs. (7)–(15)) or `fourier` (seed A eq. (18)
+    /// with the coefficients `fsw.fourier_coefficients_nm`, flown by `adcs_sim::fsw_program` around the
+    /// built-in estimator and modes: program torque as feed-forward, the on-board model's trajectory
+    /// under it as reference, quaternion PD feedback on the error; `fsw.target = "host"`).
+    pub program: FswProgram,
+    /// Fourier program (18) as `[a0, A1, B1, ..., Am, Bm]`, each a body (x, y, z) triple, N·m, with
+    /// `an cos(n pi t / t_k + phase_n) = An cos(n pi t / t_k) - Bn sin(n pi t / t_k)`: 3(1 + 2m) finite
+    /// numbers, 1 <= m <= 12 (the optimiser's vector, `adcs_sim::analysis::fourier_optimal`); its
+    /// manoeuvre time t_k is `fsw.manoeuvre_s`.
+    pub fourier_coefficients_nm: Vec<f64>,
+    /// Attitude the Fourier program was planned from, body -> trajectory frame, wxyz, at rest relative
+    /// to that frame: the start of the on-board reference trajectory (required with `program = "fourier"`).
+    #[serde(deserialize_with = "exact_opt")]
+    pub fourier_q0_ob_wxyz: Option<[f64; 4]>,
+    /// Hold step of the Fourier program, s (the optimiser's `dt_s`): the series is evaluated at multiples
+    /// of it and held; a whole multiple of the cycle period `1/fsw.rate_hz`, at most `manoeuvre_s / 10`.
+    pub fourier_dt_s: f64,
+    /// Per-axis saturation of the Fourier program's torque, N·m (the optimiser's `M_lim`), in
+    /// (0, the actuator's `actuators.torque_limit_nm`].
+    pub fourier_max_torque_nm: f64,
+    /// On-board model inertia (principal, x y z), kg·m², of the Fourier program's reference trajectory
+    /// and feedback (optional; default `spacecraft.inertia_kgm2`, the truth): a model differing from
+    /// the truth, e.g. before identification (`adcs_sim::analysis::flight_model`).
+    #[serde(deserialize_with = "exact_opt")]
+    pub model_inertia_kgm2: Option<[f64; 3]>,
+    /// On-board model centre of pressure relative to the centre of mass, body, m, of the same model's
+    /// aerodynamic torque (optional; default `spacecraft.cop_offset_b_m`, the truth).
+    #[serde(deserialize_with = "exact_opt")]
+    pub model_cop_offset_b_m: Option<[f64; 3]>,
 }
 
 impl Default for FswSpec {
@@ -420,6 +450,13 @@ impl Default for FswSpec {
             mag_monitor: true,
             gyro_monitor: true,
             target: FswTarget::Host,
+            program: FswProgram::Quintic,
+            fourier_coefficients_nm: Vec::new(),
+            fourier_q0_ob_wxyz: None,
+            fourier_dt_s: 0.5,
+            fourier_max_torque_nm: 3.5e-6,
+            model_inertia_kgm2: None,
+            model_cop_offset_b_m: None,
         }
     }
 }
@@ -762,6 +799,16 @@ impl SunPointingLawSpec {
         matches!(self, Self::SeedB9 | Self::SeedB10)
     }
 }
+
+string_enum!(
+    /// The reorientation program of target tracking (`fsw.program`).
+    FswProgram, default Quintic, {
+        /// The built-in re-planned quintic program.
+        Quintic = "quintic",
+        /// Seed A's Fourier program (18) with feedback (`adcs_sim::fsw_program`).
+        Fourier = "fourier",
+    }
+);
 
 #[cfg(test)]
 mod tests {
