@@ -5,8 +5,21 @@
 # sensor) and prints the per-group summary that docs/seed-a-identification.md quotes.
 #
 #   scripts/seed_a_identification.sh [N]        (default N = 10)
+#
+# With --loop instead: the loop closed (tests/tests/seed_a_identification_loop.rs, release): the seed A
+# 3U of scenarios/reorientation-3u-fourier.toml with a wrong on-board model, identified from a passive
+# phase, re-planned and flown again; prints both flights (wrong and identified model) and writes the
+# output to docs/seed_a_identification_loop.txt.
+#
+#   scripts/seed_a_identification.sh --loop
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--loop" ]; then
+    export CARGO_PROFILE_DEV_DEBUG=line-tables-only
+    cargo test --release -q -p adcs-validation --test validation seed_a_identification_loop -- \
+        --ignored --nocapture --test-threads 1 2>&1 | grep -v '^$' | tee docs/seed_a_identification_loop.txt
+    exit "${PIPESTATUS[0]}"
+fi
 n="${1:-10}"
 out=docs/seed_a_identification_mc.csv
 cargo run --release -q -p adcs-validation --example seed_a_identification_mc -- \

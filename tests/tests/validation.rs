@@ -25,6 +25,7 @@ mod seed_a_equilibria;
 mod seed_a_fourier_flight;
 mod seed_a_fourier_optimal;
 mod seed_a_identification;
+mod seed_a_identification_loop;
 mod seed_a_probabilistic;
 mod seed_a_reorientation;
 mod seed_a_resonance;

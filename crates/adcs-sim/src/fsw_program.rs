@@ -26,7 +26,8 @@
 //! * **Other modes** (detumble, safe, Sun pointing): the built-in law's command
 //!   ([`LawCommand::Builtin`]); the program clock starts at the first cycle in target tracking.
 //!
-//! The on-board model's inertia and centre of pressure are `fsw.model_inertia_kgm2` and
+//! The on-board model's inertia is the flight configuration's `spacecraft.inertia_kgm2` (the built-in
+//! cycle's; the truth flies `spacecraft.truth_inertia_kgm2` when set) and its centre of pressure
 //! `fsw.model_cop_offset_b_m` (default: the truth's); [`onboard_problem`] gives the same model as a
 //! [`FourierProblem`], so a program optimised for it is the one the reference follows.
 
@@ -63,7 +64,7 @@ fn config_error(context: &'static str, message: &'static str) -> RunError {
 }
 
 /// The on-board model of a scenario's Fourier program as an optimiser problem: inertia
-/// `fsw.model_inertia_kgm2` (else `spacecraft.inertia_kgm2`), the orbit's mean motion, the box's
+/// `spacecraft.inertia_kgm2` (the flight configuration's), the orbit's mean motion, the box's
 /// aerodynamics (`spacecraft.box_dims_m`; none for another `spacecraft.aero`) with ρ and c₀ of this
 /// module and the centre of pressure `fsw.model_cop_offset_b_m` (else `spacecraft.cop_offset_b_m`),
 /// `fsw.fourier_q0_ob_wxyz` → `fsw.target_q_ob_wxyz` in `fsw.manoeuvre_s`, limit
@@ -86,10 +87,7 @@ pub fn onboard_problem(sc: &Scenario) -> Result<FourierProblem, RunError> {
         _ => (0.0, (1.0, 1.0)),
     };
     Ok(FourierProblem {
-        inertia_kgm2: f
-            .model_inertia_kgm2
-            .unwrap_or(sc.spacecraft.inertia_kgm2)
-            .into(),
+        inertia_kgm2: sc.spacecraft.inertia_kgm2.into(),
         orbit_rate_rad_s: n_orb,
         drag_force_n,
         area_ratios,
@@ -205,7 +203,7 @@ impl FourierLaw {
             p.area_ratios.1,
             p.cop_offset_b_m,
         )
-        .map_err(cfg_err("fsw.model_inertia_kgm2"))?;
+        .map_err(cfg_err("spacecraft.inertia_kgm2"))?;
         let cycle_s = 1.0 / f.rate_hz;
         let max_torque_b_nm: Vector3<f64> = sc
             .actuators
@@ -217,14 +215,14 @@ impl FourierLaw {
             &Vector3::repeat(FEEDBACK_OMEGA_N_RAD_S),
             &Vector3::repeat(FEEDBACK_ZETA),
         )
-        .map_err(cfg_err("fsw.model_inertia_kgm2"))?;
+        .map_err(cfg_err("spacecraft.inertia_kgm2"))?;
         let tracking = TrackingConfig::new(
             Matrix3::from_diagonal(&p.inertia_kgm2),
             gains,
             max_torque_b_nm,
             cycle_s,
         )
-        .map_err(cfg_err("fsw.model_inertia_kgm2"))?
+        .map_err(cfg_err("spacecraft.inertia_kgm2"))?
         .with_gyroscopic(false)
         .with_feedforward(false);
         let model = OnboardModel {

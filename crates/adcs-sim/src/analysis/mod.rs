@@ -27,6 +27,7 @@
 //! * [`least_squares`]: bounded Levenberg–Marquardt with a central-difference Jacobian and covariance.
 //! * [`identification`]: the on-board model `b = [W, U, P, K, Q]` from logged telemetry (A.13, (19)).
 //! * [`identification_study`]: the SamSat-QB50-like study scored against truth.
+//! * [`flight_model`]: the identified model into the flight configuration, the program re-planned.
 
 pub mod differential_evolution;
 pub mod dominance;
@@ -35,6 +36,7 @@ pub mod equilibria_model;
 pub mod equilibria_solver;
 pub mod equilibria_stability;
 pub mod families;
+pub mod flight_model;
 pub mod fourier_optimal;
 pub mod fourier_optimal_polish;
 pub mod frozen_system;

@@ -813,9 +813,6 @@ impl Scenario {
             .torque_limit_nm
             .map_or(0.0, |l| l.iter().copied().fold(f64::INFINITY, f64::min));
         c.positive("fsw.fourier_max_torque_nm", f.fourier_max_torque_nm, lim);
-        if let Some(j) = f.model_inertia_kgm2 {
-            c.range_all("fsw.model_inertia_kgm2", &j, 1e-6, 1e4);
-        }
         if let Some(r) = f.model_cop_offset_b_m {
             c.range_all("fsw.model_cop_offset_b_m", &r, -10.0, 10.0);
         }

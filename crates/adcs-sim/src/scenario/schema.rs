@@ -413,13 +413,11 @@ pub struct FswSpec {
     /// Per-axis saturation of the Fourier program's torque, N·m (the optimiser's `M_lim`), in
     /// (0, the actuator's `actuators.torque_limit_nm`].
     pub fourier_max_torque_nm: f64,
-    /// On-board model inertia (principal, x y z), kg·m², of the Fourier program's reference trajectory
-    /// and feedback (optional; default `spacecraft.inertia_kgm2`, the truth): a model differing from
-    /// the truth, e.g. before identification (`adcs_sim::analysis::flight_model`).
-    #[serde(deserialize_with = "exact_opt")]
-    pub model_inertia_kgm2: Option<[f64; 3]>,
-    /// On-board model centre of pressure relative to the centre of mass, body, m, of the same model's
-    /// aerodynamic torque (optional; default `spacecraft.cop_offset_b_m`, the truth).
+    /// On-board model centre of pressure relative to the centre of mass, body, m, of the Fourier
+    /// program's aerodynamic torque model (optional; default `spacecraft.cop_offset_b_m`, the truth's): a
+    /// model differing from the truth, e.g. before identification (`adcs_sim::analysis::flight_model`).
+    /// The on-board inertia is `spacecraft.inertia_kgm2` (the truth's `spacecraft.truth_inertia_kgm2` when
+    /// set).
     #[serde(deserialize_with = "exact_opt")]
     pub model_cop_offset_b_m: Option<[f64; 3]>,
 }
@@ -455,7 +453,6 @@ impl Default for FswSpec {
             fourier_q0_ob_wxyz: None,
             fourier_dt_s: 0.5,
             fourier_max_torque_nm: 3.5e-6,
-            model_inertia_kgm2: None,
             model_cop_offset_b_m: None,
         }
     }
