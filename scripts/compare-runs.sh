@@ -37,6 +37,9 @@ for f in scenarios/*.toml; do
   if [[ "$mode" == "--make-baseline" ]]; then
     cp "$tmp/$n.json" "$tmp/$n.fp" "$base/"
     echo "baseline $n"
+  elif [[ ! -f "$base/$n.json" || ! -f "$base/$n.fp" ]]; then
+    # A scenario added since the baseline has nothing to compare with: reported, not a failure.
+    echo "NEW $n (no baseline)"
   elif diff -u "$base/$n.json" "$tmp/$n.json" >"$tmp/$n.jdiff" && diff -u "$base/$n.fp" "$tmp/$n.fp" >"$tmp/$n.fdiff"; then
     echo "IDENTICAL $n"
   else

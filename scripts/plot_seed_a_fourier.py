@@ -6,7 +6,11 @@
 * docs/seed_a_fourier_torque.png: control torque per body axis against time for m = 2, 4, 6, 8 (the paper's
   Fig. 10);
 * docs/seed_a_fourier_rate.png: |omega| relative to the orbital frame against time (Fig. 11);
-* docs/seed_a_fourier_quaternion.png: q_ob components against time (Fig. 12).
+* docs/seed_a_fourier_quaternion.png: q_ob components against time (Fig. 12);
+* docs/seed_a_fourier_flown.png: the m = 6 program flown in the closed loop against its plan (Phi to the
+  target and |M| against time; the quintic program in the same loop for comparison), from
+  docs/seed_a_fourier_flown.csv written by
+  ADCS_SEED_A_FOURIER_WRITE=1 cargo test -p adcs-validation --test validation seed_a_fourier_flight.
 
 Needs numpy and matplotlib.
 """
@@ -71,6 +75,37 @@ def main():
     fig.suptitle("Quaternion q_ob (cf. Fig. 12)")
     fig.tight_layout()
     fig.savefig(DOCS / "seed_a_fourier_quaternion.png", dpi=110)
+
+    plot_flown()
+
+
+def plot_flown():
+    """Flown against planned: Phi to (10b) and |M| against time (docs/seed_a_fourier_flown.csv)."""
+    with open(DOCS / "seed_a_fourier_flown.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    d = {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+    t = d["t_s"]
+    plan = t <= 300.0
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    curves = [("planned", "open loop (optimiser), m = 6", "k--"),
+              ("fourier_perfect", "Fourier m = 6, perfect knowledge", "C0"),
+              ("fourier_mekf", "Fourier m = 6, MEKF", "C1"),
+              ("quintic_mekf", "quintic (re-planned), MEKF", "C2")]
+    for key, label, style in curves:
+        sel = plan if key == "planned" else slice(None)
+        axes[0].semilogy(t[sel], np.maximum(d[f"phi_{key}_deg"][sel], 1e-4), style, label=label)
+        axes[1].plot(t[sel], d[f"m_{key}_nm"][sel] * 1e6, style, label=label, lw=1)
+    axes[0].set_ylabel("Phi to (10b) (deg)")
+    axes[1].set_ylabel("|M| (uN m)")
+    axes[1].set_ylim(0, 8)
+    axes[1].set_xlabel("t (s)")
+    for ax in axes:
+        ax.axvline(300.0, color="grey", lw=0.8)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Seed A (10a) -> (10b): the Fourier program flown in the closed loop")
+    fig.tight_layout()
+    fig.savefig(DOCS / "seed_a_fourier_flown.png", dpi=110)
 
 
 if __name__ == "__main__":

@@ -5,11 +5,16 @@
 //! re-planned inverse dynamics, `fsw.program = "quintic"`) on the same manoeuvre (10a) → (10b), the same
 //! satellite, orbit, sensors, MEKF and truth disturbances (gravity gradient, NRLMSISE-00 drag torque),
 //! and against the optimiser's own open-loop evaluation of the program.
+//!
+//! With `ADCS_SEED_A_FOURIER_WRITE=1` the test also writes `docs/seed_a_fourier_flown.csv` (Φ to the
+//! target and |M| against time: planned, flown with the MEKF and with perfect knowledge, the quintic
+//! with the MEKF), plotted by `scripts/plot_seed_a_fourier.py`.
 
 use adcs_sim::analysis::fourier_optimal::FourierEvaluator;
 use adcs_sim::fsw_program::{ReorientationFlight, fly_reorientation, onboard_problem};
 use adcs_sim::run::RunOptions;
 use adcs_sim::scenario::{FswProgram, Knowledge, Scenario, Source};
+use std::fmt::Write as _;
 
 fn scenario() -> Scenario {
     let path = concat!(
@@ -31,6 +36,24 @@ fn show(label: &str, f: &ReorientationFlight) {
         f.tracking_error_max_deg,
         f.run.summary.wall_s
     );
+}
+
+/// Φ to the target (deg) and |commanded torque| (N·m) of a flight at each logged sample.
+fn phi_and_torque(sc: &Scenario, f: &ReorientationFlight) -> Vec<(f64, f64, f64)> {
+    let t = sc.fsw.target_q_ob_wxyz.unwrap();
+    let target = adcs_core::math::quat::from_wxyz(t[0], t[1], t[2], t[3]).unwrap();
+    let s = &f.run.series;
+    (0..s.t_s.len())
+        .map(|k| {
+            let q_io =
+                adcs_core::app::trajectory_frame(&s.r_i_m[k].into(), &s.v_i_m_s[k].into()).unwrap();
+            let q = s.q_ib[k];
+            let q_ib = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3]).unwrap();
+            let phi = adcs_core::math::quat::phi(&target, &(q_io.inverse() * q_ib));
+            let m = adcs_sim::nalgebra::Vector3::from(s.torque_cmd_b_nm[k]).norm();
+            (s.t_s[k], phi.to_degrees(), m)
+        })
+        .collect()
 }
 
 #[test]
@@ -98,4 +121,42 @@ fn fourier_program_flies_the_reorientation() {
     let zero = fly_reorientation(&zero, &opts).unwrap();
     show("zero program, perfect", &zero);
     assert!(zero.phi_tk_deg > 100.0, "{}", zero.phi_tk_deg);
+
+    if std::env::var("ADCS_SEED_A_FOURIER_WRITE").is_ok_and(|v| v == "1") {
+        let ev = FourierEvaluator::new(&onboard_problem(&sc).unwrap()).unwrap();
+        let (_, tr) = ev.trajectory(&sc.fsw.fourier_coefficients_nm).unwrap();
+        let target = ev.problem().qk_ob;
+        let mut csv = String::from(
+            "t_s,phi_planned_deg,m_planned_nm,phi_fourier_mekf_deg,m_fourier_mekf_nm,\
+             phi_fourier_perfect_deg,m_fourier_perfect_nm,phi_quintic_mekf_deg,m_quintic_mekf_nm\n",
+        );
+        let (a, b, c) = (
+            phi_and_torque(&sc, &fourier),
+            phi_and_torque(&sc, &fourier_p),
+            phi_and_torque(&sc, &quintic),
+        );
+        for ((x, y), z) in a.iter().zip(&b).zip(&c) {
+            // The plan at the same time (its steps are 0.5 s, the log's 2 Hz samples fall on them).
+            let k = ((x.0 / ev.problem().dt_s).round() as usize).min(tr.t_s.len() - 1);
+            let q = tr.q_ob_wxyz[k];
+            let q = adcs_core::math::quat::from_wxyz(q[0], q[1], q[2], q[3]).unwrap();
+            let (phi_p, m_p) = if x.0 <= ev.problem().duration_s {
+                (
+                    adcs_core::math::quat::phi(&target, &q).to_degrees(),
+                    tr.torque_b_nm[k].norm(),
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            writeln!(
+                csv,
+                "{},{phi_p:e},{m_p:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+                x.0, x.1, x.2, y.1, y.2, z.1, z.2
+            )
+            .unwrap();
+        }
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../docs/seed_a_fourier_flown.csv");
+        std::fs::write(path, csv).unwrap();
+    }
 }
