@@ -39,6 +39,7 @@
 //! does.
 
 mod analysis;
+mod analysis_flight_model;
 mod analysis_fourier;
 mod analysis_identify;
 mod analysis_seed_a;
@@ -85,6 +86,7 @@ fn _adcs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     frames::register(m)?;
     analysis_fourier::register(m)?;
     analysis_identify::register(m)?;
+    analysis_flight_model::register(m)?;
     fsw_py::register(m)?;
     Ok(())
 }

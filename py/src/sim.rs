@@ -20,7 +20,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// The scenarios shipped in `scenarios/`, embedded at build time: `(name, TOML text)`.
-const SHIPPED: [(&str, &str); 5] = [
+const SHIPPED: [(&str, &str); 6] = [
     (
         "detumble-3u",
         include_str!("../../scenarios/detumble-3u.toml"),
@@ -40,6 +40,10 @@ const SHIPPED: [(&str, &str); 5] = [
     (
         "sun-pointing-gyrostat",
         include_str!("../../scenarios/sun-pointing-gyrostat.toml"),
+    ),
+    (
+        "reorientation-3u-fourier",
+        include_str!("../../scenarios/reorientation-3u-fourier.toml"),
     ),
 ];
 

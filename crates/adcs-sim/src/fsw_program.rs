@@ -24,7 +24,8 @@
 //!   relative to the trajectory frame, and the feed-forward holds it there in the model
 //!   (`ω × Jω − M_gg − M_a`).
 //! * **Other modes** (detumble, safe, Sun pointing): the built-in law's command
-//!   ([`LawCommand::Builtin`]); the program clock starts at the first cycle in target tracking.
+//!   ([`LawCommand::Builtin`]); the program clock starts at the first cycle in target tracking and
+//!   pauses while the mode manager is in another mode (the reference waits with it).
 //!
 //! The on-board model's inertia is the flight configuration's `spacecraft.inertia_kgm2` (the built-in
 //! cycle's; the truth flies `spacecraft.truth_inertia_kgm2` when set) and its centre of pressure

@@ -105,6 +105,8 @@ __all__ = [
     "frames_q_i_cz",
     "analysis_optimize_fourier",
     "analysis_identify",
+    "analysis_flight_model",
+    "analysis_replan_fourier",
     "sim_monte_carlo",
     "control_status_bits",
     "control_avanzini_giulietti_gain",
@@ -365,6 +367,16 @@ def analysis_identify(
     t_max_s: Optional[float] = None,
     de_window_s: Optional[float] = None,
     seed: Optional[int] = None,
+) -> Dict[str, Any]: ...
+def analysis_flight_model(
+    scenario_kind: str,
+    scenario_text: str,
+    estimate: Sequence[float],
+) -> Dict[str, Any]: ...
+def analysis_replan_fourier(
+    scenario_kind: str,
+    scenario_text: str,
+    max_iterations: int = 12,
 ) -> Dict[str, Any]: ...
 
 # analysis (seed A resonances, probabilistic design, TLE history, py/src/analysis_seed_a_design.rs)

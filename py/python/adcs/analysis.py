@@ -11,7 +11,8 @@ released while it computes).
 * Seed A (DIGEST A.12): energy-optimal Fourier programs (18) by differential evolution
   (``optimize_fourier``; ``docs/seed-a-fourier-optimal.md``).
 * Seed A (DIGEST A.13): the on-board model identified from a simulator log (``identify``;
-  ``docs/seed-a-identification.md``).
+  ``docs/seed-a-identification.md``), written into a scenario's flight configuration
+  (``update_flight_model``) and the Fourier program re-planned with it (``replan_fourier``).
 
 Sources: seed A is Barinova et al., *Features of dynamics and some problems of attitude control of
 nanosatellites in low orbits*, Giroskopiya i Navigatsiya 31(3), 2023; seed B is Ignatov &
@@ -568,4 +569,68 @@ def identify(
             "error": d["estimate"] - d["truth"],
         }
     )
+    return d
+
+
+def _scenario_dict(scenario: Any) -> Dict[str, Any]:
+    """A shipped scenario's name or a scenario mapping as a new nested dict."""
+    import copy
+    from collections.abc import Mapping
+
+    from adcs import sim as _sim
+
+    if isinstance(scenario, Mapping):
+        return copy.deepcopy(dict(scenario))
+    if isinstance(scenario, str) and scenario.strip() in _sim.scenario_names():
+        return _sim.scenario(scenario.strip())
+    raise _adcs.InputError(
+        "`scenario` must be a shipped scenario's name or a scenario dict (e.g. adcs.scenario(name)), "
+        f"not {type(scenario).__name__}"
+    )
+
+
+def update_flight_model(scenario: Any, identification: Any) -> Dict[str, Any]:
+    """The scenario with its flight configuration's on-board model replaced by an identified one (Rust
+    ``adcs_sim::analysis::flight_model``, DIGEST A.13): the identified ``b`` (``identification``: the
+    dict of :func:`identify` or its ``estimate`` array, 11 values) gives the inertia
+    ``J = J_x (1, P1, P2)`` (kg m^2, principal body axes; ``J_x`` stays the scenario's design value, the
+    attitude motion does not observe the scale) into ``spacecraft.inertia_kgm2``, and the centre of
+    pressure ``r_d = K J_x / (c0 S_x)`` (m, body axes) into ``fsw.model_cop_offset_b_m``; the truth stays:
+    the old inertia moves to ``spacecraft.truth_inertia_kgm2`` when that is not set, and
+    ``fsw.spin_axis`` moves to a major axis of the new inertia when it is not one any more. ``scenario``: a shipped scenario's name or a scenario
+    dict (a box satellite). Returns a new scenario dict (for
+    :func:`adcs.simulate` or :func:`replan_fourier`). Raises ``adcs.InputError`` for an estimate of the
+    wrong length, non-finite, or with non-positive inertia ratios."""
+    from adcs import sim as _sim
+
+    est = identification["estimate"] if isinstance(identification, dict) else identification
+    est = np.asarray(est, dtype=float).reshape(-1)
+    out = _scenario_dict(scenario)
+    kind, text = _sim._kind(scenario)
+    changes: Dict[str, Any] = _adcs.analysis_flight_model(kind, text, [float(v) for v in est])
+    for table, keys in changes.items():
+        out.setdefault(table, {}).update(keys)
+    return out
+
+
+def replan_fourier(scenario: Any, max_iterations: int = 12) -> Dict[str, Any]:
+    """The scenario's Fourier program (``fsw.fourier_coefficients_nm``, seed A eq. (18)) re-planned for its
+    on-board model (Rust ``adcs_sim::analysis::flight_model::replan_fourier``): Newton iterations on the
+    terminal attitude, rate and torque at ``t_k`` = ``fsw.manoeuvre_s``, each the minimum-norm change of
+    the coefficients, at most ``max_iterations`` (1..100). ``scenario``: a shipped scenario's name or a
+    scenario dict with ``fsw.program = "fourier"``. Returns a dict: ``scenario`` (a new scenario
+    dict with the re-planned coefficients), ``coefficients_nm`` (numpy, N m, ``[a0, A1, B1, ...]`` as x y z
+    triples), and the program's evaluation in the on-board model: ``phi_deg`` (Phi at t_k, deg),
+    ``omega_end_deg_s`` (deg/s relative to the trajectory frame), ``energy_nms`` (eq. (16), N m s),
+    ``peak_torque_nm``, ``cost`` (eq. (17)). Raises ``adcs.InputError`` for a scenario without a Fourier
+    program or an argument out of range."""
+    from adcs import sim as _sim
+
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)):
+        raise _adcs.InputError(f"`max_iterations` must be an integer in 1..100, not {max_iterations!r}")
+    out = _scenario_dict(scenario)
+    kind, text = _sim._kind(scenario)
+    d: Dict[str, Any] = _adcs.analysis_replan_fourier(kind, text, int(max_iterations))
+    out.setdefault("fsw", {})["fourier_coefficients_nm"] = [float(v) for v in d["coefficients_nm"]]
+    d["scenario"] = out
     return d

@@ -13,7 +13,8 @@
 //!   inertia (the built-in guidance and the Fourier program's model), and `fsw.model_cop_offset_b_m`, the
 //!   Fourier program's aerodynamic model; the truth is kept by moving the old truth into
 //!   `spacecraft.truth_inertia_kgm2` when that is not set yet (and the truth's centre of pressure is
-//!   `spacecraft.cop_offset_b_m`, untouched).
+//!   `spacecraft.cop_offset_b_m`, untouched); `fsw.spin_axis` moves to a major axis of the new inertia
+//!   when it is not one any more.
 //! * **Re-planning** ([`replan_fourier`]): the program (18) of `fsw.fourier_coefficients_nm` corrected
 //!   for the on-board model by Newton iterations on its terminal conditions, each the minimum-norm change
 //!   of the coefficients, in the optimiser's model ([`super::fourier_optimal::FourierEvaluator`], the
@@ -78,15 +79,16 @@ pub fn update_flight_model(sc: &Scenario, model: &FlightModel) -> Scenario {
         s.truth_inertia_kgm2 = Some(s.inertia_kgm2);
     }
     s.inertia_kgm2 = model.inertia_kgm2;
-    // The safe-mode spin is about the flight inertia's major axis (a validated pairing).
+    // The safe-mode spin is about a major axis of the flight inertia (a validated pairing): kept when
+    // it still is one (ties included), else the first major axis.
     let j = model.inertia_kgm2;
-    out.fsw.spin_axis = if j[0] >= j[1] && j[0] >= j[2] {
-        BodyAxis::X
-    } else if j[1] >= j[2] {
-        BodyAxis::Y
-    } else {
-        BodyAxis::Z
-    };
+    let j_max = j[0].max(j[1]).max(j[2]);
+    let axes = [BodyAxis::X, BodyAxis::Y, BodyAxis::Z];
+    let current = axes.iter().position(|a| *a == out.fsw.spin_axis);
+    if current.is_none_or(|i| j[i] < j_max) {
+        let i = j.iter().position(|v| *v == j_max).unwrap_or(2);
+        out.fsw.spin_axis = axes[i];
+    }
     out.fsw.model_cop_offset_b_m = Some(model.cop_offset_b_m);
     out
 }
