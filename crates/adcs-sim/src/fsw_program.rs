@@ -491,6 +491,47 @@ mod tests {
     }
 
     #[test]
+    fn bad_program_keys_are_refused_with_their_field_and_range() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/reorientation-3u-fourier.toml"
+        ))
+        .unwrap();
+        let err = |from: &str, to: &str| {
+            assert!(text.contains(from), "{from}");
+            Scenario::load(&Source::from_text(&text.replacen(from, to, 1)))
+                .unwrap_err()
+                .to_string()
+        };
+        let e = err("fourier_dt_s = 0.5", "fourier_dt_s = 0.25");
+        assert!(
+            e.contains("fsw.fourier_dt_s") && e.contains("whole multiple"),
+            "{e}"
+        );
+        let e = err(
+            "fourier_max_torque_nm = 3.5e-6",
+            "fourier_max_torque_nm = 1.0",
+        );
+        assert!(
+            e.contains("fsw.fourier_max_torque_nm") && e.contains("allowed (0, 0.0002]"),
+            "{e}"
+        );
+        let e = err(
+            "fourier_coefficients_nm = [",
+            "fourier_coefficients_nm = [1e-7, ",
+        );
+        assert!(
+            e.contains("fsw.fourier_coefficients_nm") && e.contains("3(1 + 2m)"),
+            "{e}"
+        );
+        let e = err("fourier_q0_ob_wxyz = [0.557, 0.663, 0.470, -0.171]", "");
+        assert!(
+            e.contains("fsw.fourier_q0_ob_wxyz") && e.contains("required"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn onboard_problem_is_the_optimisers_3u() {
         // The scenario's on-board model against FourierProblem::seed_a_3u (the committed ladder's
         // problem): same inertia and CoP (exact), area ratios (to rounding), orbit rate and drag force within 1e-3 (the scenario's
