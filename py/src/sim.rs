@@ -108,7 +108,7 @@ pub(crate) fn run_interruptible(
 }
 
 /// The scenarios shipped in `scenarios/`, embedded at build time: `(name, TOML text)`.
-const SHIPPED: [(&str, &str); 5] = [
+const SHIPPED: [(&str, &str); 6] = [
     (
         "detumble-3u",
         include_str!("../../scenarios/detumble-3u.toml"),
@@ -128,6 +128,10 @@ const SHIPPED: [(&str, &str); 5] = [
     (
         "sun-pointing-gyrostat",
         include_str!("../../scenarios/sun-pointing-gyrostat.toml"),
+    ),
+    (
+        "reorientation-3u-fourier",
+        include_str!("../../scenarios/reorientation-3u-fourier.toml"),
     ),
 ];
 
