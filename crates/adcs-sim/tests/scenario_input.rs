@@ -506,3 +506,94 @@ fn integers_the_type_cannot_hold_are_refused_with_the_key_range() {
     );
     assert!(e.message.contains("[1, 2]"), "{e}");
 }
+
+/// `detumble-3u` on the ISS TLE (elements removed).
+fn detumble_on_a_tle() -> String {
+    let d = shipped("detumble-3u").replace("perigee_altitude_m = 500e3\n", "");
+    set(
+        &set(
+            &d,
+            "orbit",
+            "tle_line1",
+            "\"1 25544U 98067A   24080.50000000  .00016717  00000-0  10270-3 0  9006\"",
+        ),
+        "orbit",
+        "tle_line2",
+        "\"2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.49815308 44449\"",
+    )
+}
+
+#[test]
+fn a_tle_orbit_refuses_a_second_set_of_earth_constants() {
+    let tle = detumble_on_a_tle();
+    load(&tle).expect("the TLE scenario loads");
+    // The defaults written out are the defaults: accepted.
+    load(&set(&tle, "orbit", "mu_m3_s2", "3.986004415e14")).unwrap();
+    load(&set(&tle, "orbit", "earth_radius_m", "6378137.0")).unwrap();
+    let e = assert_refused_allowed(
+        &set(&tle, "orbit", "mu_m3_s2", "3.98600436e14"),
+        "orbit.mu_m3_s2",
+    );
+    assert!(
+        e.message.contains("TLE") && e.message.contains("WGS-72"),
+        "{e}"
+    );
+    let e = assert_refused_allowed(
+        &set(&tle, "orbit", "earth_radius_m", "6378136.6"),
+        "orbit.earth_radius_m",
+    );
+    assert!(
+        e.message.contains("TLE") && e.message.contains("WGS-72"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_perigee_under_the_reentry_floor_for_the_chosen_radius_is_refused() {
+    let d = shipped("detumble-3u");
+    // 6.3e6 + 100 km is 21.9 km above the WGS-84 equator: below the guard's 80 km floor.
+    let low = set(
+        &set(&d, "orbit", "earth_radius_m", "6.3e6"),
+        "orbit",
+        "perigee_altitude_m",
+        "100e3",
+    );
+    let e = assert_refused_allowed(&low, "orbit.perigee_altitude_m");
+    assert!(
+        e.message.contains("re-entry") && e.message.contains("6458137"),
+        "{e}"
+    );
+    // 6.3e6 + 200 km = 6.5e6 m, 122 km above the equator: accepted.
+    load(&set(&low, "orbit", "perigee_altitude_m", "200e3")).unwrap();
+}
+
+#[test]
+fn sensor_failure_draws_are_refused_with_ideal_sensors() {
+    let gg = shipped("bench/gg-free");
+    load(&gg).unwrap();
+    let e = assert_refused_allowed(
+        &set(&gg, "dispersions", "sensor_failure_probability", "0.2"),
+        "dispersions.sensor_failure_probability",
+    );
+    assert!(e.message.contains("sensors.enabled = false"), "{e}");
+}
+
+#[test]
+fn the_qemu_target_is_refused_without_the_builtin_flight_cycle() {
+    let gg = shipped("bench/gg-free");
+    let e = assert_refused_allowed(&set(&gg, "fsw", "target", "\"qemu\""), "fsw.target");
+    assert!(e.message.contains("fsw.kind = \"none\""), "{e}");
+}
+
+#[test]
+fn a_user_flight_software_may_fly_on_ideal_sensors() {
+    let off = set(&shipped("detumble-3u"), "sensors", "enabled", "false");
+    // The built-in cycle needs the sensors; a user flight software does not.
+    assert_refused_allowed(&off, "sensors.enabled");
+    let sc = Scenario::load_for_user_fsw(&Source::from_text(&off)).unwrap();
+    assert!(!sc.sensors.enabled);
+    // Every other check still holds.
+    let bad = set(&off, "fsw", "rate_hz", "0.0");
+    let e = Scenario::load_for_user_fsw(&Source::from_text(&bad)).unwrap_err();
+    assert_eq!(e.field, "fsw.rate_hz", "{e}");
+}

@@ -294,8 +294,24 @@ impl Scenario {
         self.validate_for_run(src)
     }
 
+    /// Parses and validates a scenario for a user flight software flying the whole cycle
+    /// ([`crate::run::run_with`]): every check of [`Scenario::load`] except what only the built-in
+    /// flight cycle needs (`sensors.enabled = true`, `environment.sun`, the flight configuration), so a
+    /// user flight software may fly on ideal sensors. Warnings are not errors.
+    pub fn load_for_user_fsw(src: &Source) -> Result<Self, ScenarioError> {
+        let sc: Scenario = src.parse().map_err(with_key_range)?;
+        sc.validate_fields_as(src, true)?;
+        sc.validate_run_parts(src, true)?;
+        Ok(sc)
+    }
+
     /// The range of each key and the consistency between keys, naming the field and its allowed range.
     pub fn validate_fields(&self, src: &Source) -> Result<(), ScenarioError> {
+        self.validate_fields_as(src, false)
+    }
+
+    /// [`Scenario::validate_fields`]; `user_fsw`: for a user flight software in place of `fsw.kind`'s.
+    fn validate_fields_as(&self, src: &Source, user_fsw: bool) -> Result<(), ScenarioError> {
         let mut c = Checker::new(src);
         if let Some(why) = bad_name(&self.name) {
             c.fail("name", why);
@@ -322,9 +338,56 @@ impl Scenario {
                         format!("{e}; allowed: the two lines of a valid TLE"),
                     );
                 }
+                // SGP4 turns a TLE into a state with its own WGS-72 constants: a second Earth model
+                // given here would be mixed with them without a word.
+                if o.mu_m3_s2 != crate::orbit::MU_EARTH_M3_S2 {
+                    c.fail(
+                        "orbit.mu_m3_s2",
+                        format!(
+                            "{} with a TLE orbit (tle_line1/tle_line2), whose SGP4 state carries its own \
+                             WGS-72 constants; allowed with a TLE: the default {:e} (omit the key)",
+                            o.mu_m3_s2,
+                            crate::orbit::MU_EARTH_M3_S2
+                        ),
+                    );
+                }
+                if o.earth_radius_m != crate::frames::WGS84_A_M {
+                    c.fail(
+                        "orbit.earth_radius_m",
+                        format!(
+                            "{} with a TLE orbit (tle_line1/tle_line2): the radius only turns \
+                             perigee/apogee altitudes into a radius, and SGP4 uses its own WGS-72 \
+                             radius; allowed with a TLE: the default {} (omit the key)",
+                            o.earth_radius_m,
+                            crate::frames::WGS84_A_M
+                        ),
+                    );
+                }
             }
             (None, None, Some(hp)) => {
                 c.range("orbit.perigee_altitude_m", hp, 100e3, 1e8);
+                // The run's re-entry guard measures geodetic altitude above WGS-84, whose lowest
+                // point under a given radius is the equator: a perigee radius below the equatorial
+                // radius plus the floor is a re-entry at the first perigee (or at t = 0).
+                let rp_min_m = crate::frames::WGS84_A_M + crate::guard::REENTRY_FLOOR_M;
+                if hp.is_finite()
+                    && (100e3..=1e8).contains(&hp)
+                    && o.earth_radius_m.is_finite()
+                    && o.earth_radius_m + hp < rp_min_m
+                {
+                    c.fail(
+                        "orbit.perigee_altitude_m",
+                        format!(
+                            "{hp} above orbit.earth_radius_m = {} puts the perigee at radius {} m, \
+                             below the run's re-entry floor ({} m above the WGS-84 equatorial radius \
+                             {} m); allowed: earth_radius_m + perigee_altitude_m >= {rp_min_m} m",
+                            o.earth_radius_m,
+                            o.earth_radius_m + hp,
+                            crate::guard::REENTRY_FLOOR_M,
+                            crate::frames::WGS84_A_M
+                        ),
+                    );
+                }
                 if let Some(ha) = o.apogee_altitude_m {
                     c.range("orbit.apogee_altitude_m", ha, hp, 1e8);
                 }
@@ -390,7 +453,7 @@ impl Scenario {
         );
         let kinds = "allowed with fsw.kind = \"none\" or \"truth_bdot\" (the built-in flight software \
                      needs it)";
-        if self.fsw.kind == FswKind::Builtin {
+        if self.fsw.kind == FswKind::Builtin && !user_fsw {
             if !self.sensors.enabled {
                 c.fail("sensors.enabled", format!("false; {kinds}"));
             }
@@ -464,6 +527,16 @@ impl Scenario {
         c.range_all("actuators.max_dipole_am2", &a.max_dipole_am2, 1e-6, 1e5);
         let f = &self.fsw;
         c.range("fsw.rate_hz", f.rate_hz, 0.01, 1000.0);
+        if f.target == crate::scenario::FswTarget::Qemu && f.kind != FswKind::Builtin {
+            c.fail(
+                "fsw.target",
+                format!(
+                    "\"qemu\" with fsw.kind = \"{}\"; allowed: \"qemu\" only with fsw.kind = \"builtin\" \
+                     (the firmware flies the built-in flight cycle)",
+                    f.kind.as_str()
+                ),
+            );
+        }
         if f.target == crate::scenario::FswTarget::Qemu && f.scalar != FlightScalar::F32 {
             c.fail(
                 "fsw.target",
@@ -525,7 +598,7 @@ impl Scenario {
             BodyAxis::Z
         };
         // Only the built-in flight software spins (the other kinds read no fsw key but rate_hz).
-        if f.kind == FswKind::Builtin && j[f.spin_axis.index()] < j[major.index()] {
+        if f.kind == FswKind::Builtin && !user_fsw && j[f.spin_axis.index()] < j[major.index()] {
             c.fail(
                 "fsw.spin_axis",
                 format!(
@@ -609,6 +682,12 @@ impl Scenario {
                 "> 0 with sensors.mag_failure or sensors.gyro_failure set; allowed: one of the two",
             );
         }
+        if d.sensor_failure_probability > 0.0 && !se.enabled {
+            c.fail(
+                "dispersions.sensor_failure_probability",
+                "> 0 with sensors.enabled = false (ideal sensors cannot fail); allowed: one of the two",
+            );
+        }
         c.finish()
     }
 
@@ -617,6 +696,11 @@ impl Scenario {
     /// flight software's configuration in its scalar — and turns a refusal into a located error. Call
     /// after [`Scenario::validate_fields`] (it assumes the ranges hold).
     pub fn validate_for_run(&self, src: &Source) -> Result<(), ScenarioError> {
+        self.validate_run_parts(src, false)
+    }
+
+    /// [`Scenario::validate_for_run`]; `user_fsw`: without the built-in flight configuration.
+    fn validate_run_parts(&self, src: &Source, user_fsw: bool) -> Result<(), ScenarioError> {
         let (y, mo, d, h, mi, s, ns) =
             epoch_fields(&self.epoch_utc).map_err(|why| src.error("epoch_utc", why))?;
         let epoch = SimEpoch::from_utc(y, mo, d, h, mi, f64::from(s) + f64::from(ns) * 1e-9);
@@ -631,7 +715,7 @@ impl Scenario {
             ));
         }
         self.truth_configs(src)?;
-        if self.fsw.kind != FswKind::Builtin {
+        if self.fsw.kind != FswKind::Builtin || user_fsw {
             return Ok(());
         }
         match self.fsw.scalar {
