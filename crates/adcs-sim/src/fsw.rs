@@ -285,8 +285,13 @@ impl FswError {
 }
 
 /// A command the loop can apply: a finite dipole and torque demand (the built-in cycle's always are; a
-/// user's may not be), else the error naming the field and what was expected.
-pub(crate) fn check_command(out: &FlightOut) -> Result<(), FswError> {
+/// user's may not be), else the error naming the field and what was expected. `user`: the actuators of
+/// a user flight software's scenario, whose torque demand must be zero without a torque actuator
+/// (the built-in laws report a torque demand they do not expect applied).
+pub(crate) fn check_command(
+    out: &FlightOut,
+    user: Option<&crate::scenario::ActuatorsSpec>,
+) -> Result<(), FswError> {
     let bad = |name: &str, v: &Vector3<f64>, unit: &str| {
         FswError::new(format!(
             "returned {name} = [{}, {}, {}]: expected three finite numbers, {unit}",
@@ -298,6 +303,18 @@ pub(crate) fn check_command(out: &FlightOut) -> Result<(), FswError> {
     }
     if !out.torque_b_nm.iter().all(|x| x.is_finite()) {
         return Err(bad("torque_b_nm", &out.torque_b_nm, "body frame, N·m"));
+    }
+    if let Some(act) = user
+        && act.torque_limit_nm.is_none()
+        && out.torque_b_nm != Vector3::zeros()
+    {
+        let t = &out.torque_b_nm;
+        return Err(FswError::new(format!(
+            "returned torque_b_nm = [{}, {}, {}] N·m with no torque actuator in the scenario \
+             (actuators.torque_limit_nm is not set), so it cannot be applied; allowed: zero, or set \
+             actuators.torque_limit_nm",
+            t.x, t.y, t.z
+        )));
     }
     Ok(())
 }
@@ -316,6 +333,13 @@ pub trait FlightSoftware {
     /// processor-in-the-loop firmware, [`crate::pil`]); `None` (the default) on the host.
     fn target_cost(&self) -> Option<TargetCost> {
         None
+    }
+    /// Whether [`FlightOut::torque_b_nm`] is a law's torque demand reported for the log, applied only
+    /// when the scenario has a torque actuator (`true`: the built-in cycle and its firmware build,
+    /// whose laws report the torque they ask the rods for), or a command the loop must apply (`false`,
+    /// the default: a torque other than zero without `actuators.torque_limit_nm` ends the run).
+    fn torque_is_demand(&self) -> bool {
+        false
     }
 }
 
@@ -474,6 +498,11 @@ impl FlightSoftware for BuiltinFsw {
             BuiltinScalar::F32(_) => "adcs-core f32",
             BuiltinScalar::F64(_) => "adcs-core f64",
         }
+    }
+
+    /// The built-in laws report the torque they ask the rods for (applied only by a torque actuator).
+    fn torque_is_demand(&self) -> bool {
+        true
     }
 
     fn step(&mut self, i: &FlightIn<'_>) -> Result<FlightOut, FswError> {

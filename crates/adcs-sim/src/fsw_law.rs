@@ -125,6 +125,12 @@ impl<L: ControlLaw> FlightSoftware for WithLaw<L> {
         &self.name
     }
 
+    /// The built-in cycle's torque demand, or the law's ([`LawCommand::Command`]: applied only by a
+    /// torque actuator, logged either way).
+    fn torque_is_demand(&self) -> bool {
+        true
+    }
+
     /// The built-in cycle, then the law. A law's dipole is scaled into the rods' limits with its
     /// direction kept (as the built-in laws limit theirs) and recorded in the cycle as what the rods
     /// were driven at, so that its rod monitor judges the coil currents against the dipole flown; and

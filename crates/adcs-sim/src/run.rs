@@ -235,12 +235,19 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
         FswKind::None => Box::new(crate::fsw_bench::NoFsw),
         FswKind::TruthBdot => Box::new(crate::fsw_bench::TruthBdot::new(sc)),
     };
-    fly_closed_loop(sc, opts, flight.as_mut(), wall0, cpu0)
+    let flying = Flying {
+        shown: (sc.fsw.kind != FswKind::Builtin).then(|| sc.fsw.kind.as_str().to_owned()),
+    };
+    fly_closed_loop(sc, opts, flight.as_mut(), flying, wall0, cpu0)
 }
 
 /// [`run`] with another flight software in the loop: `fsw` is stepped once per flight cycle in place
 /// of the scenario's built-in `adcs-core` cycle; everything else (truth, sensors, failures, rods, log,
-/// summary) is the scenario's. An [`FswError`] ends the run with [`RunError::Fsw`], the log finished.
+/// summary) is the scenario's. An [`FswError`] ends the run with [`RunError::Fsw`], the log finished;
+/// so does a torque command other than zero in a scenario without a torque actuator
+/// (`actuators.torque_limit_nm`), which could not be applied (unless the flight software reports its
+/// torque as a demand only: [`FlightSoftware::torque_is_demand`]). A scenario for a user flight
+/// software on ideal sensors is loaded with [`Scenario::load_for_user_fsw`].
 pub fn run_with(
     sc: &Scenario,
     opts: &RunOptions,
@@ -248,17 +255,24 @@ pub fn run_with(
 ) -> Result<RunResult, RunError> {
     let wall0 = std::time::Instant::now();
     let cpu0 = thread_cpu_s();
-    fly_closed_loop(sc, opts, fsw, wall0, cpu0)
+    fly_closed_loop(sc, opts, fsw, Flying { shown: None }, wall0, cpu0)
+}
+
+/// What flies, for the summary.
+struct Flying {
+    /// [`crate::summary::Summary::flight_software`].
+    shown: Option<String>,
 }
 
 fn fly_closed_loop(
     sc: &Scenario,
     opts: &RunOptions,
     flight: &mut dyn FlightSoftware,
+    flying: Flying,
     wall0: std::time::Instant,
     cpu0: Option<f64>,
 ) -> Result<RunResult, RunError> {
-    let mut cl = ClosedLoop::new(sc, opts, flight)?;
+    let mut cl = ClosedLoop::new(sc, opts, flight, flying)?;
     let flown = cl.fly(opts);
     cl.finish(flown, wall0, cpu0)
 }
@@ -284,6 +298,7 @@ struct ClosedLoop<'a> {
     rods: Magnetorquers,
     failures: Failures,
     flight: &'a mut dyn FlightSoftware,
+    flying: Flying,
     /// Perfect knowledge (`fsw.knowledge = "perfect"`): the laws get the truth.
     perfect: bool,
     pointing_axis_b: Vector3<f64>,
@@ -314,6 +329,7 @@ impl<'a> ClosedLoop<'a> {
         sc: &'a Scenario,
         opts: &RunOptions,
         flight: &'a mut dyn FlightSoftware,
+        flying: Flying,
     ) -> Result<Self, RunError> {
         let duration = opts.duration_s.unwrap_or(sc.duration_s);
         let seed = opts.seed.unwrap_or(sc.seed);
@@ -343,7 +359,7 @@ impl<'a> ClosedLoop<'a> {
         .map_err(cfg_err("actuators.*"))?;
         let pointing_axis_b = fsw::pointing_axis_b(sc);
         let log = match &opts.out {
-            Some(p) => Some(RunLog::create(p, unix_ns)?),
+            Some(p) => Some(RunLog::create(p, unix_ns, v3(sc.actuators.max_dipole_am2))?),
             None => None,
         };
         let n_ticks = (duration / dt).round() as u64;
@@ -375,6 +391,7 @@ impl<'a> ClosedLoop<'a> {
             rods,
             failures: Failures::from_scenario(sc),
             flight,
+            flying,
             perfect: sc.fsw.knowledge == Knowledge::Perfect,
             pointing_axis_b,
             sensed_current_a: None,
@@ -487,12 +504,21 @@ impl<'a> ClosedLoop<'a> {
         if let Some(t0) = t_fsw {
             self.stats.flight_cycle(t0.elapsed().as_secs_f64());
         }
-        fo.and_then(|fo| fsw::check_command(&fo).map(|()| fo))
+        let user = (!self.flight.torque_is_demand()).then_some(&self.sc.actuators);
+        let fo = fo
+            .and_then(|fo| fsw::check_command(&fo, user).map(|()| fo))
             .map_err(|source| RunError::Fsw {
                 name: self.flight.name().to_owned(),
                 t_s: truth.t_s,
                 source,
-            })
+            })?;
+        if let Some(cost) = self.flight.target_cost() {
+            self.stats.target_cost(&cost);
+            if let Some(log) = self.log.as_mut() {
+                log.write_target(truth.t_s, &cost)?;
+            }
+        }
+        Ok(fo)
     }
 
     /// The tick in the statistics, and at the log rate in the log and the series.
@@ -673,6 +699,7 @@ impl<'a> ClosedLoop<'a> {
             log_messages,
             wall_s: wall0.elapsed().as_secs_f64(),
             cpu_s: cpu0.and_then(|c0| Some(thread_cpu_s()? - c0)),
+            flight_software: self.flying.shown,
         });
         Ok(RunResult {
             summary,

@@ -80,6 +80,31 @@ pub struct Summary {
     /// mean wall time of every [`FLIGHT_TIMING_EVERY`]-th cycle, the slowest 1 % of the samples (the
     /// cycles in which the OS preempted the run) left out.
     pub flight_cycle_us: f64,
+    /// What flew when it was not the built-in flight cycle: `"none"` (`fsw.kind = "none"`: no flight
+    /// software, so no modes and no flight-cycle time) or `"truth_bdot"` (the truth-field B-dot: no
+    /// modes); absent for the built-in cycle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flight_software: Option<String>,
+    /// The flight cycles' cost on the target processor (processor/hardware in the loop); absent when
+    /// the flight software ran on the host.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<TargetSummary>,
+}
+
+/// The flight cycles' cost on the target processor, from every cycle's
+/// [`crate::fsw::TargetCost`] (the `/fsw/target` channel of the log).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct TargetSummary {
+    /// Cycles that reported a cost.
+    pub cycles: u64,
+    /// Instructions per cycle: median (the lower middle of an even count).
+    pub instructions_median: u32,
+    /// Instructions per cycle: maximum.
+    pub instructions_max: u32,
+    /// Stack high-water mark of the flight loop, bytes: median over the cycles.
+    pub stack_hwm_median_bytes: u32,
+    /// The same: maximum.
+    pub stack_hwm_max_bytes: u32,
 }
 
 /// CPU time of the calling thread, s (Linux only).
@@ -98,11 +123,14 @@ impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let opt =
             |x: Option<f64>, unit: &str| x.map_or("—".to_owned(), |v| format!("{v:.3} {unit}"));
-        writeln!(
-            f,
-            "scenario            {} ({} flight code)",
-            self.scenario, self.scalar
-        )?;
+        let shown = match self.flight_software.as_deref() {
+            None => format!("{} flight code", self.scalar),
+            Some("none") => "no flight software".to_owned(),
+            Some("truth_bdot") => "truth-field B-dot, no flight code".to_owned(),
+            Some(other) => other.to_owned(),
+        };
+        let has_modes = self.flight_software.is_none();
+        writeln!(f, "scenario            {} ({shown})", self.scenario)?;
         writeln!(
             f,
             "simulated           {:.0} s ({:.2} orbits){}",
@@ -130,7 +158,9 @@ impl std::fmt::Display for Summary {
             .iter()
             .map(|(t, m)| format!("{m}@{t:.0}s"))
             .collect();
-        writeln!(f, "modes               {}", modes.join(" -> "))?;
+        if has_modes {
+            writeln!(f, "modes               {}", modes.join(" -> "))?;
+        }
         writeln!(
             f,
             "sun angle (lit)     mean {} max {}",
@@ -172,15 +202,30 @@ impl std::fmt::Display for Summary {
             "reorientation Φ     {}",
             opt(self.reorientation_error_deg, "deg")
         )?;
+        if let Some(c) = &self.target {
+            writeln!(
+                f,
+                "on the target       {} cycles: instructions median {} max {}; stack mark median {} max {} B; {:.2} simulated s per wall s",
+                c.cycles,
+                c.instructions_median,
+                c.instructions_max,
+                c.stack_hwm_median_bytes,
+                c.stack_hwm_max_bytes,
+                self.speed
+            )?;
+        }
         write!(
             f,
-            "speed               {:.0} simulated s per wall s ({:.2} s wall), {} per CPU s, {} log messages; flight cycle {:.2} µs",
+            "speed               {:.0} simulated s per wall s ({:.2} s wall), {} per CPU s, {} log messages",
             self.speed,
             self.wall_s,
             self.speed_cpu.map_or("—".to_owned(), |v| format!("{v:.0}")),
             self.log_messages,
-            self.flight_cycle_us
-        )
+        )?;
+        if self.flight_software.as_deref() != Some("none") {
+            write!(f, "; flight cycle {:.2} µs", self.flight_cycle_us)?;
+        }
+        Ok(())
     }
 }
 
@@ -247,6 +292,8 @@ pub struct RunEnd {
     pub wall_s: f64,
     /// CPU time of the run's thread, s.
     pub cpu_s: Option<f64>,
+    /// [`Summary::flight_software`].
+    pub flight_software: Option<String>,
 }
 
 /// The running statistics of a run.
@@ -271,6 +318,14 @@ pub struct SummaryAccumulator {
     gyro_declared_failed: Option<(f64, String)>,
     attack_cos_min_late: f64,
     flight_cycle_s: Vec<f64>,
+    target_instructions: Vec<u32>,
+    target_stack_bytes: Vec<u32>,
+}
+
+/// The median of `v` (the lower middle of an even count; sorts `v`), `None` when empty.
+fn median_u32(v: &mut [u32]) -> Option<u32> {
+    v.sort_unstable();
+    v.get(v.len().saturating_sub(1) / 2).copied()
 }
 
 impl SummaryAccumulator {
@@ -297,7 +352,15 @@ impl SummaryAccumulator {
             gyro_declared_failed: None,
             attack_cos_min_late: 1.0,
             flight_cycle_s: Vec::with_capacity(flight_samples),
+            target_instructions: Vec::new(),
+            target_stack_bytes: Vec::new(),
         }
+    }
+
+    /// Adds one cycle's cost on the target processor.
+    pub fn target_cost(&mut self, c: &crate::fsw::TargetCost) {
+        self.target_instructions.push(c.instructions);
+        self.target_stack_bytes.push(c.stack_hwm_bytes);
     }
 
     /// Adds a tick (ticks in time order).
@@ -386,6 +449,21 @@ impl SummaryAccumulator {
         let wall = end.wall_s;
         let cpu = end.cpu_s;
         let n = self.sun_angle_n;
+        let none = end.flight_software.as_deref() == Some("none");
+        let has_modes = end.flight_software.is_none();
+        let target = match (
+            median_u32(&mut self.target_instructions),
+            median_u32(&mut self.target_stack_bytes),
+        ) {
+            (Some(i_med), Some(s_med)) => Some(TargetSummary {
+                cycles: self.target_instructions.len() as u64,
+                instructions_median: i_med,
+                instructions_max: self.target_instructions.last().copied().unwrap_or(0),
+                stack_hwm_median_bytes: s_med,
+                stack_hwm_max_bytes: self.target_stack_bytes.last().copied().unwrap_or(0),
+            }),
+            _ => None,
+        };
         Summary {
             scenario: end.scenario,
             scalar: end.scalar,
@@ -396,8 +474,12 @@ impl SummaryAccumulator {
             time_to_1deg_s: self.detumbled_at,
             orbits_to_1deg: self.detumbled_at.map(|t| t / period),
             orbit_period_s: period,
-            final_mode: self.last_mode.map_or("none", mode_name).to_owned(),
-            mode_timeline: self.timeline,
+            final_mode: match self.last_mode {
+                Some(m) if has_modes => mode_name(m),
+                _ => "none",
+            }
+            .to_owned(),
+            mode_timeline: if has_modes { self.timeline } else { Vec::new() },
             sun_angle_mean_deg: (n > 0).then(|| self.sun_angle_sum / n as f64),
             sun_angle_max_deg: (n > 0).then_some(self.sun_angle_max),
             sun_pointing_max_axis_rate_deg_s: self.sun_pointing_axis_max,
@@ -421,7 +503,9 @@ impl SummaryAccumulator {
             speed: if wall > 0.0 { t / wall } else { 0.0 },
             cpu_s: cpu,
             speed_cpu: cpu.filter(|c| *c > 0.0).map(|c| t / c),
-            flight_cycle_us: {
+            flight_cycle_us: if none {
+                0.0
+            } else {
                 self.flight_cycle_s.sort_by(f64::total_cmp);
                 let keep = &self.flight_cycle_s[..(self.flight_cycle_s.len() * 99).div_ceil(100)];
                 if keep.is_empty() {
@@ -430,6 +514,8 @@ impl SummaryAccumulator {
                     1e6 * keep.iter().sum::<f64>() / keep.len() as f64
                 }
             },
+            flight_software: end.flight_software,
+            target,
         }
     }
 }
@@ -470,6 +556,7 @@ mod tests {
             reorientation_error_rad: None,
             log_messages: 0,
             wall_s: 2.0,
+            flight_software: None,
             cpu_s: Some(4.0),
         }
     }
@@ -637,5 +724,51 @@ mod tests {
     fn no_flight_cycle_timed_gives_zero() {
         let acc = SummaryAccumulator::new(PERIOD_S, DURATION_S, 0);
         assert_eq!(acc.finish(end(0.0)).flight_cycle_us, 0.0);
+    }
+
+    #[test]
+    fn target_cost_median_and_max_over_the_cycles() {
+        let mut acc = SummaryAccumulator::new(PERIOD_S, DURATION_S, 0);
+        for (i, st) in [(300, 40), (100, 48), (200, 44), (900, 40)] {
+            acc.target_cost(&crate::fsw::TargetCost {
+                instructions: i,
+                stack_hwm_bytes: st,
+            });
+        }
+        acc.tick(&tick(0.0, 2.0, Mode::Detumble));
+        let s = acc.finish(end(1.0));
+        // Sorted 100 200 300 900: the lower middle is 200; stack 40 40 44 48: 40.
+        assert_eq!(
+            s.target,
+            Some(TargetSummary {
+                cycles: 4,
+                instructions_median: 200,
+                instructions_max: 900,
+                stack_hwm_median_bytes: 40,
+                stack_hwm_max_bytes: 48,
+            })
+        );
+        assert!(s.to_string().contains("instructions median 200 max 900"));
+    }
+
+    #[test]
+    fn no_flight_software_shows_no_modes_and_no_cycle_time() {
+        let mut acc = SummaryAccumulator::new(PERIOD_S, DURATION_S, 1);
+        acc.tick(&tick(0.0, 2.0, Mode::Detumble));
+        acc.flight_cycle(2e-6);
+        let s = acc.finish(RunEnd {
+            flight_software: Some("none".into()),
+            ..end(1.0)
+        });
+        let text = s.to_string();
+        assert!(text.contains("(no flight software)"), "{text}");
+        assert!(!text.contains("modes "), "{text}");
+        assert!(!text.contains("flight cycle"), "{text}");
+        assert!(s.mode_timeline.is_empty());
+        assert_eq!(s.final_mode, "none");
+        assert_eq!(s.target, None);
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["flight_software"], "none");
+        assert!(json.get("target").is_none());
     }
 }

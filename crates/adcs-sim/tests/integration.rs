@@ -4,11 +4,13 @@
 
 mod cli_args;
 mod cli_campaign;
+mod cli_pil;
 mod cli_recover;
 mod cli_signals;
 mod common;
 mod example_custom_bdot;
 mod foxglove_layout;
+mod run_user_fsw;
 mod scenario_fuzz;
 mod scenario_input;
 

@@ -3,7 +3,13 @@
 //! [`RunLog`] opens the log with one channel per stream (truth attitude, flight estimate, sensors, flight
 //! command, environment, mode, and the `/tf` frame transform for Foxglove's 3D view) and writes one
 //! [`LogRecord`] per logged tick. Messages serialise straight to JSON, no intermediate
-//! `serde_json::Value`.
+//! `serde_json::Value`. A flight software running on a target processor adds `/fsw/target`: one
+//! message per flight cycle with its instruction count and stack mark (the channel exists only then).
+//!
+//! The command channel logs in `f32`, and a finite value never becomes JSON `null`: the dipole is the
+//! command clamped per axis to the rods' limits (what the rods carry; `dipole_clamped` is present and
+//! true when a component was beyond them), and a torque demand beyond the `f32` range is logged as
+//! `±f32::MAX`.
 
 use super::{Channel, FrameTransform, LogError, McapLog, frame_transform_schema, object_schema};
 use crate::fsw::FlightOut;
@@ -20,6 +26,19 @@ fn arr3(v: &Vector3<f64>) -> [f64; 3] {
 
 fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
+}
+
+/// As [`f32x3`], a finite value beyond the `f32` range saturated to `±f32::MAX` (not infinity, which
+/// JSON writes as `null`).
+fn f32x3_finite(v: &Vector3<f64>) -> [f32; 3] {
+    let f = |x: f64| {
+        if x.is_finite() {
+            x.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32
+        } else {
+            x as f32
+        }
+    };
+    [f(v.x), f(v.y), f(v.z)]
 }
 
 fn wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
@@ -70,6 +89,19 @@ mod msg {
         pub(crate) rod_current_a: [f32; 3],
         /// Rods the flight cycle treated as failed (its rod monitor's verdicts or a report).
         pub(crate) rods_failed: [bool; 3],
+        /// Present (and true) only when the commanded dipole was beyond the rods' limits on some axis
+        /// and `dipole_b_am2` holds it clamped to them.
+        #[serde(skip_serializing_if = "std::ops::Not::not")]
+        pub(crate) dipole_clamped: bool,
+    }
+
+    #[derive(Serialize)]
+    pub(crate) struct Target {
+        pub(crate) t_s: f64,
+        /// Instructions of the cycle on the target.
+        pub(crate) instructions: u32,
+        /// Stack high-water mark of the flight loop since boot, bytes.
+        pub(crate) stack_hwm_bytes: u32,
     }
 
     #[derive(Serialize)]
@@ -99,6 +131,8 @@ mod msg {
 
 /// The run's channels.
 struct Channels {
+    /// `/fsw/target`, added at the first cycle that reports a cost on the target.
+    target: Option<Channel>,
     truth: Channel,
     est: Channel,
     sens: Channel,
@@ -111,6 +145,7 @@ struct Channels {
 fn open(path: &Path, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError> {
     let mut log = McapLog::create(path, epoch_unix_ns, FLUSH_INTERVAL_S)?;
     let ch = Channels {
+        target: None,
         truth: log.add_channel(
             "/truth/attitude",
             "adcs.TruthAttitude",
@@ -168,6 +203,7 @@ fn open(path: &Path, epoch_unix_ns: u64) -> Result<(McapLog, Channels), LogError
                     ("torque_b_nm", "array<3>"),
                     ("rod_current_a", "array<3>"),
                     ("rods_failed", "array<3, boolean>"),
+                    ("dipole_clamped", "boolean"),
                 ],
             ),
         )?,
@@ -233,17 +269,62 @@ pub(crate) struct RunLog {
     log: McapLog,
     ch: Channels,
     epoch_unix_ns: u64,
+    /// The rods' limits the logged dipole is clamped to, body frame, A·m².
+    max_dipole_b_am2: Vector3<f64>,
 }
 
 impl RunLog {
-    /// Creates the log at `path` for a run starting at `epoch_unix_ns`.
-    pub(crate) fn create(path: &Path, epoch_unix_ns: u64) -> Result<Self, LogError> {
+    /// Creates the log at `path` for a run starting at `epoch_unix_ns` with rods of limits
+    /// `max_dipole_b_am2` (A·m², body frame).
+    pub(crate) fn create(
+        path: &Path,
+        epoch_unix_ns: u64,
+        max_dipole_b_am2: Vector3<f64>,
+    ) -> Result<Self, LogError> {
         let (log, ch) = open(path, epoch_unix_ns)?;
         Ok(Self {
             log,
             ch,
             epoch_unix_ns,
+            max_dipole_b_am2,
         })
+    }
+
+    /// Writes one flight cycle's cost on the target on `/fsw/target` (the channel is added at the
+    /// first call).
+    pub(crate) fn write_target(
+        &mut self,
+        t_s: f64,
+        cost: &crate::fsw::TargetCost,
+    ) -> Result<(), LogError> {
+        let ch = match self.ch.target {
+            Some(c) => c,
+            None => {
+                let c = self.log.add_channel(
+                    "/fsw/target",
+                    "adcs.TargetCost",
+                    &object_schema(
+                        "adcs.TargetCost",
+                        &[
+                            ("t_s", "number"),
+                            ("instructions", "integer"),
+                            ("stack_hwm_bytes", "integer"),
+                        ],
+                    ),
+                )?;
+                self.ch.target = Some(c);
+                c
+            }
+        };
+        self.log.write(
+            ch,
+            t_s,
+            &msg::Target {
+                t_s,
+                instructions: cost.instructions,
+                stack_hwm_bytes: cost.stack_hwm_bytes,
+            },
+        )
     }
 
     /// Writes one tick on every channel.
@@ -287,13 +368,28 @@ impl RunLog {
                 sun_valid: fo.sun_b_meas.is_some(),
             },
         )?;
+        // What the rods carry: the command clamped to their limits (within them, the command itself).
+        // Judged in the logged f32, so an f32 flight cycle saturated at the f32 rounding of a limit
+        // is within it.
+        let max = &self.max_dipole_b_am2;
+        let clamped = fo.dipole_b_am2.zip_map(max, |m, l| m.clamp(-l, l));
+        let dipole_clamped = fo
+            .dipole_b_am2
+            .iter()
+            .zip(max.iter())
+            .any(|(m, l)| (*m as f32).abs() > *l as f32);
         log.write(
             ch.cmd,
             t,
             &msg::Command {
                 t_s: t,
-                dipole_b_am2: f32x3(&fo.dipole_b_am2),
-                torque_b_nm: f32x3(&fo.torque_b_nm),
+                dipole_b_am2: f32x3(if dipole_clamped {
+                    &clamped
+                } else {
+                    &fo.dipole_b_am2
+                }),
+                dipole_clamped,
+                torque_b_nm: f32x3_finite(&fo.torque_b_nm),
                 law_status: fo.law_status,
                 rod_current_a: f32x3(&r.rod_current_a.unwrap_or_else(Vector3::zeros)),
                 rods_failed: fo.rods_failed,

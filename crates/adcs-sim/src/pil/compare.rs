@@ -41,6 +41,10 @@ impl FlightSoftware for Recorder<'_> {
     fn target_cost(&self) -> Option<TargetCost> {
         self.inner.target_cost()
     }
+
+    fn torque_is_demand(&self) -> bool {
+        self.inner.torque_is_demand()
+    }
 }
 
 /// Every field of an output as bit patterns, with its name (the `f64`s hold exact `f32` values).

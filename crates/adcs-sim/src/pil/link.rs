@@ -281,6 +281,11 @@ impl FlightSoftware for PilFsw {
     fn target_cost(&self) -> Option<TargetCost> {
         self.last_cost
     }
+
+    /// The firmware flies the built-in cycle, whose laws report their torque demand.
+    fn torque_is_demand(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

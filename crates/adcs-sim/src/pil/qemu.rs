@@ -3,8 +3,10 @@
 //! QEMU's stdio pipes and `-icount shift=0` (1 ns of virtual time per instruction: the firmware's
 //! instruction counts), and stops it on every exit path: [`Drop`] kills and reaps it, so an error, a
 //! panic unwinding through the run, or a stop by SIGINT/SIGTERM/SIGHUP (the CLI's handler ends the run
-//! normally) never leaves QEMU behind. A SIGKILL of the simulator closes QEMU's pipes; QEMU then idles
-//! until killed.
+//! normally) never leaves QEMU behind. A SIGKILL of the simulator cannot run any of that: on Linux
+//! QEMU is started with `PR_SET_PDEATHSIG = SIGKILL`, so the kernel kills it when the thread that
+//! started it ends (the simulator's death included; a run should therefore start QEMU on a thread that
+//! lives as long as the run, as the CLI and `run` do).
 
 use super::transport::{RecvError, StreamTransport, Transport};
 use std::io::{self, Read};
@@ -82,7 +84,9 @@ impl Qemu {
 
     /// Starts the QEMU binary `bin` on `elf`.
     pub fn start_with(bin: &str, elf: &Path) -> Result<Self, String> {
-        let mut child = Command::new(bin)
+        let mut cmd = Command::new(bin);
+        die_with_parent(&mut cmd);
+        let mut child = cmd
             .args([
                 "-machine",
                 "mps2-an386",
@@ -149,6 +153,40 @@ impl Qemu {
         self.pid
     }
 }
+
+/// Has the kernel send SIGKILL to the child when the thread that spawns it ends (Linux
+/// `prctl(PR_SET_PDEATHSIG)`), so a simulator killed without a chance to clean up takes QEMU with it.
+/// A parent that died between the fork and the `prctl` is caught by the parent-pid check.
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn die_with_parent(cmd: &mut Command) {
+    use std::os::unix::process::CommandExt;
+    let parent = std::process::id() as libc::pid_t;
+    // SAFETY: the closure runs in the forked child before `exec` and calls only async-signal-safe
+    // functions (`prctl`, `getppid`, `_exit`); it allocates nothing and touches no lock.
+    unsafe {
+        cmd.pre_exec(move || {
+            if libc::prctl(
+                libc::PR_SET_PDEATHSIG,
+                libc::SIGKILL as libc::c_ulong,
+                0 as libc::c_ulong,
+                0 as libc::c_ulong,
+                0 as libc::c_ulong,
+            ) != 0
+            {
+                return Err(io::Error::last_os_error());
+            }
+            if libc::getppid() != parent {
+                libc::_exit(1);
+            }
+            Ok(())
+        });
+    }
+}
+
+/// Elsewhere QEMU outlives a killed simulator (the orderly exit paths still stop it).
+#[cfg(not(target_os = "linux"))]
+fn die_with_parent(_cmd: &mut Command) {}
 
 impl Transport for Qemu {
     fn describe(&self) -> String {

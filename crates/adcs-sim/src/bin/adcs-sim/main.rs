@@ -188,6 +188,28 @@ fn check_duration(duration_s: Option<f64>, sc: &Scenario) -> Result<(), ExitCode
     }
 }
 
+/// Refuses `--fsw qemu|serial:PATH` with a scenario the firmware cannot fly, with the message the same
+/// scenario gets from `check` with `fsw.target = "qemu"` in the file (exit 2, nothing run).
+fn check_firmware_choice(
+    path: &Path,
+    sc: &Scenario,
+    choice: Option<&adcs_sim::pil::FswChoice>,
+) -> Result<(), ExitCode> {
+    let flag = match choice {
+        None | Some(adcs_sim::pil::FswChoice::Host) => return Ok(()),
+        Some(adcs_sim::pil::FswChoice::Qemu) => "--fsw qemu".to_owned(),
+        Some(adcs_sim::pil::FswChoice::Serial(p)) => format!("--fsw serial:{}", p.display()),
+    };
+    let mut on_target = sc.clone();
+    on_target.fsw.target = adcs_sim::scenario::FswTarget::Qemu;
+    let src = Source::from_path(path).map_err(|e| invalid(&e.to_string()))?;
+    on_target.validate_fields(&src).map_err(|e| {
+        invalid(&format!(
+            "{flag} (the firmware, as fsw.target = \"qemu\"): {e}"
+        ))
+    })
+}
+
 /// Size and modification time of a file, to tell whether a run touched it.
 fn stamp(p: &Path) -> Option<(u64, Option<std::time::SystemTime>)> {
     std::fs::metadata(p)
@@ -232,6 +254,7 @@ fn cmd_run(
 ) -> Result<ExitCode, ExitCode> {
     let mut sc = load_with(scenario, Strictness::Lenient, duration)?;
     check_duration(duration, &sc)?;
+    check_firmware_choice(scenario, &sc, fsw.as_ref())?;
     if let Some((base, k)) = mc_run {
         // The campaign's scenario of run k: duration override and draws applied here.
         sc = adcs_sim::mc::replay(&sc, duration, base, k);
