@@ -18,10 +18,22 @@ fn scenario(name: &str) -> Scenario {
     Scenario::load(&Source::from_path(&p).unwrap()).unwrap()
 }
 
+/// `stack_bytes` of the firmware probe's `[memory]` gates (crates/adcs-fw-probe/budgets.toml): the
+/// bound of the flight image's worst-case stack that the probe's static analysis is held to.
+fn probe_stack_bound_bytes() -> u32 {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/adcs-fw-probe/budgets.toml");
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .find_map(|l| l.strip_prefix("stack_bytes = ")?.trim().parse().ok())
+        .expect("budgets.toml has [memory] stack_bytes")
+}
+
 #[test]
 fn firmware_in_the_loop_equals_the_host_build_bit_for_bit() {
     let sc = scenario("detumble-3u.toml");
-    let e = compare::equivalence(&sc, 30.0, &FswChoice::Qemu).unwrap();
+    let log = std::env::temp_dir().join(format!("adcs-pil-target-{}.mcap", std::process::id()));
+    let e = compare::equivalence_logged(&sc, 30.0, &FswChoice::Qemu, Some(log.clone())).unwrap();
     assert_eq!(e.cycles, (300, 300));
     assert_eq!(e.divergence, None, "first divergent cycle and field");
     assert_eq!(
@@ -36,6 +48,46 @@ fn firmware_in_the_loop_equals_the_host_build_bit_for_bit() {
         "instructions {median} / {max}"
     );
     assert!(e.stack_hwm_bytes > 0 && e.stack_hwm_bytes < 64 * 1024);
+
+    // The log's /fsw/target: one message per flight cycle (10 Hz over 30 s), each with a cost that
+    // is non-zero and whose stack mark is within the probe's bound; the summary's figures are the
+    // same cycles' median and maximum.
+    let bytes = std::fs::read(&log).unwrap();
+    let mut costs = Vec::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.topic == "/fsw/target" {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            let i = v["instructions"].as_u64().unwrap() as u32;
+            let s = v["stack_hwm_bytes"].as_u64().unwrap() as u32;
+            costs.push((v["t_s"].as_f64().unwrap(), i, s));
+        }
+    }
+    std::fs::remove_file(&log).ok();
+    assert_eq!(costs.len(), 300, "one /fsw/target message per cycle");
+    let off = costs
+        .iter()
+        .enumerate()
+        .find(|(k, c)| (c.0 - *k as f64 * 0.1).abs() > 1e-9);
+    assert_eq!(off, None, "cycle times 0, 0.1, 0.2 ... s");
+    let bound = probe_stack_bound_bytes();
+    for (t, i, s) in &costs {
+        assert!(
+            *i > 0 && *s > 0 && *s <= bound,
+            "t = {t}: {i} instructions, {s} B (bound {bound})"
+        );
+    }
+    let t = e
+        .pil
+        .target
+        .expect("the PIL summary has the target's figures");
+    assert_eq!(t.cycles, 300);
+    assert_eq!((t.instructions_median, t.instructions_max), (median, max));
+    assert_eq!(t.stack_hwm_max_bytes, e.stack_hwm_bytes);
+    assert!(
+        e.sil.target.is_none(),
+        "the host run reports no target cost"
+    );
 }
 
 #[test]

@@ -97,7 +97,7 @@ pub struct Summary {
 pub struct TargetSummary {
     /// Cycles that reported a cost.
     pub cycles: u64,
-    /// Instructions per cycle: median (the lower middle of an even count).
+    /// Instructions per cycle: median (the upper middle of an even count).
     pub instructions_median: u32,
     /// Instructions per cycle: maximum.
     pub instructions_max: u32,
@@ -322,10 +322,11 @@ pub struct SummaryAccumulator {
     target_stack_bytes: Vec<u32>,
 }
 
-/// The median of `v` (the lower middle of an even count; sorts `v`), `None` when empty.
+/// The median of `v` (the upper middle of an even count, as [`crate::pil::compare::median_max`];
+/// sorts `v`), `None` when empty.
 fn median_u32(v: &mut [u32]) -> Option<u32> {
     v.sort_unstable();
-    v.get(v.len().saturating_sub(1) / 2).copied()
+    v.get(v.len() / 2).copied()
 }
 
 impl SummaryAccumulator {
@@ -737,18 +738,18 @@ mod tests {
         }
         acc.tick(&tick(0.0, 2.0, Mode::Detumble));
         let s = acc.finish(end(1.0));
-        // Sorted 100 200 300 900: the lower middle is 200; stack 40 40 44 48: 40.
+        // Sorted 100 200 300 900: the upper middle is 300; stack 40 40 44 48: 44.
         assert_eq!(
             s.target,
             Some(TargetSummary {
                 cycles: 4,
-                instructions_median: 200,
+                instructions_median: 300,
                 instructions_max: 900,
-                stack_hwm_median_bytes: 40,
+                stack_hwm_median_bytes: 44,
                 stack_hwm_max_bytes: 48,
             })
         );
-        assert!(s.to_string().contains("instructions median 200 max 900"));
+        assert!(s.to_string().contains("instructions median 300 max 900"));
     }
 
     #[test]

@@ -127,9 +127,23 @@ pub fn equivalence(
     duration_s: f64,
     target: &super::FswChoice,
 ) -> Result<Equivalence, crate::run::RunError> {
+    equivalence_logged(sc, duration_s, target, None)
+}
+
+/// [`equivalence`], the firmware run logged to `pil_log` when given (its MCAP carries `/fsw/target`).
+pub fn equivalence_logged(
+    sc: &crate::scenario::Scenario,
+    duration_s: f64,
+    target: &super::FswChoice,
+    pil_log: Option<std::path::PathBuf>,
+) -> Result<Equivalence, crate::run::RunError> {
     let opts = crate::run::RunOptions {
         duration_s: Some(duration_s),
         ..Default::default()
+    };
+    let pil_opts = crate::run::RunOptions {
+        out: pil_log,
+        ..opts.clone()
     };
     let n_orb = crate::initial::Initial::from_scenario(sc)?.n_orb;
     let mut host = crate::fsw::BuiltinFsw::new(sc, n_orb)?;
@@ -137,7 +151,7 @@ pub fn equivalence(
     let sil = crate::run::run_with(sc, &opts, &mut rec_sil)?.summary;
     let mut fw = super::flight_software(sc, target, n_orb)?;
     let mut rec_pil = Recorder::new(fw.as_mut());
-    let pil = crate::run::run_with(sc, &opts, &mut rec_pil)?.summary;
+    let pil = crate::run::run_with(sc, &pil_opts, &mut rec_pil)?.summary;
     Ok(Equivalence {
         cycles: (rec_sil.outputs.len(), rec_pil.outputs.len()),
         divergence: first_divergence(&rec_sil.outputs, &rec_pil.outputs),
