@@ -179,6 +179,11 @@ grep -q '^DONE' "$WORK/qemu.log" || die "probe output incomplete (see $WORK/qemu
 FW="$ROOT/crates/adcs-fw"
 say "flight firmware (crates/adcs-fw) build and size"
 fw_t0=$(date +%s)
+# First with the panic-never handler (a call to a symbol that exists nowhere): the link fails if any
+# panic path survives optimisation. Then the image the simulator flies, from the same sources.
+(cd "$FW" && cargo build -q --release --features panic-never) \
+    || die "the flight firmware (crates/adcs-fw) does not link with panic-never: a panic path survives (see the undefined __adcs_panic_path_linked above)"
+echo "\`cargo build --release --features panic-never\` (in crates/adcs-fw): links, so no panic path survives optimisation." >>"$CHECKS"
 (cd "$FW" && cargo build -q --release) || die "the flight firmware (crates/adcs-fw) failed to build"
 FW_ELF="$FW/target/$TARGET/release/adcs-fw"
 arm-none-eabi-size -A "$FW_ELF" >"$WORK/size-fw.txt"

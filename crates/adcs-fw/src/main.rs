@@ -173,9 +173,9 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     unsafe { __adcs_panic_path_linked() }
 }
 
-/// Panic handler of the default build: stop answering (the simulator's timeout reports it). The image
-/// does not link with `panic-never`: postcard's varint encoder indexes a fixed buffer in a loop the
-/// optimiser cannot bound (`serialize_field`, index 5 of `[u8; 5]`), a path that is unreachable.
+/// Panic handler of the default build: stop answering (the simulator's timeout reports it). The same
+/// image links with `panic-never` (scripts/embedded-report.sh checks it), so this handler is never
+/// reached.
 #[cfg(not(feature = "panic-never"))]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {

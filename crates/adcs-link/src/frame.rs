@@ -7,10 +7,9 @@
 //! returned them.
 
 use adcs_core::estimation::css::CSS_MAX_SENSORS;
-use serde::{Deserialize, Serialize};
 
 /// One frame's content.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Body<'a> {
     /// Firmware → simulator at reset: ready for [`Body::Boot`].
     Hello {
@@ -18,7 +17,6 @@ pub enum Body<'a> {
         version: u16,
     },
     /// Simulator → firmware: the flight configuration.
-    #[serde(borrow)]
     Boot(Boot<'a>),
     /// Firmware → simulator: the configuration was accepted.
     BootAck {
@@ -34,7 +32,7 @@ pub enum Body<'a> {
 }
 
 /// The boot configuration: everything the firmware needs to build the flight cycle the host build gets.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Boot<'a> {
     /// The flight parameter table image (`adcs_core::params::ParamTable::to_bytes`: magic, version,
     /// count, values, CRC-32).
@@ -46,7 +44,7 @@ pub struct Boot<'a> {
 }
 
 /// One cycle's samples, SI units, `f32` (the simulator's `FlightIn` rounded).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Input {
     /// Cycle start, ns since 2000-01-01 12:00:00 UTC.
     pub epoch_ns: i64,
@@ -73,7 +71,7 @@ pub struct Input {
 }
 
 /// One cycle's result, in the flight scalar `f32`, with its cost on the target.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Output {
     /// Magnetorquer dipole command, body frame, A·m².
     pub dipole_b_am2: [f32; 3],
@@ -110,7 +108,7 @@ pub struct Output {
 }
 
 /// Why a frame was refused.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StatusCode {
     /// COBS decoding failed or the frame was longer than [`crate::MAX_FRAME`].
     Framing,
@@ -133,7 +131,7 @@ pub enum StatusCode {
 }
 
 /// A refusal report.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Status {
     /// What was wrong.
     pub code: StatusCode,

@@ -9,18 +9,24 @@
 //! ## Wire format
 //!
 //! ```text
-//! COBS( postcard(seq: u32, body: Body) ++ CRC-32(postcard bytes), little-endian ) ++ 0x00
+//! COBS( seq: u32 ++ tag: u8 ++ body ++ CRC-32(the bytes before it) ) ++ 0x00
 //! ```
+//!
+//! Every field is fixed-width little-endian (`layout`: floats bit for bit, `bool` and `Option` flags one
+//! byte, 0 or 1); tags 0 to 5 are `Hello`, `Boot`, `BootAck`, `Input`, `Output`, `Status`. An explicit
+//! layout rather than a serde format: the encoder and decoder check every index, so the firmware links
+//! with a panic handler that does not exist (`crates/adcs-fw`, feature `panic-never`).
 //!
 //! `seq` counts each sender's frames from 0; each end checks that the other's arrive in order (a boot
 //! frame starts a session at its own number, so a simulator can reconnect to a board that was not
-//! reset). A frame whose COBS, CRC, length or postcard decoding fails is refused ([`LinkError`]) and
+//! reset). A frame whose COBS, CRC, length or body decoding fails is refused ([`LinkError`]) and
 //! never acted upon; the receiver reports it (the firmware with a [`Status`] frame, the simulator with
 //! an error naming the frame) and resynchronises at the next zero byte.
 #![no_std]
 
 pub mod cobs;
 mod frame;
+mod layout;
 mod wire;
 
 pub use frame::{Body, Boot, Input, Output, Status, StatusCode};

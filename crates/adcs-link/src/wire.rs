@@ -1,12 +1,18 @@
-//! Frame encoding and checking: postcard body, sequence number, CRC-32, COBS (crate docs).
+//! Frame encoding and checking: sequence number and body in the fixed little-endian layout of
+//! [`crate::layout`], CRC-32, COBS (crate docs).
 
 use crate::cobs;
 use crate::frame::{Body, StatusCode};
+use crate::layout::{self, INPUT_LEN, OUTPUT_LEN, Reader, Writer};
 use adcs_core::params::{IMAGE_LEN, crc32};
 
-/// Largest postcard payload (`seq` and body): the boot frame, a parameter table image and a few
-/// varints and scalars, is the largest.
-const MAX_PAYLOAD: usize = IMAGE_LEN + 64;
+/// Largest payload (`seq`, tag and body): the boot frame (a parameter table image with its length, the
+/// noise and the mode) or a flight input, whichever is longer.
+const MAX_PAYLOAD: usize = 5 + max(2 + IMAGE_LEN + 9, max(INPUT_LEN, OUTPUT_LEN));
+
+const fn max(a: usize, b: usize) -> usize {
+    if a > b { a } else { b }
+}
 
 /// Largest decoded frame: payload and CRC.
 pub const MAX_RAW: usize = MAX_PAYLOAD + 4;
@@ -58,15 +64,17 @@ impl core::fmt::Display for LinkError {
 /// Encodes frame `seq` carrying `body` into `out`, zero delimiter included; the bytes written.
 pub fn encode(seq: u32, body: &Body<'_>, out: &mut [u8]) -> Result<usize, LinkError> {
     let mut raw = [0u8; MAX_RAW];
-    let n = postcard::to_slice(&(seq, body), &mut raw)
-        .map_err(|_| LinkError::Overflow)?
-        .len();
+    let mut w = Writer::new(raw.get_mut(..MAX_PAYLOAD).ok_or(LinkError::Overflow)?);
+    layout::write(&mut w, seq, body);
+    let n = w.finish().ok_or(LinkError::Overflow)?;
     let crc = crc32(raw.get(..n).ok_or(LinkError::Overflow)?);
-    raw.get_mut(n..n + 4)
-        .ok_or(LinkError::Overflow)?
-        .copy_from_slice(&crc.to_le_bytes());
-    let m = cobs::encode(raw.get(..n + 4).ok_or(LinkError::Overflow)?, out)
-        .ok_or(LinkError::Overflow)?;
+    let end = n.checked_add(4).ok_or(LinkError::Overflow)?;
+    let slot = raw.get_mut(n..end).ok_or(LinkError::Overflow)?;
+    for (d, s) in slot.iter_mut().zip(crc.to_le_bytes()) {
+        *d = s;
+    }
+    let m =
+        cobs::encode(raw.get(..end).ok_or(LinkError::Overflow)?, out).ok_or(LinkError::Overflow)?;
     *out.get_mut(m).ok_or(LinkError::Overflow)? = 0;
     Ok(m + 1)
 }
@@ -90,18 +98,19 @@ pub fn decode<'a>(
     }
     let (payload, tail) = scratch.get(..n).ok_or(LinkError::Framing)?.split_at(n - 4);
     let mut stored = [0u8; 4];
-    stored.copy_from_slice(tail);
+    for (d, s) in stored.iter_mut().zip(tail) {
+        *d = *s;
+    }
     let stored = u32::from_le_bytes(stored);
     let computed = crc32(payload);
     if stored != computed {
         return Err(LinkError::Crc(stored, computed));
     }
-    let (value, rest) =
-        postcard::take_from_bytes::<(u32, Body<'a>)>(payload).map_err(|_| LinkError::Decode)?;
-    if !rest.is_empty() {
-        return Err(LinkError::Decode);
+    let mut r = Reader::new(payload);
+    match layout::read(&mut r) {
+        Some(value) if r.at_end() => Ok(value),
+        _ => Err(LinkError::Decode),
     }
-    Ok(value)
 }
 
 #[cfg(test)]
@@ -233,9 +242,9 @@ mod tests {
     #[test]
     fn trailing_bytes_after_the_body_are_refused() {
         let mut raw = [0u8; MAX_RAW];
-        let n = postcard::to_slice(&(3u32, Body::BootAck { table_crc: 1 }), &mut raw)
-            .unwrap()
-            .len();
+        let mut w = Writer::new(&mut raw);
+        layout::write(&mut w, 3, &Body::BootAck { table_crc: 1 });
+        let n = w.finish().unwrap();
         raw[n] = 0x42;
         let crc = crc32(&raw[..n + 1]);
         raw[n + 1..n + 5].copy_from_slice(&crc.to_le_bytes());
