@@ -138,3 +138,28 @@ fn a_scenario_the_firmware_cannot_fly_is_invalid_from_the_file_and_the_command_l
     }
     std::fs::remove_dir_all(d).ok();
 }
+
+#[test]
+fn a_bad_pil_timeout_is_an_invalid_input_naming_the_variable() {
+    // 1e30 s overflowed `Duration` (a panic); 0, negative and text fell back to the default silently.
+    for bad in ["1e30", "0", "-5", "abc"] {
+        let out = bin()
+            .env("ADCS_PIL_TIMEOUT_S", bad)
+            .args([
+                "run",
+                scenario().to_str().unwrap(),
+                "--fsw",
+                "qemu",
+                "--no-log",
+            ])
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(code(&out), Some(2), "{bad}: {e}");
+        assert!(
+            e.contains("ADCS_PIL_TIMEOUT_S") && e.contains("allowed"),
+            "{bad}: {e}"
+        );
+        assert!(!e.contains("panicked"), "{bad}: {e}");
+    }
+}

@@ -20,13 +20,29 @@ use std::time::Duration;
 /// millisecond of QEMU's time, so this only ever expires on a hung or crashed firmware.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(10);
 
-/// The receive timeout: `ADCS_PIL_TIMEOUT_S` (seconds, > 0) or [`DEFAULT_TIMEOUT`].
-pub fn timeout_from_env() -> Duration {
-    std::env::var("ADCS_PIL_TIMEOUT_S")
-        .ok()
-        .and_then(|s| s.parse::<f64>().ok())
-        .filter(|s| s.is_finite() && *s > 0.0)
-        .map_or(DEFAULT_TIMEOUT, Duration::from_secs_f64)
+/// Largest `ADCS_PIL_TIMEOUT_S`, s (a day: longer is a hang, not a wait).
+pub const MAX_TIMEOUT_S: f64 = 86_400.0;
+
+/// The receive timeout: `ADCS_PIL_TIMEOUT_S` (seconds, in (0, [`MAX_TIMEOUT_S`]]) or, unset,
+/// [`DEFAULT_TIMEOUT`]; any other value is an error naming the variable and the allowed range.
+pub fn timeout_from_env() -> Result<Duration, String> {
+    match std::env::var("ADCS_PIL_TIMEOUT_S") {
+        Err(std::env::VarError::NotPresent) => Ok(DEFAULT_TIMEOUT),
+        Err(std::env::VarError::NotUnicode(v)) => Err(format!(
+            "ADCS_PIL_TIMEOUT_S = {v:?} is not a number; allowed: seconds in (0, {MAX_TIMEOUT_S}]"
+        )),
+        Ok(s) => parse_timeout(&s),
+    }
+}
+
+/// [`timeout_from_env`] of the text `s`.
+fn parse_timeout(s: &str) -> Result<Duration, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t > 0.0 && t <= MAX_TIMEOUT_S => Ok(Duration::from_secs_f64(t)),
+        _ => Err(format!(
+            "ADCS_PIL_TIMEOUT_S = {s:?}; allowed: seconds in (0, {MAX_TIMEOUT_S}]"
+        )),
+    }
 }
 
 fn hex(b: &[u8]) -> String {
@@ -291,6 +307,20 @@ impl FlightSoftware for PilFsw {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_timeout_outside_its_range_is_refused_naming_the_variable() {
+        assert_eq!(parse_timeout("2.5"), Ok(Duration::from_millis(2500)));
+        assert_eq!(parse_timeout("86400"), Ok(Duration::from_secs(86_400)));
+        // 1e30 s would overflow `Duration` (a panic): refused like the rest.
+        for bad in ["0", "-5", "abc", "", "nan", "inf", "1e30", "86400.5"] {
+            let e = parse_timeout(bad).unwrap_err();
+            assert!(
+                e.contains("ADCS_PIL_TIMEOUT_S") && e.contains("allowed"),
+                "{bad}: {e}"
+            );
+        }
+    }
     use crate::scenario::Source;
     use std::collections::VecDeque;
 

@@ -90,7 +90,11 @@ pub fn flight_software(
                 .to_owned(),
         ));
     }
-    let timeout = link::timeout_from_env();
+    let timeout = if *choice == FswChoice::Host {
+        link::DEFAULT_TIMEOUT
+    } else {
+        link::timeout_from_env().map_err(|m| startup("adcs-fw", m))?
+    };
     Ok(match choice {
         FswChoice::Host => Box::new(BuiltinFsw::new(sc, orbit_rate_rad_s)?),
         FswChoice::Qemu => {

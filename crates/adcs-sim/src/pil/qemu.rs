@@ -40,7 +40,14 @@ pub fn firmware_elf() -> Result<PathBuf, String> {
         return Ok(elf);
     }
     let dir = firmware_dir();
-    if std::env::var_os("ADCS_FW_ELF").is_some() || !dir.join("Cargo.toml").is_file() {
+    if std::env::var_os("ADCS_FW_ELF").is_some() {
+        return Err(format!(
+            "ADCS_FW_ELF = {} is not a file; allowed: the path of a firmware image (unset: the \
+             release build of crates/adcs-fw)",
+            elf.display()
+        ));
+    }
+    if !dir.join("Cargo.toml").is_file() {
         return Err(format!(
             "firmware image {} not found; build it with `cargo build --release` in crates/adcs-fw \
              (or set ADCS_FW_ELF)",

@@ -189,17 +189,25 @@ fn check_duration(duration_s: Option<f64>, sc: &Scenario) -> Result<(), ExitCode
 }
 
 /// Refuses `--fsw qemu|serial:PATH` with a scenario the firmware cannot fly, with the message the same
-/// scenario gets from `check` with `fsw.target = "qemu"` in the file (exit 2, nothing run).
+/// scenario gets from `check` with `fsw.target = "qemu"` in the file, or with an invalid
+/// `ADCS_PIL_TIMEOUT_S` (exit 2, nothing run).
 fn check_firmware_choice(
     path: &Path,
     sc: &Scenario,
     choice: Option<&adcs_sim::pil::FswChoice>,
 ) -> Result<(), ExitCode> {
     let flag = match choice {
+        // The file's own `fsw.target = "qemu"` passed `check`; only the environment is left.
+        None if sc.fsw.target == adcs_sim::scenario::FswTarget::Qemu => {
+            return adcs_sim::pil::link::timeout_from_env()
+                .map(|_| ())
+                .map_err(|m| invalid(&m));
+        }
         None | Some(adcs_sim::pil::FswChoice::Host) => return Ok(()),
         Some(adcs_sim::pil::FswChoice::Qemu) => "--fsw qemu".to_owned(),
         Some(adcs_sim::pil::FswChoice::Serial(p)) => format!("--fsw serial:{}", p.display()),
     };
+    adcs_sim::pil::link::timeout_from_env().map_err(|m| invalid(&m))?;
     let mut on_target = sc.clone();
     on_target.fsw.target = adcs_sim::scenario::FswTarget::Qemu;
     let src = Source::from_path(path).map_err(|e| invalid(&e.to_string()))?;
