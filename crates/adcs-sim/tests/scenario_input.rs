@@ -551,7 +551,9 @@ fn a_tle_orbit_refuses_a_second_set_of_earth_constants() {
 #[test]
 fn a_perigee_under_the_reentry_floor_for_the_chosen_radius_is_refused() {
     let d = shipped("detumble-3u");
-    // 6.3e6 + 100 km is 21.9 km above the WGS-84 equator: below the guard's 80 km floor.
+    // 6.3e6 + 100 km is 21.9 km above the WGS-84 equator: below the guard's 80 km floor; the
+    // perigee must be 100 km above the equatorial radius (at the floor itself, a run re-entered
+    // at 7 s).
     let low = set(
         &set(&d, "orbit", "earth_radius_m", "6.3e6"),
         "orbit",
@@ -560,8 +562,12 @@ fn a_perigee_under_the_reentry_floor_for_the_chosen_radius_is_refused() {
     );
     let e = assert_refused_allowed(&low, "orbit.perigee_altitude_m");
     assert!(
-        e.message.contains("re-entry") && e.message.contains("6458137"),
+        e.message.contains("re-entry") && e.message.contains("6478137"),
         "{e}"
+    );
+    assert_refused_allowed(
+        &set(&low, "orbit", "perigee_altitude_m", "158137.0"),
+        "orbit.perigee_altitude_m",
     );
     // 6.3e6 + 200 km = 6.5e6 m, 122 km above the equator: accepted.
     load(&set(&low, "orbit", "perigee_altitude_m", "200e3")).unwrap();

@@ -366,10 +366,11 @@ impl Scenario {
             }
             (None, None, Some(hp)) => {
                 c.range("orbit.perigee_altitude_m", hp, 100e3, 1e8);
-                // The run's re-entry guard measures geodetic altitude above WGS-84, whose lowest
-                // point under a given radius is the equator: a perigee radius below the equatorial
-                // radius plus the floor is a re-entry at the first perigee (or at t = 0).
-                let rp_min_m = crate::frames::WGS84_A_M + crate::guard::REENTRY_FLOOR_M;
+                // The run's re-entry guard measures geodetic altitude above WGS-84, lowest at the
+                // equator for a given radius: the perigee must lie as high above the WGS-84
+                // equatorial radius as the perigee range asks above earth_radius_m (100 km), which
+                // leaves 20 km to the guard's floor for J2, drag and the first perigee pass.
+                let rp_min_m = crate::frames::WGS84_A_M + 100e3;
                 if hp.is_finite()
                     && (100e3..=1e8).contains(&hp)
                     && o.earth_radius_m.is_finite()
@@ -379,12 +380,14 @@ impl Scenario {
                         "orbit.perigee_altitude_m",
                         format!(
                             "{hp} above orbit.earth_radius_m = {} puts the perigee at radius {} m, \
-                             below the run's re-entry floor ({} m above the WGS-84 equatorial radius \
-                             {} m); allowed: earth_radius_m + perigee_altitude_m >= {rp_min_m} m",
+                             {} m above the WGS-84 equatorial radius {} m, near or below the run's \
+                             re-entry floor ({} m); allowed: earth_radius_m + perigee_altitude_m >= \
+                             {rp_min_m} m",
                             o.earth_radius_m,
                             o.earth_radius_m + hp,
-                            crate::guard::REENTRY_FLOOR_M,
-                            crate::frames::WGS84_A_M
+                            o.earth_radius_m + hp - crate::frames::WGS84_A_M,
+                            crate::frames::WGS84_A_M,
+                            crate::guard::REENTRY_FLOOR_M
                         ),
                     );
                 }
