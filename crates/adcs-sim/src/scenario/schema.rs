@@ -87,11 +87,13 @@ pub struct OrbitSpec {
     pub drag: bool,
     /// Earth's gravitational parameter of the truth (point-mass and J2 gravity, gravity-gradient torque,
     /// the initial elements, the energy check), m³/s², in [3.98e14, 3.99e14]; default 3.986004415e14
-    /// (GGM03S, the model of the J2 term).
+    /// (GGM03S, the model of the J2 term). Not with a TLE orbit (SGP4 has its own WGS-72 constants).
     #[serde(default = "default_mu")]
     pub mu_m3_s2: f64,
     /// Earth radius the perigee and apogee altitudes are measured from, m, in [6.3e6, 6.4e6]; default
-    /// 6 378 137 (WGS-84 equatorial radius). The J2 term keeps its model's own reference radius.
+    /// 6 378 137 (WGS-84 equatorial radius). The J2 term keeps its model's own reference radius. Not
+    /// with a TLE orbit; `earth_radius_m + perigee_altitude_m` must be at least 6 478 137 m (100 km
+    /// above the WGS-84 equator, where the run's re-entry guard measures altitude).
     #[serde(default = "default_earth_radius")]
     pub earth_radius_m: f64,
 }
@@ -390,7 +392,8 @@ pub struct FswSpec {
     /// the magnetometer-derived rate.
     pub gyro_monitor: bool,
     /// Where the flight software runs: `host` (the `adcs-core` cycle in this process) or `qemu` (the
-    /// `crates/adcs-fw` firmware on QEMU's Cortex-M4F, processor in the loop; `fsw.scalar = "f32"`).
+    /// `crates/adcs-fw` firmware on QEMU's Cortex-M4F, processor in the loop; `fsw.scalar = "f32"` and
+    /// `fsw.kind = "builtin"`).
     pub target: FswTarget,
 }
 
@@ -459,7 +462,8 @@ pub struct DispersionSpec {
     /// Probability that the magnetometer fails during a run, and (drawn apart) that the gyro does: each
     /// failure is `"dead"` or `"frozen"` with equal odds, at a time uniform over the run, unreported (the
     /// flight software's monitors `fsw.mag_monitor`, `fsw.gyro_monitor` must find it). Drawn after the
-    /// rod failures. Not combinable with `sensors.mag_failure` or `sensors.gyro_failure`.
+    /// rod failures. Not combinable with `sensors.mag_failure` or `sensors.gyro_failure`, nor with
+    /// `sensors.enabled = false` (ideal sensors do not fail).
     #[serde(default)]
     pub sensor_failure_probability: f64,
 }
