@@ -13,7 +13,7 @@
 //! time (a bad return raises `InputError` naming what was expected).
 
 use crate::errors::{input_error, scenario_field_error, simulation_error};
-use crate::sim::{load, series_dict};
+use crate::sim::{load_as, series_dict};
 use adcs_core::modes::Mode;
 use adcs_sim::fsw::{
     ControlLaw, FlightIn, FlightOut, FlightSoftware, FswError, LawCommand, WithLaw,
@@ -587,7 +587,8 @@ fn sim_run_fsw<'py>(
             ),
         ));
     }
-    let sc = load(py, kind, text)?;
+    // A whole user flight software may fly on ideal sensors; a law inside the built-in cycle may not.
+    let sc = load_as(py, kind, text, !mixed)?;
     check_fsw_spec(py, &sc, if mixed { "law" } else { "fsw" })?;
     crate::sim::numpy_ready(py)?;
     let out = out.map(|p| {

@@ -267,7 +267,7 @@ fn misplaced_table(v: &serde_json::Value, path: &str) -> Option<(String, String)
 }
 
 /// A dict scenario (its JSON text) parsed with the dotted path of a failing field.
-fn from_dict(py: Python<'_>, text: &str) -> PyResult<Scenario> {
+fn from_dict(py: Python<'_>, text: &str, user_fsw: bool) -> PyResult<Scenario> {
     if let Ok(v) = serde_json::from_str::<serde_json::Value>(text) {
         if let Some((field, got)) = misplaced_table(&v, "") {
             return Err(scenario_field_error(
@@ -310,8 +310,13 @@ fn from_dict(py: Python<'_>, text: &str) -> PyResult<Scenario> {
         };
         scenario_field_error(py, format!("scenario dict: {key}: {message}"), &key)
     })?;
-    sc.validate(&Source::from_text(""))
-        .map_err(|e| dict_error(py, &e))?;
+    let src = Source::from_text("");
+    if user_fsw {
+        sc.validate_for_user_fsw(&src)
+    } else {
+        sc.validate(&src)
+    }
+    .map_err(|e| dict_error(py, &e))?;
     Ok(sc)
 }
 
@@ -330,6 +335,17 @@ fn toml_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
 }
 
 pub(crate) fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario> {
+    load_as(py, kind, text, false)
+}
+
+/// [`load`]; `user_fsw`: for a user flight software flying the whole cycle, which may fly on ideal
+/// sensors (`Scenario::load_for_user_fsw`).
+pub(crate) fn load_as(
+    py: Python<'_>,
+    kind: &str,
+    text: &str,
+    user_fsw: bool,
+) -> PyResult<Scenario> {
     let src = match kind {
         "path" => Source::from_path(std::path::Path::new(text)).map_err(|e| toml_error(py, &e))?,
         "toml" => Source::from_text(text),
@@ -337,7 +353,7 @@ pub(crate) fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario>
             file: format!("{text}.toml (shipped)"),
             ..Source::from_text(shipped_text(py, text)?)
         },
-        "json" => return from_dict(py, text),
+        "json" => return from_dict(py, text, user_fsw),
         other => {
             return Err(scenario_error(
                 py,
@@ -345,7 +361,12 @@ pub(crate) fn load(py: Python<'_>, kind: &str, text: &str) -> PyResult<Scenario>
             ));
         }
     };
-    Scenario::load(&src).map_err(|e| toml_error(py, &e))
+    if user_fsw {
+        Scenario::load_for_user_fsw(&src)
+    } else {
+        Scenario::load(&src)
+    }
+    .map_err(|e| toml_error(py, &e))
 }
 
 /// `(n, K)` array owning the rows' buffer (flattened in place: no copy).

@@ -202,3 +202,16 @@ def test_a_law_may_not_set_the_mode_and_bad_arguments_are_named():
         adcs.simulate(detumble(duration_s=1.0), fsw=PyBdot(), law=PyBdot())
     with pytest.raises(adcs.InputError, match="mc_run"):
         adcs.simulate(detumble(duration_s=1.0), fsw=PyBdot(), mc_run=(1, 0))
+
+
+def test_a_whole_python_flight_software_may_fly_on_ideal_sensors():
+    # sensors.enabled = false: the callback gets the truth field (no noise), which only a whole user flight
+    # software may use; a law inside the built-in cycle still needs the sensors.
+    sc = detumble(duration_s=30.0)
+    sc["sensors"]["enabled"] = False
+    law = PyBdot()
+    r = adcs.simulate(sc, fsw=law.step, series=False)
+    assert law.calls == 300
+    assert r.summary["simulated_s"] == 30.0
+    with pytest.raises(adcs.ScenarioError, match="sensors.enabled"):
+        adcs.simulate(sc, law=lambda inp: None, series=False)

@@ -304,9 +304,14 @@ impl Scenario {
     /// user flight software may fly on ideal sensors. Warnings are not errors.
     pub fn load_for_user_fsw(src: &Source) -> Result<Self, ScenarioError> {
         let sc: Scenario = src.parse().map_err(with_key_range)?;
-        sc.validate_fields_as(src, true)?;
-        sc.validate_run_parts(src, true)?;
+        sc.validate_for_user_fsw(src)?;
         Ok(sc)
+    }
+
+    /// The checks of [`Scenario::load_for_user_fsw`] on a parsed scenario (a Python dict's).
+    pub fn validate_for_user_fsw(&self, src: &Source) -> Result<(), ScenarioError> {
+        self.validate_fields_as(src, true)?;
+        self.validate_run_parts(src, true)
     }
 
     /// The range of each key and the consistency between keys, naming the field and its allowed range.
