@@ -121,7 +121,9 @@ def test_a_log_cut_at_cycle_0_reads_as_empty_channels(tmp_path):
     assert set(log) == set(ref) and ref
     for topic, df in ref.items():
         assert len(log[topic]) == 0, topic
-        assert sorted(log[topic].columns) == sorted(df.columns), topic
+        # The schema's columns: every field a message of the channel can carry (optional ones too, such as
+        # /fsw/command's dipole_clamped), so the columns of any message are among them.
+        assert set(df.columns) <= set(log[topic].columns), topic
         assert log[topic].index.name == "t_s"
 
 

@@ -317,7 +317,7 @@ def _check_duration(duration_s: Any) -> Optional[float]:
     d = float(duration_s)
     if not (math.isfinite(d) and 0.0 < d <= _adcs.MAX_DURATION_S):
         raise _adcs.InputError(
-            f"`duration_s` must be finite, > 0 and at most {_adcs.MAX_DURATION_S:g} s; got {duration_s!r}"
+            f"`duration_s` must be finite and > 0 s (at most {_adcs.MAX_DURATION_S:g} s); got {duration_s!r}"
         )
     return d
 
