@@ -1,3 +1,6 @@
+//! The seeds' analysis tools (std, built on the simulator's truth models): seed B's periodic solutions,
+//! seed A's equilibria, design tools, optimal programs and identification.
+//!
 //! Seed B's analysis method (DIGEST B.4 and B.7): the reduced gyrostat model, the frozen-frame system (2′)
 //! on one revolution, its periodic solutions with the boundary conditions (11) by shooting, their
 //! multipliers and degree of stability `σ = −ln ρ / T` (B-u17), the approximation of the six-day run
@@ -18,6 +21,14 @@
 //! * [`equilibria_stability`]: the 6×6 linearisation, eigenvalues, stable / marginal / unstable.
 //! * [`equilibria_solver`]: every relative equilibrium by multi-start Newton on the rotation group.
 //! * [`dominance`]: aerodynamic against gravity-gradient torque over altitude and static margin (Fig. 2).
+//!
+//! Seed A's design tools (DIGEST A.7–A.9):
+//!
+//! * [`probabilistic`]: Monte Carlo of the maximum axis deviation after separation, the required margin.
+//! * [`resonance`]: the resonance relations of Table 5 and the critical spin (A-u10).
+//! * [`resonance_detect`]: resonance passages found in a passive run.
+//! * [`tle_history`]: the attitude regime from a TLE history's ballistic coefficients.
+//! * [`tle_history_synth`]: a synthetic decaying element history to test it on.
 //!
 //! Seed A's optimisation tools (DIGEST A.12, A.13):
 //!
