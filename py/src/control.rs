@@ -27,9 +27,11 @@ use adcs_core::control::momentum_management::{self as mm, MomentumConfig, Moment
 use adcs_core::control::quaternion_feedback::{
     self as qf, PdGains, TrackingConfig, TrackingInput, TrackingState,
 };
-use adcs_core::control::safe_sun_spin::{self, Axis, SafeSunSpinConfig, SafeSunSpinInput};
+use adcs_core::control::safe_sun_spin::{
+    self, Axis, SafeSunSpinConfig, SafeSunSpinInput, SafeSunSpinParams,
+};
 use adcs_core::control::sun_pointing_seed_b::{
-    self as spb, SeedBLaw, SunPointingConfig, SunPointingInput,
+    self as spb, SeedBLaw, SunPointingConfig, SunPointingInput, SunPointingParams,
 };
 use adcs_core::control::time_sharing::{self as ts, TimeSharingConfig, TimeSharingState};
 use nalgebra::{Matrix3, UnitQuaternion};
@@ -560,14 +562,14 @@ struct SpbArgs {
 }
 
 fn spb_cfg<T: Real>(py: Python<'_>, a: &SpbArgs) -> PyResult<SunPointingConfig<T>> {
-    SunPointingConfig::new(
-        T::lit(a.lambda),
-        T::lit(a.mu),
-        T::lit(a.xi_per_s),
-        T::lit(a.i1_kgm2),
-        a.law,
-        alloc(py, a.lim, a.min_field_t)?,
-    )
+    SunPointingConfig::new(SunPointingParams {
+        lambda: T::lit(a.lambda),
+        mu: T::lit(a.mu),
+        xi_per_s: T::lit(a.xi_per_s),
+        i1_kgm2: T::lit(a.i1_kgm2),
+        law: a.law,
+        alloc: alloc(py, a.lim, a.min_field_t)?,
+    })
     .cfg(py, "SunPointingConfig")
 }
 
@@ -714,14 +716,14 @@ struct SssArgs {
 }
 
 fn sss_cfg<T: Real>(py: Python<'_>, a: &SssArgs) -> PyResult<SafeSunSpinConfig<T>> {
-    SafeSunSpinConfig::new(
-        v3(a.j),
-        a.axis,
-        T::lit(a.spin_rate_rad_s),
-        T::lit(a.k_n_per_s),
-        T::lit(a.k_p_per_s),
-        alloc(py, a.lim, a.min_field_t)?,
-    )
+    SafeSunSpinConfig::new(SafeSunSpinParams {
+        inertia_diag_kgm2: v3(a.j),
+        spin_axis: a.axis,
+        spin_rate_rad_s: T::lit(a.spin_rate_rad_s),
+        k_n_per_s: T::lit(a.k_n_per_s),
+        k_p_per_s: T::lit(a.k_p_per_s),
+        alloc: alloc(py, a.lim, a.min_field_t)?,
+    })
     .cfg(py, "SafeSunSpinConfig")
 }
 

@@ -14,7 +14,7 @@ use crate::errors::{ConfigResultExt, input_error};
 use crate::precision::{Prec, Precision, prec, prec_new};
 use adcs_core::Real;
 use adcs_core::estimation::gyro_monitor::{
-    self, GyroFault, GyroMonitorConfig, GyroMonitorInput, GyroMonitorState,
+    self, GyroFault, GyroMonitorConfig, GyroMonitorInput, GyroMonitorParams, GyroMonitorState,
 };
 use adcs_core::estimation::mag_monitor::{
     self, MagFault, MagMonitorConfig, MagMonitorInput, MagMonitorState,
@@ -541,15 +541,15 @@ impl GyroMonitor {
         precision: &str,
     ) -> PyResult<Self> {
         let inner = prec_new!(py, precision, |T| GyroMonCore::<T> {
-            cfg: GyroMonitorConfig::new(
-                T::lit(dt_s),
-                T::lit(min_field_t),
-                T::lit(smoothing),
-                T::lit(abs_tol_rad_s),
-                T::lit(rel_tol),
+            cfg: GyroMonitorConfig::new(GyroMonitorParams {
+                dt_s: T::lit(dt_s),
+                min_field_t: T::lit(min_field_t),
+                smoothing: T::lit(smoothing),
+                abs_tol_rad_s: T::lit(abs_tol_rad_s),
+                rel_tol: T::lit(rel_tol),
                 persistence_cycles,
-                frozen_cycles,
-            )
+                frozen_cycles
+            })
             .cfg(py, "GyroMonitorConfig")?,
             state: GyroMonitorState::default(),
         });

@@ -6,7 +6,7 @@
 use adcs_core::actuation::MagSample;
 use adcs_core::actuation::dipole::DipoleConfig;
 use adcs_core::control::sun_pointing_seed_b::{
-    SeedBLaw, SunPointingConfig, SunPointingInput, law_m,
+    SeedBLaw, SunPointingConfig, SunPointingInput, SunPointingParams, law_m,
 };
 use adcs_sim::analysis::gyrostat_reduced::*;
 use nalgebra::{Matrix3, Matrix6, SVector, UnitQuaternion, Vector3, Vector6};
@@ -77,14 +77,14 @@ fn linearised(law: SeedBLaw) -> Matrix6<f64> {
     let (lam, mu, i1) = (0.25, 0.1, 2600.0);
     let j = Matrix3::from_diagonal(&Vector3::new(i1, i1 / lam + mu * i1, i1 / lam));
     let hvec = Vector3::new(100.0, 0.0, 0.0);
-    let cfg = SunPointingConfig::new(
-        lam,
+    let cfg = SunPointingConfig::new(SunPointingParams {
+        lambda: lam,
         mu,
-        1e-3,
-        i1,
+        xi_per_s: 1e-3,
+        i1_kgm2: i1,
         law,
-        DipoleConfig::new(Vector3::repeat(1e9), 1e-9).unwrap(),
-    )
+        alloc: DipoleConfig::new(Vector3::repeat(1e9), 1e-9).unwrap(),
+    })
     .unwrap();
     let (s_i, n_i) = (Vector3::y(), Vector3::z());
     let f = |x: &Vector6<f64>| {

@@ -224,14 +224,16 @@ pub fn sun_pointing<T: Scalar>() -> Stats {
     let Ok(alloc) = dipole::DipoleConfig::new(Vector3::repeat(T::lit(200.0)), T::lit(1e-7)) else {
         return Stats::default();
     };
-    let Ok(cfg) = sun_pointing_seed_b::SunPointingConfig::new(
-        T::lit(0.25),
-        T::lit(0.1),
-        T::lit(1e-3),
-        T::lit(2600.0),
-        sun_pointing_seed_b::SeedBLaw::Law10,
-        alloc,
-    ) else {
+    let Ok(cfg) =
+        sun_pointing_seed_b::SunPointingConfig::new(sun_pointing_seed_b::SunPointingParams {
+            lambda: T::lit(0.25),
+            mu: T::lit(0.1),
+            xi_per_s: T::lit(1e-3),
+            i1_kgm2: T::lit(2600.0),
+            law: sun_pointing_seed_b::SeedBLaw::Law10,
+            alloc,
+        })
+    else {
         return Stats::default();
     };
     time(T::pick(&li::SUN_POINTING), |r: &[T; 12]| {
@@ -254,14 +256,14 @@ pub fn safe_sun_spin<T: Scalar>() -> Stats {
     let Some(alloc) = rods::<T>() else {
         return Stats::default();
     };
-    let Ok(cfg) = safe_sun_spin::SafeSunSpinConfig::new(
-        lit3(0.005, 0.025, 0.03),
-        safe_sun_spin::Axis::Z,
-        T::lit(0.1),
-        T::lit(0.01),
-        T::lit(0.001),
+    let Ok(cfg) = safe_sun_spin::SafeSunSpinConfig::new(safe_sun_spin::SafeSunSpinParams {
+        inertia_diag_kgm2: lit3(0.005, 0.025, 0.03),
+        spin_axis: safe_sun_spin::Axis::Z,
+        spin_rate_rad_s: T::lit(0.1),
+        k_n_per_s: T::lit(0.01),
+        k_p_per_s: T::lit(0.001),
         alloc,
-    ) else {
+    }) else {
         return Stats::default();
     };
     time(T::pick(&li::SAFE_SUN_SPIN), |r: &[T; 9]| {
@@ -433,9 +435,15 @@ pub fn mag_monitor<T: Scalar>() -> Stats {
 /// `estimation::gyro_monitor::step` (0.1 s, 1 µT, k = 0.05, 0.06 rad/s + 25 %, 50 cycles, frozen 50).
 pub fn gyro_monitor<T: Scalar>() -> Stats {
     let l = T::lit;
-    let Ok(cfg) =
-        gyro_monitor::GyroMonitorConfig::new(l(0.1), l(1e-6), l(0.05), l(0.06), l(0.25), 50, 50)
-    else {
+    let Ok(cfg) = gyro_monitor::GyroMonitorConfig::new(gyro_monitor::GyroMonitorParams {
+        dt_s: l(0.1),
+        min_field_t: l(1e-6),
+        smoothing: l(0.05),
+        abs_tol_rad_s: l(0.06),
+        rel_tol: l(0.25),
+        persistence_cycles: 50,
+        frozen_cycles: 50,
+    }) else {
         return Stats::default();
     };
     let rows = T::pick(&li::GYRO_MONITOR);

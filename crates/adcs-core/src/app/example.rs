@@ -9,9 +9,9 @@ use crate::actuation::dipole::DipoleConfig;
 use crate::actuation::rod_monitor::RodMonitorConfig;
 use crate::control::bdot;
 use crate::control::quaternion_feedback::{self, TrackingConfig};
-use crate::control::safe_sun_spin::{self, SafeSunSpinConfig};
+use crate::control::safe_sun_spin::{self, SafeSunSpinConfig, SafeSunSpinParams};
 use crate::error::ConfigError;
-use crate::estimation::gyro_monitor::GyroMonitorConfig;
+use crate::estimation::gyro_monitor::{GyroMonitorConfig, GyroMonitorParams};
 use crate::estimation::mag_monitor::MagMonitorConfig;
 use crate::estimation::mekf::{self, MekfConfig};
 use crate::estimation::triad::TriadConfig;
@@ -46,8 +46,14 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
     let gain = bdot::avanzini_giulietti_gain(orbit_rate, l(1.0), l(0.005))?;
     let bdot_cfg =
         bdot::BdotConfig::new(gain, alloc, bdot::DifferentiatorConfig::new(dt, l(1.0), 3)?)?;
-    let spin =
-        SafeSunSpinConfig::new(j, safe_sun_spin::Axis::Z, l(0.035), l(5e-3), l(2e-3), alloc)?;
+    let spin = SafeSunSpinConfig::new(SafeSunSpinParams {
+        inertia_diag_kgm2: j,
+        spin_axis: safe_sun_spin::Axis::Z,
+        spin_rate_rad_s: l(0.035),
+        k_n_per_s: l(5e-3),
+        k_p_per_s: l(2e-3),
+        alloc,
+    })?;
     let modes = ModeConfig::new(ModeParams {
         dt_s: dt,
         exit_rate_rad_s: l(0.0175),
@@ -95,15 +101,15 @@ pub fn example_params<T: Real>() -> Result<FswParams<T>, ConfigError> {
         // 2 µT + 10 % of |B| (noise, IGRF degree 10, calibration scale), 3 s; frozen for 5 s.
         mag_monitor: Some(MagMonitorConfig::new(l(2e-6), l(0.1), 30, 50)?),
         // Witness low-passed at 0.05 (2 s), 0.06 rad/s + 25 %, 5 s; frozen for 5 s.
-        gyro_monitor: Some(GyroMonitorConfig::new(
-            dt,
-            l(1e-6),
-            l(0.05),
-            l(0.06),
-            l(0.25),
-            50,
-            50,
-        )?),
+        gyro_monitor: Some(GyroMonitorConfig::new(GyroMonitorParams {
+            dt_s: dt,
+            min_field_t: l(1e-6),
+            smoothing: l(0.05),
+            abs_tol_rad_s: l(0.06),
+            rel_tol: l(0.25),
+            persistence_cycles: 50,
+            frozen_cycles: 50,
+        })?),
         mag_align_q_bs: None,
         gyro_align_q_bs: None,
         sun_align_q_bs: None,

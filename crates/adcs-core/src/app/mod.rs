@@ -678,7 +678,16 @@ mod tests {
             0.2,
         )
         .unwrap();
-        let gyro = GyroMonitorConfig::new(0.2, 1e-6, 0.05, 0.06, 0.25, 50, 50).unwrap();
+        let gyro = GyroMonitorConfig::new(crate::estimation::gyro_monitor::GyroMonitorParams {
+            dt_s: 0.2,
+            min_field_t: 1e-6,
+            smoothing: 0.05,
+            abs_tol_rad_s: 0.06,
+            rel_tol: 0.25,
+            persistence_cycles: 50,
+            frozen_cycles: 50,
+        })
+        .unwrap();
         let cases = [
             (FswParams { mekf, ..p }, "mekf.dt_s must equal dt_s"),
             (FswParams { bdot, ..p }, "bdot.dt_s must equal dt_s"),

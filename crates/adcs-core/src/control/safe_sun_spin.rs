@@ -95,16 +95,33 @@ impl Axis {
     }
 }
 
+/// The named parameters of a [`SafeSunSpinConfig`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SafeSunSpinParams<T: nalgebra::Scalar> {
+    /// Principal moments of inertia along the body axes, kg·m², each `> 0`.
+    pub inertia_diag_kgm2: Vector3<T>,
+    /// The body spin axis; must be the major principal axis.
+    pub spin_axis: Axis,
+    /// Spin rate about the spin axis, rad/s, `> 0`.
+    pub spin_rate_rad_s: T,
+    /// Nutation (transverse momentum) damping gain, s⁻¹, `> 0`.
+    pub k_n_per_s: T,
+    /// Precession (spin axis to the Sun) gain, s⁻¹, `≥ 0`.
+    pub k_p_per_s: T,
+    /// Dipole limits and field guard of the allocation.
+    pub alloc: DipoleConfig<T>,
+}
+
 /// Validated configuration.
 ///
 /// ```
-/// use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig};
+/// use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig, SafeSunSpinParams};
 /// use adcs_core::actuation::dipole::DipoleConfig;
 /// use nalgebra::Vector3;
 /// let a = DipoleConfig::new(Vector3::repeat(0.2_f32), 1e-7).unwrap();
 /// let j = Vector3::new(0.02, 0.03, 0.045);
-/// assert!(SafeSunSpinConfig::new(j, Axis::Z, 0.05, 5e-3, 5e-4, a).is_ok());
-/// assert!(SafeSunSpinConfig::new(j, Axis::X, 0.05, 5e-3, 5e-4, a).is_err()); // x is the minor axis
+/// assert!(SafeSunSpinConfig::new(SafeSunSpinParams { inertia_diag_kgm2: j, spin_axis: Axis::Z, spin_rate_rad_s: 0.05, k_n_per_s: 5e-3, k_p_per_s: 5e-4, alloc: a }).is_ok());
+/// assert!(SafeSunSpinConfig::new(SafeSunSpinParams { inertia_diag_kgm2: j, spin_axis: Axis::X, spin_rate_rad_s: 0.05, k_n_per_s: 5e-3, k_p_per_s: 5e-4, alloc: a }).is_err()); // x is the minor axis
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SafeSunSpinConfig<T: nalgebra::Scalar> {
@@ -124,20 +141,21 @@ impl<T: Real> SafeSunSpinConfig<T> {
     /// `spin_rate_rad_s > 0`, gains `k_n_per_s > 0` and `k_p_per_s ≥ 0` (s⁻¹), dipole limits / guard.
     ///
     /// ```
-    /// # use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig};
+    /// # use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig, SafeSunSpinParams};
     /// # use adcs_core::actuation::dipole::DipoleConfig;
     /// # use nalgebra::Vector3;
     /// # let a = DipoleConfig::new(Vector3::repeat(0.2_f64), 1e-7).unwrap();
-    /// assert!(SafeSunSpinConfig::new(Vector3::new(0.02, 0.03, 0.045), Axis::Z, 0.0, 5e-3, 5e-4, a).is_err());
+    /// assert!(SafeSunSpinConfig::new(SafeSunSpinParams { inertia_diag_kgm2: Vector3::new(0.02, 0.03, 0.045), spin_axis: Axis::Z, spin_rate_rad_s: 0.0, k_n_per_s: 5e-3, k_p_per_s: 5e-4, alloc: a }).is_err());
     /// ```
-    pub fn new(
-        inertia_diag_kgm2: Vector3<T>,
-        spin_axis: Axis,
-        spin_rate_rad_s: T,
-        k_n_per_s: T,
-        k_p_per_s: T,
-        alloc: DipoleConfig<T>,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(p: SafeSunSpinParams<T>) -> Result<Self, ConfigError> {
+        let SafeSunSpinParams {
+            inertia_diag_kgm2,
+            spin_axis,
+            spin_rate_rad_s,
+            k_n_per_s,
+            k_p_per_s,
+            alloc,
+        } = p;
         check::positive3(&inertia_diag_kgm2, "inertia_diag_kgm2")?;
         check::positive(spin_rate_rad_s, "spin_rate_rad_s")?;
         check::positive(k_n_per_s, "k_n_per_s")?;
@@ -166,11 +184,11 @@ impl<T: Real> SafeSunSpinConfig<T> {
     /// Target momentum `H a`, body axes, N·m·s.
     ///
     /// ```
-    /// # use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig};
+    /// # use adcs_core::control::safe_sun_spin::{Axis, SafeSunSpinConfig, SafeSunSpinParams};
     /// # use adcs_core::actuation::dipole::DipoleConfig;
     /// # use nalgebra::Vector3;
     /// # let a = DipoleConfig::new(Vector3::repeat(0.2_f64), 1e-7).unwrap();
-    /// let c = SafeSunSpinConfig::new(Vector3::new(0.02, 0.03, 0.04), Axis::Z, 0.05, 5e-3, 5e-4, a).unwrap();
+    /// let c = SafeSunSpinConfig::new(SafeSunSpinParams { inertia_diag_kgm2: Vector3::new(0.02, 0.03, 0.04), spin_axis: Axis::Z, spin_rate_rad_s: 0.05, k_n_per_s: 5e-3, k_p_per_s: 5e-4, alloc: a }).unwrap();
     /// assert!((c.h_ref_b_nms().z - 0.002).abs() < 1e-15);
     /// ```
     pub fn h_ref_b_nms(&self) -> Vector3<T> {
@@ -205,11 +223,10 @@ pub struct SafeSunSpinInput<T: nalgebra::Scalar> {
 /// One step. Never fails.
 ///
 /// ```
-/// use adcs_core::control::safe_sun_spin::{step, Axis, SafeSunSpinConfig, SafeSunSpinInput};
+/// use adcs_core::control::safe_sun_spin::{step, Axis, SafeSunSpinConfig, SafeSunSpinInput, SafeSunSpinParams};
 /// use adcs_core::actuation::{dipole::DipoleConfig, MagSample};
 /// use nalgebra::Vector3;
-/// let cfg = SafeSunSpinConfig::new(Vector3::new(0.02_f64, 0.03, 0.04), Axis::Z, 0.05, 5e-3, 5e-4,
-///     DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap()).unwrap();
+/// let cfg = SafeSunSpinConfig::new(SafeSunSpinParams { inertia_diag_kgm2: Vector3::new(0.02_f64, 0.03, 0.04), spin_axis: Axis::Z, spin_rate_rad_s: 0.05, k_n_per_s: 5e-3, k_p_per_s: 5e-4, alloc: DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap() }).unwrap();
 /// // At the target (spinning at 0.05 rad/s about z, z at the Sun) nothing is commanded.
 /// let c = step(&cfg, &SafeSunSpinInput { omega_ib_b: Vector3::new(0.0, 0.0, 0.05), rate_valid: true,
 ///     sun_b: Vector3::z(), sun_valid: true, mag: MagSample { b_field_b_t: Vector3::new(3e-5, 0.0, 1e-5), valid: true } });
@@ -304,14 +321,14 @@ mod tests {
         residual_b_am2: Vector3<f64>,
     ) -> (f64, f64, f64) {
         let j = Matrix3::from_diagonal(&jv);
-        let cfg = SafeSunSpinConfig::new(
-            jv,
-            Axis::Z,
-            0.05,
-            5e-3,
-            5e-4,
-            DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
-        )
+        let cfg = SafeSunSpinConfig::new(SafeSunSpinParams {
+            inertia_diag_kgm2: jv,
+            spin_axis: Axis::Z,
+            spin_rate_rad_s: 0.05,
+            k_n_per_s: 5e-3,
+            k_p_per_s: 5e-4,
+            alloc: DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
+        })
         .unwrap();
         let s_i = Vector3::new(1.0, 2.0, 0.5).normalize();
         let incl = 60f64.to_radians();
@@ -443,14 +460,14 @@ mod tests {
         // Spinning exactly at ω_s about z, Sun along x: τ must be +k_p H x̂ (moves h toward x̂), and the
         // dipole realizes its part ⟂ B exactly (to 1e-18 N·m).
         let jv = Vector3::new(0.02_f64, 0.03, 0.04);
-        let cfg = SafeSunSpinConfig::new(
-            jv,
-            Axis::Z,
-            0.05,
-            5e-3,
-            5e-4,
-            DipoleConfig::new(Vector3::repeat(100.0), 1e-7).unwrap(),
-        )
+        let cfg = SafeSunSpinConfig::new(SafeSunSpinParams {
+            inertia_diag_kgm2: jv,
+            spin_axis: Axis::Z,
+            spin_rate_rad_s: 0.05,
+            k_n_per_s: 5e-3,
+            k_p_per_s: 5e-4,
+            alloc: DipoleConfig::new(Vector3::repeat(100.0), 1e-7).unwrap(),
+        })
         .unwrap();
         let b = Vector3::new(0.0, 3e-5, 1e-5);
         let c = step(
@@ -475,14 +492,14 @@ mod tests {
     #[test]
     fn invalid_inputs_and_f32() {
         let a64 = DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap();
-        let cfg = SafeSunSpinConfig::new(
-            Vector3::new(0.02, 0.03, 0.04),
-            Axis::Z,
-            0.05,
-            5e-3,
-            5e-4,
-            a64,
-        )
+        let cfg = SafeSunSpinConfig::new(SafeSunSpinParams {
+            inertia_diag_kgm2: Vector3::new(0.02, 0.03, 0.04),
+            spin_axis: Axis::Z,
+            spin_rate_rad_s: 0.05,
+            k_n_per_s: 5e-3,
+            k_p_per_s: 5e-4,
+            alloc: a64,
+        })
         .unwrap();
         let mut i = SafeSunSpinInput {
             omega_ib_b: Vector3::new(0.01, -0.02, 0.03),
@@ -494,14 +511,14 @@ mod tests {
                 valid: true,
             },
         };
-        let c32 = SafeSunSpinConfig::new(
-            Vector3::new(0.02_f32, 0.03, 0.04),
-            Axis::Z,
-            0.05,
-            5e-3,
-            5e-4,
-            DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
-        )
+        let c32 = SafeSunSpinConfig::new(SafeSunSpinParams {
+            inertia_diag_kgm2: Vector3::new(0.02_f32, 0.03, 0.04),
+            spin_axis: Axis::Z,
+            spin_rate_rad_s: 0.05,
+            k_n_per_s: 5e-3,
+            k_p_per_s: 5e-4,
+            alloc: DipoleConfig::new(Vector3::repeat(0.2), 1e-7).unwrap(),
+        })
         .unwrap();
         let a = step(&cfg, &i).dipole_b_am2;
         let b = step(
@@ -536,8 +553,7 @@ mod tests {
         #[test]
         fn any_bits_finite_and_limited(w in v3(), s in v3(), b in v3(), flags in any::<[bool; 3]>()) {
             let lim = Vector3::new(0.2_f32, 0.1, 0.3);
-            let cfg = SafeSunSpinConfig::new(Vector3::new(0.02_f32, 0.03, 0.045), Axis::Z, 0.05, 5e-3, 5e-4,
-                DipoleConfig::new(lim, 1e-7).unwrap()).unwrap();
+            let cfg = SafeSunSpinConfig::new(SafeSunSpinParams { inertia_diag_kgm2: Vector3::new(0.02_f32, 0.03, 0.045), spin_axis: Axis::Z, spin_rate_rad_s: 0.05, k_n_per_s: 5e-3, k_p_per_s: 5e-4, alloc: DipoleConfig::new(lim, 1e-7).unwrap() }).unwrap();
             let c = step(&cfg, &SafeSunSpinInput { omega_ib_b: w, rate_valid: flags[0], sun_b: s,
                 sun_valid: flags[1], mag: MagSample { b_field_b_t: b, valid: flags[2] } });
             prop_assert!(within(&c.dipole_b_am2, &lim));

@@ -51,15 +51,31 @@ pub enum SeedBLaw {
     Law10,
 }
 
+/// The named parameters of a [`SunPointingConfig`] (seed B §B.3 notation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SunPointingParams<T: nalgebra::Scalar> {
+    /// `λ = I1/I3`, `> 0`.
+    pub lambda: T,
+    /// `μ = (I2 − I3)/I1`, finite, with `1 + λμ > 0` (i.e. `I2 > 0`).
+    pub mu: T,
+    /// Closed-loop bandwidth `ξ`, s⁻¹, `> 0`.
+    pub xi_per_s: T,
+    /// Moment of inertia about `Ox1`, kg·m², `> 0`.
+    pub i1_kgm2: T,
+    /// Law (9) or law (10).
+    pub law: SeedBLaw,
+    /// Dipole limits and field guard of the allocation (seed B eq. (5)).
+    pub alloc: DipoleConfig<T>,
+}
+
 /// Validated configuration with the law's coefficients precomputed.
 ///
 /// ```
-/// use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig};
+/// use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig, SunPointingParams};
 /// use adcs_core::actuation::dipole::DipoleConfig;
 /// use nalgebra::Vector3;
 /// // Seed B §B.3: λ = 0.25, μ = 0.1, I1 = 2600 kg·m², ξ = 1e-3 s⁻¹ (§B.6).
-/// let cfg = SunPointingConfig::new(0.25_f32, 0.1, 1e-3, 2600.0, SeedBLaw::Law10,
-///     DipoleConfig::new(Vector3::repeat(500.0), 1e-7).unwrap()).unwrap();
+/// let cfg = SunPointingConfig::new(SunPointingParams { lambda: 0.25_f32, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law10, alloc: DipoleConfig::new(Vector3::repeat(500.0), 1e-7).unwrap() }).unwrap();
 /// assert_eq!(cfg.law(), SeedBLaw::Law10);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,20 +96,21 @@ impl<T: Real> SunPointingConfig<T> {
     /// `i1_kgm2 > 0`, the law, and the dipole limits / field guard.
     ///
     /// ```
-    /// # use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig};
+    /// # use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig, SunPointingParams};
     /// # use adcs_core::actuation::dipole::DipoleConfig;
     /// # use nalgebra::Vector3;
     /// let a = DipoleConfig::new(Vector3::repeat(500.0_f64), 1e-7).unwrap();
-    /// assert!(SunPointingConfig::new(0.25, -5.0, 1e-3, 2600.0, SeedBLaw::Law9, a).is_err()); // I2 < 0
+    /// assert!(SunPointingConfig::new(SunPointingParams { lambda: 0.25, mu: -5.0, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law9, alloc: a }).is_err()); // I2 < 0
     /// ```
-    pub fn new(
-        lambda: T,
-        mu: T,
-        xi_per_s: T,
-        i1_kgm2: T,
-        law: SeedBLaw,
-        alloc: DipoleConfig<T>,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(p: SunPointingParams<T>) -> Result<Self, ConfigError> {
+        let SunPointingParams {
+            lambda,
+            mu,
+            xi_per_s,
+            i1_kgm2,
+            law,
+            alloc,
+        } = p;
         check::positive(lambda, "lambda")?;
         check::finite(mu, "mu")?;
         check::positive(xi_per_s, "xi_per_s")?;
@@ -119,11 +136,11 @@ impl<T: Real> SunPointingConfig<T> {
     /// The law.
     ///
     /// ```
-    /// # use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig};
+    /// # use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig, SunPointingParams};
     /// # use adcs_core::actuation::dipole::DipoleConfig;
     /// # use nalgebra::Vector3;
     /// # let a = DipoleConfig::new(Vector3::repeat(500.0_f64), 1e-7).unwrap();
-    /// assert_eq!(SunPointingConfig::new(0.25, 0.1, 1e-3, 2600.0, SeedBLaw::Law9, a).unwrap().law(), SeedBLaw::Law9);
+    /// assert_eq!(SunPointingConfig::new(SunPointingParams { lambda: 0.25, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law9, alloc: a }).unwrap().law(), SeedBLaw::Law9);
     /// ```
     pub fn law(&self) -> SeedBLaw {
         self.law
@@ -214,11 +231,11 @@ fn unit_ok<T: Real>(v: &Vector3<T>) -> bool {
 /// The control `m` of law (9) or (10) (s⁻², before the factor `I1`), or `None` with the reason.
 ///
 /// ```
-/// use adcs_core::control::sun_pointing_seed_b::{law_m, SeedBLaw, SunPointingConfig, SunPointingInput};
+/// use adcs_core::control::sun_pointing_seed_b::{law_m, SeedBLaw, SunPointingConfig, SunPointingInput, SunPointingParams};
 /// # use adcs_core::actuation::{dipole::DipoleConfig, MagSample};
 /// use nalgebra::Vector3;
 /// # let a = DipoleConfig::new(Vector3::repeat(500.0_f64), 1e-7).unwrap();
-/// let cfg = SunPointingConfig::new(0.25, 0.1, 1e-3, 2600.0, SeedBLaw::Law9, a).unwrap();
+/// let cfg = SunPointingConfig::new(SunPointingParams { lambda: 0.25, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law9, alloc: a }).unwrap();
 /// let s = Vector3::new(0.01, 1.0, 0.0).normalize();
 /// let inp = SunPointingInput { sun_b: s, sun_valid: true, sun_perp_b: -Vector3::x(), sun_perp_valid: true,
 ///     omega_ib_b: Vector3::zeros(), rate_valid: true,
@@ -267,11 +284,10 @@ pub fn law_m<T: Real>(
 /// One step: `m` by law (9)/(10), `u = I1·m`, dipole by seed B eq. (5). Never fails.
 ///
 /// ```
-/// use adcs_core::control::sun_pointing_seed_b::{step, SeedBLaw, SunPointingConfig, SunPointingInput};
+/// use adcs_core::control::sun_pointing_seed_b::{step, SeedBLaw, SunPointingConfig, SunPointingInput, SunPointingParams};
 /// use adcs_core::actuation::{dipole::DipoleConfig, MagSample};
 /// use nalgebra::Vector3;
-/// let cfg = SunPointingConfig::new(0.25_f64, 0.1, 1e-3, 2600.0, SeedBLaw::Law10,
-///     DipoleConfig::new(Vector3::repeat(500.0), 1e-7).unwrap()).unwrap();
+/// let cfg = SunPointingConfig::new(SunPointingParams { lambda: 0.25_f64, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law10, alloc: DipoleConfig::new(Vector3::repeat(500.0), 1e-7).unwrap() }).unwrap();
 /// let inp = SunPointingInput { sun_b: Vector3::y(), sun_valid: true, sun_perp_b: -Vector3::x(),
 ///     sun_perp_valid: true, omega_ib_b: Vector3::new(1e-4, 0.0, 0.0), rate_valid: true,
 ///     mag: MagSample { b_field_b_t: Vector3::new(0.0, 0.0, 3e-5), valid: true } };
@@ -321,14 +337,14 @@ mod tests {
     }
 
     fn cfg(law: SeedBLaw) -> SunPointingConfig<f64> {
-        SunPointingConfig::new(
-            LAMBDA,
-            MU,
-            XI,
-            I1,
+        SunPointingConfig::new(SunPointingParams {
+            lambda: LAMBDA,
+            mu: MU,
+            xi_per_s: XI,
+            i1_kgm2: I1,
             law,
-            DipoleConfig::new(Vector3::repeat(1e9), 1e-7).unwrap(),
-        )
+            alloc: DipoleConfig::new(Vector3::repeat(1e9), 1e-7).unwrap(),
+        })
         .unwrap()
     }
 
@@ -543,14 +559,14 @@ mod tests {
     fn f32_matches_f64() {
         // Torque demands agree to 1e-5 relative (a dozen f32 operations, ε = 1.2e-7, with cancellation
         // between the rate and stiffness terms bounded by 10x).
-        let c32 = SunPointingConfig::new(
-            0.25_f32,
-            0.1,
-            1e-3,
-            2600.0,
-            SeedBLaw::Law10,
-            DipoleConfig::new(Vector3::repeat(1e9), 1e-7).unwrap(),
-        )
+        let c32 = SunPointingConfig::new(SunPointingParams {
+            lambda: 0.25_f32,
+            mu: 0.1,
+            xi_per_s: 1e-3,
+            i1_kgm2: 2600.0,
+            law: SeedBLaw::Law10,
+            alloc: DipoleConfig::new(Vector3::repeat(1e9), 1e-7).unwrap(),
+        })
         .unwrap();
         let s = Vector3::new(0.05, 0.99, -0.03).normalize();
         let sp = Vector3::new(-0.99, 0.04, 0.1).normalize();
@@ -592,9 +608,7 @@ mod tests {
         fn any_bits_finite_and_limited(s in v3(), sp in v3(), w in v3(), b in v3(),
                                        flags in any::<[bool; 4]>(), law10 in any::<bool>()) {
             let lim = Vector3::new(50.0_f32, 20.0, 80.0);
-            let c = SunPointingConfig::new(0.25_f32, 0.1, 1e-3, 2600.0,
-                if law10 { SeedBLaw::Law10 } else { SeedBLaw::Law9 },
-                DipoleConfig::new(lim, 1e-7).unwrap()).unwrap();
+            let c = SunPointingConfig::new(SunPointingParams { lambda: 0.25_f32, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: if law10 { SeedBLaw::Law10 } else { SeedBLaw::Law9 }, alloc: DipoleConfig::new(lim, 1e-7).unwrap() }).unwrap();
             let inp = SunPointingInput { sun_b: s, sun_valid: flags[0], sun_perp_b: sp, sun_perp_valid: flags[1],
                 omega_ib_b: w, rate_valid: flags[2], mag: MagSample { b_field_b_t: b, valid: flags[3] } };
             let o = step(&c, &inp);

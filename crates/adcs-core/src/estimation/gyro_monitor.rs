@@ -52,13 +52,37 @@ use crate::math::{lin3, vector::all_finite, vector::norm};
 use crate::sample::Status;
 use nalgebra::Vector3;
 
+/// The named parameters of a [`GyroMonitorConfig`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroMonitorParams<T> {
+    /// Cycle period, s, `> 0`.
+    pub dt_s: T,
+    /// Smallest usable field magnitude for the witness, T, `> 0`.
+    pub min_field_t: T,
+    /// Low-pass gain `k` of the residual and of the substitute rate, in `(0, 1]`.
+    pub smoothing: T,
+    /// Absolute threshold `τ_abs`, rad/s, in `[1e-4, 1]`.
+    pub abs_tol_rad_s: T,
+    /// Relative threshold `τ_rel`, in `[0, 0.99]` (a gyro reading zero while turning must fail).
+    pub rel_tol: T,
+    /// Persistence of the consistency and silence tests, cycles, in `[1, 10000]`.
+    pub persistence_cycles: u16,
+    /// Consecutive bit-identical samples that make a frozen output, in `[2, 10000]`.
+    pub frozen_cycles: u16,
+}
+
 /// Validated monitor configuration.
 ///
 /// ```
-/// use adcs_core::estimation::gyro_monitor::GyroMonitorConfig;
+/// use adcs_core::estimation::gyro_monitor::{GyroMonitorConfig, GyroMonitorParams};
+/// use adcs_core::error::ConfigError;
 /// // 10 Hz, 1 µT field floor, low-pass 0.05; 0.06 rad/s + 25 %, 5 s; frozen for 5 s.
-/// assert!(GyroMonitorConfig::new(0.1_f32, 1e-6, 0.05, 0.06, 0.25, 50, 50).is_ok());
-/// assert!(GyroMonitorConfig::new(0.1_f32, 1e-6, 0.05, 0.06, 1.0, 50, 50).is_err());
+/// let p = GyroMonitorParams { dt_s: 0.1_f32, min_field_t: 1e-6, smoothing: 0.05, abs_tol_rad_s: 0.06,
+///     rel_tol: 0.25, persistence_cycles: 50, frozen_cycles: 50 };
+/// // The witness is ready after ⌈3/k⌉ = 60 chords, i.e. 61 consecutive field samples.
+/// assert_eq!(GyroMonitorConfig::new(p).unwrap().warmup_cycles(), 60);
+/// assert_eq!(GyroMonitorConfig::new(GyroMonitorParams { rel_tol: 1.0, ..p }),
+///     Err(ConfigError::OutOfRange { field: "rel_tol", allowed: "[0, 0.99]" }));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GyroMonitorConfig<T: Real> {
@@ -75,29 +99,35 @@ pub struct GyroMonitorConfig<T: Real> {
 }
 
 impl<T: Real> GyroMonitorConfig<T> {
-    /// The cycle period `dt_s` (`> 0`, s), the smallest usable field `min_field_t` (`> 0`, T), the
-    /// low-pass gain `k` of the residual and of the substitute rate (in `(0, 1]`), the absolute
-    /// threshold `τ_abs` (rad/s, in `[1e-4, 1]`), the relative one `τ_rel` (in `[0, 0.99]`: a gyro reading
-    /// zero while turning must fail), the persistence of the consistency test in cycles (`[1, 10000]`)
-    /// and the number of identical samples that make a frozen output (`[2, 10000]`).
+    /// Checks every field of [`GyroMonitorParams`] against its documented range; the error names the
+    /// field.
     ///
     /// ```
-    /// use adcs_core::estimation::gyro_monitor::GyroMonitorConfig;
-    /// assert!(GyroMonitorConfig::new(0.1_f64, 1e-6, 0.05, 0.0, 0.25, 50, 50).is_err());
-    /// assert!(GyroMonitorConfig::new(0.1_f64, 1e-6, 0.0, 0.06, 0.25, 50, 50).is_err());
-    /// assert!(GyroMonitorConfig::new(0.1_f64, 1e-6, 0.05, 0.06, 0.25, 50, 1).is_err());
+    /// use adcs_core::estimation::gyro_monitor::{GyroMonitorConfig, GyroMonitorParams};
+    /// use adcs_core::error::ConfigError;
+    /// let p = GyroMonitorParams { dt_s: 0.1_f64, min_field_t: 1e-6, smoothing: 0.05, abs_tol_rad_s: 0.06,
+    ///     rel_tol: 0.25, persistence_cycles: 50, frozen_cycles: 50 };
+    /// assert_eq!(GyroMonitorConfig::new(GyroMonitorParams { abs_tol_rad_s: 0.0, ..p }),
+    ///     Err(ConfigError::OutOfRange { field: "abs_tol_rad_s", allowed: "[1e-4, 1]" }));
+    /// assert_eq!(GyroMonitorConfig::new(GyroMonitorParams { smoothing: 0.0, ..p }),
+    ///     Err(ConfigError::OutOfRange { field: "smoothing", allowed: "(0, 1]" }));
+    /// assert_eq!(GyroMonitorConfig::new(GyroMonitorParams { frozen_cycles: 1, ..p }),
+    ///     Err(ConfigError::OutOfRange { field: "frozen_cycles", allowed: "[2, 10000]" }));
     /// ```
-    pub fn new(
-        dt_s: T,
-        min_field_t: T,
-        smoothing: T,
-        abs_tol_rad_s: T,
-        rel_tol: T,
-        persistence_cycles: u16,
-        frozen_cycles: u16,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(p: GyroMonitorParams<T>) -> Result<Self, ConfigError> {
+        let GyroMonitorParams {
+            dt_s,
+            min_field_t,
+            smoothing,
+            abs_tol_rad_s,
+            rel_tol,
+            persistence_cycles,
+            frozen_cycles,
+        } = p;
         // The chord estimate unfiltered, saturated below its aliasing limit π/dt.
         let dt_s = check::positive(dt_s, "dt_s")?;
+        // Checked here so that the error names this struct's field (GyrolessConfig calls it min_field).
+        check::positive(min_field_t, "min_field_t")?;
         let witness = GyrolessConfig::new(dt_s, min_field_t, T::one(), T::lit(3.0) / dt_s)?;
         // Same range and field name as GyrolessConfig's smoothing.
         GyrolessConfig::new(dt_s, min_field_t, smoothing, T::one())?;
@@ -130,12 +160,27 @@ impl<T: Real> GyroMonitorConfig<T> {
         })
     }
 
-    /// The cycle period, s.
+    /// Chords the witness needs before it judges, `⌈3/k⌉` (the residual filter within 5 % of a constant
+    /// input), at most 10000.
     ///
     /// ```
-    /// use adcs_core::estimation::gyro_monitor::GyroMonitorConfig;
-    /// let c = GyroMonitorConfig::new(0.1_f32, 1e-6, 0.05, 0.06, 0.25, 50, 50).unwrap();
-    /// assert_eq!(c.dt_s(), 0.1);
+    /// use adcs_core::estimation::gyro_monitor::{GyroMonitorConfig, GyroMonitorParams};
+    /// let p = GyroMonitorParams { dt_s: 0.1_f64, min_field_t: 1e-6, smoothing: 1e-4, abs_tol_rad_s: 0.06,
+    ///     rel_tol: 0.25, persistence_cycles: 50, frozen_cycles: 50 };
+    /// assert_eq!(GyroMonitorConfig::new(p).unwrap().warmup_cycles(), 10_000); // ⌈3/1e-4⌉ = 30000, capped
+    /// ```
+    pub fn warmup_cycles(&self) -> u16 {
+        self.warmup_cycles
+    }
+
+    /// The cycle period, s, returned bit for bit from the stored half period.
+    ///
+    /// ```
+    /// use adcs_core::estimation::gyro_monitor::{GyroMonitorConfig, GyroMonitorParams};
+    /// // 0.1 is not a binary fraction: the round trip through dt/2 must still be exact.
+    /// let p = GyroMonitorParams { dt_s: 0.1_f32, min_field_t: 1e-6, smoothing: 0.05, abs_tol_rad_s: 0.06,
+    ///     rel_tol: 0.25, persistence_cycles: 50, frozen_cycles: 50 };
+    /// assert_eq!(GyroMonitorConfig::new(p).unwrap().dt_s().to_bits(), 0.1_f32.to_bits());
     /// ```
     pub fn dt_s(&self) -> T {
         // Halving and doubling are exact in binary floating point.
@@ -298,7 +343,7 @@ pub struct GyroMonitorOutput<T: nalgebra::Scalar> {
 /// use adcs_core::math::quat::elementary_z;
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// // Low-pass 0.5: ready after 6 samples; 5 inconsistent cycles declare.
-/// let cfg = GyroMonitorConfig::new(0.1_f64, 1e-6, 0.5, 0.03, 0.25, 5, 50).unwrap();
+/// let cfg = GyroMonitorConfig::new(GyroMonitorParams { dt_s: 0.1_f64, min_field_t: 1e-6, smoothing: 0.5, abs_tol_rad_s: 0.03, rel_tol: 0.25, persistence_cycles: 5, frozen_cycles: 50 }).unwrap();
 /// let mut st = GyroMonitorState::default();
 /// // Spinning at 0.5 rad/s about z, field ⊥ z, but the gyro reads nothing.
 /// let b_i = Vector3::new(3e-5, 0.0, 0.0);
@@ -428,15 +473,15 @@ mod tests {
     use proptest::prelude::*;
 
     fn cfg<T: Real>() -> GyroMonitorConfig<T> {
-        GyroMonitorConfig::new(
-            T::lit(0.1),
-            T::lit(1e-6),
-            T::lit(0.1),
-            T::lit(0.03),
-            T::lit(0.25),
-            50,
-            50,
-        )
+        GyroMonitorConfig::new(GyroMonitorParams {
+            dt_s: T::lit(0.1),
+            min_field_t: T::lit(1e-6),
+            smoothing: T::lit(0.1),
+            abs_tol_rad_s: T::lit(0.03),
+            rel_tol: T::lit(0.25),
+            persistence_cycles: 50,
+            frozen_cycles: 50,
+        })
         .unwrap()
     }
 
@@ -725,7 +770,16 @@ mod tests {
     fn a_gap_is_never_differenced() {
         // Turning at 0.5 rad/s about z in a field ⊥ z; five samples missing: the first chord after
         // the gap must not see five cycles of turn as one.
-        let c = GyroMonitorConfig::new(0.1, 1e-6, 1.0, 0.03, 0.25, 50, 50).unwrap();
+        let c = GyroMonitorConfig::new(GyroMonitorParams {
+            dt_s: 0.1,
+            min_field_t: 1e-6,
+            smoothing: 1.0,
+            abs_tol_rad_s: 0.03,
+            rel_tol: 0.25,
+            persistence_cycles: 50,
+            frozen_cycles: 50,
+        })
+        .unwrap();
         let mut st = GyroMonitorState::<f64>::default();
         let b_i = Vector3::new(3e-5, 0.0, 0.0);
         let mut worst: f64 = 0.0;
@@ -752,7 +806,17 @@ mod tests {
 
     #[test]
     fn config_rejects_bad_fields() {
-        let c = |dt, k, a, r, p, f| GyroMonitorConfig::new(dt, 1e-6, k, a, r, p, f);
+        let c = |dt, k, a, r, p, f| {
+            GyroMonitorConfig::new(GyroMonitorParams {
+                dt_s: dt,
+                min_field_t: 1e-6,
+                smoothing: k,
+                abs_tol_rad_s: a,
+                rel_tol: r,
+                persistence_cycles: p,
+                frozen_cycles: f,
+            })
+        };
         for (r, field) in [
             (c(0.0, 0.1, 0.03, 0.25, 50, 50), "dt_s"),
             (c(0.1, 0.0, 0.03, 0.25, 50, 50), "smoothing"),

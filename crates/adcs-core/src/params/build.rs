@@ -19,7 +19,7 @@ use crate::actuation::rod_monitor::RodMonitorConfig;
 use crate::app::{FswConfig, FswParams, SunPointingLaw};
 use crate::control::{bdot, quaternion_feedback, safe_sun_spin, sun_pointing_seed_b};
 use crate::error::ConfigError;
-use crate::estimation::gyro_monitor::GyroMonitorConfig;
+use crate::estimation::gyro_monitor::{GyroMonitorConfig, GyroMonitorParams};
 use crate::estimation::mag_monitor::MagMonitorConfig;
 use crate::estimation::{mekf, triad::TriadConfig};
 use crate::guidance::{inverse_dynamics::InverseDynamicsConfig, quintic::BoundaryState, replan};
@@ -199,14 +199,14 @@ impl ParamTable {
             1 => safe_sun_spin::Axis::Y,
             _ => safe_sun_spin::Axis::Z,
         };
-        let spin = safe_sun_spin::SafeSunSpinConfig::new(
-            jv,
-            axis,
-            x(P::SpinRateRadS),
-            x(P::SpinKnPerS),
-            x(P::SpinKpPerS),
+        let spin = safe_sun_spin::SafeSunSpinConfig::new(safe_sun_spin::SafeSunSpinParams {
+            inertia_diag_kgm2: jv,
+            spin_axis: axis,
+            spin_rate_rad_s: x(P::SpinRateRadS),
+            k_n_per_s: x(P::SpinKnPerS),
+            k_p_per_s: x(P::SpinKpPerS),
             alloc,
-        )
+        })
         .map_err(at(P::SpinAxis))?;
         let (law, seed_b) = match self.count(P::SunPointingLaw) {
             0 => (SunPointingLaw::Spin, None),
@@ -218,12 +218,14 @@ impl ParamTable {
                 };
                 // Seed B's λ = I1/I3, μ = (I2 − I3)/I1.
                 let c = sun_pointing_seed_b::SunPointingConfig::new(
-                    l(j[0] / j[2]),
-                    l((j[1] - j[2]) / j[0]),
-                    x(P::SeedBXiPerS),
-                    l(j[0]),
-                    which,
-                    alloc,
+                    sun_pointing_seed_b::SunPointingParams {
+                        lambda: l(j[0] / j[2]),
+                        mu: l((j[1] - j[2]) / j[0]),
+                        xi_per_s: x(P::SeedBXiPerS),
+                        i1_kgm2: l(j[0]),
+                        law: which,
+                        alloc,
+                    },
                 )
                 .map_err(at(P::SunPointingLaw))?;
                 (SunPointingLaw::SeedB, Some(c))
@@ -318,15 +320,15 @@ impl ParamTable {
         };
         let gyro_monitor = if self.flag(P::GyroMonitorEnabled) {
             Some(
-                GyroMonitorConfig::new(
-                    dt_t,
-                    x(P::GyroMonitorMinFieldT),
-                    x(P::GyroMonitorSmoothing),
-                    x(P::GyroMonitorAbsTolRadS),
-                    x(P::GyroMonitorRelTol),
-                    cycles(self.v(P::GyroMonitorPersistenceS), dt, 1),
-                    cycles(self.v(P::GyroMonitorFrozenS), dt, 2),
-                )
+                GyroMonitorConfig::new(GyroMonitorParams {
+                    dt_s: dt_t,
+                    min_field_t: x(P::GyroMonitorMinFieldT),
+                    smoothing: x(P::GyroMonitorSmoothing),
+                    abs_tol_rad_s: x(P::GyroMonitorAbsTolRadS),
+                    rel_tol: x(P::GyroMonitorRelTol),
+                    persistence_cycles: cycles(self.v(P::GyroMonitorPersistenceS), dt, 1),
+                    frozen_cycles: cycles(self.v(P::GyroMonitorFrozenS), dt, 2),
+                })
                 .map_err(at(P::GyroMonitorEnabled))?,
             )
         } else {

@@ -38,7 +38,7 @@ use crate::torques::{gravity_gradient, magnetic};
 use adcs_core::actuation::MagSample;
 use adcs_core::actuation::dipole::DipoleConfig;
 use adcs_core::control::sun_pointing_seed_b::{
-    SeedBLaw, SunPointingConfig, SunPointingInput, step, sun_perp_b,
+    SeedBLaw, SunPointingConfig, SunPointingInput, SunPointingParams, step, sun_perp_b,
 };
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -181,8 +181,15 @@ impl FrozenRevolution {
         let mu = (j.y - j.z) / j.x;
         let alloc = DipoleConfig::new(Vector3::repeat(cfg.max_dipole_am2), 1e-9)
             .map_err(|e| bad("max_dipole_am2", &e.to_string()))?;
-        let law = SunPointingConfig::new(lambda, mu, cfg.xi_per_s, j.x, cfg.law, alloc)
-            .map_err(|e| bad("xi_per_s", &e.to_string()))?;
+        let law = SunPointingConfig::new(SunPointingParams {
+            lambda,
+            mu,
+            xi_per_s: cfg.xi_per_s,
+            i1_kgm2: j.x,
+            law: cfg.law,
+            alloc,
+        })
+        .map_err(|e| bad("xi_per_s", &e.to_string()))?;
         let inertia = Matrix3::from_diagonal(&j);
         let sc = Spacecraft::<0>::new(inertia, Vector3::new(cfg.gyrostat_nms, 0.0, 0.0), [], false)
             .map_err(|e| bad("inertia_kgm2", &e.to_string()))?;
