@@ -133,9 +133,10 @@ impl<T: Real> DifferentiatorConfig<T> {
     ///
     /// ```
     /// # use adcs_core::control::bdot::DifferentiatorConfig;
-    /// // A 10 Hz differentiator; a non-positive interval has no rate to divide by.
-    /// assert_eq!(DifferentiatorConfig::new(0.1_f64, 0.0, 0).unwrap().dt_s(), 0.1);
-    /// assert!(DifferentiatorConfig::new(0.0_f64, 0.0, 0).is_err());
+    /// use adcs_core::ConfigError;
+    /// // A non-positive interval has no rate to divide by.
+    /// assert_eq!(DifferentiatorConfig::new(0.0_f64, 0.0, 0),
+    ///     Err(ConfigError::OutOfRange { field: "dt_s", allowed: "(0, inf)" }));
     /// ```
     pub fn dt_s(&self) -> T {
         self.dt_s

@@ -195,10 +195,18 @@ impl<T: Real> TrackingConfig<T> {
     /// ```
     /// # use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
     /// # use nalgebra::{Matrix3, Vector3};
-    /// # let g = PdGains { kp: Vector3::repeat(1.0_f64), kd: Vector3::repeat(1.0) };
-    /// let cfg = TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(1.0), 0.1).unwrap()
-    ///     .with_gyroscopic(false);
-    /// assert!(!cfg.gyroscopic());
+    /// use adcs_core::control::quaternion_feedback::{step, TrackingInput, TrackingState};
+    /// use nalgebra::UnitQuaternion;
+    /// # let g = PdGains { kp: Vector3::zeros(), kd: Vector3::zeros() };
+    /// // J = diag(1, 2, 3) kg·m², ω = (0.1, 0.1, 0) rad/s, no error, no gains: u = ω×Jω, whose z component is
+    /// // Euler's (J2 − J1) ω1 ω2 = 0.01 N·m.
+    /// let j = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
+    /// let on = TrackingConfig::new(j, g, Vector3::repeat(1.0), 0.1).unwrap();
+    /// let inp = TrackingInput::regulate(UnitQuaternion::identity(), Vector3::new(0.1, 0.1, 0.0), UnitQuaternion::identity());
+    /// let t_on = step(&on, &mut TrackingState::default(), &inp).torque_b_nm;
+    /// assert!((t_on - Vector3::new(0.0, 0.0, 0.01)).norm() < 1e-16);
+    /// let off = on.with_gyroscopic(false);
+    /// assert_eq!(step(&off, &mut TrackingState::default(), &inp).torque_b_nm, Vector3::zeros());
     /// ```
     pub fn with_gyroscopic(mut self, on: bool) -> Self {
         self.gyroscopic = on;
@@ -210,10 +218,18 @@ impl<T: Real> TrackingConfig<T> {
     /// ```
     /// # use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
     /// # use nalgebra::{Matrix3, Vector3};
-    /// # let g = PdGains { kp: Vector3::repeat(1.0_f64), kd: Vector3::repeat(1.0) };
-    /// let cfg = TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(1.0), 0.1).unwrap()
-    ///     .with_feedforward(false);
-    /// assert!(!cfg.feedforward());
+    /// use adcs_core::control::quaternion_feedback::{step, TrackingInput, TrackingState};
+    /// use nalgebra::UnitQuaternion;
+    /// # let g = PdGains { kp: Vector3::zeros(), kd: Vector3::zeros() };
+    /// // On the reference, at rest, the reference accelerating at 0.1 rad/s² about x: u = J ω̇_r.
+    /// let j = Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0));
+    /// let on = TrackingConfig::new(j, g, Vector3::repeat(1.0), 0.1).unwrap();
+    /// let mut inp = TrackingInput::regulate(UnitQuaternion::identity(), Vector3::zeros(), UnitQuaternion::identity());
+    /// inp.omega_dot_ir_r = Vector3::new(0.1, 0.0, 0.0);
+    /// let t_on = step(&on, &mut TrackingState::default(), &inp).torque_b_nm;
+    /// assert!((t_on - Vector3::new(0.2, 0.0, 0.0)).norm() < 1e-16);
+    /// let off = on.with_feedforward(false);
+    /// assert_eq!(step(&off, &mut TrackingState::default(), &inp).torque_b_nm, Vector3::zeros());
     /// ```
     pub fn with_feedforward(mut self, on: bool) -> Self {
         self.feedforward = on;
@@ -226,8 +242,9 @@ impl<T: Real> TrackingConfig<T> {
     /// # use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
     /// # use nalgebra::{Matrix3, Vector3};
     /// # let g = PdGains { kp: Vector3::repeat(1.0_f64), kd: Vector3::repeat(1.0) };
-    /// let cfg = TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(1.0), 0.1).unwrap();
-    /// assert_eq!(cfg.dt_s(), 0.1);
+    /// use adcs_core::ConfigError;
+    /// assert_eq!(TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(1.0), 0.0),
+    ///            Err(ConfigError::OutOfRange { field: "dt_s", allowed: "(0, inf)" }));
     /// ```
     pub fn dt_s(&self) -> T {
         self.dt_s
@@ -239,8 +256,14 @@ impl<T: Real> TrackingConfig<T> {
     /// # use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
     /// # use nalgebra::{Matrix3, Vector3};
     /// # let g = PdGains { kp: Vector3::repeat(1.0_f64), kd: Vector3::repeat(1.0) };
-    /// let cfg = TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(0.5), 0.1).unwrap();
-    /// assert_eq!(cfg.max_torque_b_nm().y, 0.5);
+    /// use adcs_core::control::quaternion_feedback::{step, TrackingInput, TrackingState};
+    /// use adcs_core::control::Status;
+    /// use adcs_core::math::quat::elementary_x;
+    /// // k_p = 1: a 0.2 rad error about x asks for −sin(0.1) ≈ −0.0998 N·m, held at the 0.05 N·m limit.
+    /// let cfg = TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(0.05), 0.1).unwrap();
+    /// let inp = TrackingInput::regulate(elementary_x(0.2), Vector3::zeros(), elementary_x(0.0));
+    /// let out = step(&cfg, &mut TrackingState::default(), &inp);
+    /// assert!((out.torque_b_nm.x + 0.05).abs() < 1e-16 && out.status.contains(Status::SATURATED));
     /// ```
     pub fn max_torque_b_nm(&self) -> Vector3<T> {
         self.max_torque_b_nm
@@ -251,9 +274,10 @@ impl<T: Real> TrackingConfig<T> {
     /// ```
     /// # use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
     /// # use nalgebra::{Matrix3, Vector3};
-    /// # let g = PdGains { kp: Vector3::repeat(1.0_f64), kd: Vector3::repeat(2.0) };
-    /// let cfg = TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(0.5), 0.1).unwrap();
-    /// assert_eq!(cfg.gains().kd.z, 2.0);
+    /// use adcs_core::ConfigError;
+    /// let g = PdGains { kp: Vector3::repeat(1.0_f64), kd: Vector3::new(2.0, 2.0, -1.0) };
+    /// assert_eq!(TrackingConfig::new(Matrix3::identity(), g, Vector3::repeat(0.5), 0.1),
+    ///            Err(ConfigError::OutOfRange { field: "kd", allowed: "[0, inf)" }));
     /// ```
     pub fn gains(&self) -> PdGains<T> {
         self.gains

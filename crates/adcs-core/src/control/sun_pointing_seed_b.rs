@@ -73,10 +73,14 @@ pub struct SunPointingParams<T: nalgebra::Scalar> {
 /// ```
 /// use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig, SunPointingParams};
 /// use adcs_core::actuation::dipole::DipoleConfig;
+/// use adcs_core::ConfigError;
 /// use nalgebra::Vector3;
 /// // Seed B §B.3: λ = 0.25, μ = 0.1, I1 = 2600 kg·m², ξ = 1e-3 s⁻¹ (§B.6).
-/// let cfg = SunPointingConfig::new(SunPointingParams { lambda: 0.25_f32, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law10, alloc: DipoleConfig::new(Vector3::repeat(500.0), 1e-7).unwrap() }).unwrap();
-/// assert_eq!(cfg.law(), SeedBLaw::Law10);
+/// let p = SunPointingParams { lambda: 0.25_f32, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0,
+///     law: SeedBLaw::Law10, alloc: DipoleConfig::new(Vector3::repeat(500.0), 1e-7).unwrap() };
+/// assert!(SunPointingConfig::new(p).is_ok());
+/// assert_eq!(SunPointingConfig::new(SunPointingParams { xi_per_s: 0.0, ..p }),
+///     Err(ConfigError::OutOfRange { field: "xi_per_s", allowed: "(0, inf)" }));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SunPointingConfig<T: nalgebra::Scalar> {
@@ -139,8 +143,19 @@ impl<T: Real> SunPointingConfig<T> {
     /// # use adcs_core::control::sun_pointing_seed_b::{SeedBLaw, SunPointingConfig, SunPointingParams};
     /// # use adcs_core::actuation::dipole::DipoleConfig;
     /// # use nalgebra::Vector3;
+    /// # use adcs_core::control::sun_pointing_seed_b::{law_m, SunPointingInput};
+    /// # use adcs_core::actuation::MagSample;
     /// # let a = DipoleConfig::new(Vector3::repeat(500.0_f64), 1e-7).unwrap();
-    /// assert_eq!(SunPointingConfig::new(SunPointingParams { lambda: 0.25, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law9, alloc: a }).unwrap().law(), SeedBLaw::Law9);
+    /// let p = SunPointingParams { lambda: 0.25, mu: 0.1, xi_per_s: 1e-3, i1_kgm2: 2600.0, law: SeedBLaw::Law9, alloc: a };
+    /// let (c9, c10) = (SunPointingConfig::new(p).unwrap(),
+    ///     SunPointingConfig::new(SunPointingParams { law: SeedBLaw::Law10, ..p }).unwrap());
+    /// // On the Sun with s⊥ tilted 0.6 out of the orbit plane: only law (10) answers it, with
+    /// // m2 = ((1 + λμ)/λ) ξ² s⊥3 = 4.1 · 1e-6 · 0.6 = 2.46e-6 s⁻² (seed B eq. (10)).
+    /// let inp = SunPointingInput { sun_b: Vector3::y(), sun_valid: true, sun_perp_b: Vector3::new(-0.8, 0.0, 0.6),
+    ///     sun_perp_valid: true, omega_ib_b: Vector3::zeros(), rate_valid: true,
+    ///     mag: MagSample { b_field_b_t: Vector3::new(0.0, 0.0, 3e-5), valid: true } };
+    /// assert_eq!(law_m(&c9, &inp).unwrap().0.y, 0.0);
+    /// assert!((law_m(&c10, &inp).unwrap().0.y - 2.46e-6).abs() < 1e-18);
     /// ```
     pub fn law(&self) -> SeedBLaw {
         self.law

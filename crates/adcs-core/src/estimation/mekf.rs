@@ -208,7 +208,11 @@ impl<T: Real> MekfConfig<T> {
     /// # let p = MekfParams { dt_s: 0.1_f64, arw_rad_sqrt_s: 4.4e-5, rrw_rad_s_sqrt_s: 3e-6,
     /// #     p0_att_rad: 0.5, p0_bias_rad_s: 0.01, gate_nis: 13.8, max_cov_trace: 10.0,
     /// #     max_bias_rad_s: 0.05, gyro_range_rad_s: 5.0, max_consecutive_rejections: 5 };
-    /// assert_eq!(MekfConfig::new(p).unwrap().params().dt_s, 0.1);
+    /// # use adcs_core::ConfigError;
+    /// // A variant derived from a validated configuration is validated again.
+    /// let cfg = MekfConfig::new(p).unwrap();
+    /// assert_eq!(MekfConfig::new(MekfParams { gate_nis: 0.0, ..*cfg.params() }),
+    ///     Err(ConfigError::OutOfRange { field: "gate_nis", allowed: "(0, inf)" }));
     /// ```
     pub fn params(&self) -> &MekfParams<T> {
         &self.p

@@ -259,7 +259,8 @@ impl<T: Real> ReplanInput<T> {
     /// ```
     /// use adcs_core::guidance::replan::ReplanInput;
     /// use nalgebra::{UnitQuaternion, Vector3};
-    /// assert_eq!(ReplanInput::new(UnitQuaternion::<f64>::identity(), Vector3::x()).omega_ib_b.x, 1.0);
+    /// let i = ReplanInput::new(UnitQuaternion::<f64>::identity(), Vector3::x());
+    /// assert!(i.attitude_valid && i.rate_valid);
     /// ```
     pub fn new(q_ob: UnitQuaternion<T>, omega_ib_b: Vector3<T>) -> Self {
         Self {
