@@ -139,7 +139,6 @@ impl RodMonitorState {
 /// use adcs_core::actuation::rod_monitor::RodMonitorInput;
 /// let i = RodMonitorInput { driven_dipole_b_am2: nalgebra::Vector3::new(0.1_f32, 0.0, -0.1),
 ///     sensed_current_a: None };
-/// assert!(i.sensed_current_a.is_none());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RodMonitorInput<T: nalgebra::Scalar> {
@@ -155,7 +154,6 @@ pub struct RodMonitorInput<T: nalgebra::Scalar> {
 /// use adcs_core::actuation::rod_monitor::RodMonitorOutput;
 /// let o = RodMonitorOutput { failed: [false; 3], newly_failed: [false; 3],
 ///     status: adcs_core::control::Status::OK };
-/// assert!(o.status.is_ok());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RodMonitorOutput {

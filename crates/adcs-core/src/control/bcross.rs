@@ -55,7 +55,6 @@ impl<T: Real> BcrossConfig<T> {
 /// use nalgebra::Vector3;
 /// let i = BcrossInput { omega_ib_b: Vector3::new(0.1_f32, 0.0, 0.0), rate_valid: true,
 ///     mag: MagSample { b_field_b_t: Vector3::new(0.0, 3e-5, 0.0), valid: true } };
-/// assert!(i.rate_valid);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BcrossInput<T: nalgebra::Scalar> {

@@ -72,7 +72,6 @@ impl<T: Real> MomentumConfig<T> {
 /// use nalgebra::Vector3;
 /// let i = MomentumInput { h_wheels_b_nms: Vector3::new(1e-3_f32, 0.0, 0.0), momentum_valid: true,
 ///     mag: MagSample { b_field_b_t: Vector3::new(0.0, 3e-5, 0.0), valid: true } };
-/// assert!(i.momentum_valid);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MomentumInput<T: nalgebra::Scalar> {

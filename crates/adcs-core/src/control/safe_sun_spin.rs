@@ -204,7 +204,6 @@ impl<T: Real> SafeSunSpinConfig<T> {
 /// use nalgebra::Vector3;
 /// let i = SafeSunSpinInput { omega_ib_b: Vector3::new(0.0_f32, 0.0, 0.05), rate_valid: true,
 ///     sun_b: Vector3::z(), sun_valid: true, mag: MagSample { b_field_b_t: Vector3::new(3e-5, 0.0, 0.0), valid: true } };
-/// assert!(i.sun_valid);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SafeSunSpinInput<T: nalgebra::Scalar> {

@@ -171,7 +171,6 @@ impl<T: Real> SunPointingConfig<T> {
 /// let i = SunPointingInput { sun_b: Vector3::y(), sun_valid: true, sun_perp_b: -Vector3::x(),
 ///     sun_perp_valid: true, omega_ib_b: Vector3::<f32>::zeros(), rate_valid: true,
 ///     mag: MagSample { b_field_b_t: Vector3::new(0.0, 0.0, 3e-5), valid: true } };
-/// assert!(i.sun_valid);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SunPointingInput<T: nalgebra::Scalar> {

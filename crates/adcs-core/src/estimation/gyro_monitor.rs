@@ -302,7 +302,6 @@ impl<T: Real> GyroMonitorState<T> {
 /// use nalgebra::Vector3;
 /// let i = GyroMonitorInput { gyro_b_rad_s: Some(Vector3::new(0.1_f32, 0.0, 0.0)),
 ///     mag_b_t: Some(Vector3::new(2e-5, 0.0, 3e-5)), mag_pending: false, over_range: false };
-/// assert!(i.gyro_b_rad_s.is_some());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GyroMonitorInput<T: nalgebra::Scalar> {

@@ -174,7 +174,6 @@ impl<T: Real> MagMonitorState<T> {
 /// use adcs_core::estimation::mag_monitor::MagMonitorInput;
 /// let i = MagMonitorInput { mag_b_t: Some(nalgebra::Vector3::new(2e-5_f32, 0.0, -3e-5)),
 ///     b_ref_norm_t: Some(3.6e-5) };
-/// assert!(i.mag_b_t.is_some());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MagMonitorInput<T: nalgebra::Scalar> {
@@ -190,7 +189,6 @@ pub struct MagMonitorInput<T: nalgebra::Scalar> {
 /// use adcs_core::estimation::mag_monitor::{MagFault, MagMonitorOutput};
 /// let o = MagMonitorOutput { failed: false, newly_failed: false, fault: MagFault::None,
 ///     status: adcs_core::control::Status::OK };
-/// assert!(o.status.is_ok());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MagMonitorOutput {

@@ -317,9 +317,14 @@ impl<T: Real> Quintic<T> {
     ///
     /// ```
     /// use adcs_core::guidance::quintic::{BoundaryState, Quintic};
-    /// use nalgebra::UnitQuaternion;
-    /// let a = BoundaryState::at_rest(UnitQuaternion::<f32>::identity());
-    /// assert_eq!(Quintic::plan(&a, &a, 1.0, 4.0).unwrap().duration_s(), 4.0);
+    /// use adcs_core::math::quat;
+    /// let a = BoundaryState::at_rest(quat::elementary_z(0.0_f64));
+    /// let b = BoundaryState::at_rest(quat::elementary_z(2.0));
+    /// let p = Quintic::plan(&a, &b, 1.0, 4.0).unwrap();
+    /// // The 2 rad slew is complete at t_start + duration, and not half a second earlier.
+    /// let t_end = 1.0 + p.duration_s();
+    /// assert!((quat::angle(&p.evaluate(t_end).unwrap().q_ob) - 2.0).abs() < 1e-12);
+    /// assert!(quat::angle(&p.evaluate(t_end - 0.5).unwrap().q_ob) < 1.99);
     /// ```
     pub fn duration_s(&self) -> T {
         self.t_end_s - self.t_start_s
