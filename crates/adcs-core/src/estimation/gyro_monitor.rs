@@ -126,9 +126,11 @@ impl<T: Real> GyroMonitorConfig<T> {
         } = p;
         // The chord estimate unfiltered, saturated below its aliasing limit π/dt.
         let dt_s = check::positive(dt_s, "dt_s")?;
-        // Checked here so that the error names this struct's field (GyrolessConfig calls it min_field).
+        // Checked here so that every error names a field of GyroMonitorParams (GyrolessConfig calls the
+        // floor min_field, and its rate limit 3/dt overflows only for a subnormal dt_s).
         check::positive(min_field_t, "min_field_t")?;
-        let witness = GyrolessConfig::new(dt_s, min_field_t, T::one(), T::lit(3.0) / dt_s)?;
+        let max_rate_rad_s = check::positive(T::lit(3.0) / dt_s, "dt_s")?;
+        let witness = GyrolessConfig::new(dt_s, min_field_t, T::one(), max_rate_rad_s)?;
         // Same range and field name as GyrolessConfig's smoothing.
         GyrolessConfig::new(dt_s, min_field_t, smoothing, T::one())?;
         check::in_range(
@@ -824,6 +826,8 @@ mod tests {
             (c(0.1, 0.1, 0.03, -0.1, 50, 50), "rel_tol"),
             (c(0.1, 0.1, 0.03, 0.25, 0, 50), "persistence_cycles"),
             (c(0.1, 0.1, 0.03, 0.25, 50, 10_001), "frozen_cycles"),
+            // 3/dt overflows: the error names dt_s, not the witness's internal rate limit.
+            (c(1e-320, 0.1, 0.03, 0.25, 50, 50), "dt_s"),
         ] {
             let e = r.unwrap_err();
             assert!(
@@ -831,6 +835,22 @@ mod tests {
                 "{e:?} should name {field}"
             );
         }
+        let p = GyroMonitorParams {
+            dt_s: 0.1,
+            min_field_t: 0.0,
+            smoothing: 0.1,
+            abs_tol_rad_s: 0.03,
+            rel_tol: 0.25,
+            persistence_cycles: 50,
+            frozen_cycles: 50,
+        };
+        assert_eq!(
+            GyroMonitorConfig::new(p),
+            Err(ConfigError::OutOfRange {
+                field: "min_field_t",
+                allowed: "(0, inf)"
+            })
+        );
     }
 
     proptest! {
