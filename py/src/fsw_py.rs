@@ -248,6 +248,16 @@ fn real3(obj: &Bound<'_, PyAny>, name: &str, unit: &str) -> Result<[f64; 3], Str
             describe(obj)
         )
     };
+    // A masked array is an ndarray whose data under the mask is not a value: refused rather than flown.
+    if obj
+        .get_type()
+        .name()
+        .is_ok_and(|n| n.to_string() == "MaskedArray")
+    {
+        return Err(wrong(
+            "a masked array (its masked entries are not values)".to_owned(),
+        ));
+    }
     if let Ok(a) = obj.cast::<PyArray1<f64>>() {
         let ro = a.try_readonly().map_err(|e| wrong(e.to_string()))?;
         let v = ro.as_array();
@@ -265,6 +275,26 @@ fn real3(obj: &Bound<'_, PyAny>, name: &str, unit: &str) -> Result<[f64; 3], Str
                 .collect();
             if let [Some(x), Some(y), Some(z)] = v[..] {
                 return Ok([x, y, z]);
+            }
+            // An element that is not a Python number (a numpy scalar): its own dtype must be a real
+            // number's, since numpy would turn `[np.True_, 0, 0]` into an integer array.
+            let np = obj.py().import("numpy").map_err(|e| wrong(e.to_string()))?;
+            for (i, x) in v.iter().enumerate() {
+                if x.is_some() {
+                    continue;
+                }
+                let kind = obj
+                    .get_item(i)
+                    .and_then(|e| np.getattr("asarray")?.call1((e,)))
+                    .and_then(|a| a.getattr("dtype")?.getattr("kind")?.extract::<String>())
+                    .map_err(|e| wrong(e.to_string()))?;
+                let k = kind.chars().next().unwrap_or('O');
+                if !"iuf".contains(k) {
+                    return Err(wrong(format!(
+                        "element {i} holds {}",
+                        crate::arrays::kind_name(k)
+                    )));
+                }
             }
         }
     }

@@ -37,6 +37,10 @@ def detumble(duration_s: float = 1.0) -> dict:
         ([1e-3 + 1j, 0, 0], "dipole_b_am2", "complex numbers"),
         (np.array([True, False, True]), "dipole_b_am2", "booleans"),
         ([True, False, True], "dipole_b_am2", "booleans"),
+        ([np.bool_(True), 0, 0], "dipole_b_am2", "element 0 holds booleans"),
+        ([0, np.True_, np.False_], "dipole_b_am2", "element 1 holds booleans"),
+        ({"dipole_b_am2": [0, 0, 0], "torque_b_nm": [np.False_, 0, 0]}, "torque_b_nm", "booleans"),
+        (np.ma.masked_array([5.0, 0, 0], mask=[1, 0, 0]), "dipole_b_am2", "a masked array"),
         ({"dipole_b_am2": [0, 0, 0], "torque_b_nm": ["0", "0", "0"]}, "torque_b_nm", "strings"),
         ({"dipole_b_am2": [0, 0, 0], "mode": 1}, "mode", "expected a mode name (str)"),
         ({"dipole_b_am2": [0, 0, 0], "mode": True}, "mode", "expected a mode name (str)"),
@@ -298,3 +302,16 @@ def test_ctrl_c_stops_a_long_simulation_with_its_log_finished(tmp_path):
     log = adcs.read_mcap(out)
     t = log["/truth/attitude"].index.to_numpy()
     assert 0 < t[-1] < 864000.0
+
+
+def test_a_cut_log_names_the_recover_command(tmp_path):
+    # A log whose writer was killed (SIGKILL, a SIGTERMed Python process) has no summary section.
+    pytest.importorskip("mcap")
+    pytest.importorskip("pandas")
+    full = tmp_path / "full.mcap"
+    adcs.simulate(detumble(2.0), out=full, series=False)
+    data = full.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(adcs.InputError, match="adcs-sim recover"):
+        adcs.read_mcap(cut)

@@ -163,3 +163,29 @@ fn a_bad_pil_timeout_is_an_invalid_input_naming_the_variable() {
         assert!(!e.contains("panicked"), "{bad}: {e}");
     }
 }
+
+#[test]
+fn a_serial_port_that_is_not_a_device_is_an_invalid_argument() {
+    let d = scratch("pil-serial");
+    let file = d.join("not-a-port");
+    std::fs::write(&file, "").unwrap();
+    for (port, why) in [
+        ("/nonexistent/adcs-port".to_owned(), "No such file"),
+        (file.display().to_string(), "not a character device"),
+    ] {
+        let out = run(&[
+            "run",
+            scenario().to_str().unwrap(),
+            "--fsw",
+            &format!("serial:{port}"),
+            "--no-log",
+        ]);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(code(&out), Some(2), "{port}: {e}");
+        assert!(
+            e.contains("--fsw serial:") && e.contains(why),
+            "{port}: {e}"
+        );
+    }
+    std::fs::remove_dir_all(d).ok();
+}

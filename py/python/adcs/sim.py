@@ -428,6 +428,18 @@ def read_mcap(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
         reader_mod: Any = importlib.import_module("mcap.reader")
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError("adcs.read_mcap needs the `mcap` package (pip install mcap)") from e
+    try:
+        return _read_mcap(pd, reader_mod, path)
+    except (OSError, ImportError):
+        raise
+    except Exception as e:  # the mcap package's record errors have no common base class
+        raise _adcs.InputError(
+            f"{os.fspath(path)}: not a readable MCAP log ({type(e).__name__}: {str(e)[:120]}); a log cut "
+            "short by a killed process is rebuilt by `adcs-sim recover PATH`"
+        ) from e
+
+
+def _read_mcap(pd: Any, reader_mod: Any, path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
     rows: Dict[str, List[Dict[str, Any]]] = {}
     empty: Dict[str, List[str]] = {}
     with open(os.fspath(path), "rb") as f:

@@ -205,7 +205,27 @@ fn check_firmware_choice(
         }
         None | Some(adcs_sim::pil::FswChoice::Host) => return Ok(()),
         Some(adcs_sim::pil::FswChoice::Qemu) => "--fsw qemu".to_owned(),
-        Some(adcs_sim::pil::FswChoice::Serial(p)) => format!("--fsw serial:{}", p.display()),
+        Some(adcs_sim::pil::FswChoice::Serial(p)) => {
+            // A port that is not there is a wrong argument, found before anything runs.
+            use std::os::unix::fs::FileTypeExt;
+            match std::fs::metadata(p) {
+                Err(e) => {
+                    return Err(invalid(&format!(
+                        "--fsw serial:{}: {e}; give the serial device of the board (or a pty)",
+                        p.display()
+                    )));
+                }
+                Ok(m) if !m.file_type().is_char_device() => {
+                    return Err(invalid(&format!(
+                        "--fsw serial:{}: not a character device; give the serial device of the \
+                         board (or a pty)",
+                        p.display()
+                    )));
+                }
+                Ok(_) => {}
+            }
+            format!("--fsw serial:{}", p.display())
+        }
     };
     adcs_sim::pil::link::timeout_from_env().map_err(|m| invalid(&m))?;
     let mut on_target = sc.clone();
