@@ -252,7 +252,7 @@ fn real3(obj: &Bound<'_, PyAny>, name: &str, unit: &str) -> Result<[f64; 3], Str
     if obj
         .get_type()
         .name()
-        .is_ok_and(|n| n.to_string() == "MaskedArray")
+        .is_ok_and(|n| n.to_cow().is_ok_and(|s| s == "MaskedArray"))
     {
         return Err(wrong(
             "a masked array (its masked entries are not values)".to_owned(),
