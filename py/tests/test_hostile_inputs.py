@@ -278,7 +278,8 @@ except KeyboardInterrupt as e:
 """
 
 
-def test_ctrl_c_stops_a_long_simulation_with_its_log_finished(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_ctrl_c_stops_a_long_simulation_with_its_log_finished(tmp_path, sig):
     pytest.importorskip("mcap")
     out = tmp_path / "long.mcap"
     p = subprocess.Popen(
@@ -288,7 +289,7 @@ def test_ctrl_c_stops_a_long_simulation_with_its_log_finished(tmp_path):
         assert p.stdout is not None and p.stdout.readline().strip() == b"start"
         time.sleep(1.0)
         t0 = time.monotonic()
-        p.send_signal(signal.SIGINT)
+        p.send_signal(sig)
         stdout, stderr = p.communicate(timeout=60)
         stopped_s = time.monotonic() - t0
     finally:
@@ -305,7 +306,7 @@ def test_ctrl_c_stops_a_long_simulation_with_its_log_finished(tmp_path):
 
 
 def test_a_cut_log_names_the_recover_command(tmp_path):
-    # A log whose writer was killed (SIGKILL, a SIGTERMed Python process) has no summary section.
+    # A log whose writer was killed (SIGKILL) has no summary section.
     pytest.importorskip("mcap")
     pytest.importorskip("pandas")
     full = tmp_path / "full.mcap"

@@ -35,6 +35,7 @@ import warnings
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 from adcs import _adcs
+from adcs._signals import SigtermAsInterrupt
 from adcs.sim import ScenarioLike, _kind
 from adcs.types import CampaignStats, DetumbleProbability
 
@@ -405,24 +406,6 @@ def _gather(
     return resubmitted
 
 
-class _SigtermAsInterrupt:
-    """While a campaign runs in the main thread, SIGTERM raises ``KeyboardInterrupt`` (as Ctrl-C does)
-    so that the outputs are closed whole; the previous handler is restored after."""
-
-    def __enter__(self) -> None:
-        self._old: Any = None
-        if threading.current_thread() is threading.main_thread():
-
-            def raise_interrupt(signum: int, frame: Any) -> None:
-                raise KeyboardInterrupt(f"signal {signum}")
-
-            self._old = signal.signal(signal.SIGTERM, raise_interrupt)
-
-    def __exit__(self, *exc: Any) -> None:
-        if self._old is not None:
-            signal.signal(signal.SIGTERM, self._old)
-
-
 class _SignalsDeferred:
     """While the outputs are closed, Ctrl-C and SIGTERM are held back (in the main thread) and raised as
     ``KeyboardInterrupt`` after, so a second signal cannot leave a file half written; when an exception
@@ -596,7 +579,7 @@ def monte_carlo(
     sink = _Sink(csv_p, pq_p, kept, group)
     resubmitted = 0
     try:
-        with _SigtermAsInterrupt():
+        with SigtermAsInterrupt():
             if executor is None:
                 _adcs.campaign_local(kind, text, todo, sink.add, base, duration_s, threads)
             elif todo:

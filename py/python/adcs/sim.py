@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from adcs import _adcs
+from adcs._signals import SigtermAsInterrupt
 
 FlightInput = _adcs.FlightInput
 
@@ -390,7 +391,8 @@ def simulate(
 
     Ctrl-C (``KeyboardInterrupt``, or any exception a signal handler raises) stops a run within a fraction
     of a second: the MCAP log is finished up to there and the exception propagates with a note giving the
-    simulated time reached."""
+    simulated time reached. SIGTERM does the same (raised as ``KeyboardInterrupt``) when the run is in the
+    main thread."""
     duration = _check_duration(duration_s)
     seed_ = _check_seed(seed)
     kind, text = _kind(scenario)
@@ -408,11 +410,13 @@ def simulate(
                 f"`{name}` must be a callable taking one FlightInput, or an object with a `step` method; "
                 f"got {type(user).__name__}"
             )
-        summary, arrays, mcap = _adcs.sim_run_fsw(
-            kind, text, call, law is not None, _out_path(out), duration, seed_, series
-        )
+        with SigtermAsInterrupt():
+            summary, arrays, mcap = _adcs.sim_run_fsw(
+                kind, text, call, law is not None, _out_path(out), duration, seed_, series
+            )
         return SimulationResult(json.loads(summary), arrays, mcap)
-    summary, arrays, mcap = _adcs.sim_run(kind, text, _out_path(out), duration, seed_, series, mc_run)
+    with SigtermAsInterrupt():
+        summary, arrays, mcap = _adcs.sim_run(kind, text, _out_path(out), duration, seed_, series, mc_run)
     return SimulationResult(json.loads(summary), arrays, mcap)
 
 
