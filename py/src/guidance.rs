@@ -17,7 +17,7 @@ use crate::precision::{Prec, prec, prec_map, prec_new};
 use adcs_core::ConfigError;
 use adcs_core::Real;
 use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
-use adcs_core::guidance::fourier::{self, FourierConfig, FourierState};
+use adcs_core::guidance::fourier::{self, FourierConfig, FourierParams, FourierState};
 use adcs_core::guidance::inverse_dynamics::{
     self as id, GgAeroModel as CoreGgAero, InverseDynamicsConfig, NoDisturbance,
 };
@@ -931,8 +931,15 @@ fn fp_core<T: Real>(
     for (o, r) in p.iter_mut().zip(ph) {
         *o = v3(*r);
     }
-    let cfg = FourierConfig::new(v3(a0), a, p, T::lit(duration_s), T::lit(dt_s), lim.map(v3))
-        .cfg(py, "FourierConfig")?;
+    let cfg = FourierConfig::new(FourierParams {
+        a0_b_nm: v3(a0),
+        amplitude_b_nm: a,
+        phase_b_rad: p,
+        duration_s: T::lit(duration_s),
+        dt_s: T::lit(dt_s),
+        max_torque_b_nm: lim.map(v3),
+    })
+    .cfg(py, "FourierConfig")?;
     Ok(FpCore {
         cfg,
         state: FourierState::default(),

@@ -19,7 +19,9 @@
 
 use adcs_core::Real;
 use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
-use adcs_core::guidance::inverse_dynamics::{GgAeroModel, InverseDynamicsConfig, torque};
+use adcs_core::guidance::inverse_dynamics::{
+    GgAeroModel, GgAeroParams, InverseDynamicsConfig, torque,
+};
 use adcs_core::guidance::quintic::{BoundaryState, Quintic};
 use adcs_core::guidance::replan::{
     self, Phase, ReplanConfig, ReplanInput, ReplanParams, ReplanState, ReplanVariant,
@@ -166,14 +168,14 @@ impl Truth {
 }
 
 fn onboard_model<T: Real>(j: &Vector3<f64>) -> GgAeroModel<T> {
-    GgAeroModel::new(
-        j.cast::<T>(),
-        T::lit(orbit_rate()),
-        T::lit(drag_force()),
-        T::lit(K_S),
-        T::lit(K_S),
-        cop().cast::<T>(),
-    )
+    GgAeroModel::new(GgAeroParams {
+        inertia_kgm2: j.cast::<T>(),
+        orbit_rate_rad_s: T::lit(orbit_rate()),
+        drag_force_n: T::lit(drag_force()),
+        lx_over_ly: T::lit(K_S),
+        lx_over_lz: T::lit(K_S),
+        cop_offset_b_m: cop().cast::<T>(),
+    })
     .unwrap()
 }
 

@@ -23,7 +23,7 @@ use adcs_core::estimation::observation::VectorObservation;
 use adcs_core::estimation::{
     css, gyro_monitor, gyroless_rate, mag_calibration, mag_monitor, mekf, quest, triad,
 };
-use adcs_core::guidance::inverse_dynamics::{GgAeroModel, InverseDynamicsConfig};
+use adcs_core::guidance::inverse_dynamics::{GgAeroModel, GgAeroParams, InverseDynamicsConfig};
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic};
 use adcs_core::guidance::{fourier, inverse_dynamics, replan};
 use adcs_core::math::lin3;
@@ -638,14 +638,14 @@ pub fn quintic_eval<T: Scalar>() -> Stats {
 fn guidance_models<T: Real>() -> Option<(InverseDynamicsConfig<T>, GgAeroModel<T>)> {
     let w0 = T::lit(1.13e-3);
     let cfg = InverseDynamicsConfig::new(inertia(), w0).ok()?;
-    let model = GgAeroModel::new(
-        inertia(),
-        w0,
-        T::lit(1.9e-6),
-        T::lit(3.0),
-        T::lit(3.0),
-        lit3(-0.01, 0.0, 0.0),
-    )
+    let model = GgAeroModel::new(GgAeroParams {
+        inertia_kgm2: inertia(),
+        orbit_rate_rad_s: w0,
+        drag_force_n: T::lit(1.9e-6),
+        lx_over_ly: T::lit(3.0),
+        lx_over_lz: T::lit(3.0),
+        cop_offset_b_m: lit3(-0.01, 0.0, 0.0),
+    })
     .ok()?;
     Some((cfg, model))
 }
@@ -745,14 +745,14 @@ pub fn fourier<T: Scalar>() -> Stats {
         *a = lit3(2e-5 / n, -1e-5 / n, 1.5e-5 / n);
         *p = lit3(0.1 * n, 0.2 * n, -0.3 * n);
     }
-    let Ok(cfg) = fourier::FourierConfig::new(
-        lit3(1e-5, 0.0, -1e-5),
-        amp,
-        ph,
-        T::lit(60.0),
-        T::lit(0.1),
-        Some(Vector3::repeat(T::lit(4e-5))),
-    ) else {
+    let Ok(cfg) = fourier::FourierConfig::new(fourier::FourierParams {
+        a0_b_nm: lit3(1e-5, 0.0, -1e-5),
+        amplitude_b_nm: amp,
+        phase_b_rad: ph,
+        duration_s: T::lit(60.0),
+        dt_s: T::lit(0.1),
+        max_torque_b_nm: Some(Vector3::repeat(T::lit(4e-5))),
+    }) else {
         return Stats::default();
     };
     time(&li::FOURIER_META, |&k: &u32| {

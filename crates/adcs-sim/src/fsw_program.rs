@@ -42,7 +42,9 @@ use adcs_core::control::quaternion_feedback::{
     self as qf, PdGains, TrackingConfig, TrackingInput, TrackingState,
 };
 use adcs_core::guidance::fourier::{self, FourierConfig, FourierState};
-use adcs_core::guidance::inverse_dynamics::{DisturbanceModel, GgAeroModel, orbit_rate_b};
+use adcs_core::guidance::inverse_dynamics::{
+    DisturbanceModel, GgAeroModel, GgAeroParams, orbit_rate_b,
+};
 use adcs_core::math::quat;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -196,14 +198,14 @@ impl FourierLaw {
                     "the flight evaluator refused the program (m > 12 or a non-finite value)",
                 )
             })?;
-        let dist = GgAeroModel::new(
-            p.inertia_kgm2,
-            p.orbit_rate_rad_s,
-            p.drag_force_n,
-            p.area_ratios.0,
-            p.area_ratios.1,
-            p.cop_offset_b_m,
-        )
+        let dist = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: p.inertia_kgm2,
+            orbit_rate_rad_s: p.orbit_rate_rad_s,
+            drag_force_n: p.drag_force_n,
+            lx_over_ly: p.area_ratios.0,
+            lx_over_lz: p.area_ratios.1,
+            cop_offset_b_m: p.cop_offset_b_m,
+        })
         .map_err(cfg_err("spacecraft.inertia_kgm2"))?;
         let cycle_s = 1.0 / f.rate_hz;
         let max_torque_b_nm: Vector3<f64> = sc

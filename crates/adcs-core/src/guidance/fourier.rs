@@ -32,26 +32,45 @@ pub struct FourierConfig<T: Real, const M: usize> {
     max_torque_b_nm: Option<Vector3<T>>,
 }
 
+/// The named parameters of a [`FourierConfig`] with `M` harmonics (seed A eq. (18) notation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FourierParams<T: nalgebra::Scalar, const M: usize> {
+    /// `a₀` per body axis, N·m, finite.
+    pub a0_b_nm: Vector3<T>,
+    /// `aₙ` per body axis (`amplitude_b_nm[n−1]`), N·m, finite.
+    pub amplitude_b_nm: [Vector3<T>; M],
+    /// `ãₙ` per body axis (`phase_b_rad[n−1]`), rad, finite.
+    pub phase_b_rad: [Vector3<T>; M],
+    /// Manoeuvre time `t_k`, s, `> 0`.
+    pub duration_s: T,
+    /// Step, s, in `(0, duration_s]`.
+    pub dt_s: T,
+    /// Optional per-axis torque limit, body axes, N·m, each component `> 0`.
+    pub max_torque_b_nm: Option<Vector3<T>>,
+}
+
 impl<T: Real, const M: usize> FourierConfig<T, M> {
-    /// `a0_b_nm`: `a₀` per axis (N·m); `amplitude_b_nm[n−1]`: `aₙ` (N·m); `phase_b_rad[n−1]`: `ãₙ` (rad);
-    /// `duration_s`: `t_k` > 0; `dt_s` in `(0, t_k]`; `max_torque_b_nm`: optional per-axis limit, each > 0.
+    /// Validates the programme: the fields of [`FourierParams`], each in its documented range.
     ///
     /// ```
-    /// use adcs_core::guidance::fourier::FourierConfig;
+    /// use adcs_core::guidance::fourier::{FourierConfig, FourierParams};
+    /// use adcs_core::ConfigError;
     /// use nalgebra::Vector3;
-    /// let c = FourierConfig::<f32, 2>::new(Vector3::zeros(), [Vector3::repeat(1e-5); 2], [Vector3::zeros(); 2],
-    ///                                      100.0, 0.1, None);
-    /// assert!(c.is_ok());
-    /// assert!(FourierConfig::<f32, 0>::new(Vector3::zeros(), [], [], -1.0, 0.1, None).is_err());
+    /// let p = FourierParams { a0_b_nm: Vector3::zeros(), amplitude_b_nm: [Vector3::repeat(1e-5_f32); 2],
+    ///     phase_b_rad: [Vector3::zeros(); 2], duration_s: 100.0, dt_s: 0.1, max_torque_b_nm: None };
+    /// assert!(FourierConfig::<f32, 2>::new(p).is_ok());
+    /// assert_eq!(FourierConfig::new(FourierParams { duration_s: -1.0, ..p }),
+    ///     Err(ConfigError::OutOfRange { field: "duration_s", allowed: "(0, inf)" }));
     /// ```
-    pub fn new(
-        a0_b_nm: Vector3<T>,
-        amplitude_b_nm: [Vector3<T>; M],
-        phase_b_rad: [Vector3<T>; M],
-        duration_s: T,
-        dt_s: T,
-        max_torque_b_nm: Option<Vector3<T>>,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(p: FourierParams<T, M>) -> Result<Self, ConfigError> {
+        let FourierParams {
+            a0_b_nm,
+            amplitude_b_nm,
+            phase_b_rad,
+            duration_s,
+            dt_s,
+            max_torque_b_nm,
+        } = p;
         if !all_finite(&a0_b_nm) {
             return Err(ConfigError::NonFinite("a0_b_nm"));
         }
@@ -104,8 +123,13 @@ impl<T: Real, const M: usize> FourierConfig<T, M> {
     /// ```
     /// use adcs_core::guidance::fourier::FourierConfig;
     /// use nalgebra::Vector3;
-    /// let c = FourierConfig::<f64, 0>::new(Vector3::zeros(), [], [], 50.0, 1.0, None).unwrap();
-    /// assert_eq!(c.duration_s(), 50.0);
+    /// use adcs_core::guidance::fourier::FourierParams;
+    /// use adcs_core::ConfigError;
+    /// // A step longer than the manoeuvre is refused, naming both fields.
+    /// let p = FourierParams { a0_b_nm: Vector3::zeros(), amplitude_b_nm: [], phase_b_rad: [],
+    ///     duration_s: 50.0_f64, dt_s: 60.0, max_torque_b_nm: None };
+    /// assert_eq!(FourierConfig::<f64, 0>::new(p),
+    ///     Err(ConfigError::Inconsistent("dt_s must not exceed duration_s")));
     /// ```
     pub fn duration_s(&self) -> T {
         self.duration_s
@@ -114,10 +138,12 @@ impl<T: Real, const M: usize> FourierConfig<T, M> {
     /// Unsaturated series (18) at `t_s` (no range check; `θ = π t / t_k`). Zero for non-finite `t_s`.
     ///
     /// ```
-    /// use adcs_core::guidance::fourier::FourierConfig;
+    /// use adcs_core::guidance::fourier::{FourierConfig, FourierParams};
     /// use nalgebra::Vector3;
     /// // a₀ = 0, a₁ = 1 on x with phase 0: M_x = cos(π t / t_k).
-    /// let c = FourierConfig::<f64, 1>::new(Vector3::zeros(), [Vector3::x()], [Vector3::zeros()], 10.0, 0.1, None).unwrap();
+    /// let c = FourierConfig::<f64, 1>::new(FourierParams { a0_b_nm: Vector3::zeros(),
+    ///     amplitude_b_nm: [Vector3::x()], phase_b_rad: [Vector3::zeros()], duration_s: 10.0, dt_s: 0.1,
+    ///     max_torque_b_nm: None }).unwrap();
     /// assert!((c.series(2.5).x - (0.25 * core::f64::consts::PI).cos()).abs() < 1e-15);
     /// ```
     pub fn series(&self, t_s: T) -> Vector3<T> {
@@ -174,9 +200,10 @@ pub struct FourierOutput<T: Real> {
 /// One step: evaluates (18) at `t = step·dt`, saturates, accumulates (16).
 ///
 /// ```
-/// use adcs_core::guidance::fourier::{step, FourierConfig, FourierState};
+/// use adcs_core::guidance::fourier::{step, FourierConfig, FourierParams, FourierState};
 /// use nalgebra::Vector3;
-/// let cfg = FourierConfig::<f64, 0>::new(Vector3::new(2e-6, 0.0, 0.0), [], [], 10.0, 0.5, None).unwrap();
+/// let cfg = FourierConfig::<f64, 0>::new(FourierParams { a0_b_nm: Vector3::new(2e-6, 0.0, 0.0),
+///     amplitude_b_nm: [], phase_b_rad: [], duration_s: 10.0, dt_s: 0.5, max_torque_b_nm: None }).unwrap();
 /// let mut st = FourierState::default();
 /// let mut e = 0.0;
 /// for _ in 0..30 { e = step(&cfg, &mut st).energy_nms; }
@@ -235,14 +262,14 @@ mod tests {
     fn constant_torque_energy() {
         // a₀ = (2, −4, 4)·1e-6: |a₀/2| = 3e-6 N·m; t_k = 120 s, dt = 0.1 → E = 3.6e-4 N·m·s.
         // Tolerance 1e-15 relative ×1200 additions ≈ 1e-16 absolute: 1e-15 absolute.
-        let cfg = FourierConfig::<f64, 3>::new(
-            Vector3::new(2e-6, -4e-6, 4e-6),
-            [Vector3::zeros(); 3],
-            [Vector3::new(0.3, 0.1, 2.0); 3],
-            120.0,
-            0.1,
-            None,
-        )
+        let cfg = FourierConfig::<f64, 3>::new(FourierParams {
+            a0_b_nm: Vector3::new(2e-6, -4e-6, 4e-6),
+            amplitude_b_nm: [Vector3::zeros(); 3],
+            phase_b_rad: [Vector3::new(0.3, 0.1, 2.0); 3],
+            duration_s: 120.0,
+            dt_s: 0.1,
+            max_torque_b_nm: None,
+        })
         .unwrap();
         let mut st = FourierState::default();
         let mut last = None;
@@ -266,7 +293,15 @@ mod tests {
             core::array::from_fn(|n| Vector3::new(0.1 * n as f64, -1.0, 2.5));
         let a0 = Vector3::new(0.2, -0.4, 0.0);
         let tk = 77.0;
-        let cfg = FourierConfig::new(a0, amp, ph, tk, 0.1, None).unwrap();
+        let cfg = FourierConfig::new(FourierParams {
+            a0_b_nm: a0,
+            amplitude_b_nm: amp,
+            phase_b_rad: ph,
+            duration_s: tk,
+            dt_s: 0.1,
+            max_torque_b_nm: None,
+        })
+        .unwrap();
         for t in [0.0, 1.3, 38.5, 60.0, 77.0] {
             let mut want = a0 * 0.5;
             for (n, (a, p)) in amp.iter().zip(ph.iter()).enumerate() {
@@ -292,14 +327,14 @@ mod tests {
         let ph: [Vector3<f64>; 6] =
             core::array::from_fn(|n| Vector3::new(0.1 * n as f64, -1.0, 2.5 - 0.3 * n as f64));
         let tk = 60.0;
-        let cfg = FourierConfig::new(
-            Vector3::zeros(),
-            amp.map(|v| v.cast::<f32>()),
-            ph.map(|v| v.cast::<f32>()),
-            60.0_f32,
-            0.1,
-            None,
-        )
+        let cfg = FourierConfig::new(FourierParams {
+            a0_b_nm: Vector3::zeros(),
+            amplitude_b_nm: amp.map(|v| v.cast::<f32>()),
+            phase_b_rad: ph.map(|v| v.cast::<f32>()),
+            duration_s: 60.0_f32,
+            dt_s: 0.1,
+            max_torque_b_nm: None,
+        })
         .unwrap();
         let mut worst = 0.0_f64;
         for k in 0..600 {
@@ -326,14 +361,14 @@ mod tests {
         // M = (cos(πt/t_k), 0, 0): E = ∫|cos| = 2 t_k/π. Rectangle rule with 1000 steps: error O(1e-6)
         // relative (the kink of |cos| at t_k/2 costs one step's worth, ~dt/t_k² ). Tolerance 1e-5 relative.
         let tk = 100.0;
-        let cfg = FourierConfig::<f64, 1>::new(
-            Vector3::zeros(),
-            [Vector3::x()],
-            [Vector3::zeros()],
-            tk,
-            0.1,
-            None,
-        )
+        let cfg = FourierConfig::<f64, 1>::new(FourierParams {
+            a0_b_nm: Vector3::zeros(),
+            amplitude_b_nm: [Vector3::x()],
+            phase_b_rad: [Vector3::zeros()],
+            duration_s: tk,
+            dt_s: 0.1,
+            max_torque_b_nm: None,
+        })
         .unwrap();
         let mut st = FourierState::default();
         let mut e = 0.0;
@@ -351,16 +386,23 @@ mod tests {
         let amp = [Vector3::new(1.0, 0.5, 0.0), Vector3::new(0.0, 0.3, 0.2)];
         let ph = [Vector3::zeros(), Vector3::new(0.0, 1.0, -1.0)];
         let lim = Vector3::repeat(0.5);
-        let c64 =
-            FourierConfig::<f64, 2>::new(Vector3::zeros(), amp, ph, 10.0, 0.1, Some(lim)).unwrap();
-        let c32 = FourierConfig::<f32, 2>::new(
-            Vector3::zeros(),
-            amp.map(|v| v.cast::<f32>()),
-            ph.map(|v| v.cast::<f32>()),
-            10.0,
-            0.1,
-            Some(lim.cast::<f32>()),
-        )
+        let c64 = FourierConfig::<f64, 2>::new(FourierParams {
+            a0_b_nm: Vector3::zeros(),
+            amplitude_b_nm: amp,
+            phase_b_rad: ph,
+            duration_s: 10.0,
+            dt_s: 0.1,
+            max_torque_b_nm: Some(lim),
+        })
+        .unwrap();
+        let c32 = FourierConfig::<f32, 2>::new(FourierParams {
+            a0_b_nm: Vector3::zeros(),
+            amplitude_b_nm: amp.map(|v| v.cast::<f32>()),
+            phase_b_rad: ph.map(|v| v.cast::<f32>()),
+            duration_s: 10.0,
+            dt_s: 0.1,
+            max_torque_b_nm: Some(lim.cast::<f32>()),
+        })
         .unwrap();
         let o = step(&c64, &mut FourierState::default());
         assert!(o.status.contains(Status::SATURATED));
@@ -376,19 +418,49 @@ mod tests {
     fn config_rejects() {
         let z = Vector3::<f64>::zeros();
         assert_eq!(
-            FourierConfig::<f64, 1>::new(
-                z,
-                [Vector3::new(f64::NAN, 0.0, 0.0)],
-                [z],
-                1.0,
-                0.1,
-                None
-            ),
+            FourierConfig::<f64, 1>::new(FourierParams {
+                a0_b_nm: z,
+                amplitude_b_nm: [Vector3::new(f64::NAN, 0.0, 0.0)],
+                phase_b_rad: [z],
+                duration_s: 1.0,
+                dt_s: 0.1,
+                max_torque_b_nm: None
+            }),
             Err(ConfigError::NonFinite("amplitude_b_nm"))
         );
-        assert!(FourierConfig::<f64, 0>::new(z, [], [], 1.0, 2.0, None).is_err());
-        assert!(FourierConfig::<f64, 0>::new(z, [], [], 1.0, 0.1, Some(z)).is_err());
-        assert!(FourierConfig::<f64, 0>::new(z, [], [], 1e-320, 1e-320, None).is_err());
+        assert!(
+            FourierConfig::<f64, 0>::new(FourierParams {
+                a0_b_nm: z,
+                amplitude_b_nm: [],
+                phase_b_rad: [],
+                duration_s: 1.0,
+                dt_s: 2.0,
+                max_torque_b_nm: None
+            })
+            .is_err()
+        );
+        assert!(
+            FourierConfig::<f64, 0>::new(FourierParams {
+                a0_b_nm: z,
+                amplitude_b_nm: [],
+                phase_b_rad: [],
+                duration_s: 1.0,
+                dt_s: 0.1,
+                max_torque_b_nm: Some(z)
+            })
+            .is_err()
+        );
+        assert!(
+            FourierConfig::<f64, 0>::new(FourierParams {
+                a0_b_nm: z,
+                amplitude_b_nm: [],
+                phase_b_rad: [],
+                duration_s: 1e-320,
+                dt_s: 1e-320,
+                max_torque_b_nm: None
+            })
+            .is_err()
+        );
     }
 
     proptest! {
@@ -396,11 +468,14 @@ mod tests {
         fn arbitrary_bits_finite_within_limits(bits in prop::array::uniform8(any::<u32>()), k in any::<u32>()) {
             let f = |i: usize| f32::from_bits(bits.get(i).copied().unwrap_or(0));
             let lim = Vector3::repeat(1e-3_f32);
-            if let Ok(cfg) = FourierConfig::<f32, 2>::new(
-                Vector3::new(f(0), f(1), 0.0),
-                [Vector3::new(f(2), f(3), 1.0), Vector3::repeat(f(4))],
-                [Vector3::repeat(f(5)), Vector3::zeros()],
-                f(6), 0.1f32.min(f(6).abs()), Some(lim)) {
+            if let Ok(cfg) = FourierConfig::<f32, 2>::new(FourierParams {
+                a0_b_nm: Vector3::new(f(0), f(1), 0.0),
+                amplitude_b_nm: [Vector3::new(f(2), f(3), 1.0), Vector3::repeat(f(4))],
+                phase_b_rad: [Vector3::repeat(f(5)), Vector3::zeros()],
+                duration_s: f(6),
+                dt_s: 0.1f32.min(f(6).abs()),
+                max_torque_b_nm: Some(lim),
+            }) {
                 let mut st = FourierState { step: k, energy_nms: 0.0 };
                 for _ in 0..3 {
                     let o = step(&cfg, &mut st);

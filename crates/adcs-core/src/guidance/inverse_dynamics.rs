@@ -72,31 +72,47 @@ pub struct GgAeroModel<T: Real> {
     cop_offset_b_m: Vector3<T>,
 }
 
+/// The named parameters of a [`GgAeroModel`] (seed A (A-u2), (A-u3), (A-u4) notation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GgAeroParams<T: nalgebra::Scalar> {
+    /// Principal moments of inertia `(J_x, J_y, J_z)`, kg·m², each `> 0`.
+    pub inertia_kgm2: Vector3<T>,
+    /// Orbit rate `ω₀`, rad/s, `≥ 0` (circular orbit, `ω₀² = μ/r³`), with `3ω₀²` finite.
+    pub orbit_rate_rad_s: T,
+    /// Drag force `c₀ q S_x`, N, `≥ 0` (seed A (A-u4): `c₀ = 2.2`, `q = ρV²/2`, `S_x = l_y l_z`).
+    pub drag_force_n: T,
+    /// Side-face to end-face area ratio `l_x/l_y`, `> 0` (3 for a 3U).
+    pub lx_over_ly: T,
+    /// Side-face to end-face area ratio `l_x/l_z`, `> 0` (3 for a 3U).
+    pub lx_over_lz: T,
+    /// Centre of pressure relative to the centre of mass `(x_d, y_d, z_d)`, body axes, m, finite.
+    pub cop_offset_b_m: Vector3<T>,
+}
+
 impl<T: Real> GgAeroModel<T> {
-    /// Validates the model.
-    ///
-    /// * `inertia_kgm2`: principal moments `(J_x, J_y, J_z)`, each > 0;
-    /// * `orbit_rate_rad_s`: ω₀ ≥ 0 (circular orbit, `ω₀² = μ/r³`);
-    /// * `drag_force_n`: `c₀ q S_x` ≥ 0 (seed A (A-u4): `c₀ = 2.2`, `q = ρV²/2`, `S_x = l_y l_z`);
-    /// * `lx_over_ly`, `lx_over_lz`: side-face to end-face area ratios, > 0 (3 and 3 for a 3U);
-    /// * `cop_offset_b_m`: centre of pressure relative to the centre of mass `(x_d, y_d, z_d)`, finite.
+    /// Validates the model: the fields of [`GgAeroParams`], each in its documented range.
     ///
     /// ```
-    /// use adcs_core::guidance::inverse_dynamics::GgAeroModel;
+    /// use adcs_core::guidance::inverse_dynamics::{GgAeroModel, GgAeroParams};
+    /// use adcs_core::ConfigError;
     /// use nalgebra::Vector3;
-    /// let m = GgAeroModel::new(Vector3::new(0.005_f64, 0.025, 0.025), 1.13e-3, 1.9e-6, 3.0, 3.0,
-    ///                          Vector3::new(-0.01, 0.0, 0.0));
-    /// assert!(m.is_ok());
-    /// assert!(GgAeroModel::new(Vector3::new(0.0_f64, 1.0, 1.0), 1e-3, 0.0, 1.0, 1.0, Vector3::zeros()).is_err());
+    /// // Seed A's 3U: J = (0.005, 0.025, 0.025) kg·m², ω₀ = 1.13e-3 rad/s, c₀qS_x = 1.9e-6 N (DIGEST A.4).
+    /// let p = GgAeroParams { inertia_kgm2: Vector3::new(0.005_f64, 0.025, 0.025),
+    ///     orbit_rate_rad_s: 1.13e-3, drag_force_n: 1.9e-6, lx_over_ly: 3.0, lx_over_lz: 3.0,
+    ///     cop_offset_b_m: Vector3::new(-0.01, 0.0, 0.0) };
+    /// assert!(GgAeroModel::new(p).is_ok());
+    /// assert_eq!(GgAeroModel::new(GgAeroParams { inertia_kgm2: Vector3::new(0.0, 1.0, 1.0), ..p }),
+    ///     Err(ConfigError::OutOfRange { field: "inertia_kgm2", allowed: "(0, inf)" }));
     /// ```
-    pub fn new(
-        inertia_kgm2: Vector3<T>,
-        orbit_rate_rad_s: T,
-        drag_force_n: T,
-        lx_over_ly: T,
-        lx_over_lz: T,
-        cop_offset_b_m: Vector3<T>,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(p: GgAeroParams<T>) -> Result<Self, ConfigError> {
+        let GgAeroParams {
+            inertia_kgm2,
+            orbit_rate_rad_s,
+            drag_force_n,
+            lx_over_ly,
+            lx_over_lz,
+            cop_offset_b_m,
+        } = p;
         check::positive3(&inertia_kgm2, "inertia_kgm2")?;
         let w0 = check::non_negative(orbit_rate_rad_s, "orbit_rate_rad_s")?;
         check::non_negative(drag_force_n, "drag_force_n")?;
@@ -119,9 +135,11 @@ impl<T: Real> GgAeroModel<T> {
     /// Gravity-gradient torque (A-u2) in body axes (N·m).
     ///
     /// ```
-    /// use adcs_core::guidance::inverse_dynamics::GgAeroModel;
+    /// use adcs_core::guidance::inverse_dynamics::{GgAeroModel, GgAeroParams};
     /// use nalgebra::{UnitQuaternion, Vector3};
-    /// let m = GgAeroModel::new(Vector3::new(1.0_f64, 2.0, 3.0), 1e-3, 0.0, 1.0, 1.0, Vector3::zeros()).unwrap();
+    /// let m = GgAeroModel::new(GgAeroParams { inertia_kgm2: Vector3::new(1.0_f64, 2.0, 3.0),
+    ///     orbit_rate_rad_s: 1e-3, drag_force_n: 0.0, lx_over_ly: 1.0, lx_over_lz: 1.0,
+    ///     cop_offset_b_m: Vector3::zeros() }).unwrap();
     /// // Principal axes aligned with the orbital frame: no gravity-gradient torque.
     /// assert!(m.gravity_gradient_b(&UnitQuaternion::identity()).norm() < 1e-20);
     /// ```
@@ -134,10 +152,11 @@ impl<T: Real> GgAeroModel<T> {
     /// Aerodynamic torque (A-u3) with the projected area of eq. (1), body axes (N·m).
     ///
     /// ```
-    /// use adcs_core::guidance::inverse_dynamics::GgAeroModel;
+    /// use adcs_core::guidance::inverse_dynamics::{GgAeroModel, GgAeroParams};
     /// use nalgebra::{UnitQuaternion, Vector3};
-    /// let m = GgAeroModel::new(Vector3::new(1.0_f64, 1.0, 1.0), 0.0, 2.0, 3.0, 3.0,
-    ///                          Vector3::new(0.0, 0.0, 0.1)).unwrap();
+    /// let m = GgAeroModel::new(GgAeroParams { inertia_kgm2: Vector3::new(1.0_f64, 1.0, 1.0),
+    ///     orbit_rate_rad_s: 0.0, drag_force_n: 2.0, lx_over_ly: 3.0, lx_over_lz: 3.0,
+    ///     cop_offset_b_m: Vector3::new(0.0, 0.0, 0.1) }).unwrap();
     /// // Flow along body x (S̃ = 1), CoP 0.1 m along z: M = −2·1·(r_d × x̂) = (0, −0.2, 0).
     /// assert!((m.aero_b(&UnitQuaternion::identity()) - Vector3::new(0.0, -0.2, 0.0)).norm() < 1e-15);
     /// ```
@@ -207,8 +226,10 @@ impl<T: Real> InverseDynamicsConfig<T> {
     /// ```
     /// use adcs_core::guidance::inverse_dynamics::InverseDynamicsConfig;
     /// use nalgebra::Vector3;
-    /// let c = InverseDynamicsConfig::new(Vector3::new(1.0_f64, 2.0, 2.0), 0.0).unwrap();
-    /// assert_eq!(c.inertia_kgm2().y, 2.0);
+    /// use adcs_core::ConfigError;
+    /// // A non-positive moment is refused under this field's name.
+    /// assert_eq!(InverseDynamicsConfig::new(Vector3::new(1.0_f64, -2.0, 2.0), 0.0),
+    ///     Err(ConfigError::OutOfRange { field: "inertia_kgm2", allowed: "(0, inf)" }));
     /// ```
     pub fn inertia_kgm2(&self) -> Vector3<T> {
         self.inertia_kgm2
@@ -219,8 +240,10 @@ impl<T: Real> InverseDynamicsConfig<T> {
     /// ```
     /// use adcs_core::guidance::inverse_dynamics::InverseDynamicsConfig;
     /// use nalgebra::Vector3;
-    /// let c = InverseDynamicsConfig::new(Vector3::new(1.0_f64, 2.0, 2.0), 1e-3).unwrap();
-    /// assert_eq!(c.orbit_rate_rad_s(), 1e-3);
+    /// use adcs_core::ConfigError;
+    /// // A negative orbit rate is refused under this field's name.
+    /// assert_eq!(InverseDynamicsConfig::new(Vector3::new(1.0_f64, 2.0, 2.0), -1e-3),
+    ///     Err(ConfigError::OutOfRange { field: "orbit_rate_rad_s", allowed: "[0, inf)" }));
     /// ```
     pub fn orbit_rate_rad_s(&self) -> T {
         self.orbit_rate_rad_s
@@ -400,14 +423,14 @@ mod tests {
         // against torques ~1e-6).
         let j = Vector3::new(0.005, 0.025, 0.025);
         let cfg = InverseDynamicsConfig::new(j, 1.13e-3).unwrap();
-        let model = GgAeroModel::new(
-            j,
-            1.13e-3,
-            1.9e-6,
-            3.0,
-            3.0,
-            Vector3::new(-0.01, 0.002, 0.003),
-        )
+        let model = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: j,
+            orbit_rate_rad_s: 1.13e-3,
+            drag_force_n: 1.9e-6,
+            lx_over_ly: 3.0,
+            lx_over_lz: 3.0,
+            cop_offset_b_m: Vector3::new(-0.01, 0.002, 0.003),
+        })
         .unwrap();
         let qa = quat::from_wxyz(0.557, 0.663, 0.470, -0.171).unwrap();
         let qb = quat::from_wxyz(0.008, 0.003, 0.927, -0.375).unwrap();
@@ -451,7 +474,15 @@ mod tests {
         let w0: f64 = 1.13e-3;
         let (f, kly, klz) = (1.9e-6, 3.0, 2.0);
         let rd = Vector3::new(-0.01, 0.002, 0.003);
-        let m = GgAeroModel::new(Vector3::new(jx, jy, jz), w0, f, kly, klz, rd).unwrap();
+        let m = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: Vector3::new(jx, jy, jz),
+            orbit_rate_rad_s: w0,
+            drag_force_n: f,
+            lx_over_ly: kly,
+            lx_over_lz: klz,
+            cop_offset_b_m: rd,
+        })
+        .unwrap();
         let k = 3.0 * w0 * w0;
         let gg = Vector3::new(
             k * (jz - jy) * b.m23 * b.m33,
@@ -493,16 +524,23 @@ mod tests {
         .unwrap();
         let c64 = InverseDynamicsConfig::new(j, 1.13e-3).unwrap();
         let c32 = InverseDynamicsConfig::new(j.cast::<f32>(), 1.13e-3).unwrap();
-        let m64 =
-            GgAeroModel::new(j, 1.13e-3, 1.9e-6, 3.0, 3.0, Vector3::new(-0.01, 0.0, 0.0)).unwrap();
-        let m32 = GgAeroModel::new(
-            j.cast::<f32>(),
-            1.13e-3,
-            1.9e-6,
-            3.0,
-            3.0,
-            Vector3::new(-0.01, 0.0, 0.0),
-        )
+        let m64 = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: j,
+            orbit_rate_rad_s: 1.13e-3,
+            drag_force_n: 1.9e-6,
+            lx_over_ly: 3.0,
+            lx_over_lz: 3.0,
+            cop_offset_b_m: Vector3::new(-0.01, 0.0, 0.0),
+        })
+        .unwrap();
+        let m32 = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: j.cast::<f32>(),
+            orbit_rate_rad_s: 1.13e-3,
+            drag_force_n: 1.9e-6,
+            lx_over_ly: 3.0,
+            lx_over_lz: 3.0,
+            cop_offset_b_m: Vector3::new(-0.01, 0.0, 0.0),
+        })
         .unwrap();
         for t in [1.0, 75.0, 150.0, 225.0] {
             let a = torque(&c64, &m64, &p64.evaluate(t).unwrap(), t).torque_b_nm;
@@ -536,25 +574,25 @@ mod tests {
             })
         );
         assert!(matches!(
-            GgAeroModel::new(
-                Vector3::new(1.0, 1.0, 1.0),
-                0.0,
-                0.0,
-                1.0,
-                1.0,
-                Vector3::new(f64::NAN, 0.0, 0.0)
-            ),
+            GgAeroModel::new(GgAeroParams {
+                inertia_kgm2: Vector3::new(1.0, 1.0, 1.0),
+                orbit_rate_rad_s: 0.0,
+                drag_force_n: 0.0,
+                lx_over_ly: 1.0,
+                lx_over_lz: 1.0,
+                cop_offset_b_m: Vector3::new(f64::NAN, 0.0, 0.0)
+            }),
             Err(ConfigError::NonFinite("cop_offset_b_m"))
         ));
         assert!(
-            GgAeroModel::new(
-                Vector3::new(1.0, 1.0, 1.0),
-                0.0,
-                -1.0,
-                1.0,
-                1.0,
-                Vector3::zeros()
-            )
+            GgAeroModel::new(GgAeroParams {
+                inertia_kgm2: Vector3::new(1.0, 1.0, 1.0),
+                orbit_rate_rad_s: 0.0,
+                drag_force_n: -1.0,
+                lx_over_ly: 1.0,
+                lx_over_lz: 1.0,
+                cop_offset_b_m: Vector3::zeros()
+            })
             .is_err()
         );
     }
@@ -564,8 +602,14 @@ mod tests {
         fn arbitrary_bits_finite_or_invalid(bits in prop::array::uniform16(any::<u32>())) {
             let f = |k: usize| f32::from_bits(bits.get(k).copied().unwrap_or(0));
             let cfg = InverseDynamicsConfig::new(Vector3::new(0.005_f32, 0.025, 0.025), 1.13e-3).unwrap();
-            let model = GgAeroModel::new(Vector3::new(0.005_f32, 0.025, 0.025), 1.13e-3, 1.9e-6, 3.0, 3.0,
-                                         Vector3::new(-0.01, 0.0, 0.0)).unwrap();
+            let model = GgAeroModel::new(GgAeroParams {
+                inertia_kgm2: Vector3::new(0.005_f32, 0.025, 0.025),
+                orbit_rate_rad_s: 1.13e-3,
+                drag_force_n: 1.9e-6,
+                lx_over_ly: 3.0,
+                lx_over_lz: 3.0,
+                cop_offset_b_m: Vector3::new(-0.01, 0.0, 0.0),
+            }).unwrap();
             let p = ProgramPoint {
                 q_ob: UnitQuaternion::new_unchecked(Quaternion::new(f(0), f(1), f(2), f(3))),
                 qdot: Quaternion::new(f(4), f(5), f(6), f(7)),

@@ -521,7 +521,7 @@ fn hold<T: Real, D: DisturbanceModel<T>>(
 mod tests {
     use super::*;
     use crate::control::quaternion_feedback::PdGains;
-    use crate::guidance::inverse_dynamics::{GgAeroModel, NoDisturbance};
+    use crate::guidance::inverse_dynamics::{GgAeroModel, GgAeroParams, NoDisturbance};
     use crate::math::propagate::propagate;
     use crate::math::quat::{self, from_wxyz};
     use nalgebra::{Matrix3, Quaternion};
@@ -796,23 +796,23 @@ mod tests {
             40,
         ))
         .unwrap();
-        let model64 = GgAeroModel::new(
-            Vector3::new(0.005, 0.025, 0.025),
-            1.13e-3,
-            1.9e-6,
-            3.0,
-            3.0,
-            Vector3::new(-0.01, 0.002, 0.003),
-        )
+        let model64 = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: Vector3::new(0.005, 0.025, 0.025),
+            orbit_rate_rad_s: 1.13e-3,
+            drag_force_n: 1.9e-6,
+            lx_over_ly: 3.0,
+            lx_over_lz: 3.0,
+            cop_offset_b_m: Vector3::new(-0.01, 0.002, 0.003),
+        })
         .unwrap();
-        let model32 = GgAeroModel::new(
-            Vector3::new(0.005_f32, 0.025, 0.025),
-            1.13e-3,
-            1.9e-6,
-            3.0,
-            3.0,
-            Vector3::new(-0.01, 0.002, 0.003),
-        )
+        let model32 = GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: Vector3::new(0.005_f32, 0.025, 0.025),
+            orbit_rate_rad_s: 1.13e-3,
+            drag_force_n: 1.9e-6,
+            lx_over_ly: 3.0,
+            lx_over_lz: 3.0,
+            cop_offset_b_m: Vector3::new(-0.01, 0.002, 0.003),
+        })
         .unwrap();
         let (mut s64, mut s32) = (ReplanState::default(), ReplanState::default());
         let mut q = q10a::<f64>();
@@ -836,8 +836,14 @@ mod tests {
             let f = |k: usize| f32::from_bits(bits.get(k).copied().unwrap_or(0));
             for variant in [ReplanVariant::LocalTime, ReplanVariant::AbsoluteTime] {
                 let cfg = ReplanConfig::new(params::<f32>(variant, StartAcceleration::PreviousProgram, 40)).unwrap();
-                let model = GgAeroModel::new(Vector3::new(0.005_f32, 0.025, 0.025), 1.13e-3, 1.9e-6, 3.0, 3.0,
-                                             Vector3::new(-0.01, 0.002, 0.003)).unwrap();
+                let model = GgAeroModel::new(GgAeroParams {
+                    inertia_kgm2: Vector3::new(0.005_f32, 0.025, 0.025),
+                    orbit_rate_rad_s: 1.13e-3,
+                    drag_force_n: 1.9e-6,
+                    lx_over_ly: 3.0,
+                    lx_over_lz: 3.0,
+                    cop_offset_b_m: Vector3::new(-0.01, 0.002, 0.003),
+                }).unwrap();
                 let mut st = ReplanState { step: steps, ..ReplanState::default() };
                 // A valid start, then garbage.
                 let _ = step(&cfg, &mut st, &ReplanInput::new(q10a(), Vector3::zeros()), &model);

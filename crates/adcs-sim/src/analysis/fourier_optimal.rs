@@ -45,9 +45,9 @@
 
 use super::differential_evolution::{DeConfig, DeError, DeResult, DeStrategy, minimize_with};
 use super::fourier_optimal_polish::{PolishConfig, polish};
-use adcs_core::guidance::fourier::{self, FourierConfig, FourierState};
+use adcs_core::guidance::fourier::{self, FourierConfig, FourierParams, FourierState};
 use adcs_core::guidance::inverse_dynamics::{
-    DisturbanceModel, GgAeroModel, InverseDynamicsConfig, orbit_rate_b, torque,
+    DisturbanceModel, GgAeroModel, GgAeroParams, InverseDynamicsConfig, orbit_rate_b, torque,
 };
 use adcs_core::guidance::quintic::{BoundaryState, Quintic};
 use adcs_core::math::quat;
@@ -166,14 +166,14 @@ impl FourierProblem {
                 "finite unit quaternions",
             ));
         }
-        GgAeroModel::new(
-            self.inertia_kgm2,
-            self.orbit_rate_rad_s,
-            self.drag_force_n,
-            self.area_ratios.0,
-            self.area_ratios.1,
-            self.cop_offset_b_m,
-        )
+        GgAeroModel::new(GgAeroParams {
+            inertia_kgm2: self.inertia_kgm2,
+            orbit_rate_rad_s: self.orbit_rate_rad_s,
+            drag_force_n: self.drag_force_n,
+            lx_over_ly: self.area_ratios.0,
+            lx_over_lz: self.area_ratios.1,
+            cop_offset_b_m: self.cop_offset_b_m,
+        })
         .map_err(|e| {
             invalid(
                 "inertia/orbit/aero model",
@@ -235,14 +235,14 @@ impl FourierCoefficients {
         let mut ph = [Vector3::zeros(); MAX_TERMS];
         amp[..self.terms()].copy_from_slice(&self.amplitude_b_nm);
         ph[..self.terms()].copy_from_slice(&self.phase_b_rad);
-        FourierConfig::new(
-            self.a0_b_nm,
-            amp,
-            ph,
+        FourierConfig::new(FourierParams {
+            a0_b_nm: self.a0_b_nm,
+            amplitude_b_nm: amp,
+            phase_b_rad: ph,
             duration_s,
             dt_s,
-            Some(Vector3::repeat(max_torque_nm)),
-        )
+            max_torque_b_nm: Some(Vector3::repeat(max_torque_nm)),
+        })
         .ok()
     }
 }
