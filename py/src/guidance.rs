@@ -19,7 +19,7 @@ use adcs_core::Real;
 use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
 use adcs_core::guidance::fourier::{self, FourierConfig, FourierParams, FourierState};
 use adcs_core::guidance::inverse_dynamics::{
-    self as id, GgAeroModel as CoreGgAero, InverseDynamicsConfig, NoDisturbance,
+    self as id, GgAeroModel as CoreGgAero, GgAeroParams, InverseDynamicsConfig, NoDisturbance,
 };
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic as CoreQuintic};
 use adcs_core::guidance::replan::{
@@ -347,8 +347,15 @@ impl GgAeroModel {
             b: f64,
             r: [f64; 3],
         ) -> PyResult<CoreGgAero<T>> {
-            CoreGgAero::new(v3(j), T::lit(w0), T::lit(f), T::lit(a), T::lit(b), v3(r))
-                .cfg(py, "GgAeroModel")
+            CoreGgAero::new(GgAeroParams {
+                inertia_kgm2: v3(j),
+                orbit_rate_rad_s: T::lit(w0),
+                drag_force_n: T::lit(f),
+                lx_over_ly: T::lit(a),
+                lx_over_lz: T::lit(b),
+                cop_offset_b_m: v3(r),
+            })
+            .cfg(py, "GgAeroModel")
         }
         let (w0, f, a, b) = (orbit_rate_rad_s, drag_force_n, lx_over_ly, lx_over_lz);
         let inner = prec_new!(py, precision, |T| mk::<T>(py, j, w0, f, a, b, r)?);
