@@ -17,9 +17,9 @@ use crate::precision::{Prec, prec, prec_map, prec_new};
 use adcs_core::ConfigError;
 use adcs_core::Real;
 use adcs_core::control::quaternion_feedback::{PdGains, TrackingConfig};
-use adcs_core::guidance::fourier::{self, FourierConfig, FourierState};
+use adcs_core::guidance::fourier::{self, FourierConfig, FourierParams, FourierState};
 use adcs_core::guidance::inverse_dynamics::{
-    self as id, GgAeroModel as CoreGgAero, InverseDynamicsConfig, NoDisturbance,
+    self as id, GgAeroModel as CoreGgAero, GgAeroParams, InverseDynamicsConfig, NoDisturbance,
 };
 use adcs_core::guidance::quintic::{BoundaryState, ProgramPoint, Quintic as CoreQuintic};
 use adcs_core::guidance::replan::{
@@ -347,8 +347,15 @@ impl GgAeroModel {
             b: f64,
             r: [f64; 3],
         ) -> PyResult<CoreGgAero<T>> {
-            CoreGgAero::new(v3(j), T::lit(w0), T::lit(f), T::lit(a), T::lit(b), v3(r))
-                .cfg(py, "GgAeroModel")
+            CoreGgAero::new(GgAeroParams {
+                inertia_kgm2: v3(j),
+                orbit_rate_rad_s: T::lit(w0),
+                drag_force_n: T::lit(f),
+                lx_over_ly: T::lit(a),
+                lx_over_lz: T::lit(b),
+                cop_offset_b_m: v3(r),
+            })
+            .cfg(py, "GgAeroModel")
         }
         let (w0, f, a, b) = (orbit_rate_rad_s, drag_force_n, lx_over_ly, lx_over_lz);
         let inner = prec_new!(py, precision, |T| mk::<T>(py, j, w0, f, a, b, r)?);
@@ -931,8 +938,15 @@ fn fp_core<T: Real>(
     for (o, r) in p.iter_mut().zip(ph) {
         *o = v3(*r);
     }
-    let cfg = FourierConfig::new(v3(a0), a, p, T::lit(duration_s), T::lit(dt_s), lim.map(v3))
-        .cfg(py, "FourierConfig")?;
+    let cfg = FourierConfig::new(FourierParams {
+        a0_b_nm: v3(a0),
+        amplitude_b_nm: a,
+        phase_b_rad: p,
+        duration_s: T::lit(duration_s),
+        dt_s: T::lit(dt_s),
+        max_torque_b_nm: lim.map(v3),
+    })
+    .cfg(py, "FourierConfig")?;
     Ok(FpCore {
         cfg,
         state: FourierState::default(),
