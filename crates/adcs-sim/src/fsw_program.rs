@@ -32,7 +32,9 @@
 //! `fsw.model_cop_offset_b_m` (default: the truth's); [`onboard_problem`] gives the same model as a
 //! [`FourierProblem`], so a program optimised for it is the one the reference follows.
 
-use crate::analysis::fourier_optimal::{FourierCoefficients, FourierProblem, MAX_TERMS};
+use crate::analysis::fourier_optimal::{
+    FourierCoefficients, FourierProblem, MAX_TERMS, OnboardModel,
+};
 use crate::fsw::{ControlLaw, FlightIn, FlightOut, FswError, LawCommand, Mode, WithLaw};
 use crate::initial::Initial;
 use crate::run::{RunError, RunOptions, RunResult, cfg_err, run_with};
@@ -46,7 +48,7 @@ use adcs_core::guidance::inverse_dynamics::{
     DisturbanceModel, GgAeroModel, GgAeroParams, orbit_rate_b,
 };
 use adcs_core::math::quat;
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Atmospheric density of the on-board aerodynamic model, kg/m³ (the optimiser's, DIGEST A.6).
 pub const MODEL_DENSITY_KG_M3: f64 = 3e-12;
@@ -106,40 +108,9 @@ pub fn onboard_problem(sc: &Scenario) -> Result<FourierProblem, RunError> {
     })
 }
 
-/// The on-board model (2)+(5) the reference is integrated with.
-#[derive(Debug, Clone)]
-struct OnboardModel {
-    j: Vector3<f64>,
-    w0: f64,
-    dist: GgAeroModel<f64>,
-}
-
+/// The on-board model (2)+(5) the reference is integrated with: the optimiser's own
+/// ([`OnboardModel`]), so that with a correct model the reference is the optimised trajectory.
 impl OnboardModel {
-    fn deriv(
-        &self,
-        q: &Quaternion<f64>,
-        w: &Vector3<f64>,
-        m: &Vector3<f64>,
-    ) -> (Quaternion<f64>, Vector3<f64>) {
-        let qu = UnitQuaternion::new_normalize(*q);
-        let w_rel = w - orbit_rate_b(&qu, self.w0);
-        let qd = q * Quaternion::from_imag(w_rel) * 0.5;
-        let ext = self.dist.torque_b(&qu, &w_rel, 0.0);
-        let wd = (m + ext - w.cross(&self.j.component_mul(w))).component_div(&self.j);
-        (qd, wd)
-    }
-
-    fn rk4(&self, q: &mut UnitQuaternion<f64>, w: &mut Vector3<f64>, m: &Vector3<f64>, h: f64) {
-        let q0 = q.into_inner();
-        let w0 = *w;
-        let (k1q, k1w) = self.deriv(&q0, &w0, m);
-        let (k2q, k2w) = self.deriv(&(q0 + k1q * (h / 2.0)), &(w0 + k1w * (h / 2.0)), m);
-        let (k3q, k3w) = self.deriv(&(q0 + k2q * (h / 2.0)), &(w0 + k2w * (h / 2.0)), m);
-        let (k4q, k4w) = self.deriv(&(q0 + k3q * h), &(w0 + k3w * h), m);
-        *q = UnitQuaternion::new_normalize(q0 + (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0));
-        *w = w0 + (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (h / 6.0);
-    }
-
     /// Torque that keeps the model at rest relative to the orbital frame at `q_ob`.
     fn hold_torque(&self, q_ob: &UnitQuaternion<f64>) -> Vector3<f64> {
         let w = orbit_rate_b(q_ob, self.w0);

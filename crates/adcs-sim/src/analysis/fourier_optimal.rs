@@ -279,13 +279,19 @@ pub struct FourierTrajectory {
     pub q_ob_wxyz: Vec<[f64; 4]>,
 }
 
-struct Model {
-    j: Vector3<f64>,
-    w0: f64,
-    dist: GgAeroModel<f64>,
+/// The model (2)+(5) a program is integrated with: here by the optimiser, and on board by the flown
+/// program's reference (`crate::fsw_program`), so that both see the same trajectory.
+#[derive(Debug, Clone)]
+pub(crate) struct OnboardModel {
+    /// Principal inertia, kg·m².
+    pub(crate) j: Vector3<f64>,
+    /// Orbital rate, rad/s.
+    pub(crate) w0: f64,
+    /// Gravity-gradient and aerodynamic torque model.
+    pub(crate) dist: GgAeroModel<f64>,
 }
 
-impl Model {
+impl OnboardModel {
     fn deriv(
         &self,
         q: &Quaternion<f64>,
@@ -300,7 +306,14 @@ impl Model {
         (qd, wd)
     }
 
-    fn rk4(&self, q: &mut UnitQuaternion<f64>, w: &mut Vector3<f64>, m: &Vector3<f64>, h: f64) {
+    /// One RK4 step of length `h` s under the held torque `m` (N·m), the quaternion renormalised.
+    pub(crate) fn rk4(
+        &self,
+        q: &mut UnitQuaternion<f64>,
+        w: &mut Vector3<f64>,
+        m: &Vector3<f64>,
+        h: f64,
+    ) {
         let q0 = q.into_inner();
         let w0 = *w;
         let (k1q, k1w) = self.deriv(&q0, &w0, m);
@@ -315,7 +328,7 @@ impl Model {
 /// A prepared problem: validated model, reference torque and basis, ready to evaluate programs.
 pub struct FourierEvaluator {
     problem: FourierProblem,
-    model: Model,
+    model: OnboardModel,
     /// Quintic + inverse-dynamics reference torque at the step starts.
     reference_b_nm: Vec<Vector3<f64>>,
 }
@@ -324,7 +337,7 @@ impl FourierEvaluator {
     /// Validates `problem` and computes the localisation reference.
     pub fn new(problem: &FourierProblem) -> Result<Self, FourierOptError> {
         let dist = problem.validate()?;
-        let model = Model {
+        let model = OnboardModel {
             j: problem.inertia_kgm2,
             w0: problem.orbit_rate_rad_s,
             dist,
