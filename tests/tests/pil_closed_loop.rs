@@ -149,14 +149,7 @@ fn the_hardware_in_the_loop_path_flies_the_firmware_on_qemus_pty() {
     use std::io::BufRead;
     let elf = adcs_sim::pil::qemu::firmware_elf().unwrap();
     let mut child = std::process::Command::new(adcs_sim::pil::qemu::qemu_binary())
-        .args([
-            "-machine",
-            "mps2-an386",
-            "-cpu",
-            "cortex-m4",
-            "-icount",
-            "shift=0",
-        ])
+        .args(adcs_sim::pil::qemu::BOARD_ARGS)
         .args([
             "-display", "none", "-monitor", "none", "-serial", "pty", "-kernel",
         ])

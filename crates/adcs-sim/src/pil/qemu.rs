@@ -83,6 +83,17 @@ pub struct Qemu {
     pid: u32,
 }
 
+/// QEMU's board for the firmware: the MPS2 AN386 (Cortex-M4 with FPU), one instruction per virtual
+/// nanosecond so SysTick counts instructions.
+pub const BOARD_ARGS: [&str; 6] = [
+    "-machine",
+    "mps2-an386",
+    "-cpu",
+    "cortex-m4",
+    "-icount",
+    "shift=0",
+];
+
 impl Qemu {
     /// Starts [`qemu_binary`] on `elf`.
     pub fn start(elf: &Path) -> Result<Self, String> {
@@ -94,14 +105,7 @@ impl Qemu {
         let mut cmd = Command::new(bin);
         die_with_parent(&mut cmd);
         let mut child = cmd
-            .args([
-                "-machine",
-                "mps2-an386",
-                "-cpu",
-                "cortex-m4",
-                "-icount",
-                "shift=0",
-            ])
+            .args(BOARD_ARGS)
             .args(["-display", "none", "-monitor", "none"])
             .args([
                 "-chardev",
